@@ -1,0 +1,151 @@
+"""Closed-form phase times of the rest-to-rest S-curve (Wu & Zhang 2023, §2.2, errata corrected).
+
+The four-step nested saturation: T_s (snap), then T_j (constant jerk), then T_a (constant
+acceleration), then T_v (cruise). Every step is a closed form — the cubic of eq. (15) by
+Cardano (eq. 16) — with no iteration and no root finder.
+
+Two implementations of the same formulas: :func:`cascade_scalar` branches like the paper's
+flowchart (Figure 5) and serves one joint fast; :func:`cascade_array` is its branch-free numpy
+twin for the batch path. ``tests/test_cascade.py`` checks that they agree to 1e-12 in every
+case. The 3rd-order (7-segment) profile is the limit ``s → ∞`` of the same cascade:
+T_s = 0 and the remaining steps reduce to the classic jerk-limited formulas.
+
+Derivations (see ``shared/paper/ERRATA.md``):
+
+* step 1, T_j = T_a = T_v = 0: d = 8 s T_s^4, v = 2 s T_s^3, a = s T_s^2, j = s T_s.
+* step 2, T_s = j/s, T_a = T_v = 0:
+  d = 2 j (T_s + T_j)(2 T_s + T_j)^2 (eq. 15), i.e. with T_j = x - 5 T_s / 3 the depressed cubic
+  x^3 - (T_s^2/3) x - (2 T_s^3/27 + d/(2j)) = 0 with one real root
+  x = c + T_s^2 / (9 c),  c = cbrt(T_s^3/27 + d/(4j) + sqrt(d T_s^3/(54 j) + d^2/(16 j^2)))
+  (the second Cardano term is written as T_s^2/(9c), their product being -p/3, which avoids
+  the cancellation of the printed difference form);
+  v = j (2 T_s^2 + 3 T_s T_j + T_j^2) gives T_j^v = sqrt(T_s^2/4 + v/j) - 3 T_s/2, written as
+  (v/j - 2 T_s^2) / (sqrt(T_s^2/4 + v/j) + 3 T_s/2) to avoid cancellation;
+  a = j (T_s + T_j) gives T_j^a = a/j - T_s.
+* step 3, A = 2 T_s + T_j: d = a (A + T_a)(2A + T_a) gives
+  T_a^d = -3A/2 + sqrt(A^2/4 + d/a) = (d/a - 2 A^2) / (sqrt(A^2/4 + d/a) + 3A/2);
+  v = a (A + T_a) gives T_a^v = v/a - A.
+* step 4: T_v = d/v - (4 T_s + 2 T_j + T_a).
+
+Ties are resolved towards the later step (a limit that is reached exactly goes on to the
+next step, whose time then comes out zero), and every phase time is clamped at zero against
+round-off only (never against a genuine negative value: the cascade cannot produce one).
+"""
+
+from __future__ import annotations
+
+import math
+import numpy as np
+
+
+Result = tuple[float, float, float, float, float, float, float, bool, bool, bool]
+
+
+def cascade_scalar(d: float, v: float, a: float, j: float, s: float) -> Result:
+    """Phase times and reached peaks of a rest-to-rest S-curve over a distance ``d``.
+
+    Args:
+        d: Distance |q1 - q0| ≥ 0 [u].
+        v: Velocity limit > 0 [u/s].
+        a: Acceleration limit > 0 [u/s²].
+        j: Jerk limit > 0 [u/s³].
+        s: Snap limit > 0 [u/s⁴], or ``inf`` for the 3rd-order (7-segment) profile.
+
+    Returns:
+        ``(Ts, Tj, Ta, Tv, jm, am, vm, jerk, acc, vel)``: the four phase times [s], the
+        reached peak jerk, acceleration and velocity, and whether the jerk, acceleration and
+        velocity limits are reached. For ``d = 0`` everything is zero / False.
+    """
+    if not d > 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False, False, False
+    sqrt, cbrt = math.sqrt, math.cbrt
+    # Step 1: T_s (eqs. 7-14).
+    tsj = j / s
+    tsa = sqrt(a / s)
+    tsv = cbrt(v / (2.0 * s))
+    tsd = sqrt(sqrt(d / (8.0 * s)))
+    jerk = acc = vel = False
+    tj = 0.0
+    if tsj <= min(tsa, tsv, tsd):
+        # Step 2: jerk saturates; T_j (eqs. 15-21).
+        jerk = True
+        ts, jm = tsj, j
+        dd = d / (2.0 * j)
+        ts3 = ts * ts * ts
+        c = cbrt(ts3 / 27.0 + 0.5 * dd + sqrt(dd * ts3 / 27.0 + 0.25 * dd * dd))
+        tjd = c + (ts * ts / (9.0 * c) if c > 0.0 else 0.0) - 5.0 * ts / 3.0
+        tjv = (v / j - 2.0 * ts * ts) / (sqrt(0.25 * ts * ts + v / j) + 1.5 * ts)
+        tja = a / j - ts
+        if tja <= min(tjd, tjv):
+            acc, tj = True, max(tja, 0.0)
+        elif tjv <= tjd:
+            vel, tj = True, max(tjv, 0.0)
+        else:
+            tj = max(tjd, 0.0)
+        am = a if acc else jm * (ts + tj)
+    elif tsa <= min(tsv, tsd):
+        acc, ts = True, tsa
+        jm, am = s * ts, a
+    else:
+        vel = tsv <= tsd
+        ts = tsv if vel else tsd
+        jm = s * ts
+        am = jm * ts
+    # Step 3: T_a (eqs. 22-26, eqs. 22 and 23 corrected).
+    big_a = 2.0 * ts + tj
+    ta = 0.0
+    if acc:
+        tad = (d / a - 2.0 * big_a * big_a) / (sqrt(0.25 * big_a * big_a + d / a) + 1.5 * big_a)
+        tav = v / a - big_a
+        if tav <= tad:
+            vel, ta = True, max(tav, 0.0)
+        else:
+            ta = max(tad, 0.0)
+    # Step 4: T_v (eq. 27, sign corrected).
+    if vel:
+        return ts, tj, ta, max(d / v - (4.0 * ts + 2.0 * tj + ta), 0.0), jm, am, v, jerk, acc, vel
+    return ts, tj, ta, 0.0, jm, am, am * (big_a + ta), jerk, acc, vel
+
+
+def cascade_array(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
+                  s: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Branch-free numpy twin of :func:`cascade_scalar` over broadcastable arrays."""
+    sqrt, cbrt, mn, mx, where = np.sqrt, np.cbrt, np.minimum, np.maximum, np.where
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tsj = j / s
+        tsa = sqrt(a / s)
+        tsv = cbrt(v / (2.0 * s))
+        tsd = sqrt(sqrt(d / (8.0 * s)))
+        ts = mn(mn(tsj, tsa), mn(tsv, tsd))
+        jerk = tsj <= mn(mn(tsa, tsv), tsd)
+        acc0 = tsa <= mn(tsv, tsd)
+        vel0 = tsv <= tsd
+        jm = where(jerk, j, s * ts)  # s*ts is inf*0 only where jerk holds; not taken there
+
+        dd = d / (2.0 * j)
+        ts3 = ts * ts * ts
+        c = cbrt(ts3 / 27.0 + 0.5 * dd + sqrt(dd * ts3 / 27.0 + 0.25 * dd * dd))
+        tjd = c + where(c > 0.0, ts * ts / (9.0 * c), 0.0) - 5.0 * ts / 3.0
+        tjv = (v / j - 2.0 * ts * ts) / (sqrt(0.25 * ts * ts + v / j) + 1.5 * ts)
+        tja = a / j - ts
+        acc1 = tja <= mn(tjd, tjv)
+        vel1 = ~acc1 & (tjv <= tjd)
+        tj = where(jerk, mx(where(acc1, tja, where(vel1, tjv, tjd)), 0.0), 0.0)
+        acc = where(jerk, acc1, acc0)
+        am = where(acc, a, jm * (ts + tj))
+
+        big_a = 2.0 * ts + tj
+        tad = (d / a - 2.0 * big_a * big_a) / (sqrt(0.25 * big_a * big_a + d / a) + 1.5 * big_a)
+        tav = v / a - big_a
+        vel2 = tav <= tad
+        ta = where(acc, mx(where(vel2, tav, tad), 0.0), 0.0)
+        vel = where(acc, vel2, where(jerk, vel1, ~acc0 & vel0))
+        vm = where(vel, v, am * (big_a + ta))
+        tv = where(vel, mx(d / v - (4.0 * ts + 2.0 * tj + ta), 0.0), 0.0)
+    moving = d > 0.0
+    z = np.zeros_like(ts)
+    return (
+        where(moving, ts, z), where(moving, tj, z), where(moving, ta, z), where(moving, tv, z),
+        where(moving, jm, z), where(moving, am, z), where(moving, vm, z),
+        jerk & moving, acc & moving, vel & moving,
+    )

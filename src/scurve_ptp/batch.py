@@ -1,0 +1,123 @@
+"""Batch planning: N moves of n joints in one vectorised numpy pass."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _validate as val
+from ._cascade import cascade_array
+from .axis import case_name
+from .joints import JointTrajectory
+
+
+@dataclass(frozen=True)
+class BatchPlan:
+    """N synchronised moves of n joints, planned together.
+
+    Attributes:
+        q0: Start positions, shape (N, n) [u].
+        q1: Goal positions, shape (N, n) [u].
+        order: 4 or 3.
+        sync: ``"time"``, ``"phase"`` or ``"none"``.
+        duration: Per-move duration, shape (N,) [s].
+        phases: Per-move, per-joint ``(Ts, Tj, Ta, Tv)`` as executed, shape (N, n, 4) [s].
+        peaks: Reached ``(|v|, |a|, |j|, |s|)`` as executed, shape (N, n, 4).
+        reached: Whether the jerk, acceleration and velocity limits shape each profile,
+            shape (N, n, 3) of bool.
+    """
+
+    q0: np.ndarray
+    q1: np.ndarray
+    order: int
+    sync: str
+    duration: np.ndarray
+    phases: np.ndarray
+    peaks: np.ndarray
+    reached: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.duration.shape[0])
+
+    def __getitem__(self, i: int) -> JointTrajectory:
+        """The :class:`JointTrajectory` of move ``i`` (as :func:`plan_joints` gives it)."""
+        n_moves = len(self)
+        if not isinstance(i, int | np.integer) or not -n_moves <= i < n_moves:
+            raise IndexError(f"move index {i!r} out of range for {n_moves} moves")
+        q0, q1 = self.q0[i].tolist(), self.q1[i].tolist()
+        cases = tuple(
+            "zero" if a == b else case_name(*map(bool, r))
+            for a, b, r in zip(q0, q1, self.reached[i], strict=True)
+        )
+        return JointTrajectory(
+            tuple(q0), tuple(q1), self.order, self.sync, float(self.duration[i]),
+            tuple(tuple(p) for p in self.phases[i].tolist()),
+            tuple(tuple(p) for p in self.peaks[i].tolist()), cases,
+        )
+
+
+def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,
+                      sync: str = "time") -> BatchPlan:
+    """Plan N rest-to-rest moves of n joints at once (no Python loop over moves).
+
+    Same semantics as :func:`scurve_ptp.plan_joints`, applied row by row; ``result[i]`` is
+    the trajectory ``plan_joints(Q0[i], Q1[i], ...)`` gives.
+
+    Args:
+        Q0: Start positions, shape (N, n) [u].
+        Q1: Goal positions, shape (N, n) [u].
+        vmax: Velocity limits [u/s], scalar or n values (shared by all moves).
+        amax: Acceleration limits [u/s²].
+        jmax: Jerk limits [u/s³].
+        smax: Snap limits [u/s⁴], or ``None`` for the 3rd-order profile.
+        sync: ``"time"``, ``"phase"`` or ``"none"``.
+
+    Raises:
+        InvalidInputError: As :func:`scurve_ptp.plan_joints`.
+    """
+    p0 = val.matrix("Q0", Q0)
+    n_moves, n = p0.shape
+    p1 = val.matrix("Q1", Q1, p0.shape)
+    v = val.limit_array("vmax", vmax, n)
+    a = val.limit_array("amax", amax, n)
+    j = val.limit_array("jmax", jmax, n)
+    order = 3 if smax is None else 4
+    s = np.full(n, np.inf) if smax is None else val.limit_array("smax", smax, n)
+    mode = val.sync_mode(sync)
+    dist = np.abs(p1 - p0)
+    moving = dist > 0.0
+
+    if mode == "phase":
+        safe = np.where(moving, dist, 1.0)
+        lims = [np.where(moving, lim / safe, np.inf).min(axis=1) for lim in (v, a, j, s)]
+        # rows with no moving joint: any finite limits; their duration is set to 0 below
+        lims = [np.where(np.isfinite(x) | (k == 3), x, 1.0) for k, x in enumerate(lims)]
+        res = cascade_array(np.ones(n_moves), *lims)
+        ts, tj, ta, tv, jm, am, vm = (np.asarray(x) for x in res[:7])
+        sm = lims[3] if order == 4 else np.full(n_moves, np.inf)
+        ph1 = np.stack([ts, tj, ta, tv], axis=-1)  # (N, 4)
+        pk1 = np.stack([vm, am, jm, sm], axis=-1)
+        phases = np.where(moving[..., None], ph1[:, None, :], 0.0)
+        with np.errstate(invalid="ignore"):  # inf snap (3rd order) times a zero distance
+            peaks = np.where(moving[..., None], pk1[:, None, :] * dist[..., None], 0.0)
+        reached = np.where(moving[..., None], np.stack(res[7:], axis=-1)[:, None, :], False)
+        any_moving = moving.any(axis=1)
+        duration = np.where(any_moving, 8.0 * ts + 4.0 * tj + 2.0 * ta + tv, 0.0)
+        return BatchPlan(p0, p1, order, mode, duration, phases, peaks, reached)
+
+    res = cascade_array(dist, v, a, j, s)
+    ts, tj, ta, tv, jm, am, vm = (np.asarray(x) for x in res[:7])
+    sm = np.where(moving, s if order == 4 else np.inf, 0.0)
+    phases = np.stack([ts, tj, ta, tv], axis=-1)
+    peaks = np.stack([vm, am, jm, sm], axis=-1)
+    reached = np.stack(res[7:], axis=-1)
+    dur_k = 8.0 * ts + 4.0 * tj + 2.0 * ta + tv
+    duration = dur_k.max(axis=1)
+    if mode == "time":
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lam = np.where(dur_k > 0.0, duration[:, None] / np.where(dur_k > 0, dur_k, 1.0), 1.0)
+        phases = phases * lam[..., None]
+        peaks = peaks / lam[..., None] ** np.arange(1, 5)
+    return BatchPlan(p0, p1, order, mode, duration, phases, peaks, reached)

@@ -1,0 +1,215 @@
+"""Many joints: :func:`plan_joints` and the synchronised :class:`JointTrajectory`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from . import _validate as val
+from ._cascade import cascade_scalar
+from .axis import AxisProfile, Peaks, Phases, case_name
+from .errors import InvalidInputError
+
+_ZERO4 = (0.0, 0.0, 0.0, 0.0)
+
+
+def _duration(ph: tuple[float, float, float, float]) -> float:
+    return 8.0 * ph[0] + 4.0 * ph[1] + 2.0 * ph[2] + ph[3]
+
+
+@dataclass(frozen=True)
+class JointTrajectory:
+    """A synchronised rest-to-rest trajectory of n joints.
+
+    Attributes:
+        q0: Start positions, n values [u].
+        q1: Goal positions [u].
+        order: 4 (15-segment, snap-limited) or 3 (7-segment, jerk-limited).
+        sync: ``"time"``, ``"phase"`` or ``"none"``.
+        duration: Time at which the last joint arrives [s].
+        phase_times: Per joint ``(Ts, Tj, Ta, Tv)`` as executed [s].
+        peaks: Per joint reached ``(|v|, |a|, |j|, |s|)`` as executed.
+        cases: Per joint profile type (see :func:`scurve_ptp.axis.case_name`).
+    """
+
+    q0: tuple[float, ...]
+    q1: tuple[float, ...]
+    order: int
+    sync: str
+    duration: float
+    phase_times: tuple[tuple[float, float, float, float], ...]
+    peaks: tuple[tuple[float, float, float, float], ...]
+    cases: tuple[str, ...]
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return len(self.q0)
+
+    @property
+    def phases(self) -> np.ndarray:
+        """Phase times as executed, shape (n, 4) = (Ts, Tj, Ta, Tv) [s]."""
+        return np.array(self.phase_times, dtype=float).reshape(self.n, 4)
+
+    @cached_property
+    def axes(self) -> tuple[AxisProfile, ...]:
+        """Per-joint profiles as executed (synchronised)."""
+        return tuple(
+            AxisProfile(q0, q1, self.order, Phases(*ph), Peaks(*pk), c)
+            for q0, q1, ph, pk, c in zip(
+                self.q0, self.q1, self.phase_times, self.peaks, self.cases, strict=True
+            )
+        )
+
+    def evaluate(self, t: Any) -> tuple[np.ndarray, ...]:
+        """``(q, v, a, j, s)`` at times ``t`` [s], each shaped ``(len(t), n)``.
+
+        A scalar ``t`` gives shape ``(n,)``. Before 0 the start, after each joint's end its
+        goal state (a resting joint holds).
+        """
+        t_arr = np.asarray(t, dtype=float)
+        flat = t_arr.reshape(-1)
+        out = np.empty((5, flat.size, self.n))
+        for k, ax in enumerate(self.axes):
+            for i, arr in enumerate(ax.evaluate(flat)):
+                out[i, :, k] = arr
+        shape = (*t_arr.shape, self.n)
+        return tuple(out[i].reshape(shape) for i in range(5))
+
+    def sample(self, dt: float) -> tuple[np.ndarray, ...]:
+        """Sample every ``dt`` [s]: ``(t, q, v, a, j, s)``, t[0] = 0 and t[-1] = duration.
+
+        The last interval is shorter than ``dt`` when the duration is not a multiple of it.
+        """
+        dt = val.positive_float("dt", dt)
+        t = sample_times(self.duration, dt)
+        return (t, *self.evaluate(t))
+
+
+def sample_times(duration: float, dt: float) -> np.ndarray:
+    """Times 0, dt, 2dt, … and exactly ``duration`` last (no near-duplicate at the end)."""
+    if duration <= 0.0:
+        return np.zeros(1)
+    m = int(math.floor(duration / dt))
+    t = np.arange(m + 1, dtype=float) * dt
+    if duration - t[-1] <= 1e-9 * dt:
+        t[-1] = duration
+        if m == 0:
+            t = np.array([0.0, duration])
+        return t
+    return np.append(t, duration)
+
+
+def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,
+                sync: str = "time") -> JointTrajectory:
+    """Plan a synchronised rest-to-rest S-curve for n joints.
+
+    Each joint gets the time-optimal profile of :func:`scurve_ptp.plan_axis`, then:
+
+    * ``sync="time"`` — the paper's Algorithm 1: ``T_sync = max_k T_k``,
+      ``λ_k = T_sync / T_k`` and limits ``(v/λ, a/λ², j/λ³, s/λ⁴)``. The time-optimal profile
+      under those scaled limits is exactly the original profile stretched by ``λ`` in time
+      (every phase time scales by λ), so no re-planning is done. All joints start and stop
+      together, but their normalised profiles differ: a straight line in joint space bends.
+    * ``sync="phase"`` — all joints share one normalised profile ``p(t) ∈ [0, 1]``,
+      ``q_k(t) = q0_k + d_k p(t)``, planned under the path limits ``min_k(lim_k / |d_k|)``:
+      the motion is a straight line in joint space. Never faster than ``"time"``.
+    * ``sync="none"`` — each joint its own optimal profile, holding at its goal afterwards.
+
+    Joints that do not move stay still.
+
+    Args:
+        q0: Start positions, n values [u].
+        q1: Goal positions, n values [u].
+        vmax: Velocity limits [u/s], scalar or n values, > 0.
+        amax: Acceleration limits [u/s²].
+        jmax: Jerk limits [u/s³].
+        smax: Snap limits [u/s⁴], or ``None`` for the 3rd-order (7-segment) profile.
+        sync: ``"time"`` (default), ``"phase"`` or ``"none"``.
+
+    Returns:
+        The :class:`JointTrajectory`.
+
+    Raises:
+        InvalidInputError: Non-finite positions, limits not in (0, inf), mismatched shapes,
+            unknown ``sync``.
+    """
+    p0 = val.position_vector("q0", q0)
+    n = len(p0)
+    p1 = val.position_vector("q1", q1, n)
+    vs = val.limit_vector("vmax", vmax, n)
+    as_ = val.limit_vector("amax", amax, n)
+    js = val.limit_vector("jmax", jmax, n)
+    order = 3 if smax is None else 4
+    ss = [math.inf] * n if smax is None else val.limit_vector("smax", smax, n)
+    mode = val.sync_mode(sync)
+    dist = [abs(b - a) for a, b in zip(p0, p1, strict=True)]
+
+    if mode == "phase":
+        return _phase_sync(p0, p1, dist, vs, as_, js, ss, order)
+
+    phase_times: list[tuple[float, float, float, float]] = []
+    peaks: list[tuple[float, float, float, float]] = []
+    cases: list[str] = []
+    for k in range(n):
+        if dist[k] == 0.0:
+            phase_times.append(_ZERO4)
+            peaks.append(_ZERO4)
+            cases.append("zero")
+            continue
+        ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(
+            dist[k], vs[k], as_[k], js[k], ss[k]
+        )
+        phase_times.append((ts, tj, ta, tv))
+        peaks.append((vm, am, jm, ss[k] if order == 4 else math.inf))
+        cases.append(case_name(fj, fa, fv))
+    durations = [_duration(ph) for ph in phase_times]
+    t_sync = max(durations)
+    if mode == "time" and t_sync > 0.0:
+        for k in range(n):
+            tk = durations[k]
+            if tk <= 0.0 or tk == t_sync:
+                continue
+            lam = t_sync / tk
+            ts, tj, ta, tv = phase_times[k]
+            vm, am, jm, sm = peaks[k]
+            phase_times[k] = (ts * lam, tj * lam, ta * lam, tv * lam)
+            peaks[k] = (vm / lam, am / lam**2, jm / lam**3, sm / lam**4)
+    return JointTrajectory(
+        tuple(p0), tuple(p1), order, mode, t_sync, tuple(phase_times), tuple(peaks),
+        tuple(cases),
+    )
+
+
+def _phase_sync(p0: list[float], p1: list[float], dist: list[float], vs: list[float],
+                as_: list[float], js: list[float], ss: list[float],
+                order: int) -> JointTrajectory:
+    n = len(p0)
+    moving = [k for k in range(n) if dist[k] > 0.0]
+    if not moving:
+        return JointTrajectory(tuple(p0), tuple(p1), order, "phase", 0.0, (_ZERO4,) * n,
+                               (_ZERO4,) * n, ("zero",) * n)
+    vp = min(vs[k] / dist[k] for k in moving)
+    ap = min(as_[k] / dist[k] for k in moving)
+    jp = min(js[k] / dist[k] for k in moving)
+    sp = min(ss[k] / dist[k] for k in moving)
+    for name, lim in (("vmax", vp), ("amax", ap), ("jmax", jp), ("smax", sp)):
+        if lim == 0.0:  # |d_k| so large against the limit that the ratio underflows
+            raise InvalidInputError(name, lim, "a path limit > 0",
+                                    detail="limit / distance underflows for phase sync")
+    ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(1.0, vp, ap, jp, sp)
+    ph = (ts, tj, ta, tv)
+    case = case_name(fj, fa, fv)
+    sm = sp if order == 4 else math.inf
+    peaks = tuple(
+        (vm * dist[k], am * dist[k], jm * dist[k], sm * dist[k]) if dist[k] > 0.0 else _ZERO4
+        for k in range(n)
+    )
+    phases = tuple(ph if dist[k] > 0.0 else _ZERO4 for k in range(n))
+    cases = tuple(case if dist[k] > 0.0 else "zero" for k in range(n))
+    return JointTrajectory(tuple(p0), tuple(p1), order, "phase", _duration(ph), phases,
+                           peaks, cases)
