@@ -21,6 +21,14 @@ from ._cascade import cascade_scalar
 # Snap signs of the 15 segments (4th order) and jerk signs of the 7 segments (3rd order).
 _SNAP_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1, 0, -1, 0, 1, 0, 1, 0, -1], dtype=float)
 _JERK_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1], dtype=float)
+_SNAP_SIGNS_L = _SNAP_SIGNS.tolist()
+_JERK_SIGNS_L = _JERK_SIGNS.tolist()
+# 4th order: jerk entering each of the 15 segments, in units of the peak jerk j_m.
+_JERK_AT_KNOT_4 = [0.0, 1.0, 1.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0, 1.0, 1.0]
+# Acceleration entering a segment where the structure fixes it (units of a_m), else None.
+_FIXED_A_4: list[float | None] = [0.0, None, None, 1.0, 1.0, None, None, 0.0, 0.0, None, None,
+                                  -1.0, -1.0, None, None]
+_FIXED_A_3: list[float | None] = [0.0, 1.0, 1.0, 0.0, 0.0, -1.0, -1.0]
 
 
 class Phases(NamedTuple):
@@ -117,35 +125,50 @@ class AxisProfile:
     # -- segments -------------------------------------------------------------------------
     @cached_property
     def _table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(knots (m+1,), start states (m, 4) = q, v, a, j, snap (m,))``."""
+        """``(knots (m+1,), start states (m, 4) = q, v, a, j, snap (m,))``.
+
+        The state is integrated exactly from knot to knot, except that the values the
+        profile's structure fixes are set exactly rather than integrated: the jerk at every
+        knot (0 or ±j_m), the acceleration entering a constant-acceleration or cruise
+        segment (±a_m or 0) and the velocity entering the cruise (v_m). Integrating them would
+        let round-off (~1e-16 a_m) grow over a long cruise or constant-acceleration phase
+        (a cruise of 1e6 s at 1e-3 u/s drifted the velocity by 4e-9 relative).
+        """
         ts, tj, ta, tv = self.phases
         sign = 1.0 if self.q1 >= self.q0 else -1.0
+        vm, am, jm = sign * self.peak.v, sign * self.peak.a, sign * self.peak.j
         if self.order == 4:
-            durs = np.array([ts, tj, ts, ta, ts, tj, ts, tv, ts, tj, ts, ta, ts, tj, ts])
-            snap = sign * self.peak.s * _SNAP_SIGNS if ts > 0.0 else np.zeros(15)
-            jerk_set = None
+            durs = [ts, tj, ts, ta, ts, tj, ts, tv, ts, tj, ts, ta, ts, tj, ts]
+            snap = [sign * self.peak.s * x for x in _SNAP_SIGNS_L] if ts > 0.0 else [0.0] * 15
+            jerks = [jm * x for x in _JERK_AT_KNOT_4]
+            fixed_a = _FIXED_A_4
         else:
-            durs = np.array([tj, ta, tj, tv, tj, ta, tj])
-            snap = np.zeros(7)
-            jerk_set = sign * self.peak.j * _JERK_SIGNS
-        m = durs.size
+            durs = [tj, ta, tj, tv, tj, ta, tj]
+            snap = [0.0] * 7
+            jerks = [jm * x for x in _JERK_SIGNS_L]
+            fixed_a = _FIXED_A_3
+        cruise = len(durs) // 2
+        m = len(durs)
         knots = np.empty(m + 1)
         knots[0] = 0.0
         np.cumsum(durs, out=knots[1:])
         states = np.empty((m, 4))
-        q, v, a, j = self.q0, 0.0, 0.0, 0.0
+        q, v, a = self.q0, 0.0, 0.0
         for i in range(m):
-            if jerk_set is not None:
-                j = float(jerk_set[i])
+            j = jerks[i]
+            fa = fixed_a[i]
+            if fa is not None:
+                a = am * fa
+            if i == cruise:
+                v = vm
             states[i] = (q, v, a, j)
-            t, sn = float(durs[i]), float(snap[i])
-            q, v, a, j = (
+            t, sn = durs[i], snap[i]
+            q, v, a = (
                 q + t * (v + t * (a / 2.0 + t * (j / 6.0 + t * sn / 24.0))),
                 v + t * (a + t * (j / 2.0 + t * sn / 6.0)),
                 a + t * (j + t * sn / 2.0),
-                j + t * sn,
             )
-        return knots, states, snap
+        return knots, states, np.asarray(snap, dtype=float)
 
     @property
     def knots(self) -> np.ndarray:
