@@ -1,0 +1,376 @@
+"""The ``scurve-ptp`` command line (``python -m scurve_ptp`` too).
+
+Sub-commands:
+
+* ``demo`` — a UR5 Cartesian point-to-point move between two fixed poses: prints the check
+  table, writes a profile plot (PNG) and an offline Meshcat page (HTML).
+* ``plan`` — plan a move of a bundled robot or a URDF to a pose or a joint goal; prints the
+  summary and writes samples (CSV / JSON / NPZ), a plot and a page on request.
+* ``axis`` — one joint's S-curve: duration, phase times, profile type, peaks (core only:
+  no Pinocchio import, fast).
+* ``robots`` — the bundled robots with their DoF, end-effector frame and limits.
+
+Bad input gives one line ``scurve-ptp: error: ...`` on stderr and exit code 2; a plan whose
+check fails prints its table and exits with 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import pathlib
+import sys
+from collections.abc import Sequence
+from typing import Any, NoReturn
+
+import numpy as np
+
+from .errors import ScurvePtpError
+
+PROG = "scurve-ptp"
+
+# The embedded demo: UR5 (frame tool0, base at the origin), tool pointing straight down,
+# from a pose in front-right of the base to one front-left and lower. Both are well inside
+# the 0.85 m reach and away from the wrist and shoulder singularities.
+DEMO_ROBOT = "ur5"
+DEMO_START_XYZ = (0.40, -0.30, 0.40)  # [m]
+DEMO_GOAL_XYZ = (0.30, 0.35, 0.25)  # [m]
+DEMO_RPY = (math.pi, 0.0, 0.0)  # [rad] roll-pitch-yaw of tool0: z axis down
+DEMO_DT = 0.002  # [s]
+DEFAULT_DT = 0.002  # [s] sample period of --csv/--json/--npz (500 Hz)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error message (exit code 2, as argparse)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog=PROG, description="Time-optimal jerk-continuous S-curve point-to-point "
+                "motion for robots (Wu & Zhang 2023), with IK, checks, plots and Meshcat.")
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    d = sub.add_parser("demo", help="UR5 Cartesian PTP: check table, plot PNG, offline HTML")
+    d.add_argument("--out", default="scurve-ptp-demo", metavar="DIR",
+                   help="output folder (created; default ./scurve-ptp-demo)")
+
+    pl = sub.add_parser("plan", help="plan a robot move to a pose or joint goal")
+    pl.add_argument("--robot", required=True, metavar="NAME|URDF",
+                    help="bundled robot name (see 'scurve-ptp robots') or a URDF file")
+    pl.add_argument("--ee-frame", metavar="FRAME", help="end-effector frame (URDF)")
+    pl.add_argument("--package-dir", action="append", default=None, metavar="DIR",
+                    help="folder that package:// mesh paths resolve in (repeatable)")
+    for name, unit in (("velocity", "rad/s"), ("acceleration", "rad/s^2"),
+                       ("jerk", "rad/s^3"), ("snap", "rad/s^4")):
+        pl.add_argument(f"--{name}", type=float, nargs="+", metavar="X",
+                        help=f"{name} limit [{unit}]: one value or one per joint")
+    goal = pl.add_mutually_exclusive_group(required=True)
+    goal.add_argument("--goal", type=float, nargs=3, metavar=("X", "Y", "Z"),
+                      help="goal position of the end-effector frame [m] (world)")
+    goal.add_argument("--goal-joints", type=float, nargs="+", metavar="Q",
+                      help="goal configuration [rad | m], nq values")
+    rot = pl.add_mutually_exclusive_group()
+    rot.add_argument("--rpy", type=float, nargs=3, metavar=("R", "P", "Y"),
+                     help="goal orientation as roll, pitch, yaw [rad] (default: keep the "
+                     "start orientation)")
+    rot.add_argument("--quat", type=float, nargs=4, metavar=("X", "Y", "Z", "W"),
+                     help="goal orientation as a quaternion (x, y, z, w)")
+    pl.add_argument("--start-joints", type=float, nargs="+", metavar="Q",
+                    help="start configuration [rad | m], nq values (default: home)")
+    pl.add_argument("--sync", choices=("time", "phase", "none"), default="time",
+                    help="joint synchronisation (default: time)")
+    pl.add_argument("--dt", type=float, default=DEFAULT_DT, metavar="S",
+                    help=f"sample period of the outputs [s] (default {DEFAULT_DT})")
+    pl.add_argument("--tcp-speed-limit", type=float, metavar="V",
+                    help="limit of the end-effector speed [m/s]")
+    pl.add_argument("--velocity-scaling", type=float, default=1.0, metavar="K",
+                    help="scale of the velocity limits, 0 < K <= 1")
+    pl.add_argument("--acceleration-scaling", type=float, default=1.0, metavar="K",
+                    help="scale of the acceleration (and jerk, snap) limits, 0 < K <= 1")
+    pl.add_argument("--csv", metavar="FILE", help="write samples t, q, v, a, j, s as CSV")
+    pl.add_argument("--json", metavar="FILE", help="write samples as JSON")
+    pl.add_argument("--npz", metavar="FILE", help="write samples as numpy .npz")
+    pl.add_argument("--plot", metavar="PNG", help="write the profile plot")
+    pl.add_argument("--html", metavar="FILE", help="write the offline Meshcat page")
+    pl.add_argument("--show", action="store_true",
+                    help="play the plan in a live Meshcat viewer (127.0.0.1) until Ctrl-C")
+
+    ax = sub.add_parser("axis", help="one joint's S-curve: duration, phases, case, peaks")
+    ax.add_argument("q0", type=float, metavar="Q0", help="start position [u]")
+    ax.add_argument("q1", type=float, metavar="Q1", help="goal position [u]")
+    ax.add_argument("--vmax", type=float, required=True, help="velocity limit [u/s]")
+    ax.add_argument("--amax", type=float, required=True, help="acceleration limit [u/s^2]")
+    ax.add_argument("--jmax", type=float, required=True, help="jerk limit [u/s^3]")
+    ax.add_argument("--smax", type=float, default=None,
+                    help="snap limit [u/s^4]; omit for the 3rd-order 7-segment profile")
+
+    sub.add_parser("robots", help="list the bundled robots (DoF, frame, limits)")
+    return p
+
+
+# -- helpers ---------------------------------------------------------------------------------
+def _fmt(x: float) -> str:
+    return "inf" if math.isinf(x) else f"{x:.6g}"
+
+
+def _vec(x: Any) -> str:
+    return "[" + ", ".join(f"{float(v):.4f}" for v in np.asarray(x).reshape(-1)) + "]"
+
+
+def _limit_arg(values: Sequence[float] | None) -> float | np.ndarray | None:
+    if values is None:
+        return None
+    return float(values[0]) if len(values) == 1 else np.asarray(values, dtype=float)
+
+
+def _coordinate_names(robot: Any) -> tuple[list[str], list[str]]:
+    """Names of the nq configuration and nv velocity coordinates of a robot."""
+    model = robot.model
+    qn: list[str] = []
+    vn: list[str] = []
+    for i in range(1, model.njoints):
+        name = str(model.names[i])
+        nq_i, nv_i = model.joints[i].nq, model.joints[i].nv
+        qn += [name] if nq_i == 1 else [f"{name}_{k}" for k in range(nq_i)]
+        vn += [name] if nv_i == 1 else [f"{name}_{k}" for k in range(nv_i)]
+    return qn, vn
+
+
+def _write_samples(plan: Any, dt: float, csv_path: str | None, json_path: str | None,
+                   npz_path: str | None) -> list[pathlib.Path]:
+    t, q, v, a, j, s = plan.sample(dt)
+    qn, vn = _coordinate_names(plan.robot)
+    written = []
+    if csv_path:
+        path = pathlib.Path(csv_path)
+        with path.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["t"] + [f"q_{n}" for n in qn]
+                       + [f"{p}_{n}" for p in ("v", "a", "j", "s") for n in vn])
+            for i in range(t.size):
+                w.writerow([repr(float(t[i]))]
+                           + [repr(float(x)) for x in np.concatenate(
+                               [q[i], v[i], a[i], j[i], s[i]])])
+        written.append(path)
+    if json_path:
+        path = pathlib.Path(json_path)
+        doc = {
+            "robot": plan.robot.name, "ee_frame": plan.robot.ee_frame,
+            "duration": float(plan.duration), "dt": dt,
+            "q_names": qn, "v_names": vn,
+            "units": {"t": "s", "q": "rad | m", "v": "/s", "a": "/s^2", "j": "/s^3",
+                      "s": "/s^4"},
+            "t": t.tolist(), "q": q.tolist(), "v": v.tolist(), "a": a.tolist(),
+            "j": j.tolist(), "s": s.tolist(),
+        }
+        path.write_text(json.dumps(doc))
+        written.append(path)
+    if npz_path:
+        path = pathlib.Path(npz_path)
+        with path.open("wb") as fh:
+            np.savez(fh, t=t, q=q, v=v, a=a, j=j, s=s, q_names=np.array(qn),
+                     v_names=np.array(vn), duration=np.array(plan.duration))
+        written.append(path)
+    return written
+
+
+def _print_summary(plan: Any, goal_text: str) -> None:
+    traj = plan.trajectory
+    print(f"robot     {plan.robot.name} (frame {plan.robot.ee_frame}, nq {plan.robot.nq})")
+    print(f"goal      {goal_text}")
+    print(f"q_start   {_vec(plan.q_start)}")
+    print(f"q_goal    {_vec(plan.q_goal)}")
+    cands = tuple(getattr(plan, "candidates", ()) or ())
+    if cands:
+        durs = [float(c.duration) for c in cands]
+        best = min(range(len(cands)),
+                   key=lambda i: float(np.linalg.norm(np.asarray(cands[i].q)
+                                                      - np.asarray(plan.q_goal))))
+        print(f"candidate {best + 1} of {len(cands)} IK solutions (durations "
+              + ", ".join(f"{x:.4f}" for x in durs) + " s)")
+    print(f"duration  {plan.duration:.6f} s  (order {traj.order}, sync {traj.sync})")
+    _, vn = _coordinate_names(plan.robot)
+    print(f"{'joint':<24}{'case':<30}{'|v| [/s]':>10}{'|a| [/s²]':>11}{'|j| [/s³]':>11}")
+    for k, ax in enumerate(traj.axes):
+        name = vn[k] if k < len(vn) else f"joint {k + 1}"
+        print(f"{name:<24}{ax.case:<30}{ax.peak.v:>10.4f}{ax.peak.a:>11.4f}{ax.peak.j:>11.3f}")
+    print()
+    print(plan.check)
+
+
+# -- commands --------------------------------------------------------------------------------
+def _cmd_axis(args: argparse.Namespace) -> int:
+    from .axis import plan_axis
+
+    prof = plan_axis(args.q0, args.q1, args.vmax, args.amax, args.jmax, args.smax)
+    ph, pk = prof.phases, prof.peak
+    segs = 15 if prof.order == 4 else 7
+    print(f"axis      {_fmt(prof.q0)} -> {_fmt(prof.q1)}  (order {prof.order}, {segs} segments)")
+    print(f"duration  {prof.duration:.6f} s")
+    print(f"phases    Ts {ph.Ts:.6f}  Tj {ph.Tj:.6f}  Ta {ph.Ta:.6f}  Tv {ph.Tv:.6f} [s]"
+          "  (T = 8Ts + 4Tj + 2Ta + Tv)")
+    print(f"case      {prof.case}")
+    snap = f"{_fmt(pk.s)} [u/s⁴]" if prof.order == 4 else "- (jerk steps: Dirac impulses)"
+    print(f"peaks     |v| {_fmt(pk.v)} [u/s]  |a| {_fmt(pk.a)} [u/s²]  |j| {_fmt(pk.j)} [u/s³]"
+          f"  |s| {snap}")
+    return 0
+
+
+def _cmd_robots(args: argparse.Namespace) -> int:
+    del args
+    from .robot import bundled_robots
+
+    for name, info in bundled_robots().items():
+        print(name)
+        for key, value in info.items():
+            if isinstance(value, (list, tuple, np.ndarray)):
+                value = _vec(value)
+            print(f"  {key:<14}{value}")
+    return 0
+
+
+def _oMgoal(robot: Any, xyz: Sequence[float], rpy: Sequence[float] | None,
+            quat: Sequence[float] | None, q_start: np.ndarray) -> Any:
+    from .robot import pose
+
+    if rpy is None and quat is None:  # keep the start orientation
+        oMdes = pose(xyz)
+        oMdes.rotation = robot.fk(q_start).rotation
+        return oMdes
+    return pose(xyz, quat=quat, rpy=rpy)
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from .robot import load_robot
+
+    robot = load_robot(
+        args.robot, ee_frame=args.ee_frame,
+        package_dirs=tuple(args.package_dir) if args.package_dir else None,
+        velocity=_limit_arg(args.velocity), acceleration=_limit_arg(args.acceleration),
+        jerk=_limit_arg(args.jerk), snap=_limit_arg(args.snap),
+    )
+    from .ptp import plan_ptp
+
+    start = None if args.start_joints is None else np.asarray(args.start_joints, dtype=float)
+    q_ref = robot.home if start is None else start
+    if args.goal is not None:
+        if start is not None and start.size != robot.nq:
+            from .errors import InvalidInputError
+
+            raise InvalidInputError("--start-joints", args.start_joints,
+                                    f"{robot.nq} values (nq of {robot.name})")
+        goal: Any = _oMgoal(robot, args.goal, args.rpy, args.quat, np.asarray(q_ref))
+        how = ("rpy " + _vec(args.rpy)) if args.rpy else (
+            "quat " + _vec(args.quat) if args.quat else "start orientation")
+        goal_text = f"pose xyz {_vec(args.goal)} m, {how}"
+    else:
+        if args.rpy is not None or args.quat is not None:
+            raise ValueError("--rpy/--quat need --goal X Y Z, not --goal-joints")
+        goal = np.asarray(args.goal_joints, dtype=float)
+        goal_text = f"joints {_vec(goal)}"
+    dt = float(args.dt)
+    if not (dt > 0.0 and math.isfinite(dt)):
+        from .errors import InvalidInputError
+
+        raise InvalidInputError("--dt", args.dt, "0 < dt < inf [s]")
+    plan = plan_ptp(robot, goal, start, sync=args.sync,
+                    velocity_scaling=args.velocity_scaling,
+                    acceleration_scaling=args.acceleration_scaling,
+                    tcp_speed_limit=args.tcp_speed_limit)
+    _print_summary(plan, goal_text)
+    written = _write_samples(plan, dt, args.csv, args.json, args.npz)
+    if args.plot:
+        from .plot import plot_profiles
+
+        plot_profiles(plan, args.plot, title=f"{robot.name}: {goal_text}")
+        written.append(pathlib.Path(args.plot))
+    if args.html:
+        from .viz import save_html
+
+        written.append(pathlib.Path(save_html(plan, args.html)))
+    for path in written:
+        print(f"wrote     {path}")
+    if args.show:
+        from .viz import show
+
+        show(plan, wait=True)
+    return _check_exit(plan)
+
+
+def _check_exit(plan: Any) -> int:
+    if getattr(plan.check, "ok", True):
+        return 0
+    print(f"{PROG}: check FAILED: the plan does not meet the tolerances above",
+          file=sys.stderr)
+    return 1
+
+
+def demo_plan() -> Any:
+    """The demo's plan: UR5 from ``DEMO_START_XYZ`` to ``DEMO_GOAL_XYZ``, tool down."""
+    from .ik import solve_ik
+    from .ptp import plan_ptp
+    from .robot import load_robot, pose
+
+    robot = load_robot(DEMO_ROBOT)
+    oMstart = pose(DEMO_START_XYZ, rpy=DEMO_RPY)
+    q_start = solve_ik(robot, oMstart, robot.home).q
+    oMgoal = pose(DEMO_GOAL_XYZ, rpy=DEMO_RPY)
+    return plan_ptp(robot, oMgoal, q_start)
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    plan = demo_plan()
+    goal_text = (f"pose xyz {_vec(DEMO_GOAL_XYZ)} m, rpy {_vec(DEMO_RPY)} "
+                 f"(from xyz {_vec(DEMO_START_XYZ)} m)")
+    _print_summary(plan, goal_text)
+    from .plot import plot_profiles
+    from .viz import save_html
+
+    png = out / "profiles.png"
+    plot_profiles(plan, png, title=f"scurve-ptp demo: UR5, T = {plan.duration:.4f} s")
+    html = pathlib.Path(save_html(plan, out / "ur5_ptp.html"))
+    print(f"wrote     {png}")
+    print(f"wrote     {html}  (open in a browser; works offline)")
+    return _check_exit(plan)
+
+
+_COMMANDS = {"demo": _cmd_demo, "plan": _cmd_plan, "axis": _cmd_axis, "robots": _cmd_robots}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``scurve-ptp`` command line.
+
+    Args:
+        argv: Arguments without the program name; ``None`` for ``sys.argv[1:]``.
+
+    Returns:
+        Exit code: 0 success, 1 the plan's check failed, 2 bad input (one line on stderr).
+    """
+    parser = _build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version, argparse errors (code 2)
+        return int(exc.code) if isinstance(exc.code, int) else 2
+    try:
+        return _COMMANDS[args.command](args)
+    except (ScurvePtpError, ValueError, OSError) as exc:
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        print(f"{PROG}: error: {msg}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
