@@ -130,7 +130,8 @@ def _jerk_steps(traj: Any) -> list[tuple[np.ndarray, np.ndarray]]:
 def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None, *,
                   overlay: Any = None, labels: Sequence[str] | None = None,
                   limits: Sequence[Any] | None = None, title: str | None = None,
-                  unit: str | None = None) -> Figure:
+                  unit: str | None = None,
+                  joint_names: Sequence[str] | None = None) -> Figure:
     """Plot position, velocity, acceleration, jerk and snap of every joint over time.
 
     Five rows of subplots sharing the time axis [s], one colour per joint. Limits are drawn
@@ -152,6 +153,8 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
         title: Figure title.
         unit: Position unit for the axis labels; default ``"rad"`` for a plan, ``"u"``
             otherwise.
+        joint_names: Legend names of the joints; default the robot's joint names for a
+            plan, ``"joint 1"``, … otherwise.
 
     Returns:
         The :class:`matplotlib.figure.Figure` (not registered with pyplot).
@@ -168,7 +171,9 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
         if over.n != n:
             raise InvalidInputError("overlay", f"{over.n} joints", f"a trajectory of {n} joints")
     lim_rows = _limit_rows(traj_or_plan, limits, n)
-    names = _joint_names(traj_or_plan, n)
+    names = list(joint_names) if joint_names is not None else _joint_names(traj_or_plan, n)
+    if len(names) != n:
+        raise InvalidInputError("joint_names", joint_names, f"{n} names")
     u = unit if unit is not None else _unit(traj_or_plan)
     if labels is None:
         labels = (_describe(traj), _describe(over) if over is not None else "")
