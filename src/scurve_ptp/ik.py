@@ -1,0 +1,234 @@
+"""Inverse kinematics: :func:`solve_ik` (damped least squares on the SE3 error, joint limits).
+
+The solver is Levenberg–Marquardt on Pinocchio's ``log6`` error, as in Pinocchio's IK example
+(``iMd = oMf.actInv(oMdes)``, ``err = log6(iMd)``, Jacobian ``-Jlog6(iMd⁻¹) J``, in the
+frame's LOCAL coordinates), with
+
+* a damping ``μ = c·E + μ₀`` (E = ½‖err‖², Sugihara 2011) whose factor ``c`` grows when a
+  step does not lower the error and shrinks when it does (step control: a rejected step is
+  retried with more damping, so the error never increases);
+* the joint position limits enforced at every step (the step is clipped into
+  ``[lower, upper]``), so every iterate — and every returned ``q`` — is within the limits;
+* restarts from uniformly random in-limit configurations until the time budget runs out.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import IKError, InvalidInputError
+from .robot import Robot, as_se3
+
+__all__ = ["IKResult", "solve_ik"]
+
+_LOCAL = pin.ReferenceFrame.LOCAL
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+# Stagnation test: restart when the error did not drop by _PROGRESS within _WINDOW iterations.
+_WINDOW = 6
+_PROGRESS = 0.5
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """A converged IK solution.
+
+    Attributes:
+        q: Configuration, nq values, within the joint limits.
+        position_error: ‖p(q) − p_des‖ [m].
+        rotation_error: ‖log3(R(q)ᵀ R_des)‖ [rad] (reported, not required, when
+            ``position_only``).
+        iterations: Jacobian evaluations over all attempts.
+        restarts: Random restarts used (0: converged from the seed).
+        elapsed: Wall time [s].
+        position_only: Whether only the position was solved for.
+    """
+
+    q: np.ndarray
+    position_error: float
+    rotation_error: float
+    iterations: int
+    restarts: int
+    elapsed: float
+    position_only: bool = False
+
+
+def solve_ik(
+    robot: Robot,
+    oMdes: Any,
+    q_seed: Any = None,
+    *,
+    position_only: bool = False,
+    tol: float = 1e-6,
+    max_time: float = 0.05,
+    max_iterations: int = 60,
+    seed: int | None = 0,
+) -> IKResult:
+    """Solve for a configuration that places the end-effector frame at ``oMdes``.
+
+    Converged means ‖position error‖ ≤ ``tol`` [m] and ‖rotation error‖ ≤ ``tol`` [rad]
+    (only the first with ``position_only``). The first attempt starts at ``q_seed`` (default
+    ``robot.home``), later ones at random in-limit configurations, until ``max_time``.
+
+    Args:
+        robot: The robot.
+        oMdes: Desired placement of ``robot.ee_frame`` in the world: ``pin.SE3`` or a 4x4
+            homogeneous matrix.
+        q_seed: First guess, nq values (clipped into the limits).
+        position_only: Solve for the position only (e.g. for a 5-DoF arm).
+        tol: Convergence tolerance [m] and [rad], > 0.
+        max_time: Time budget [s], > 0. The first attempt always runs to its end.
+        max_iterations: Iterations per attempt before a restart.
+        seed: Seed of the random restarts (``None``: fresh entropy).
+
+    Returns:
+        The :class:`IKResult`.
+
+    Raises:
+        IKError: Not converged within ``max_time``; carries the best q (within the limits)
+            and its residuals, reported in mm and degrees in the message.
+        InvalidInputError: Invalid pose, seed, tolerance or budget.
+    """
+    t_start = time.perf_counter()
+    oMdes = as_se3("oMdes", oMdes)
+    tol = _positive("tol", tol)
+    max_time = _positive("max_time", max_time)
+    if not isinstance(max_iterations, int) or max_iterations < 1:
+        raise InvalidInputError("max_iterations", max_iterations, "an integer >= 1")
+    if q_seed is None:
+        q0 = robot.home.copy()
+    else:
+        q0 = robot.clip(robot.check_configuration("q_seed", q_seed))
+    rng: np.random.Generator | None = None
+    solver = _Solver(robot, oMdes, position_only, tol)
+    deadline = t_start + max_time
+    best_q, best_pos, best_rot, best_cost = q0, math.inf, math.inf, math.inf
+    iterations = 0
+    restarts = 0
+    q_init = q0
+    while True:
+        q, cost, pos, rot, its, ok = solver.run(q_init, max_iterations, deadline)
+        iterations += its
+        if ok:
+            return IKResult(q, pos, rot, iterations, restarts, time.perf_counter() - t_start,
+                            position_only)
+        if cost < best_cost:
+            best_q, best_pos, best_rot, best_cost = q, pos, rot, cost
+        if time.perf_counter() >= deadline:
+            break
+        if rng is None:
+            rng = np.random.default_rng(seed)
+        q_init = robot.random_configuration(rng)
+        restarts += 1
+    what = "position" if position_only else "pose"
+    raise IKError(
+        f"IK for {robot.name} frame {robot.ee_frame!r} did not reach the {what} within "
+        f"{max_time * 1e3:.3g} ms ({restarts} restarts, {iterations} iterations): best "
+        f"residual {best_pos * 1e3:.4g} mm, {math.degrees(best_rot):.4g} deg "
+        f"(tolerance {tol * 1e3:.3g} mm / {math.degrees(tol):.3g} deg); best q = "
+        f"{np.array2string(best_q, precision=4)}",
+        best_q, best_pos, best_rot,
+    )
+
+
+def _positive(name: str, value: Any) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(name, value, "0 < value < inf") from None
+    if not (x > 0.0 and math.isfinite(x)):
+        raise InvalidInputError(name, value, "0 < value < inf")
+    return x
+
+
+class _Solver:
+    """One robot and target; :meth:`run` is one LM attempt from a given configuration."""
+
+    def __init__(self, robot: Robot, oMdes: pin.SE3, position_only: bool, tol: float) -> None:
+        self.robot = robot
+        self.model = robot.model
+        self.data = robot.data
+        self.fid = robot.ee_frame_id
+        self.oMdes = oMdes
+        self.p_des = np.array(oMdes.translation)
+        self.R_des = np.array(oMdes.rotation)
+        self.position_only = position_only
+        self.tol = tol
+        self.lower = robot.lower.copy()
+        self.upper = robot.upper.copy()
+        self.simple = robot.nq == robot.nv and robot._continuous_q.size == 0
+        self.nv = robot.nv
+        m = 3 if position_only else 6
+        self.primal = self.nv <= m  # solve the nv x nv system, else the m x m one
+        self.eye = np.eye(self.nv if self.primal else m)
+
+    def _error(self, q: np.ndarray) -> tuple[np.ndarray, float, float, pin.SE3]:
+        """(err vector, position error [m], rotation error [rad], iMd)."""
+        pin.forwardKinematics(self.model, self.data, q)
+        oMf = pin.updateFramePlacement(self.model, self.data, self.fid)
+        pos = float(np.linalg.norm(self.p_des - oMf.translation))
+        if self.position_only:
+            err = oMf.translation - self.p_des
+            rot = float(np.linalg.norm(pin.log3(oMf.rotation.T @ self.R_des)))
+            return err, pos, rot, oMf
+        iMd = oMf.actInv(self.oMdes)
+        err = pin.log6(iMd).vector
+        rot = float(np.linalg.norm(err[3:]))
+        return err, pos, rot, iMd
+
+    def _jacobian(self, q: np.ndarray, iMd: pin.SE3) -> np.ndarray:
+        if self.position_only:
+            return pin.computeFrameJacobian(self.model, self.data, q, self.fid, _LWA)[:3]
+        J = pin.computeFrameJacobian(self.model, self.data, q, self.fid, _LOCAL)
+        return -pin.Jlog6(iMd.inverse()) @ J
+
+    def _step(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        if self.simple:
+            return np.minimum(np.maximum(q + dq, self.lower), self.upper)
+        return self.robot.clip(pin.integrate(self.model, q, dq))
+
+    def run(self, q: np.ndarray, max_iterations: int, deadline: float
+            ) -> tuple[np.ndarray, float, float, float, int, bool]:
+        tol = self.tol
+        err, pos, rot, iMd = self._error(q)
+        cost = 0.5 * float(err @ err)
+        c = 1e-2           # damping factor on the error (adapted)
+        mu0 = 1e-10        # damping floor
+        its = 0
+        history = [cost]
+        while its < max_iterations:
+            if pos <= tol and (self.position_only or rot <= tol):
+                return q, cost, pos, rot, its, True
+            if time.perf_counter() >= deadline and its > 0:
+                break
+            J = self._jacobian(q, iMd)
+            its += 1
+            g = J.T @ err
+            accepted = False
+            for _ in range(8):
+                mu = c * cost + mu0
+                if self.primal:
+                    dq = -np.linalg.solve(J.T @ J + mu * self.eye, g)
+                else:
+                    dq = -J.T @ np.linalg.solve(J @ J.T + mu * self.eye, err)
+                q_new = self._step(q, dq)
+                err_n, pos_n, rot_n, iMd_n = self._error(q_new)
+                cost_n = 0.5 * float(err_n @ err_n)
+                if cost_n < cost:
+                    q, err, pos, rot, iMd, cost = q_new, err_n, pos_n, rot_n, iMd_n, cost_n
+                    c = max(c * 0.3, 1e-6)
+                    accepted = True
+                    break
+                c *= 10.0
+            if not accepted:
+                break  # stuck (a local minimum or a joint limit): restart
+            history.append(cost)
+            if its >= _WINDOW and cost > _PROGRESS * history[its - _WINDOW]:
+                break  # too slow (a valley along a joint limit, a singularity): restart
+        ok = pos <= tol and (self.position_only or rot <= tol)
+        return q, cost, pos, rot, its, ok

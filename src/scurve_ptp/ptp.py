@@ -1,0 +1,302 @@
+"""Point-to-point motion of a robot: :func:`plan_ptp` and the frozen :class:`PTPPlan`.
+
+Pipeline: start and goal (configurations or end-effector poses) → IK (several solves, distinct
+solutions kept) → per-joint S-curves of the core in the tangent space, synchronised → the
+candidate with the shortest duration → optional stretch in time for a TCP speed limit →
+the FK check report (:class:`scurve_ptp.check.CheckReport`, computed on first access).
+
+The core plans ``q0 = 0 → q1 = pin.difference(model, q_start, q_goal)`` (nv values); the
+configuration at time t is ``pin.integrate(model, q_start, δ(t))``, so continuous joints take
+the short way round.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import IKError, InvalidInputError
+from .ik import IKResult, solve_ik
+from .joints import JointTrajectory, plan_joints
+from .robot import Robot, as_se3
+
+if TYPE_CHECKING:
+    from .check import CheckReport
+
+__all__ = ["Candidate", "PTPPlan", "plan_ptp"]
+
+_DISTINCT = 1e-4  # two IK solutions are the same if no joint differs by more [rad or m]
+
+
+@dataclass(frozen=True, eq=False)
+class Candidate:
+    """One goal configuration considered by :func:`plan_ptp`.
+
+    Attributes:
+        q: Goal configuration, nq values (within the limits).
+        duration: Synchronised S-curve duration from the start to ``q`` [s] (before any TCP
+            speed stretch).
+        ik: The IK result that produced it (``None`` for a configuration goal).
+    """
+
+    q: np.ndarray
+    duration: float
+    ik: IKResult | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class PTPPlan:
+    """A planned point-to-point motion.
+
+    Attributes:
+        robot: The robot.
+        q_start: Start configuration, nq values.
+        q_goal: Goal configuration, nq values.
+        duration: Duration [s].
+        trajectory: The core's :class:`~scurve_ptp.joints.JointTrajectory` in the tangent
+            space: from 0 to ``pin.difference(model, q_start, q_goal)`` (nv joints).
+        limits: ``(v, a, j, s)`` limits the trajectory was planned with (after scaling and
+            any TCP-speed stretch), each (nv,).
+        candidates: Every distinct goal configuration considered, shortest first.
+        goal_pose: The requested goal placement, or ``None`` for a configuration goal.
+        start_pose: The requested start placement, or ``None``.
+        time_scale: The TCP speed stretch λ ≥ 1 applied (1: none).
+        tcp_speed_limit: The requested TCP speed limit [m/s], or ``None``.
+        position_only: Whether the goal pose was solved for its position only.
+        check_dt: Sample period of :attr:`check` [s].
+    """
+
+    robot: Robot
+    q_start: np.ndarray
+    q_goal: np.ndarray
+    duration: float
+    trajectory: JointTrajectory
+    limits: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    candidates: tuple[Candidate, ...]
+    goal_pose: pin.SE3 | None = None
+    start_pose: pin.SE3 | None = None
+    time_scale: float = 1.0
+    tcp_speed_limit: float | None = None
+    position_only: bool = False
+    check_dt: float = 1e-3
+
+    @cached_property
+    def check(self) -> CheckReport:
+        """The FK check report at ``check_dt`` (computed on first access, then cached)."""
+        from .check import check_plan
+
+        return check_plan(self, self.check_dt)
+
+    @property
+    def delta(self) -> np.ndarray:
+        """``pin.difference(model, q_start, q_goal)``, nv values."""
+        return np.asarray(self.trajectory.q1, dtype=float)
+
+    def configurations(self, delta: np.ndarray) -> np.ndarray:
+        """Configurations ``integrate(q_start, δ)`` for tangent displacements δ (N, nv)."""
+        d = np.atleast_2d(np.asarray(delta, dtype=float))
+        model = self.robot.model
+        if self.robot.nq == self.robot.nv and self.robot._continuous_q.size == 0:
+            return self.q_start[None, :] + d
+        return np.array([pin.integrate(model, self.q_start, row) for row in d])
+
+    def evaluate(self, t: Any) -> tuple[np.ndarray, ...]:
+        """``(q (N, nq), v, a, j, s (N, nv))`` at times ``t`` [s] (1-D)."""
+        t_arr = np.atleast_1d(np.asarray(t, dtype=float))
+        d, v, a, j, s = self.trajectory.evaluate(t_arr)
+        return self.configurations(d), v, a, j, s
+
+    def sample(self, dt: float) -> tuple[np.ndarray, ...]:
+        """Sample every ``dt`` [s]: ``t`` (N,), ``q`` (N, nq), ``v``, ``a``, ``j``, ``s`` (N, nv).
+
+        ``t[0] = 0`` and ``t[-1] = duration`` exactly; ``q[-1]`` is ``q_goal`` to rounding.
+        """
+        t, d, v, a, j, s = self.trajectory.sample(dt)
+        return t, self.configurations(d), v, a, j, s
+
+    def tcp_poses(self, t: Any) -> list[pin.SE3]:
+        """End-effector placements at times ``t`` [s]."""
+        q = self.evaluate(t)[0]
+        return [self.robot.fk(qi) for qi in q]
+
+
+def plan_ptp(
+    robot: Robot,
+    goal: Any,
+    start: Any = None,
+    *,
+    sync: str = "time",
+    velocity_scaling: float = 1.0,
+    acceleration_scaling: float = 1.0,
+    tcp_speed_limit: float | None = None,
+    candidates: int = 8,
+    order: int = 4,
+    position_only: bool = False,
+    ik_tol: float = 1e-6,
+    ik_max_time: float = 0.05,
+    check_dt: float = 1e-3,
+    seed: int = 0,
+) -> PTPPlan:
+    """Plan a synchronised S-curve point-to-point motion to a pose or configuration.
+
+    Limits: with ``f = velocity_scaling`` and ``g = acceleration_scaling`` the joints are
+    planned with ``(f v, g a, g^1.5 j, g² s)``. Jerk and snap follow the acceleration factor
+    with the exponents of time scaling, so ``(f, g) = (1/λ, 1/λ²)`` is exactly the plan
+    stretched in time by λ: ``velocity_scaling=0.5, acceleration_scaling=0.25`` doubles the
+    duration exactly. ``velocity_scaling=0.5`` alone caps the velocities at half and
+    lengthens the motion by a factor between 1 and 2 (2 only when cruising dominates).
+    ``tcp_speed_limit`` then stretches the plan by ``λ = peak / limit`` ≥ 1 (the peak TCP
+    linear speed scales as 1/λ), planned as the limits ``(v/λ, a/λ², j/λ³, s/λ⁴)``.
+
+    Args:
+        robot: The robot.
+        goal: Goal pose (``pin.SE3`` or 4x4 matrix of ``robot.ee_frame`` in the world) or
+            configuration (nq values).
+        start: Start configuration or pose; default ``robot.home``. A start pose is solved
+            by IK seeded from ``robot.home``.
+        sync: ``"time"`` (default), ``"phase"`` (straight line in joint space) or ``"none"``.
+        velocity_scaling: Factor ``f`` on the velocity limits, 0 < f ≤ 1.
+        acceleration_scaling: Factor ``g`` on acceleration (jerk g^1.5, snap g²), 0 < g ≤ 1.
+        tcp_speed_limit: Cap on the peak TCP linear speed [m/s], > 0, or ``None``.
+        candidates: IK solves for a goal pose (≥ 1): the first seeded from the start, the
+            others from random in-limit seeds; the distinct solutions are compared.
+        order: 4 (15-segment, snap-limited; default) or 3 (7-segment baseline, no snap).
+        position_only: Solve a goal (and start) pose for its position only.
+        ik_tol: IK tolerance [m] and [rad].
+        ik_max_time: Time budget of each IK solve [s].
+        check_dt: Sample period of the check report [s].
+        seed: Seed of the IK restarts (reproducible plans).
+
+    Returns:
+        The :class:`PTPPlan`; the one of ``candidates`` with the shortest duration.
+
+    Raises:
+        InvalidInputError: Invalid argument (named, with its valid range), a start or goal
+            configuration outside the joint limits.
+        IKError: No IK solution for the start or goal pose.
+    """
+    f = _factor("velocity_scaling", velocity_scaling)
+    g = _factor("acceleration_scaling", acceleration_scaling)
+    if tcp_speed_limit is not None:
+        tcp_speed_limit = _positive("tcp_speed_limit", tcp_speed_limit)
+    if isinstance(candidates, bool) or not isinstance(candidates, int | np.integer) \
+            or candidates < 1:
+        raise InvalidInputError("candidates", candidates, "an integer >= 1")
+    if order not in (3, 4):
+        raise InvalidInputError("order", order, "3 or 4")
+    check_dt = _positive("check_dt", check_dt)
+    if sync not in ("time", "phase", "none"):
+        raise InvalidInputError("sync", sync, "one of 'time', 'phase', 'none'")
+
+    v = robot.velocity * f
+    a = robot.acceleration * g
+    j = robot.jerk * g**1.5
+    s = robot.snap * g**2
+
+    # -- start ------------------------------------------------------------------------------
+    start_pose: pin.SE3 | None = None
+    if start is None:
+        q_start = robot.home.copy()
+    elif _is_pose(start):
+        start_pose = as_se3("start", start)
+        q_start = solve_ik(robot, start_pose, robot.home, position_only=position_only,
+                           tol=ik_tol, max_time=ik_max_time, seed=seed).q
+    else:
+        q_start = robot.check_configuration("start", start, limits=True)
+
+    def duration_to(q: np.ndarray) -> tuple[float, JointTrajectory]:
+        d = pin.difference(robot.model, q_start, q)
+        traj = _plan(d, v, a, j, s, order, sync)
+        return traj.duration, traj
+
+    # -- goal -------------------------------------------------------------------------------
+    goal_pose: pin.SE3 | None = None
+    cands: list[Candidate] = []
+    if _is_pose(goal):
+        goal_pose = as_se3("goal", goal)
+        rng = np.random.default_rng(seed)
+        first_error: IKError | None = None
+        for k in range(int(candidates)):
+            q_seed = q_start if k == 0 else robot.random_configuration(rng)
+            try:
+                res = solve_ik(robot, goal_pose, q_seed, position_only=position_only,
+                               tol=ik_tol, max_time=ik_max_time, seed=seed + 1000 + k)
+            except IKError as exc:
+                if first_error is None:
+                    first_error = exc
+                continue
+            if any(_same(robot, res.q, c.q) for c in cands):
+                continue
+            cands.append(Candidate(res.q, duration_to(res.q)[0], res))
+        if not cands:
+            assert first_error is not None
+            raise first_error
+    else:
+        q_goal = robot.check_configuration("goal", goal, limits=True)
+        cands.append(Candidate(q_goal, duration_to(q_goal)[0], None))
+    cands.sort(key=lambda c: c.duration)
+    best = cands[0]
+    q_goal = robot.clip(best.q)
+    _, traj = duration_to(q_goal)
+
+    # -- TCP speed limit ----------------------------------------------------------------------
+    lam = 1.0
+    if tcp_speed_limit is not None and traj.duration > 0.0:
+        from .check import peak_tcp_speed
+
+        peak = peak_tcp_speed(robot, q_start, traj)
+        if peak > tcp_speed_limit:
+            lam = peak / tcp_speed_limit
+            v, a, j, s = v / lam, a / lam**2, j / lam**3, s / lam**4
+            traj = _plan(np.asarray(traj.q1), v, a, j, s, order, sync)
+
+    return PTPPlan(
+        robot=robot, q_start=q_start, q_goal=q_goal, duration=traj.duration, trajectory=traj,
+        limits=(v, a, j, s), candidates=tuple(cands), goal_pose=goal_pose,
+        start_pose=start_pose, time_scale=lam, tcp_speed_limit=tcp_speed_limit,
+        position_only=position_only, check_dt=check_dt,
+    )
+
+
+def _plan(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray, s: np.ndarray,
+          order: int, sync: str) -> JointTrajectory:
+    return plan_joints(np.zeros(len(d)), d, v, a, j, s if order == 4 else None, sync=sync)
+
+
+def _same(robot: Robot, q1: np.ndarray, q2: np.ndarray) -> bool:
+    return float(np.max(np.abs(pin.difference(robot.model, q1, q2)))) <= _DISTINCT
+
+
+def _is_pose(x: Any) -> bool:
+    if isinstance(x, pin.SE3):
+        return True
+    try:
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return arr.shape == (4, 4)
+
+
+def _factor(name: str, value: Any) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(name, value, "0 < factor <= 1") from None
+    if not (0.0 < x <= 1.0):
+        raise InvalidInputError(name, value, "0 < factor <= 1")
+    return x
+
+
+def _positive(name: str, value: Any) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(name, value, "0 < value < inf") from None
+    if not (x > 0.0 and math.isfinite(x)):
+        raise InvalidInputError(name, value, "0 < value < inf")
+    return x

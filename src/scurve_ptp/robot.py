@@ -1,0 +1,629 @@
+"""Robots: :func:`load_robot`, the frozen :class:`Robot`, :func:`pose` and the bundled configs.
+
+A robot is a Pinocchio model (with its visual and collision geometry), an end-effector frame
+and per-joint limits on velocity, acceleration, jerk and snap. Bundled robots are TOML files
+in the package's ``_robots`` folder (the repository's ``robots/``); any URDF works too, with
+the limits given in Python (URDFs carry velocity limits only).
+
+Joints supported: 1-DoF joints with position limits (revolute, prismatic, helical) and
+continuous (unbounded revolute, ``nq = 2``, ``nv = 1``) joints. Configurations are
+Pinocchio configurations (``nq`` values); velocities and the S-curve core live in the
+tangent space (``nv`` values).
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import importlib.resources
+import math
+import pathlib
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import cache
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import InvalidInputError, ScurvePtpError
+
+__all__ = ["Robot", "bundled_robots", "load_robot", "pose", "robots_dir", "erd_share_dir"]
+
+
+# --------------------------------------------------------------------------------------------
+# Locations
+# --------------------------------------------------------------------------------------------
+def robots_dir() -> pathlib.Path:
+    """Folder of the bundled robot configs.
+
+    ``scurve_ptp/_robots`` inside an installed wheel; the repository's ``robots/`` in an
+    editable (development) install.
+    """
+    try:
+        res = importlib.resources.files("scurve_ptp") / "_robots"
+        if res.is_dir():
+            return pathlib.Path(str(res))
+    except (ModuleNotFoundError, TypeError):  # pragma: no cover - odd importers
+        pass
+    return pathlib.Path(__file__).resolve().parents[2] / "robots"
+
+
+@cache
+def erd_share_dir() -> str | None:
+    """example-robot-data's ``share`` folder (for ``package://example-robot-data/...``).
+
+    The wheel ships only data (no Python module); ``None`` if it is not installed.
+    """
+    try:
+        dist = importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError:
+        return None
+    share = pathlib.Path(str(dist.locate_file("cmeel.prefix/share")))
+    return str(share) if share.is_dir() else None
+
+
+# --------------------------------------------------------------------------------------------
+# Poses
+# --------------------------------------------------------------------------------------------
+def pose(xyz: Any, quat: Any = None, rpy: Any = None) -> pin.SE3:
+    """A placement from a position and an orientation.
+
+    Args:
+        xyz: Position (x, y, z) [m].
+        quat: Orientation quaternion ``(x, y, z, w)`` (normalised here; must not be zero).
+        rpy: Orientation as roll, pitch, yaw [rad] (``R = Rz(yaw) Ry(pitch) Rx(roll)``).
+            Give at most one of ``quat`` and ``rpy``; neither means the identity rotation.
+
+    Returns:
+        The ``pin.SE3`` placement.
+
+    Raises:
+        InvalidInputError: Wrong sizes, non-finite values, a zero quaternion, or both
+            ``quat`` and ``rpy``.
+    """
+    p = _finite_vector("xyz", xyz, 3)
+    if quat is not None and rpy is not None:
+        raise InvalidInputError("quat", quat, "give either quat or rpy, not both")
+    if quat is not None:
+        qv = _finite_vector("quat", quat, 4)
+        nrm = float(np.linalg.norm(qv))
+        if nrm < 1e-12:
+            raise InvalidInputError("quat", quat, "a non-zero quaternion (x, y, z, w)")
+        qv = qv / nrm
+        rot = pin.Quaternion(qv[3], qv[0], qv[1], qv[2]).toRotationMatrix()
+    elif rpy is not None:
+        r = _finite_vector("rpy", rpy, 3)
+        rot = pin.rpy.rpyToMatrix(float(r[0]), float(r[1]), float(r[2]))
+    else:
+        rot = np.eye(3)
+    return pin.SE3(np.asarray(rot, dtype=float), p)
+
+
+def as_se3(name: str, value: Any) -> pin.SE3:
+    """Validate a placement given as ``pin.SE3`` or a 4x4 homogeneous matrix.
+
+    Raises:
+        InvalidInputError: Not 4x4, non-finite, last row not (0, 0, 0, 1), or a rotation
+            that is not orthonormal with determinant +1 (tolerance 1e-6).
+    """
+    if isinstance(value, pin.SE3):
+        mat = value.homogeneous
+    else:
+        try:
+            mat = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise InvalidInputError(name, value, "a pin.SE3 or a 4x4 matrix") from None
+        if mat.shape != (4, 4):
+            raise InvalidInputError(name, value, "a pin.SE3 or a 4x4 matrix",
+                                    detail=f"got shape {mat.shape}")
+    if not np.all(np.isfinite(mat)):
+        raise InvalidInputError(name, "matrix", "finite entries", detail="got NaN or inf")
+    if not np.allclose(mat[3], (0.0, 0.0, 0.0, 1.0), atol=1e-9):
+        raise InvalidInputError(name, mat[3].tolist(), "last row (0, 0, 0, 1)")
+    rot = mat[:3, :3]
+    ortho = float(np.max(np.abs(rot.T @ rot - np.eye(3))))
+    det = float(np.linalg.det(rot))
+    if ortho > 1e-6 or abs(det - 1.0) > 1e-6:
+        raise InvalidInputError(
+            name, "matrix", "a rotation with R^T R = I and det R = +1 (tolerance 1e-6)",
+            detail=f"max |R^T R - I| = {ortho:.3g}, det R = {det:.6g}",
+        )
+    return pin.SE3(rot.copy(), mat[:3, 3].copy())
+
+
+def _finite_vector(name: str, value: Any, n: int) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(name, value, f"{n} real numbers") from None
+    if arr.shape != (n,):
+        raise InvalidInputError(name, value, f"{n} real numbers", detail=f"got shape {arr.shape}")
+    for i, x in enumerate(arr.tolist()):
+        if not math.isfinite(x):
+            raise InvalidInputError(name, x, "a finite real number", i)
+    return arr
+
+
+# --------------------------------------------------------------------------------------------
+# Robot
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class Robot:
+    """A robot arm: Pinocchio model, end-effector frame and per-joint limits.
+
+    Attributes:
+        name: Name (bundled name or the URDF's file stem).
+        model: The Pinocchio model (locked joints already removed).
+        data: A ``pin.Data`` for ``model`` (scratch space, not thread-safe).
+        visual_model: Visual geometry, or ``None`` when the URDF has none loadable.
+        collision_model: Collision geometry, or ``None``.
+        ee_frame: Name of the end-effector frame.
+        ee_frame_id: Its Pinocchio frame index.
+        velocity: Velocity limits per tangent joint, shape (nv,) [rad/s or m/s].
+        acceleration: Acceleration limits, (nv,) [rad/s² or m/s²].
+        jerk: Jerk limits, (nv,) [rad/s³ or m/s³].
+        snap: Snap limits, (nv,) [rad/s⁴ or m/s⁴].
+        lower: Lower position limits, (nq,) [rad or m]; ``-inf`` for the (cos, sin) entries
+            of continuous joints (unbounded).
+        upper: Upper position limits, (nq,); ``+inf`` for continuous joints.
+        home: Home configuration, (nq,).
+        urdf_path: The URDF file.
+        package_dirs: Folders searched for ``package://`` paths.
+        joint_names: Names of the (non-locked) joints, in model order.
+    """
+
+    name: str
+    model: pin.Model
+    data: pin.Data
+    visual_model: pin.GeometryModel | None
+    collision_model: pin.GeometryModel | None
+    ee_frame: str
+    ee_frame_id: int
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    jerk: np.ndarray
+    snap: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    home: np.ndarray
+    urdf_path: pathlib.Path
+    package_dirs: tuple[str, ...]
+    joint_names: tuple[str, ...] = ()
+    # Index helpers (filled in __post_init__): bounded q entries, continuous joints' q index.
+    _bounded_q: np.ndarray = field(default_factory=lambda: np.zeros(0, int), repr=False)
+    _continuous_q: np.ndarray = field(default_factory=lambda: np.zeros(0, int), repr=False)
+
+    def __post_init__(self) -> None:
+        bounded, continuous = [], []
+        for jm in self.model.joints[1:]:
+            if jm.nq == 1 and jm.nv == 1:
+                bounded.append(jm.idx_q)
+            else:  # validated in load_robot: nq = 2, nv = 1 (continuous)
+                continuous.append(jm.idx_q)
+        object.__setattr__(self, "_bounded_q", np.asarray(bounded, dtype=int))
+        object.__setattr__(self, "_continuous_q", np.asarray(continuous, dtype=int))
+        for arr in (self.velocity, self.acceleration, self.jerk, self.snap, self.lower,
+                    self.upper, self.home):
+            arr.setflags(write=False)
+
+    @property
+    def nq(self) -> int:
+        """Configuration size."""
+        return int(self.model.nq)
+
+    @property
+    def nv(self) -> int:
+        """Tangent (velocity) size = number of 1-DoF joints."""
+        return int(self.model.nv)
+
+    @property
+    def limits(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(velocity, acceleration, jerk, snap)`` limits, each (nv,)."""
+        return self.velocity, self.acceleration, self.jerk, self.snap
+
+    @property
+    def frame_names(self) -> tuple[str, ...]:
+        """All frame names of the model."""
+        return tuple(f.name for f in self.model.frames)
+
+    def fk(self, q: Any, frame: str | None = None) -> pin.SE3:
+        """Placement of the end-effector frame (or ``frame``) in the world.
+
+        Args:
+            q: Configuration, nq values.
+            frame: Another frame name; default the end-effector frame.
+
+        Returns:
+            A copy of ``oMf`` (``pin.SE3``).
+        """
+        qv = self.check_configuration("q", q)
+        fid = self.ee_frame_id if frame is None else self.frame_id(frame)
+        pin.forwardKinematics(self.model, self.data, qv)
+        return pin.updateFramePlacement(self.model, self.data, fid).copy()
+
+    def frame_id(self, frame: str) -> int:
+        """Frame index of ``frame``; :class:`InvalidInputError` listing the frames if unknown."""
+        if not isinstance(frame, str) or not self.model.existFrame(frame):
+            raise InvalidInputError("frame", frame, "one of the model's frames: "
+                                    + ", ".join(self.frame_names))
+        return int(self.model.getFrameId(frame))
+
+    # -- configurations -----------------------------------------------------------------
+    def check_configuration(self, name: str, q: Any, *, limits: bool = False,
+                            tol: float = 1e-9) -> np.ndarray:
+        """Validate a configuration (nq finite values; continuous joints normalised).
+
+        Args:
+            name: Argument name for the error message.
+            q: Configuration.
+            limits: Also require the position limits (with ``tol``).
+            tol: Tolerance on the limits [rad or m].
+
+        Raises:
+            InvalidInputError: Wrong size, non-finite, a continuous joint's (cos, sin) not of
+                unit norm (tolerance 1e-6), or (``limits=True``) outside the limits.
+        """
+        try:
+            qv = np.array(q, dtype=float)
+        except (TypeError, ValueError):
+            raise InvalidInputError(name, q, f"a configuration of {self.nq} values") from None
+        if qv.shape != (self.nq,):
+            raise InvalidInputError(name, q, f"a configuration of {self.nq} values "
+                                    f"(model.nq for {self.name})",
+                                    detail=f"got shape {qv.shape}")
+        for i, x in enumerate(qv.tolist()):
+            if not math.isfinite(x):
+                raise InvalidInputError(name, x, "a finite real number", i)
+        for i in self._continuous_q.tolist():
+            nrm = math.hypot(qv[i], qv[i + 1])
+            if abs(nrm - 1.0) > 1e-6:
+                raise InvalidInputError(name, (qv[i], qv[i + 1]),
+                                        "(cos, sin) of unit norm for a continuous joint", i)
+            qv[i] /= nrm
+            qv[i + 1] /= nrm
+        if limits:
+            for i in self._bounded_q.tolist():
+                if not (self.lower[i] - tol <= qv[i] <= self.upper[i] + tol):
+                    raise InvalidInputError(
+                        name, float(qv[i]), f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}] "
+                        f"({self._q_joint_name(i)})", i)
+        return qv
+
+    def within_limits(self, q: Any, tol: float = 0.0) -> bool:
+        """True if the bounded joints of ``q`` are within ``[lower - tol, upper + tol]``."""
+        qv = np.asarray(q, dtype=float)
+        b = self._bounded_q
+        return bool(np.all(qv[b] >= self.lower[b] - tol) and np.all(qv[b] <= self.upper[b] + tol))
+
+    def clip(self, q: Any) -> np.ndarray:
+        """``q`` with bounded joints clipped into their limits and continuous ones normalised."""
+        qv = np.array(q, dtype=float)
+        b = self._bounded_q
+        qv[b] = np.minimum(np.maximum(qv[b], self.lower[b]), self.upper[b])
+        for i in self._continuous_q.tolist():
+            nrm = math.hypot(qv[i], qv[i + 1])
+            qv[i], qv[i + 1] = (qv[i] / nrm, qv[i + 1] / nrm) if nrm > 0 else (1.0, 0.0)
+        return qv
+
+    def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
+        """A configuration drawn uniformly within the limits (continuous: angle in [-π, π))."""
+        q = np.zeros(self.nq)
+        b = self._bounded_q
+        q[b] = rng.uniform(self.lower[b], self.upper[b])
+        for i in self._continuous_q.tolist():
+            th = rng.uniform(-math.pi, math.pi)
+            q[i], q[i + 1] = math.cos(th), math.sin(th)
+        return q
+
+    def mid_configuration(self) -> np.ndarray:
+        """The mid-range configuration (continuous joints at angle 0)."""
+        q = np.zeros(self.nq)
+        b = self._bounded_q
+        q[b] = 0.5 * (self.lower[b] + self.upper[b])
+        for i in self._continuous_q.tolist():
+            q[i], q[i + 1] = 1.0, 0.0
+        return q
+
+    def _q_joint_name(self, iq: int) -> str:
+        for jid, jm in enumerate(self.model.joints):
+            if jid > 0 and jm.idx_q <= iq < jm.idx_q + jm.nq:
+                return f"joint {self.model.names[jid]!r}"
+        return "joint ?"
+
+    def summary(self) -> dict[str, Any]:
+        """A JSON-friendly summary: dof, ee_frame, joint names and limits."""
+        return {
+            "name": self.name,
+            "dof": self.nv,
+            "nq": self.nq,
+            "ee_frame": self.ee_frame,
+            "joints": list(self.joint_names),
+            "lower": self.lower.tolist(),
+            "upper": self.upper.tolist(),
+            "velocity": self.velocity.tolist(),
+            "acceleration": self.acceleration.tolist(),
+            "jerk": self.jerk.tolist(),
+            "snap": self.snap.tolist(),
+            "home": self.home.tolist(),
+            "urdf": str(self.urdf_path),
+        }
+
+    def __repr__(self) -> str:
+        return (f"Robot(name={self.name!r}, nq={self.nq}, nv={self.nv}, "
+                f"ee_frame={self.ee_frame!r})")
+
+
+# --------------------------------------------------------------------------------------------
+# Loading
+# --------------------------------------------------------------------------------------------
+def _bundled_configs() -> dict[str, pathlib.Path]:
+    folder = robots_dir()
+    if not folder.is_dir():
+        return {}
+    return {p.stem: p for p in sorted(folder.glob("*.toml"))}
+
+
+def bundled_robots() -> dict[str, dict[str, Any]]:
+    """The bundled robots: name -> summary (dof, ee_frame, limits, home, urdf, description)."""
+    out: dict[str, dict[str, Any]] = {}
+    for name, path in _bundled_configs().items():
+        cfg = _read_toml(path)
+        dof = len(cfg.get("acceleration", []))
+        out[name] = {
+            "dof": dof,
+            "ee_frame": cfg.get("ee_frame"),
+            "urdf": cfg.get("urdf"),
+            "description": cfg.get("description", ""),
+            "velocity": cfg.get("velocity"),
+            "acceleration": cfg.get("acceleration"),
+            "jerk": cfg.get("jerk"),
+            "snap": cfg.get("snap"),
+            "home": cfg.get("home"),
+            "locked_joints": dict(cfg.get("locked_joints", {})),
+            "config": str(path),
+        }
+    return out
+
+
+def _read_toml(path: pathlib.Path) -> dict[str, Any]:
+    try:
+        with path.open("rb") as fh:
+            return tomllib.load(fh)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScurvePtpError(f"robot config {path} is not valid TOML: {exc}") from None
+
+
+def _resolve_package_path(url: str, package_dirs: Sequence[str]) -> pathlib.Path:
+    rel = url[len("package://"):]
+    for d in package_dirs:
+        cand = pathlib.Path(d) / rel
+        if cand.is_file():
+            return cand
+    raise InvalidInputError("urdf", url, "a file found under the package dirs: "
+                            + ", ".join(package_dirs))
+
+
+def load_robot(
+    name_or_urdf: str | pathlib.Path,
+    *,
+    ee_frame: str | None = None,
+    package_dirs: Sequence[str | pathlib.Path] | None = None,
+    locked_joints: Sequence[str] | Mapping[str, float] = (),
+    velocity: Any = None,
+    acceleration: Any = None,
+    jerk: Any = None,
+    snap: Any = None,
+    home: Any = None,
+) -> Robot:
+    """Load a bundled robot by name, or any URDF file.
+
+    Bundled names: see :func:`bundled_robots` (``"ur5"``, ``"panda"``, ``"paper5dof"``).
+    For a URDF path, ``ee_frame`` and the acceleration, jerk and snap limits are required
+    (URDFs carry none); velocity defaults to the URDF's ``velocity`` limits. For a bundled
+    robot, any argument given overrides its config. Scalars broadcast to every joint.
+
+    Args:
+        name_or_urdf: Bundled name or path to a ``.urdf`` file.
+        ee_frame: End-effector frame name.
+        package_dirs: Extra folders for ``package://`` paths (example-robot-data's share
+            folder and the URDF's own folder are always searched).
+        locked_joints: Joint names to remove (locked at the home value, or the neutral value
+            clipped into the limits), or a mapping name -> locked value [rad or m].
+        velocity: Velocity limits [rad/s], scalar or one per remaining joint (nv).
+        acceleration: Acceleration limits [rad/s²].
+        jerk: Jerk limits [rad/s³].
+        snap: Snap limits [rad/s⁴].
+        home: Home configuration of the reduced model (nq); default the config's, else the
+            neutral configuration clipped into the limits.
+
+    Returns:
+        The :class:`Robot`.
+
+    Raises:
+        InvalidInputError: Unknown name or missing file, unknown ``ee_frame`` (the message
+            lists the frames), unknown locked joint, missing or invalid limits, unsupported
+            joint types, a home outside the limits.
+    """
+    configs = _bundled_configs()
+    cfg: dict[str, Any] = {}
+    key = str(name_or_urdf)
+    extra_dirs = [str(p) for p in (package_dirs or ())]
+    share = erd_share_dir()
+    if key in configs:
+        cfg = _read_toml(configs[key])
+        name = key
+        base = configs[key].parent
+        dirs = [*extra_dirs, *([share] if share else []), str(base)]
+        urdf_ref = str(cfg["urdf"])
+        if urdf_ref.startswith("package://"):
+            urdf_path = _resolve_package_path(urdf_ref, dirs)
+        else:
+            urdf_path = (base / urdf_ref).resolve()
+    else:
+        urdf_path = pathlib.Path(key).expanduser()
+        if urdf_path.suffix.lower() != ".urdf" or not urdf_path.is_file():
+            raise InvalidInputError(
+                "name_or_urdf", key,
+                "a bundled robot (" + ", ".join(sorted(configs)) + ") or an existing .urdf file",
+            )
+        urdf_path = urdf_path.resolve()
+        name = urdf_path.stem
+        dirs = [*extra_dirs, *([share] if share else [])]
+    # The URDF's folder and its parents let package://<pkg>/... resolve in ad-hoc layouts.
+    for parent in list(urdf_path.parents)[:4]:
+        if str(parent) not in dirs:
+            dirs.append(str(parent))
+
+    ee = ee_frame if ee_frame is not None else cfg.get("ee_frame")
+    if ee is None:
+        raise InvalidInputError("ee_frame", None, "the name of the end-effector frame "
+                                "(required for a URDF path)")
+
+    model, collision, visual = _build_models(urdf_path, dirs)
+
+    # -- locked joints --------------------------------------------------------------------
+    lock_spec: dict[str, float | None] = {}
+    src: Mapping[str, Any]
+    if isinstance(locked_joints, Mapping):
+        src = locked_joints
+    elif locked_joints:
+        if isinstance(locked_joints, str):
+            locked_joints = (locked_joints,)
+        src = dict.fromkeys(locked_joints)
+    else:
+        src = cfg.get("locked_joints", {})
+    for jname, val in dict(src).items():
+        lock_spec[str(jname)] = None if val is None else float(val)
+    if lock_spec:
+        ref = _clipped_neutral(model)
+        ids = []
+        for jname, val in lock_spec.items():
+            if not model.existJointName(jname):
+                raise InvalidInputError("locked_joints", jname, "joint names of the URDF: "
+                                        + ", ".join(model.names[1:]))
+            jid = model.getJointId(jname)
+            jm = model.joints[jid]
+            if val is not None:
+                if jm.nq != 1:
+                    raise InvalidInputError("locked_joints", jname, "a 1-DoF joint for a value")
+                ref[jm.idx_q] = val
+            ids.append(jid)
+        geoms = [g for g in (visual, collision) if g is not None]
+        if geoms:
+            model, new_geoms = pin.buildReducedModel(model, geoms, ids, ref)
+            it = iter(new_geoms)
+            visual = next(it) if visual is not None else None
+            collision = next(it) if collision is not None else None
+        else:
+            model = pin.buildReducedModel(model, ids, ref)
+
+    # -- joints and frame -----------------------------------------------------------------
+    for jid in range(1, model.njoints):
+        jm = model.joints[jid]
+        if not ((jm.nq == 1 and jm.nv == 1) or (jm.nq == 2 and jm.nv == 1)):
+            raise InvalidInputError(
+                "name_or_urdf", str(urdf_path),
+                "a model of revolute, prismatic and continuous joints",
+                detail=f"joint {model.names[jid]!r} is {jm.shortname()}")
+    if not model.existFrame(ee):
+        raise InvalidInputError("ee_frame", ee, "one of the model's frames: "
+                                + ", ".join(f.name for f in model.frames))
+    fid = int(model.getFrameId(ee))
+
+    nv, nq = int(model.nv), int(model.nq)
+    lower = np.array(model.lowerPositionLimit, dtype=float)
+    upper = np.array(model.upperPositionLimit, dtype=float)
+    for jid in range(1, model.njoints):
+        jm = model.joints[jid]
+        if jm.nq == 2:
+            lower[jm.idx_q:jm.idx_q + 2] = -np.inf
+            upper[jm.idx_q:jm.idx_q + 2] = np.inf
+        else:
+            i = jm.idx_q
+            if not (np.isfinite(lower[i]) and np.isfinite(upper[i]) and lower[i] <= upper[i]):
+                raise InvalidInputError("urdf limits", (lower[i], upper[i]),
+                                        "finite lower <= upper", i,
+                                        detail=f"joint {model.names[jid]!r}")
+
+    def limit(arg_name: str, given: Any, default: Any) -> np.ndarray:
+        value = given if given is not None else default
+        if value is None:
+            raise InvalidInputError(
+                arg_name, None, f"a positive limit per joint ({nv} values or a scalar)",
+                detail="URDFs carry no acceleration, jerk or snap limits; pass them")
+        return _limit_array(arg_name, value, nv)
+
+    urdf_vel = np.array(model.velocityLimit, dtype=float)
+    vel_default = cfg.get("velocity") if cfg.get("velocity") is not None else urdf_vel
+    if velocity is None and cfg.get("velocity") is None:
+        bad = [k for k in range(nv) if not (np.isfinite(urdf_vel[k]) and urdf_vel[k] > 0)]
+        if bad:
+            raise InvalidInputError("velocity", float(urdf_vel[bad[0]]), "0 < value < inf",
+                                    bad[0], detail="the URDF gives no usable velocity limit; "
+                                    "pass velocity=")
+    vel = limit("velocity", velocity, vel_default)
+    acc = limit("acceleration", acceleration, cfg.get("acceleration"))
+    jrk = limit("jerk", jerk, cfg.get("jerk"))
+    snp = limit("snap", snap, cfg.get("snap"))
+
+    data = model.createData()
+    joint_names = tuple(model.names[1:])
+    proto = Robot(name, model, data, visual, collision, ee, fid, vel, acc, jrk, snp, lower,
+                  upper, np.zeros(nq), urdf_path, tuple(dirs), joint_names)
+    home_src = home if home is not None else cfg.get("home")
+    if home_src is None:
+        home_q = proto.clip(_clipped_neutral(model))
+    else:
+        home_q = proto.check_configuration("home", home_src, limits=True)
+    return Robot(name, model, data, visual, collision, ee, fid, vel, acc, jrk, snp, lower,
+                 upper, home_q, urdf_path, tuple(dirs), joint_names)
+
+
+def _limit_array(name: str, value: Any, n: int) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(name, value, f"a positive scalar or {n} positive values") from None
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise InvalidInputError(name, value, f"a positive scalar or {n} positive values "
+                                "(one per joint)", detail=f"got shape {arr.shape}")
+    for i, x in enumerate(arr.tolist()):
+        if not (x > 0.0 and math.isfinite(x)):
+            raise InvalidInputError(name, x, "0 < value < inf", i)
+    return arr.copy()
+
+
+def _clipped_neutral(model: pin.Model) -> np.ndarray:
+    q = np.array(pin.neutral(model), dtype=float)
+    for jid in range(1, model.njoints):
+        jm = model.joints[jid]
+        if jm.nq == 1:
+            i = jm.idx_q
+            lo, hi = model.lowerPositionLimit[i], model.upperPositionLimit[i]
+            if np.isfinite(lo) and np.isfinite(hi) and not (lo <= q[i] <= hi):
+                q[i] = 0.5 * (lo + hi)
+    return q
+
+
+def _build_models(urdf_path: pathlib.Path, dirs: Sequence[str]) -> tuple[
+        pin.Model, pin.GeometryModel | None, pin.GeometryModel | None]:
+    try:
+        model, collision, visual = pin.buildModelsFromUrdf(str(urdf_path), package_dirs=list(dirs))
+        return model, collision, visual
+    except (ValueError, RuntimeError):
+        pass
+    # Geometry failed (e.g. a mesh that cannot be found): keep the kinematics, say so.
+    try:
+        model = pin.buildModelFromUrdf(str(urdf_path))
+    except (ValueError, RuntimeError) as exc:
+        raise InvalidInputError("name_or_urdf", str(urdf_path), "a URDF Pinocchio can parse",
+                                detail=str(exc).strip()) from None
+    import warnings
+
+    warnings.warn(f"{urdf_path.name}: meshes could not be loaded (package dirs: "
+                  f"{', '.join(dirs)}); visual_model and collision_model are None",
+                  stacklevel=3)
+    return model, None, None
