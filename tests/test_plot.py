@@ -1,0 +1,161 @@
+"""plot_profiles: what is drawn matches the trajectory and its limits; PNG output; bad input."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+from matplotlib.image import imread
+
+from scurve_ptp import InvalidInputError, plan_joints
+from scurve_ptp.plot import plot_profiles
+
+# Table 3 of the paper (s = 400 rad/s^4 for every joint, see ERRATA.md)
+Q1 = [math.pi / 6, math.pi / 4, math.pi / 3, math.pi / 2, math.pi / 3]
+V = [1.0, 1.4, 1.4, 2.0, 3.0]
+A = [3.0, 5.0, 5.0, 7.0, 8.0]
+J = [25.0, 35.0, 40.0, 40.0, 40.0]
+S = 400.0
+
+
+@pytest.fixture(scope="module")
+def case_study():
+    t4 = plan_joints([0.0] * 5, Q1, V, A, J, S)
+    t3 = plan_joints([0.0] * 5, Q1, V, A, J)
+    return t4, t3
+
+
+def _curves(ax):
+    """Lines of an axes that are not horizontal limit/zero lines."""
+    return [ln for ln in ax.get_lines() if np.ptp(np.asarray(ln.get_xdata(), float)) > 0
+            and len(ln.get_xdata()) > 2]
+
+
+def _hlines(ax):
+    """y values of the horizontal lines (axhline) of an axes."""
+    out = []
+    for ln in ax.get_lines():
+        x = np.asarray(ln.get_xdata(), float)
+        y = np.asarray(ln.get_ydata(), float)
+        if len(x) == 2 and y[0] == y[1] and x[0] == 0.0 and x[1] == 1.0:
+            out.append(float(y[0]))
+    return out
+
+
+def test_five_rows_and_curves_match_the_trajectory(case_study):
+    t4, _ = case_study
+    fig = plot_profiles(t4, limits=(V, A, J, S))
+    assert isinstance(fig, Figure)
+    axs = fig.axes
+    assert len(axs) == 5
+    for r, ax in enumerate(axs):
+        lines = _curves(ax)
+        assert len(lines) == 5  # one per joint
+        for k, ln in enumerate(lines):
+            t = np.asarray(ln.get_xdata(), float)
+            y = np.asarray(ln.get_ydata(), float)
+            np.testing.assert_allclose(y, t4.evaluate(t)[r][:, k], rtol=0, atol=1e-12)
+    # joint 4 reaches its velocity limit 2 rad/s and the snap limit 400 (all four limits
+    # active: T = d/v + v/a + a/j + j/s, ERRATA.md); nothing exceeds its limit
+    v4 = np.asarray(_curves(axs[1])[3].get_ydata(), float)
+    assert abs(v4.max() - 2.0) < 1e-9
+    for r, lim in ((1, V), (2, A), (3, J), (4, [S] * 5)):
+        for k, ln in enumerate(_curves(axs[r])):
+            assert np.abs(np.asarray(ln.get_ydata(), float)).max() <= lim[k] * (1 + 1e-9)
+
+
+def test_limits_drawn_dashed_at_plus_minus(case_study):
+    t4, _ = case_study
+    fig = plot_profiles(t4, limits=(V, A, J, S))
+    for r, lim in ((1, V), (2, A), (3, J)):
+        ys = sorted(_hlines(fig.axes[r]))
+        expected = sorted([0.0] + [x for x in lim for x in (x, -x)])
+        np.testing.assert_allclose(ys, expected)
+    dashed = [ln for ln in fig.axes[1].get_lines() if ln.get_linestyle() == "--"]
+    assert len(dashed) == 10
+    # no limits given for a bare trajectory: only the zero line
+    fig = plot_profiles(t4)
+    assert _hlines(fig.axes[1]) == [0.0]
+
+
+def test_overlay_is_drawn_dashed_and_thinner(case_study):
+    t4, t3 = case_study
+    fig = plot_profiles(t4, overlay=t3, labels=("4th", "3rd"))
+    lines = _curves(fig.axes[1])
+    assert len(lines) == 10
+    main, over = lines[0::2], lines[1::2]
+    for m, o in zip(main, over, strict=True):
+        assert m.get_linestyle() == "-"
+        assert o.get_linestyle() != "-"
+        assert o.get_linewidth() < m.get_linewidth()
+        t = np.asarray(o.get_xdata(), float)
+        np.testing.assert_allclose(o.get_ydata(), t3.evaluate(t)[1][:, main.index(m)],
+                                   atol=1e-12)
+    texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "4th" in texts and "3rd" in texts
+
+
+def test_third_order_snap_row_marks_diracs_instead_of_values():
+    # 0 -> 1 with v 2, a 7, j 40: Tj = a/j = 0.175 s, Ta = v/a - a/j = 0.1107 s,
+    # Tv = d/v - v/a = 0.0393 s, all > 0, so the jerk steps at all 8 knots of the
+    # 7 segments: 0 -> +j, +j -> 0, 0 -> -j, -j -> 0 (twice, mirrored): 4 up, 4 down.
+    tr = plan_joints([0.0], [1.0], 2.0, 7.0, 40.0)
+    fig = plot_profiles(tr)
+    snap_ax = fig.axes[4]
+    markers = [ln for ln in snap_ax.get_lines() if ln.get_marker() in ("^", "v")]
+    assert sorted(m.get_marker() for m in markers) == ["^"] * 4 + ["v"] * 4
+    expected_t = np.cumsum([0.0, 0.175, 0.1107142857, 0.175, 0.0392857143, 0.175,
+                            0.1107142857, 0.175])
+    got_t = sorted(float(m.get_xdata()[0]) for m in markers)
+    np.testing.assert_allclose(got_t, expected_t, atol=1e-8)
+    assert "Dirac" in snap_ax.get_title(loc="left")
+    # no snap curve with made-up values
+    assert _curves(snap_ax) == []
+
+
+def test_png_written(tmp_path, case_study):
+    t4, t3 = case_study
+    path = tmp_path / "fig.png"
+    fig = plot_profiles(t4, path, overlay=t3, title="Figure 8")
+    assert isinstance(fig, Figure)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    img = imread(path)
+    assert img.shape[:2] == (1100, 900)  # 9 x 11 in at 100 dpi
+    assert fig._suptitle.get_text() == "Figure 8"
+
+
+def test_does_not_import_pyplot():
+    code = ("import sys, scurve_ptp as s; from scurve_ptp.plot import plot_profiles;"
+            "plot_profiles(s.plan_joints([0], [1], 1, 1, 1, 10));"
+            "assert 'matplotlib.pyplot' not in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+def test_zero_move_plots():
+    fig = plot_profiles(plan_joints([0.5, 0.0], [0.5, 0.0], 1.0, 1.0, 1.0, 10.0))
+    assert len(fig.axes) == 5
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"overlay": plan_joints([0.0], [1.0], 1.0, 1.0, 1.0)},
+        {"limits": (1.0, 2.0)},
+        {"limits": ([1.0, 2.0, 3.0], 1.0, 1.0)},
+        {"labels": ("only one",)},
+        {"joint_names": ("a",)},
+    ],
+)
+def test_bad_input(kwargs, case_study):
+    t4, _ = case_study
+    with pytest.raises(InvalidInputError):
+        plot_profiles(t4, **kwargs)
+
+
+def test_not_a_trajectory():
+    with pytest.raises(InvalidInputError, match="traj_or_plan"):
+        plot_profiles("not a trajectory")

@@ -1,0 +1,88 @@
+"""The README's minimal snippet runs, and CI runs exactly the README's commands."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import re
+import subprocess
+import sys
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
+CI = ROOT / ".ci" / "run"
+
+
+def _sections(text: str) -> list[tuple[str, str]]:
+    """(heading, body) of every markdown heading outside code fences."""
+    out: list[tuple[str, list[str]]] = []
+    fence = False
+    for line in text.splitlines():
+        if line.lstrip().startswith("```"):
+            fence = not fence
+        if not fence and re.match(r"^#{1,6}\s", line):
+            out.append((line.lstrip("#").strip(), []))
+        elif out:
+            out[-1][1].append(line)
+    return [(h, "\n".join(b)) for h, b in out]
+
+
+def _first_block(body: str, lang: str) -> str | None:
+    m = re.search(rf"^```{lang}[^\n]*\n(.*?)^```", body, re.S | re.M)
+    return m.group(1) if m else None
+
+
+def _section_block(heading_word: str, lang: str, *, exact: str | None = None) -> str | None:
+    for heading, body in _sections(README.read_text()):
+        if (exact is not None and heading == exact) or (
+                exact is None and heading_word.lower() in heading.lower()):
+            block = _first_block(body, lang)
+            if block is not None:
+                return block
+    return None
+
+
+def _commands(block: str) -> list[str]:
+    return [ln.strip() for ln in block.splitlines()
+            if ln.strip() and not ln.strip().startswith("#")]
+
+
+def test_minimal_snippet_runs(tmp_path):
+    code = _section_block("Minimal", "python")
+    if code is None:
+        pytest.skip("README has no ```python block under a 'Minimal' heading yet")
+    script = tmp_path / "readme_snippet.py"
+    script.write_text(code)
+    env = dict(os.environ, MPLBACKEND="Agg", SCURVE_PTP_OUT=str(tmp_path))
+    res = subprocess.run([sys.executable, str(script)], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, f"README snippet failed:\n{res.stdout}\n{res.stderr}"
+
+
+def _ci_runs(cmd: str, ci_lines: list[str]) -> bool:
+    # the command itself, optionally followed by shell plumbing (|| rc=$?, ;, &&), nothing else
+    pat = re.compile(re.escape(cmd) + r"\s*(\|\||&&|;|$)")
+    return any(pat.match(line) for line in ci_lines)
+
+
+@pytest.mark.parametrize("heading", ["Install", "Run the tests"])
+def test_ci_runs_the_readme_commands(heading):
+    block = _section_block(heading, "bash", exact=heading)
+    assert block is not None, f"README has no ```bash block under '## {heading}'"
+    cmds = _commands(block)
+    assert cmds, f"README '## {heading}' block is empty"
+    ci_lines = [ln.strip() for ln in CI.read_text().splitlines()]
+    for cmd in cmds:
+        assert _ci_runs(cmd, ci_lines), f".ci/run does not run the README command: {cmd}"
+
+
+def test_ci_runs_the_readme_demo():
+    block = _section_block("Run the demo", "bash", exact="Run the demo")
+    if block is None:
+        pytest.skip("README has no '## Run the demo' bash block")
+    ci_lines = [ln.strip() for ln in CI.read_text().splitlines()]
+    for cmd in _commands(block):
+        # CI may add --out to keep the working tree clean, nothing else
+        assert any(line == cmd or line.startswith(cmd + " --out ") for line in ci_lines), cmd
