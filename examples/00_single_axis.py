@@ -24,7 +24,7 @@ for name, p in (("4th order (15 segments)", p4), ("3rd order (7 segments)", p3))
 assert abs(p4.duration - (q1 / v + v / a + a / j + j / s)) < 1e-12
 assert abs(p3.duration - (q1 / v + v / a + a / j)) < 1e-12
 
-# sample it like a controller would, every 2 ms
+# evaluate at any times [s]: start, half way, end
 q, vel, acc, jerk, snap = p4.evaluate([0.0, 0.5 * p4.duration, p4.duration])
 print(f"q(T/2) = {q[1]:.6f} rad (half way: {q1 / 2:.6f}), v(T/2) = {vel[1]:.3f} rad/s")
 
