@@ -85,8 +85,12 @@ def _build_parser() -> argparse.ArgumentParser:
                      help="goal orientation as a quaternion (x, y, z, w)")
     pl.add_argument("--start-joints", type=float, nargs="+", metavar="Q",
                     help="start configuration [rad | m], nq values (default: home)")
+    pl.add_argument("--position-only", action="store_true",
+                    help="with --goal: reach the position in any orientation")
     pl.add_argument("--sync", choices=("time", "phase", "none"), default="time",
                     help="joint synchronisation (default: time)")
+    pl.add_argument("--order", type=int, choices=(3, 4), default=4,
+                    help="4: 15-segment snap-limited (default); 3: 7-segment jerk-limited")
     pl.add_argument("--dt", type=float, default=DEFAULT_DT, metavar="S",
                     help=f"sample period of the outputs [s] (default {DEFAULT_DT})")
     pl.add_argument("--tcp-speed-limit", type=float, metavar="V",
@@ -182,26 +186,26 @@ def _write_samples(plan: Any, dt: float, csv_path: str | None, json_path: str | 
     return written
 
 
-def _print_summary(plan: Any, goal_text: str) -> None:
+def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
     traj = plan.trajectory
-    print(f"robot     {plan.robot.name} (frame {plan.robot.ee_frame}, nq {plan.robot.nq})")
+    robot = plan.robot
+    print(f"robot     {robot.name} (frame {robot.ee_frame}, nq {robot.nq}, nv {robot.nv})")
+    print(f"start     {start_text}")
+    print(f"          q_start {_vec(plan.q_start)}")
     print(f"goal      {goal_text}")
-    print(f"q_start   {_vec(plan.q_start)}")
-    print(f"q_goal    {_vec(plan.q_goal)}")
-    cands = tuple(getattr(plan, "candidates", ()) or ())
-    if cands:
-        durs = [float(c.duration) for c in cands]
-        best = min(range(len(cands)),
-                   key=lambda i: float(np.linalg.norm(np.asarray(cands[i].q)
-                                                      - np.asarray(plan.q_goal))))
-        print(f"candidate {best + 1} of {len(cands)} IK solutions (durations "
-              + ", ".join(f"{x:.4f}" for x in durs) + " s)")
-    print(f"duration  {plan.duration:.6f} s  (order {traj.order}, sync {traj.sync})")
-    _, vn = _coordinate_names(plan.robot)
-    print(f"{'joint':<24}{'case':<30}{'|v| [/s]':>10}{'|a| [/s²]':>11}{'|j| [/s³]':>11}")
-    for k, ax in enumerate(traj.axes):
-        name = vn[k] if k < len(vn) else f"joint {k + 1}"
-        print(f"{name:<24}{ax.case:<30}{ax.peak.v:>10.4f}{ax.peak.a:>11.4f}{ax.peak.j:>11.3f}")
+    print(f"          q_goal  {_vec(plan.q_goal)}")
+    cands = tuple(plan.candidates)
+    if plan.goal_pose is not None and cands:
+        others = ", ".join(f"{float(c.duration):.4f}" for c in cands[1:]) or "none"
+        print(f"IK        {len(cands)} distinct goal solution(s); chosen the fastest, "
+              f"{float(cands[0].duration):.4f} s (others: {others} s)")
+    stretch = "" if plan.time_scale == 1.0 else \
+        f", stretched x{plan.time_scale:.4f} for the TCP speed limit"
+    print(f"duration  {plan.duration:.6f} s  (order {traj.order}, sync {traj.sync}{stretch})")
+    _, vn = _coordinate_names(robot)
+    w = max(len(n) for n in vn) + 2
+    print("profile   " + "\n          ".join(
+        f"{vn[k]:<{w}}{ax.case}" for k, ax in enumerate(traj.axes)))
     print()
     print(plan.check)
 
@@ -226,14 +230,19 @@ def _cmd_axis(args: argparse.Namespace) -> int:
 
 def _cmd_robots(args: argparse.Namespace) -> int:
     del args
-    from .robot import bundled_robots
+    from .robot import bundled_robots, load_robot
 
     for name, info in bundled_robots().items():
-        print(name)
-        for key, value in info.items():
-            if isinstance(value, (list, tuple, np.ndarray)):
-                value = _vec(value)
-            print(f"  {key:<14}{value}")
+        sm = load_robot(name).summary()  # the limits in force (URDF velocity if not set)
+        print(f"{name}: {info.get('description', '')}")
+        print(f"  dof {sm['dof']} (nq {sm['nq']}), end-effector frame {sm['ee_frame']}")
+        print(f"  {'joint':<24}{'lower':>9}{'upper':>9}{'v':>8}{'a':>8}{'j':>8}{'s':>9}")
+        for k, jn in enumerate(sm["joints"]):
+            lo = sm["lower"][k] if k < len(sm["lower"]) else math.nan
+            hi = sm["upper"][k] if k < len(sm["upper"]) else math.nan
+            print(f"  {jn:<24}{lo:>9.4f}{hi:>9.4f}{sm['velocity'][k]:>8.3g}"
+                  f"{sm['acceleration'][k]:>8.3g}{sm['jerk'][k]:>8.4g}{sm['snap'][k]:>9.5g}")
+        print("  units: rad (m for prismatic joints), per s, s², s³, s⁴")
     return 0
 
 
@@ -249,8 +258,16 @@ def _oMgoal(robot: Any, xyz: Sequence[float], rpy: Sequence[float] | None,
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
+    from .errors import InvalidInputError
     from .robot import load_robot
 
+    dt = float(args.dt)
+    if not (dt > 0.0 and math.isfinite(dt)):
+        raise InvalidInputError("--dt", args.dt, "0 < dt < inf [s]")
+    if args.goal_joints is not None and (args.rpy is not None or args.quat is not None
+                                         or args.position_only):
+        raise InvalidInputError("--rpy/--quat/--position-only", "given with --goal-joints",
+                                "orientation options only with --goal X Y Z")
     robot = load_robot(
         args.robot, ee_frame=args.ee_frame,
         package_dirs=tuple(args.package_dir) if args.package_dir else None,
@@ -259,38 +276,34 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     )
     from .ptp import plan_ptp
 
-    start = None if args.start_joints is None else np.asarray(args.start_joints, dtype=float)
-    q_ref = robot.home if start is None else start
+    if args.start_joints is None:
+        start = None
+        q_ref = robot.home
+        start_text = "home"
+    else:
+        start = robot.check_configuration("--start-joints", args.start_joints, limits=True)
+        q_ref = start
+        start_text = "joints " + _vec(start)
     if args.goal is not None:
-        if start is not None and start.size != robot.nq:
-            from .errors import InvalidInputError
-
-            raise InvalidInputError("--start-joints", args.start_joints,
-                                    f"{robot.nq} values (nq of {robot.name})")
         goal: Any = _oMgoal(robot, args.goal, args.rpy, args.quat, np.asarray(q_ref))
-        how = ("rpy " + _vec(args.rpy)) if args.rpy else (
-            "quat " + _vec(args.quat) if args.quat else "start orientation")
+        how = ("rpy " + _vec(args.rpy) + " rad") if args.rpy else (
+            "quat " + _vec(args.quat) if args.quat else
+            ("any orientation" if args.position_only else "the start orientation"))
         goal_text = f"pose xyz {_vec(args.goal)} m, {how}"
     else:
-        if args.rpy is not None or args.quat is not None:
-            raise ValueError("--rpy/--quat need --goal X Y Z, not --goal-joints")
         goal = np.asarray(args.goal_joints, dtype=float)
         goal_text = f"joints {_vec(goal)}"
-    dt = float(args.dt)
-    if not (dt > 0.0 and math.isfinite(dt)):
-        from .errors import InvalidInputError
-
-        raise InvalidInputError("--dt", args.dt, "0 < dt < inf [s]")
-    plan = plan_ptp(robot, goal, start, sync=args.sync,
+    plan = plan_ptp(robot, goal, start, sync=args.sync, order=args.order,
                     velocity_scaling=args.velocity_scaling,
                     acceleration_scaling=args.acceleration_scaling,
-                    tcp_speed_limit=args.tcp_speed_limit)
-    _print_summary(plan, goal_text)
+                    tcp_speed_limit=args.tcp_speed_limit, position_only=args.position_only)
+    _print_summary(plan, start_text, goal_text)
     written = _write_samples(plan, dt, args.csv, args.json, args.npz)
     if args.plot:
         from .plot import plot_profiles
 
-        plot_profiles(plan, args.plot, title=f"{robot.name}: {goal_text}")
+        plot_profiles(plan, args.plot, title=f"{robot.name}: {goal_text}, "
+                      f"T = {plan.duration:.4f} s")
         written.append(pathlib.Path(args.plot))
     if args.html:
         from .viz import save_html
@@ -315,32 +328,34 @@ def _check_exit(plan: Any) -> int:
 
 def demo_plan() -> Any:
     """The demo's plan: UR5 from ``DEMO_START_XYZ`` to ``DEMO_GOAL_XYZ``, tool down."""
-    from .ik import solve_ik
     from .ptp import plan_ptp
     from .robot import load_robot, pose
 
     robot = load_robot(DEMO_ROBOT)
     oMstart = pose(DEMO_START_XYZ, rpy=DEMO_RPY)
-    q_start = solve_ik(robot, oMstart, robot.home).q
     oMgoal = pose(DEMO_GOAL_XYZ, rpy=DEMO_RPY)
-    return plan_ptp(robot, oMgoal, q_start)
+    return plan_ptp(robot, oMgoal, oMstart)
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
     out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        from .errors import InvalidInputError
+
+        raise InvalidInputError("--out", str(out), "a folder (it exists as a file)")
     plan = demo_plan()
-    goal_text = (f"pose xyz {_vec(DEMO_GOAL_XYZ)} m, rpy {_vec(DEMO_RPY)} "
-                 f"(from xyz {_vec(DEMO_START_XYZ)} m)")
-    _print_summary(plan, goal_text)
+    _print_summary(plan, f"pose xyz {_vec(DEMO_START_XYZ)} m, rpy {_vec(DEMO_RPY)} rad",
+                   f"pose xyz {_vec(DEMO_GOAL_XYZ)} m, rpy {_vec(DEMO_RPY)} rad")
     from .plot import plot_profiles
     from .viz import save_html
 
+    out.mkdir(parents=True, exist_ok=True)
     png = out / "profiles.png"
-    plot_profiles(plan, png, title=f"scurve-ptp demo: UR5, T = {plan.duration:.4f} s")
+    plot_profiles(plan, png, title=f"scurve-ptp demo: UR5 Cartesian PTP, "
+                  f"T = {plan.duration:.4f} s")
     html = pathlib.Path(save_html(plan, out / "ur5_ptp.html"))
     print(f"wrote     {png}")
-    print(f"wrote     {html}  (open in a browser; works offline)")
+    print(f"wrote     {html}  (open it in a browser, press Play; works offline)")
     return _check_exit(plan)
 
 

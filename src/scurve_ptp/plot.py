@@ -91,6 +91,21 @@ def _limit_rows(obj: Any, limits: Any, n: int) -> list[np.ndarray | None]:
     return out
 
 
+def _q_is_displacement(obj: Any) -> bool:
+    """A plan whose configuration is not its tangent vector (continuous joints): plot Δq."""
+    if not _is_plan(obj):
+        return False
+    return int(obj.robot.nq) != int(obj.robot.nv)
+
+
+def _evaluate(obj: Any, traj: Any, t: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(q, v, a, j, s) at t; for a plan q is the joint position q_start + δ(t)."""
+    q, v, a, j, s = traj.evaluate(t)
+    if _is_plan(obj) and not _q_is_displacement(obj):
+        q = q + np.asarray(obj.q_start, dtype=float)[None, :]
+    return q, v, a, j, s
+
+
 def _times(traj: Any) -> np.ndarray:
     """Dense sample times plus each knot and its two near neighbours (crisp jerk steps)."""
     T = float(traj.duration)
@@ -185,10 +200,10 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
     axs = fig.subplots(5, 1, sharex=True)
 
     t = _times(traj)
-    curves = traj.evaluate(t)
+    curves = _evaluate(traj_or_plan, traj, t)
     if over is not None:
         t_o = _times(over)
-        curves_o = over.evaluate(t_o)
+        curves_o = _evaluate(overlay, over, t_o)
 
     for r, ax in enumerate(axs):
         for k in range(n):
@@ -207,7 +222,8 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
                         for sgn in (1.0, -1.0):
                             ax.axhline(sgn * lim[k], color=colours[k], lw=0.8, ls="--",
                                        alpha=0.45)
-        ax.set_ylabel(f"{_SYMBOLS[r]} [{u}{_POWERS[r]}]")
+        sym = "Δq" if r == 0 and _q_is_displacement(traj_or_plan) else _SYMBOLS[r]
+        ax.set_ylabel(f"{sym} [{u}{_POWERS[r]}]")
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.axhline(0.0, color="0.3", lw=0.5)
 
