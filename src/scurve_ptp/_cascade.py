@@ -35,8 +35,8 @@ round-off only (never against a genuine negative value: the cascade cannot produ
 from __future__ import annotations
 
 import math
-import numpy as np
 
+import numpy as np
 
 Result = tuple[float, float, float, float, float, float, float, bool, bool, bool]
 

@@ -8,7 +8,9 @@ needed.
 
 from __future__ import annotations
 
+import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, NamedTuple
@@ -56,16 +58,31 @@ class Peaks(NamedTuple):
     s: float
 
 
+CASES = (
+    "jerk+acceleration+velocity", "jerk+acceleration", "jerk+velocity", "jerk",
+    "acceleration+velocity", "acceleration", "velocity", "none",
+)
+"""The eight profile types of the paper's Figure 4 (plus ``"zero"`` for a zero move)."""
+
+_CASE_OF = {
+    (jerk, acc, vel): "+".join(
+        n for n, f in (("jerk", jerk), ("acceleration", acc), ("velocity", vel)) if f
+    ) or "none"
+    for jerk in (True, False) for acc in (True, False) for vel in (True, False)
+}
+
+
 def case_name(jerk: bool, acc: bool, vel: bool) -> str:
     """Name of the profile type: the limits (besides snap) that the profile reaches.
 
-    One of the eight types of the paper's Figure 4: ``"jerk+acceleration+velocity"``,
-    ``"jerk+acceleration"``, ``"jerk+velocity"``, ``"jerk"``, ``"acceleration+velocity"``,
-    ``"acceleration"``, ``"velocity"`` and ``"none"`` (displacement-limited: only the snap, or
-    for 3rd order only the jerk, saturates). ``"zero"`` for a move of zero length.
+    One of the eight types of the paper's Figure 4 (:data:`CASES`):
+    ``"jerk+acceleration+velocity"``, ``"jerk+acceleration"``, ``"jerk+velocity"``,
+    ``"jerk"``, ``"acceleration+velocity"``, ``"acceleration"``, ``"velocity"`` and
+    ``"none"`` (displacement-limited: only the snap saturates). A 3rd-order (7-segment)
+    profile always reaches its jerk limit, so its case is one of the four ``"jerk…"`` types.
+    ``"zero"`` (not produced here) marks a move of zero length.
     """
-    parts = [n for n, f in (("jerk", jerk), ("acceleration", acc), ("velocity", vel)) if f]
-    return "+".join(parts) if parts else "none"
+    return _CASE_OF[bool(jerk), bool(acc), bool(vel)]
 
 
 @dataclass(frozen=True)
@@ -125,50 +142,10 @@ class AxisProfile:
     # -- segments -------------------------------------------------------------------------
     @cached_property
     def _table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(knots (m+1,), start states (m, 4) = q, v, a, j, snap (m,))``.
-
-        The state is integrated exactly from knot to knot, except that the values the
-        profile's structure fixes are set exactly rather than integrated: the jerk at every
-        knot (0 or ±j_m), the acceleration entering a constant-acceleration or cruise
-        segment (±a_m or 0) and the velocity entering the cruise (v_m). Integrating them would
-        let round-off (~1e-16 a_m) grow over a long cruise or constant-acceleration phase
-        (a cruise of 1e6 s at 1e-3 u/s drifted the velocity by 4e-9 relative).
-        """
-        ts, tj, ta, tv = self.phases
-        sign = 1.0 if self.q1 >= self.q0 else -1.0
-        vm, am, jm = sign * self.peak.v, sign * self.peak.a, sign * self.peak.j
-        if self.order == 4:
-            durs = [ts, tj, ts, ta, ts, tj, ts, tv, ts, tj, ts, ta, ts, tj, ts]
-            snap = [sign * self.peak.s * x for x in _SNAP_SIGNS_L] if ts > 0.0 else [0.0] * 15
-            jerks = [jm * x for x in _JERK_AT_KNOT_4]
-            fixed_a = _FIXED_A_4
-        else:
-            durs = [tj, ta, tj, tv, tj, ta, tj]
-            snap = [0.0] * 7
-            jerks = [jm * x for x in _JERK_SIGNS_L]
-            fixed_a = _FIXED_A_3
-        cruise = len(durs) // 2
-        m = len(durs)
-        knots = np.empty(m + 1)
-        knots[0] = 0.0
-        np.cumsum(durs, out=knots[1:])
-        states = np.empty((m, 4))
-        q, v, a = self.q0, 0.0, 0.0
-        for i in range(m):
-            j = jerks[i]
-            fa = fixed_a[i]
-            if fa is not None:
-                a = am * fa
-            if i == cruise:
-                v = vm
-            states[i] = (q, v, a, j)
-            t, sn = durs[i], snap[i]
-            q, v, a = (
-                q + t * (v + t * (a / 2.0 + t * (j / 6.0 + t * sn / 24.0))),
-                v + t * (a + t * (j / 2.0 + t * sn / 6.0)),
-                a + t * (j + t * sn / 2.0),
-            )
-        return knots, states, np.asarray(snap, dtype=float)
+        """``(knots (m+1,), start states (m, 4) = q, v, a, j, snap (m,))``."""
+        knots, rows, snap = segment_table(self.q0, self.q1, self.order, self.phases, self.peak)
+        m = len(snap)
+        return np.array(knots), np.array(rows).reshape(m, 4), np.array(snap)
 
     @property
     def knots(self) -> np.ndarray:
@@ -179,31 +156,158 @@ class AxisProfile:
         """Position, velocity, acceleration, jerk and snap at times ``t`` [s].
 
         Exact piecewise polynomials. For ``t ≤ 0`` the start state, for ``t ≥ duration``
-        exactly the goal state ``(q1, 0, 0, 0, 0)``. Each output has the shape of ``t``.
+        exactly the goal state ``(q1, 0, 0, 0, 0)``. Each output has the shape of ``t``
+        (a scalar gives 0-d arrays).
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
         """
-        t_in = np.asarray(t, dtype=float)
-        t = t_in.reshape(-1)
-        knots, states, snap = self._table
-        idx = np.searchsorted(knots, t, side="right") - 1
-        np.clip(idx, 0, snap.size - 1, out=idx)
-        tau = np.clip(t, 0.0, self.duration) - knots[idx]
-        st = states[idx]
-        q0, v0, a0, j0 = st[..., 0], st[..., 1], st[..., 2], st[..., 3]
-        sn = snap[idx]
-        q = q0 + tau * (v0 + tau * (a0 / 2.0 + tau * (j0 / 6.0 + tau * (sn / 24.0))))
-        v = v0 + tau * (a0 + tau * (j0 / 2.0 + tau * (sn / 6.0)))
-        a = a0 + tau * (j0 + tau * (sn / 2.0))
-        j = j0 + tau * sn
-        s = sn.copy()
-        before = t <= 0.0
-        after = t >= self.duration
-        for arr, start, end in ((q, self.q0, self.q1), (v, 0.0, 0.0), (a, 0.0, 0.0),
-                                (j, 0.0, 0.0), (s, 0.0, 0.0)):
-            arr[before] = start
-            arr[after] = end
+        t_in = val.times("t", t)
+        starts, coef = self._pw
+        q, v, a, j, sn = evaluate_table(starts, coef, t_in.reshape(-1), self.duration)
         shape = t_in.shape
         return q.reshape(shape), v.reshape(shape), a.reshape(shape), j.reshape(shape), \
-            s.reshape(shape)
+            sn.reshape(shape)
+
+    @cached_property
+    def _pw(self) -> tuple[np.ndarray, np.ndarray]:
+        return piecewise_table((self.q0,), (self.q1,), self.order, (self.phases,),
+                               (self.peak,), self.duration)
+
+
+def segment_table(q0: float, q1: float, order: int, phases: tuple[float, float, float, float],
+                  peak: tuple[float, float, float, float]
+                  ) -> tuple[list[float], list[float], list[float]]:
+    """Segments of a profile as plain lists: knots (m+1), start states q, v, a, j (4m, flat),
+    snaps (m). m = 15 (4th order) or 7 (3rd order).
+
+    The state is integrated exactly from knot to knot, except that the values the profile's
+    structure fixes are set exactly rather than integrated: the jerk at every knot (0 or
+    ±j_m), the acceleration entering a constant-acceleration or cruise segment (±a_m or 0)
+    and the velocity entering the cruise (v_m). Integrating them would let round-off
+    (~1e-16 a_m) grow over a long cruise or constant-acceleration phase (a cruise of 1e6 s at
+    1e-3 u/s drifted the velocity by 4e-9 relative).
+    """
+    ts, tj, ta, tv = phases
+    sign = 1.0 if q1 >= q0 else -1.0
+    vm, am, jm = sign * peak[0], sign * peak[1], sign * peak[2]
+    if order == 4:
+        durs = [ts, tj, ts, ta, ts, tj, ts, tv, ts, tj, ts, ta, ts, tj, ts]
+        snap = [sign * peak[3] * x for x in _SNAP_SIGNS_L] if ts > 0.0 else [0.0] * 15
+        jerks = [jm * x for x in _JERK_AT_KNOT_4]
+        fixed_a = _FIXED_A_4
+        cruise = 7
+    else:
+        durs = [tj, ta, tj, tv, tj, ta, tj]
+        snap = [0.0] * 7
+        jerks = [jm * x for x in _JERK_SIGNS_L]
+        fixed_a = _FIXED_A_3
+        cruise = 3
+    rows: list[float] = []
+    q, v, a = q0, 0.0, 0.0
+    for i, (t, sn, j, fa) in enumerate(zip(durs, snap, jerks, fixed_a, strict=True)):
+        if fa is not None:
+            a = am * fa
+        if i == cruise:
+            v = vm
+        rows += (q, v, a, j)
+        q, v, a = (
+            q + t * (v + t * (a / 2.0 + t * (j / 6.0 + t * sn / 24.0))),
+            v + t * (a + t * (j / 2.0 + t * sn / 6.0)),
+            a + t * (j + t * sn / 2.0),
+        )
+    return [0.0, *itertools.accumulate(durs)], rows, snap
+
+
+def piecewise_table(q0s: Sequence[float], q1s: Sequence[float], order: int,
+                    phases: Sequence[tuple[float, float, float, float]],
+                    peaks: Sequence[tuple[float, float, float, float]],
+                    t_end: float) -> tuple[np.ndarray, np.ndarray]:
+    """Evaluation table of n profiles: segment start times and Taylor coefficients.
+
+    Each joint gets its m segments (:func:`segment_table`) plus a last "goal" segment
+    ``(q1, 0, 0, 0, 0)`` that starts at ``min(own duration, t_end)``, so that the goal state
+    comes out exactly (``q1 + τ·0``) from then on.
+
+    Returns:
+        ``starts`` (n, m+1) [s], non-decreasing per row, and ``coef`` (12, n (m+1)) with rows
+        ``start, q, v, a, a/2, j, j/2, j/6, s, s/2, s/6, s/24`` per segment.
+    """
+    knots: list[float] = []
+    rows: list[float] = []
+    snaps: list[float] = []
+    ends: list[float] = []
+    for q0, q1, ph, pk in zip(q0s, q1s, phases, peaks, strict=True):
+        kn, st, sn = segment_table(q0, q1, order, ph, pk)
+        knots += kn
+        rows += st
+        rows += (q1, 0.0, 0.0, 0.0)
+        snaps += sn
+        snaps.append(0.0)
+        ends.append(8.0 * ph[0] + 4.0 * ph[1] + 2.0 * ph[2] + ph[3])
+    n = len(ends)
+    m1 = len(snaps) // n
+    kn_arr = np.array(knots).reshape(n, m1)
+    goal = np.minimum(np.array(ends), t_end)
+    kn_arr[:, -1] = goal
+    starts = np.minimum(kn_arr, goal[:, None])  # sorted even if round-off put a knot later
+    st_arr = np.array(rows).reshape(n * m1, 4).T
+    sn_arr = np.array(snaps)
+    coef = np.empty((12, n * m1))
+    coef[0] = starts.reshape(-1)
+    coef[1:4] = st_arr[:3]
+    coef[4] = st_arr[2] * 0.5
+    coef[5] = st_arr[3]
+    coef[6] = st_arr[3] * 0.5
+    coef[7] = st_arr[3] * (1.0 / 6.0)
+    coef[8] = sn_arr
+    coef[9] = sn_arr * 0.5
+    coef[10] = sn_arr * (1.0 / 6.0)
+    coef[11] = sn_arr * (1.0 / 24.0)
+    return starts, coef
+
+
+def evaluate_table(starts: np.ndarray, coef: np.ndarray, t: np.ndarray,
+                   t_end: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                          np.ndarray]:
+    """``(q, v, a, j, s)``, each (len(t), n), of a :func:`piecewise_table` at flat times t.
+
+    Times are clamped to [0, t_end]; for ``t ≤ 0`` the start state (jerk and snap 0).
+    """
+    tt = np.clip(t, 0.0, t_end)
+    n, m1 = starts.shape
+    idx = np.empty((tt.size, n), dtype=np.intp)
+    for k in range(n):
+        idx[:, k] = np.searchsorted(starts[k], tt, side="right")
+    idx += np.arange(-1, n * m1 - 1, m1)
+    g = coef[:, idx]
+    tau = tt[:, None] - g[0]
+    q = g[11] * tau
+    q += g[7]
+    q *= tau
+    q += g[4]
+    q *= tau
+    q += g[2]
+    q *= tau
+    q += g[1]
+    v = g[10] * tau
+    v += g[6]
+    v *= tau
+    v += g[3]
+    v *= tau
+    v += g[2]
+    a = g[9] * tau
+    a += g[5]
+    a *= tau
+    a += g[3]
+    j = g[8] * tau
+    j += g[5]
+    s = g[8].copy()
+    before = t <= 0.0
+    if before.any():
+        j[before] = 0.0
+        s[before] = 0.0
+    return q, v, a, j, s
 
 
 def zero_profile(q: float, order: int, duration: float = 0.0) -> AxisProfile:

@@ -11,10 +11,12 @@ import numpy as np
 
 from . import _validate as val
 from ._cascade import cascade_scalar
-from .axis import AxisProfile, Peaks, Phases, case_name
+from .axis import _CASE_OF, AxisProfile, Peaks, Phases, case_name, evaluate_table, piecewise_table
 from .errors import InvalidInputError
 
 _ZERO4 = (0.0, 0.0, 0.0, 0.0)
+MAX_SAMPLES = 10**8
+"""Most samples :meth:`JointTrajectory.sample` makes (a larger request is an error)."""
 
 
 def _duration(ph: tuple[float, float, float, float]) -> float:
@@ -65,29 +67,51 @@ class JointTrajectory:
             )
         )
 
+    @cached_property
+    def _pw(self) -> tuple[np.ndarray, np.ndarray]:
+        """Evaluation table of all joints (see :func:`scurve_ptp.axis.piecewise_table`)."""
+        return piecewise_table(self.q0, self.q1, self.order, self.phase_times, self.peaks,
+                               self.duration)
+
     def evaluate(self, t: Any) -> tuple[np.ndarray, ...]:
         """``(q, v, a, j, s)`` at times ``t`` [s], each shaped ``(len(t), n)``.
 
-        A scalar ``t`` gives shape ``(n,)``. Before 0 the start, after each joint's end its
-        goal state (a resting joint holds).
+        Exact piecewise polynomials, evaluated for all joints in one vectorised pass. Each
+        output has shape ``(*np.shape(t), n)``: a scalar ``t`` gives ``(n,)``. For ``t ≤ 0`` the
+        start state; for ``t ≥`` a joint's own end, and for every joint at ``t ≥ duration``,
+        exactly the goal state ``(q1, 0, 0, 0, 0)`` (a resting joint holds).
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
         """
-        t_arr = np.asarray(t, dtype=float)
-        flat = t_arr.reshape(-1)
-        out = np.empty((5, flat.size, self.n))
-        for k, ax in enumerate(self.axes):
-            for i, arr in enumerate(ax.evaluate(flat)):
-                out[i, :, k] = arr
+        t_arr = val.times("t", t)
+        return self._evaluate(t_arr)
+
+    def _evaluate(self, t_arr: np.ndarray) -> tuple[np.ndarray, ...]:
+        starts, coef = self._pw
+        out = evaluate_table(starts, coef, t_arr.reshape(-1), self.duration)
         shape = (*t_arr.shape, self.n)
-        return tuple(out[i].reshape(shape) for i in range(5))
+        return tuple(x.reshape(shape) for x in out)
 
     def sample(self, dt: float) -> tuple[np.ndarray, ...]:
         """Sample every ``dt`` [s]: ``(t, q, v, a, j, s)``, t[0] = 0 and t[-1] = duration.
 
         The last interval is shorter than ``dt`` when the duration is not a multiple of it.
+
+        Raises:
+            InvalidInputError: ``dt`` is not in (0, inf), or it would give more than
+                :data:`MAX_SAMPLES` samples.
         """
         dt = val.positive_float("dt", dt)
+        if self.duration / dt > MAX_SAMPLES:
+            raise InvalidInputError(
+                "dt", dt,
+                f"dt >= duration / {MAX_SAMPLES:.0e} = {self.duration / MAX_SAMPLES:.3g} s",
+                detail=f"duration {self.duration:.6g} s would give more than "
+                f"{MAX_SAMPLES:.0e} samples",
+            )
         t = sample_times(self.duration, dt)
-        return (t, *self.evaluate(t))
+        return (t, *self._evaluate(t))
 
 
 def sample_times(duration: float, dt: float) -> np.ndarray:
@@ -148,6 +172,9 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
     ss = [math.inf] * n if smax is None else val.limit_vector("smax", smax, n)
     mode = val.sync_mode(sync)
     dist = [abs(b - a) for a, b in zip(p0, p1, strict=True)]
+    if not all(map(math.isfinite, dist)):
+        k = next(k for k in range(n) if not math.isfinite(dist[k]))
+        raise InvalidInputError("q1", p1[k], "|q1 - q0| < inf (the move overflows a float)", k)
 
     if mode == "phase":
         return _phase_sync(p0, p1, dist, vs, as_, js, ss, order)
@@ -155,19 +182,21 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
     phase_times: list[tuple[float, float, float, float]] = []
     peaks: list[tuple[float, float, float, float]] = []
     cases: list[str] = []
+    durations: list[float] = []
     for k in range(n):
         if dist[k] == 0.0:
             phase_times.append(_ZERO4)
             peaks.append(_ZERO4)
             cases.append("zero")
+            durations.append(0.0)
             continue
         ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(
             dist[k], vs[k], as_[k], js[k], ss[k]
         )
         phase_times.append((ts, tj, ta, tv))
-        peaks.append((vm, am, jm, ss[k] if order == 4 else math.inf))
-        cases.append(case_name(fj, fa, fv))
-    durations = [_duration(ph) for ph in phase_times]
+        peaks.append((vm, am, jm, ss[k]))
+        cases.append(_CASE_OF[fj, fa, fv])
+        durations.append(8.0 * ts + 4.0 * tj + 2.0 * ta + tv)
     t_sync = max(durations)
     if mode == "time" and t_sync > 0.0:
         for k in range(n):
@@ -177,8 +206,9 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
             lam = t_sync / tk
             ts, tj, ta, tv = phase_times[k]
             vm, am, jm, sm = peaks[k]
+            lam2 = lam * lam
             phase_times[k] = (ts * lam, tj * lam, ta * lam, tv * lam)
-            peaks[k] = (vm / lam, am / lam**2, jm / lam**3, sm / lam**4)
+            peaks[k] = (vm / lam, am / lam2, jm / (lam2 * lam), sm / (lam2 * lam2))
     return JointTrajectory(
         tuple(p0), tuple(p1), order, mode, t_sync, tuple(phase_times), tuple(peaks),
         tuple(cases),
