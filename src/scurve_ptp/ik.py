@@ -30,8 +30,15 @@ __all__ = ["IKResult", "solve_ik"]
 _LOCAL = pin.ReferenceFrame.LOCAL
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 # Stagnation test: restart when the error did not drop by _PROGRESS within _WINDOW iterations.
-_WINDOW = 6
-_PROGRESS = 0.5
+_WINDOW = 5
+_PROGRESS = 0.25
+# Levenberg-Marquardt damping mu = c * E + _MU0, c adapted by _C_DOWN / _C_UP.
+_C0 = 1e-2
+_C_MIN = 1e-6
+_C_DOWN = 0.3
+_C_UP = 10.0
+_MU0 = 1e-10
+_MAX_REJECTS = 8
 
 
 @dataclass(frozen=True)
@@ -67,6 +74,7 @@ def solve_ik(
     tol: float = 1e-6,
     max_time: float = 0.05,
     max_iterations: int = 60,
+    max_restarts: int | None = None,
     seed: int | None = 0,
 ) -> IKResult:
     """Solve for a configuration that places the end-effector frame at ``oMdes``.
@@ -84,6 +92,8 @@ def solve_ik(
         tol: Convergence tolerance [m] and [rad], > 0.
         max_time: Time budget [s], > 0. The first attempt always runs to its end.
         max_iterations: Iterations per attempt before a restart.
+        max_restarts: Stop after this many random restarts even within the budget
+            (``None``: restart until ``max_time``; 0: the seed's attempt only).
         seed: Seed of the random restarts (``None``: fresh entropy).
 
     Returns:
@@ -100,10 +110,35 @@ def solve_ik(
     max_time = _positive("max_time", max_time)
     if not isinstance(max_iterations, int) or max_iterations < 1:
         raise InvalidInputError("max_iterations", max_iterations, "an integer >= 1")
+    if max_restarts is not None and (not isinstance(max_restarts, int) or max_restarts < 0):
+        raise InvalidInputError("max_restarts", max_restarts, "None or an integer >= 0")
     if q_seed is None:
         q0 = robot.home.copy()
     else:
         q0 = robot.clip(robot.check_configuration("q_seed", q_seed))
+    res = _solve(robot, oMdes, q0, position_only, tol, max_time, max_iterations,
+                 max_restarts, seed, t_start)
+    if isinstance(res, IKResult):
+        return res
+    best_q, best_pos, best_rot, restarts, iterations = res
+    what = "position" if position_only else "pose"
+    raise IKError(
+        f"IK for {robot.name} frame {robot.ee_frame!r} did not reach the {what} within "
+        f"{(time.perf_counter() - t_start) * 1e3:.3g} ms (budget {max_time * 1e3:.3g} ms, "
+        f"{restarts} restarts, {iterations} iterations): best "
+        f"residual {best_pos * 1e3:.4g} mm, {math.degrees(best_rot):.4g} deg "
+        f"(tolerance {tol * 1e3:.3g} mm / {math.degrees(tol):.3g} deg); best q = "
+        f"{np.array2string(best_q, precision=4)}",
+        best_q, best_pos, best_rot,
+    )
+
+
+def _solve(robot: Robot, oMdes: pin.SE3, q0: np.ndarray, position_only: bool, tol: float,
+           max_time: float, max_iterations: int, max_restarts: int | None,
+           seed: int | None, t_start: float
+           ) -> IKResult | tuple[np.ndarray, float, float, int, int]:
+    """The solver loop on validated input: an IKResult, or the best (q, pos, rot, restarts,
+    iterations) on failure."""
     rng: np.random.Generator | None = None
     solver = _Solver(robot, oMdes, position_only, tol)
     deadline = t_start + max_time
@@ -114,26 +149,21 @@ def solve_ik(
     while True:
         q, cost, pos, rot, its, ok = solver.run(q_init, max_iterations, deadline)
         iterations += its
+        if position_only:
+            rot = solver.rotation_error(q)
         if ok:
             return IKResult(q, pos, rot, iterations, restarts, time.perf_counter() - t_start,
                             position_only)
         if cost < best_cost:
             best_q, best_pos, best_rot, best_cost = q, pos, rot, cost
-        if time.perf_counter() >= deadline:
+        if time.perf_counter() >= deadline or (
+                max_restarts is not None and restarts >= max_restarts):
             break
         if rng is None:
             rng = np.random.default_rng(seed)
         q_init = robot.random_configuration(rng)
         restarts += 1
-    what = "position" if position_only else "pose"
-    raise IKError(
-        f"IK for {robot.name} frame {robot.ee_frame!r} did not reach the {what} within "
-        f"{max_time * 1e3:.3g} ms ({restarts} restarts, {iterations} iterations): best "
-        f"residual {best_pos * 1e3:.4g} mm, {math.degrees(best_rot):.4g} deg "
-        f"(tolerance {tol * 1e3:.3g} mm / {math.degrees(tol):.3g} deg); best q = "
-        f"{np.array2string(best_q, precision=4)}",
-        best_q, best_pos, best_rot,
-    )
+    return best_q, best_pos, best_rot, restarts, iterations
 
 
 def _positive(name: str, value: Any) -> float:
@@ -168,18 +198,25 @@ class _Solver:
         self.eye = np.eye(self.nv if self.primal else m)
 
     def _error(self, q: np.ndarray) -> tuple[np.ndarray, float, float, pin.SE3]:
-        """(err vector, position error [m], rotation error [rad], iMd)."""
+        """(err vector, position error [m], rotation error [rad], iMd or oMf)."""
         pin.forwardKinematics(self.model, self.data, q)
         oMf = pin.updateFramePlacement(self.model, self.data, self.fid)
-        pos = float(np.linalg.norm(self.p_des - oMf.translation))
         if self.position_only:
             err = oMf.translation - self.p_des
-            rot = float(np.linalg.norm(pin.log3(oMf.rotation.T @ self.R_des)))
-            return err, pos, rot, oMf
+            pos = math.sqrt(float(err @ err))
+            return err, pos, math.nan, oMf
         iMd = oMf.actInv(self.oMdes)
         err = pin.log6(iMd).vector
-        rot = float(np.linalg.norm(err[3:]))
-        return err, pos, rot, iMd
+        t = iMd.translation  # R^T (p_des - p): its norm is the position error
+        w = err[3:]
+        return err, math.sqrt(float(t @ t)), math.sqrt(float(w @ w)), iMd
+
+    def rotation_error(self, q: np.ndarray) -> float:
+        """‖log3(R(q)ᵀ R_des)‖ [rad]."""
+        pin.forwardKinematics(self.model, self.data, q)
+        oMf = pin.updateFramePlacement(self.model, self.data, self.fid)
+        w = pin.log3(oMf.rotation.T @ self.R_des)
+        return math.sqrt(float(w @ w))
 
     def _jacobian(self, q: np.ndarray, iMd: pin.SE3) -> np.ndarray:
         if self.position_only:
@@ -192,43 +229,73 @@ class _Solver:
             return np.minimum(np.maximum(q + dq, self.lower), self.upper)
         return self.robot.clip(pin.integrate(self.model, q, dq))
 
+    def _direction(self, J: np.ndarray, err: np.ndarray, mu: float) -> np.ndarray:
+        if self.primal:
+            return -_linsolve(J.T @ J + mu * self.eye, J.T @ err)
+        return -J.T @ _linsolve(J @ J.T + mu * self.eye, err)
+
     def run(self, q: np.ndarray, max_iterations: int, deadline: float
             ) -> tuple[np.ndarray, float, float, float, int, bool]:
+        """One LM attempt from ``q``: (q, cost, pos err, rot err, iterations, converged)."""
         tol = self.tol
+        pos_only = self.position_only
+        bounded = self.simple
+        lower, upper = self.lower, self.upper
         err, pos, rot, iMd = self._error(q)
         cost = 0.5 * float(err @ err)
-        c = 1e-2           # damping factor on the error (adapted)
-        mu0 = 1e-10        # damping floor
+        c = _C0            # damping factor on the error (adapted)
         its = 0
         history = [cost]
         while its < max_iterations:
-            if pos <= tol and (self.position_only or rot <= tol):
+            if pos <= tol and (pos_only or rot <= tol):
                 return q, cost, pos, rot, its, True
-            if time.perf_counter() >= deadline and its > 0:
+            if its > 0 and time.perf_counter() >= deadline:
                 break
             J = self._jacobian(q, iMd)
             its += 1
-            g = J.T @ err
+            if bounded:
+                # Joints at a limit are frozen for this step (their column removed), so the
+                # others still make full progress instead of the step being clipped away.
+                at_lo = q <= lower
+                at_hi = q >= upper
+                if at_lo.any() or at_hi.any():
+                    dq = self._direction(J, err, c * cost + _MU0)
+                    frozen = (at_lo & (dq < 0.0)) | (at_hi & (dq > 0.0))
+                    if frozen.any():
+                        J = J.copy()
+                        J[:, frozen] = 0.0
             accepted = False
-            for _ in range(8):
-                mu = c * cost + mu0
-                if self.primal:
-                    dq = -np.linalg.solve(J.T @ J + mu * self.eye, g)
-                else:
-                    dq = -J.T @ np.linalg.solve(J @ J.T + mu * self.eye, err)
+            for _ in range(_MAX_REJECTS):
+                dq = self._direction(J, err, c * cost + _MU0)
                 q_new = self._step(q, dq)
                 err_n, pos_n, rot_n, iMd_n = self._error(q_new)
                 cost_n = 0.5 * float(err_n @ err_n)
                 if cost_n < cost:
                     q, err, pos, rot, iMd, cost = q_new, err_n, pos_n, rot_n, iMd_n, cost_n
-                    c = max(c * 0.3, 1e-6)
+                    c = max(c * _C_DOWN, _C_MIN)
                     accepted = True
                     break
-                c *= 10.0
+                c *= _C_UP
             if not accepted:
                 break  # stuck (a local minimum or a joint limit): restart
             history.append(cost)
             if its >= _WINDOW and cost > _PROGRESS * history[its - _WINDOW]:
                 break  # too slow (a valley along a joint limit, a singularity): restart
-        ok = pos <= tol and (self.position_only or rot <= tol)
+        ok = pos <= tol and (pos_only or rot <= tol)
         return q, cost, pos, rot, its, ok
+
+
+def _solve_numpy(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.linalg.solve(a, b)
+
+
+try:  # numpy's gufunc behind np.linalg.solve, without its ~10 us of Python checks
+    from numpy.linalg import _umath_linalg
+
+    _solve1 = _umath_linalg.solve1
+    _a = np.array([[2.0, 1.0], [1.0, 3.0]])
+    if not np.allclose(_solve1(_a, np.array([1.0, 2.0])), np.linalg.solve(_a, [1.0, 2.0])):
+        raise ImportError
+    _linsolve = _solve1
+except (ImportError, AttributeError, TypeError):  # pragma: no cover - other numpy versions
+    _linsolve = _solve_numpy

@@ -13,6 +13,7 @@ the short way round.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -21,7 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import IKError, InvalidInputError
-from .ik import IKResult, solve_ik
+from .ik import IKResult, _solve, solve_ik
 from .joints import JointTrajectory, plan_joints
 from .robot import Robot, as_se3
 
@@ -163,8 +164,11 @@ def plan_ptp(
         velocity_scaling: Factor ``f`` on the velocity limits, 0 < f ≤ 1.
         acceleration_scaling: Factor ``g`` on acceleration (jerk g^1.5, snap g²), 0 < g ≤ 1.
         tcp_speed_limit: Cap on the peak TCP linear speed [m/s], > 0, or ``None``.
-        candidates: IK solves for a goal pose (≥ 1): the first seeded from the start, the
-            others from random in-limit seeds; the distinct solutions are compared.
+        candidates: IK solves for a goal pose (≥ 1): the first seeded from the start (with
+            restarts until ``ik_max_time``), the others one attempt each from a random
+            in-limit seed. Each solution's revolute joints with a range over 2π are moved by
+            multiples of 2π towards the start (same pose, shorter move); the distinct
+            solutions are compared and the one with the shortest duration is planned.
         order: 4 (15-segment, snap-limited; default) or 3 (7-segment baseline, no snap).
         position_only: Solve a goal (and start) pose for its position only.
         ik_tol: IK tolerance [m] and [rad].
@@ -222,19 +226,29 @@ def plan_ptp(
         rng = np.random.default_rng(seed)
         first_error: IKError | None = None
         for k in range(int(candidates)):
+            # The first solve seeded from the start, with restarts until its budget; the
+            # others one attempt each from a random in-limit seed (a miss costs ~0.3 ms).
             q_seed = q_start if k == 0 else robot.random_configuration(rng)
-            try:
-                res = solve_ik(robot, goal_pose, q_seed, position_only=position_only,
-                               tol=ik_tol, max_time=ik_max_time, seed=seed + 1000 + k)
-            except IKError as exc:
-                if first_error is None:
+            if k == 0:
+                try:
+                    res = solve_ik(robot, goal_pose, q_seed, position_only=position_only,
+                                   tol=ik_tol, max_time=ik_max_time, seed=seed + 1000)
+                except IKError as exc:
                     first_error = exc
+                    continue
+            else:
+                out = _solve(robot, goal_pose, q_seed, position_only, ik_tol, ik_max_time,
+                             60, 0, None, time.perf_counter())
+                if not isinstance(out, IKResult):
+                    continue
+                res = out
+            q_c = robot.nearest_equivalent(res.q, q_start)
+            if any(_same(robot, q_c, c.q) for c in cands):
                 continue
-            if any(_same(robot, res.q, c.q) for c in cands):
-                continue
-            cands.append(Candidate(res.q, duration_to(res.q)[0], res))
+            cands.append(Candidate(q_c, duration_to(q_c)[0], res))
         if not cands:
-            assert first_error is not None
+            if first_error is None:  # pragma: no cover - the first solve raised or succeeded
+                raise IKError("IK failed", q_start, math.inf, math.inf)
             raise first_error
     else:
         q_goal = robot.check_configuration("goal", goal, limits=True)

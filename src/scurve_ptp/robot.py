@@ -108,7 +108,8 @@ def as_se3(name: str, value: Any) -> pin.SE3:
             that is not orthonormal with determinant +1 (tolerance 1e-6).
     """
     if isinstance(value, pin.SE3):
-        mat = value.homogeneous
+        rot = value.rotation
+        trans = value.translation
     else:
         try:
             mat = np.asarray(value, dtype=float)
@@ -117,19 +118,25 @@ def as_se3(name: str, value: Any) -> pin.SE3:
         if mat.shape != (4, 4):
             raise InvalidInputError(name, value, "a pin.SE3 or a 4x4 matrix",
                                     detail=f"got shape {mat.shape}")
-    if not np.all(np.isfinite(mat)):
-        raise InvalidInputError(name, "matrix", "finite entries", detail="got NaN or inf")
-    if not np.allclose(mat[3], (0.0, 0.0, 0.0, 1.0), atol=1e-9):
-        raise InvalidInputError(name, mat[3].tolist(), "last row (0, 0, 0, 1)")
-    rot = mat[:3, :3]
-    ortho = float(np.max(np.abs(rot.T @ rot - np.eye(3))))
-    det = float(np.linalg.det(rot))
+        if not np.all(np.isfinite(mat)):
+            raise InvalidInputError(name, "matrix", "finite entries", detail="got NaN or inf")
+        if float(np.max(np.abs(mat[3] - (0.0, 0.0, 0.0, 1.0)))) > 1e-9:
+            raise InvalidInputError(name, mat[3].tolist(), "last row (0, 0, 0, 1)")
+        rot = mat[:3, :3]
+        trans = mat[:3, 3]
+    if not (np.all(np.isfinite(rot)) and np.all(np.isfinite(trans))):
+        raise InvalidInputError(name, "placement", "finite entries", detail="got NaN or inf")
+    ortho = float(np.max(np.abs(rot.T @ rot - _EYE3)))
+    det = float(np.linalg.det(rot)) if ortho <= 1e-6 else math.nan
     if ortho > 1e-6 or abs(det - 1.0) > 1e-6:
         raise InvalidInputError(
             name, "matrix", "a rotation with R^T R = I and det R = +1 (tolerance 1e-6)",
             detail=f"max |R^T R - I| = {ortho:.3g}, det R = {det:.6g}",
         )
-    return pin.SE3(rot.copy(), mat[:3, 3].copy())
+    return pin.SE3(np.array(rot), np.array(trans))
+
+
+_EYE3 = np.eye(3)
 
 
 def _finite_vector(name: str, value: Any, n: int) -> np.ndarray:
@@ -193,16 +200,21 @@ class Robot:
     # Index helpers (filled in __post_init__): bounded q entries, continuous joints' q index.
     _bounded_q: np.ndarray = field(default_factory=lambda: np.zeros(0, int), repr=False)
     _continuous_q: np.ndarray = field(default_factory=lambda: np.zeros(0, int), repr=False)
+    _revolute_q: np.ndarray = field(default_factory=lambda: np.zeros(0, int), repr=False)
 
     def __post_init__(self) -> None:
-        bounded, continuous = [], []
+        bounded, continuous, revolute = [], [], []
         for jm in self.model.joints[1:]:
             if jm.nq == 1 and jm.nv == 1:
                 bounded.append(jm.idx_q)
+                sn = jm.shortname()
+                if sn.startswith("JointModelR") and not sn.startswith("JointModelRUB"):
+                    revolute.append(jm.idx_q)
             else:  # validated in load_robot: nq = 2, nv = 1 (continuous)
                 continuous.append(jm.idx_q)
         object.__setattr__(self, "_bounded_q", np.asarray(bounded, dtype=int))
         object.__setattr__(self, "_continuous_q", np.asarray(continuous, dtype=int))
+        object.__setattr__(self, "_revolute_q", np.asarray(revolute, dtype=int))
         for arr in (self.velocity, self.acceleration, self.jerk, self.snap, self.lower,
                     self.upper, self.home):
             arr.setflags(write=False)
@@ -304,6 +316,28 @@ class Robot:
         for i in self._continuous_q.tolist():
             nrm = math.hypot(qv[i], qv[i + 1])
             qv[i], qv[i + 1] = (qv[i] / nrm, qv[i + 1] / nrm) if nrm > 0 else (1.0, 0.0)
+        return qv
+
+    def nearest_equivalent(self, q: Any, q_ref: Any) -> np.ndarray:
+        """``q`` with each bounded revolute joint moved by a multiple of 2π towards ``q_ref``.
+
+        Only shifts that stay within the limits are used (joints whose range exceeds 2π, as
+        on the UR5), so the result has the same end-effector pose as ``q``.
+        """
+        qv = np.array(q, dtype=float)
+        ref = np.asarray(q_ref, dtype=float)
+        two_pi = 2.0 * math.pi
+        for i in self._revolute_q.tolist():
+            if self.upper[i] - self.lower[i] < two_pi:
+                continue
+            best = qv[i]
+            k0 = round((ref[i] - qv[i]) / two_pi)
+            for k in (k0, k0 - 1, k0 + 1):
+                cand = qv[i] + k * two_pi
+                if self.lower[i] <= cand <= self.upper[i] and abs(cand - ref[i]) < abs(
+                        best - ref[i]):
+                    best = cand
+            qv[i] = best
         return qv
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
