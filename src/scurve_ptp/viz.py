@@ -224,8 +224,20 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 """
 
 
+def _import_meshcat() -> Any:
+    """``import meshcat`` without its pyzmq deprecation warning (meshcat 0.3.2)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"meshcat\..*")
+        warnings.filterwarnings("ignore", message=r".*zmq\.eventloop\.ioloop.*")
+        import meshcat
+        import meshcat.visualizer  # noqa: F401
+    return meshcat
+
+
 def _page(commands: list[bytes], title: str, caption: str, duration: float) -> str:
-    import meshcat
+    meshcat = _import_meshcat()
 
     viewer_js = pathlib.Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
     mainminjs = viewer_js.read_text(encoding="utf-8")
@@ -269,35 +281,25 @@ def _check_fps(fps: Any) -> float:
     return x
 
 
-def _display_geometry(robot: Any) -> tuple[Any, Any]:
-    """The geometry model to draw (a copy) and its type; ``(None, None)`` without meshes.
+def _display_geometry(robot: Any) -> Any:
+    """A copy of the geometry model to draw (visual, else collision), or ``None``.
 
-    ``.dae`` meshes get ``meshPath = ""`` so that Pinocchio sends the triangles it loaded
-    (meshcat 0.3.2 drops bodies of multi-material Collada files such as UR5's).
+    Every mesh Pinocchio loaded as triangles gets ``meshPath = ""`` so that Pinocchio's
+    meshcat visualizer sends those triangles instead of the file: meshcat 0.3.2 drops bodies
+    of multi-material Collada files (UR5's), and the loaded triangles already carry the
+    URDF's mesh scale, so the animated placements are pure rigid motions (``oMg``).
     """
-    import pinocchio as pin
+    import coal
 
-    for attr, gtype in (("visual_model", pin.GeometryType.VISUAL),
-                        ("collision_model", pin.GeometryType.COLLISION)):
+    for attr in ("visual_model", "collision_model"):
         gm = getattr(robot, attr, None)
         if gm is not None and len(gm.geometryObjects) > 0:
             gm = gm.copy()
             for go in gm.geometryObjects:
-                if go.meshPath.lower().endswith(".dae") and not isinstance(
-                    go.geometry, _coal_shape_base()
-                ):
+                if go.meshPath and isinstance(go.geometry, coal.BVHModelBase):
                     go.meshPath = ""
-            return gm, gtype
-    return None, None
-
-
-def _coal_shape_base() -> tuple[type, ...]:
-    try:
-        import coal
-
-        return (coal.ShapeBase,)
-    except ImportError:  # pragma: no cover - pin wheels ship coal
-        return ()
+            return gm
+    return None
 
 
 def _build_scene(vis: Any, plan: Any, fps: float, play: bool) -> list[str]:
@@ -320,7 +322,7 @@ def _build_scene(vis: Any, plan: Any, fps: float, play: bool) -> list[str]:
 
     anim = Animation(default_framerate=fps)
     animated: list[str] = []
-    geom, gtype = _display_geometry(robot)
+    geom = _display_geometry(robot)
     if geom is not None:
         pviz = MeshcatVisualizer(model, collision_model=None, visual_model=geom)
         pviz.initViewer(viewer=vis)
@@ -410,7 +412,7 @@ def _title(plan: Any) -> tuple[str, str]:
 
 def html_string(plan: Any, *, fps: float = 30, play: bool = False) -> str:
     """The standalone animated page of ``plan`` as a string (see :func:`save_html`)."""
-    import meshcat
+    meshcat = _import_meshcat()
 
     _check_plan(plan)
     fps = _check_fps(fps)
@@ -530,7 +532,11 @@ def _start_server() -> tuple[subprocess.Popen[bytes], str, str]:
 
     reader = threading.Thread(target=read, daemon=True)
     reader.start()
-    reader.join(max(0.0, deadline - time.monotonic()))
+    try:
+        reader.join(max(0.0, deadline - time.monotonic()))
+    except BaseException:  # Ctrl-C / SIGTERM while waiting: leave no server behind
+        _stop_process(proc)
+        raise
     if len(urls) != 2:
         _stop_process(proc)
         raise ScurvePtpError(
@@ -580,12 +586,7 @@ class LiveViewer:
 
     def wait(self) -> None:
         """Block until Ctrl-C, SIGTERM or the server's exit, then :meth:`close`."""
-        previous = None
-        if threading.current_thread() is threading.main_thread():
-            def on_sigterm(signum: int, frame: Any) -> None:
-                raise KeyboardInterrupt
-
-            previous = signal.signal(signal.SIGTERM, on_sigterm)
+        previous = _sigterm_to_keyboard_interrupt()
         try:
             while self._proc.poll() is None:
                 try:
@@ -649,11 +650,36 @@ def show(plan: Any, *, fps: float = 30, wait: bool = True,
         InvalidInputError: ``plan`` is not a plan or ``fps`` is out of range.
         ScurvePtpError: The server did not start.
     """
-    import meshcat
     import zmq
 
+    meshcat = _import_meshcat()
     _check_plan(plan)
     fps = _check_fps(fps)
+    previous = _sigterm_to_keyboard_interrupt() if wait else None
+    try:
+        return _show(meshcat, zmq, plan, fps, wait, open_browser)
+    except KeyboardInterrupt:
+        if not wait:
+            raise
+        return None  # Ctrl-C or SIGTERM while the scene was still being sent
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _sigterm_to_keyboard_interrupt() -> Any:
+    """Make SIGTERM raise KeyboardInterrupt (main thread only); return the old handler."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def on_sigterm(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    return signal.signal(signal.SIGTERM, on_sigterm)
+
+
+def _show(meshcat: Any, zmq: Any, plan: Any, fps: float, wait: bool,
+          open_browser: bool) -> LiveViewer | None:
     proc, zmq_url, web_url = _start_server()
     viewer: LiveViewer | None = None
     try:

@@ -1,0 +1,394 @@
+"""Meshcat output without a browser: the saved page's scene, and the live viewer's server.
+
+The saved page is decoded back into meshcat's msgpack commands; expected poses come from
+Pinocchio's forward kinematics (fresh ``Data``, independent of the viewer code) of the plan's
+own samples. The live-viewer tests read the server's listening sockets from /proc and talk
+to 127.0.0.1 only.
+"""
+
+from __future__ import annotations
+
+import base64
+import dataclasses
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+from typing import Any
+
+import browser
+import numpy as np
+import pytest
+
+pin = pytest.importorskip("pinocchio")
+umsgpack = pytest.importorskip("umsgpack")
+
+from scurve_ptp import InvalidInputError  # noqa: E402
+from scurve_ptp.viz import (  # noqa: E402
+    GOAL_NODE,
+    ROBOT_NODE,
+    START_NODE,
+    TCP_PATH_NODE,
+    save_html,
+    show,
+)
+
+FPS = 30.0
+TOL_M = 1e-5      # float32 keyframes / points: ~1e-7 relative at 1 m
+TOL_QUAT = 1e-5
+TESTS_DIR = Path(__file__).resolve().parent
+
+
+# --------------------------------------------------------------------------------------
+# helpers
+# --------------------------------------------------------------------------------------
+
+
+def decode_page(text: str) -> list[dict[str, Any]]:
+    """The meshcat commands embedded in a saved page, in order."""
+    block = text.split("var commands = [", 1)[1].split("];", 1)[0]
+    blobs = re.findall(r'"([A-Za-z0-9+/=]+)"', block)
+    assert blobs, "no embedded commands"
+    return [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
+
+
+def by_type(cmds: list[dict[str, Any]], kind: str) -> dict[str, dict[str, Any]]:
+    return {c["path"]: c for c in cmds if c["type"] == kind}
+
+
+def ext_array(x: Any, dtype: Any = np.float32) -> np.ndarray:
+    """A meshcat-packed numpy array (umsgpack Ext) as numpy."""
+    return np.frombuffer(x.data, dtype=dtype)
+
+
+def geometry_poses(robot: Any, gmodel: Any, q: np.ndarray) -> list[Any]:
+    model = robot.model
+    data, gdata = model.createData(), pin.GeometryData(gmodel)
+    pin.updateGeometryPlacements(model, data, gmodel, gdata, np.asarray(q, dtype=float))
+    return [pin.SE3(gdata.oMg[k]) for k in range(len(gmodel.geometryObjects))]
+
+
+def ee_placement(robot: Any, q: np.ndarray) -> Any:
+    data = robot.model.createData()
+    pin.framesForwardKinematics(robot.model, data, np.asarray(q, dtype=float))
+    return pin.SE3(data.oMf[robot.ee_frame_id])
+
+
+def quat_close(q1: np.ndarray, q2: np.ndarray) -> bool:
+    return min(np.max(np.abs(q1 - q2)), np.max(np.abs(q1 + q2))) < TOL_QUAT
+
+
+def listening_sockets(pid: int) -> list[tuple[str, int]]:
+    """(address, port) of the TCP sockets process ``pid`` listens on, from /proc."""
+    inodes = set()
+    for fd in os.listdir(f"/proc/{pid}/fd"):
+        try:
+            link = os.readlink(f"/proc/{pid}/fd/{fd}")
+        except OSError:
+            continue
+        if link.startswith("socket:["):
+            inodes.add(link[8:-1])
+    out = []
+    for table, width in (("tcp", 8), ("tcp6", 32)):
+        path = f"/proc/{pid}/net/{table}"
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            rows = f.read().splitlines()[1:]
+        for row in rows:
+            cols = row.split()
+            local, state, inode = cols[1], cols[3], cols[9]
+            if state != "0A" or inode not in inodes:  # 0A: TCP_LISTEN
+                continue
+            hexaddr, hexport = local.split(":")
+            assert len(hexaddr) == width
+            raw = bytes.fromhex(hexaddr)
+            if width == 8:
+                addr = ".".join(str(b) for b in raw[::-1])
+            else:  # four little-endian 32-bit words
+                words = b"".join(raw[i:i + 4][::-1] for i in range(0, 16, 4))
+                addr = ":".join(words[i:i + 2].hex() for i in range(0, 16, 2))
+            out.append((addr, int(hexport, 16)))
+    return out
+
+
+def process_gone(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            state = f.read().rsplit(")", 1)[1].split()[0]
+    except FileNotFoundError:
+        return True
+    return state in ("Z", "X")
+
+
+def wait_until(predicate: Any, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            pytest.fail(f"timed out after {timeout} s waiting for {what}")
+        time.sleep(0.05)
+
+
+def children_of(pid: int) -> list[int]:
+    kids = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as f:
+                    ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+            except (FileNotFoundError, ProcessLookupError, IndexError, ValueError):
+                continue
+            if ppid == pid:
+                kids.append(int(entry))
+    return kids
+
+
+# --------------------------------------------------------------------------------------
+# fixtures
+# --------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def plan() -> Any:
+    return browser.ur5_plan()
+
+
+@pytest.fixture(scope="module")
+def pose_plan(plan: Any) -> Any:
+    """A UR5 plan to a goal *pose* (FK of UR5_Q_GOAL), so ``goal_pose`` is set."""
+    import scurve_ptp
+
+    oMgoal = ee_placement(plan.robot, browser.UR5_Q_GOAL)
+    return scurve_ptp.plan_ptp(plan.robot, oMgoal, start=browser.UR5_Q_START)
+
+
+@pytest.fixture(scope="module")
+def page(plan: Any, tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    path = save_html(plan, tmp_path_factory.mktemp("viz") / "ur5.html", fps=FPS)
+    return path, path.read_text(encoding="utf-8")
+
+
+# --------------------------------------------------------------------------------------
+# save_html
+# --------------------------------------------------------------------------------------
+
+
+def test_save_html_writes_one_standalone_file(page: tuple[Path, str]) -> None:
+    path, text = page
+    assert path.is_file() and path.suffix == ".html"
+    assert 0.5e6 < path.stat().st_size < 20e6
+    head = text.split("<script>", 1)[0]
+    assert "<title>scurve-ptp: ur5</title>" in head
+    # nothing referenced by URL: no external script, stylesheet, image or websocket
+    assert not re.search(r"""(src|href)\s*=\s*["']?(https?:|//)""", text)
+    assert "viewer.connect(" not in text.split("var viewer = new MeshCat.Viewer", 1)[1]
+
+
+def test_robot_meshes_are_sent_as_triangles(plan: Any, page: tuple[Path, str]) -> None:
+    cmds = decode_page(page[1])
+    objects = by_type(cmds, "set_object")
+    names = [go.name for go in plan.robot.visual_model.geometryObjects]
+    for name in names:
+        obj = objects[f"/meshcat/{ROBOT_NODE}/visuals/{name}"]["object"]
+        (geometry,) = obj["geometries"]
+        # a BufferGeometry with vertices, never meshcat's Collada file object (UR5 .dae bug)
+        assert geometry["type"] == "BufferGeometry", (name, geometry["type"])
+        assert ext_array(geometry["data"]["attributes"]["position"]["array"]).size > 300
+    # the robot's own visual model is left as it was (the viewer works on a copy)
+    assert all(go.meshPath.endswith(".dae") for go in plan.robot.visual_model.geometryObjects)
+
+
+def test_keyframes_follow_pinocchio_fk_of_the_plan(plan: Any, page: tuple[Path, str]) -> None:
+    cmds = decode_page(page[1])
+    (anim,) = by_type(cmds, "set_animation").values()
+    assert anim["options"]["play"] is False
+    clips = {a["path"]: a["clip"] for a in anim["animations"]}
+    t, q = plan.sample(1.0 / FPS)[:2]
+    gmodel = plan.robot.visual_model
+    expected = [geometry_poses(plan.robot, gmodel, qk) for qk in q]
+    for k, go in enumerate(gmodel.geometryObjects):
+        clip = clips[f"/meshcat/{ROBOT_NODE}/visuals/{go.name}"]
+        tracks = {tr["name"]: tr for tr in clip["tracks"]}
+        times = np.array([key["time"] for key in tracks[".position"]["keys"]]) / clip["fps"]
+        np.testing.assert_allclose(times, t, atol=1e-9)
+        for i in (0, len(t) // 2, len(t) - 1):
+            oMg = expected[i][k]
+            pos = np.array(tracks[".position"]["keys"][i]["value"])
+            quat = np.array(tracks[".quaternion"]["keys"][i]["value"])  # (x, y, z, w)
+            assert np.max(np.abs(pos - oMg.translation)) < TOL_M
+            assert quat_close(quat, pin.Quaternion(oMg.rotation).coeffs())
+    # the arm moves: the last link travels between the first and last keyframe
+    assert np.linalg.norm(expected[-1][-1].translation - expected[0][-1].translation) > 0.05
+
+
+def test_tcp_path_and_triads(pose_plan: Any, tmp_path: Path) -> None:
+    text = save_html(pose_plan, tmp_path / "pose.html").read_text(encoding="utf-8")
+    cmds = decode_page(text)
+    objects = by_type(cmds, "set_object")
+    transforms = by_type(cmds, "set_transform")
+    robot = pose_plan.robot
+    line = objects[f"/meshcat/{TCP_PATH_NODE}"]["object"]
+    assert line["object"]["type"] == "Line"
+    pts = ext_array(line["geometries"][0]["data"]["attributes"]["position"]["array"])
+    pts = pts.reshape(-1, 3)
+    assert len(pts) >= 50
+    start = ee_placement(robot, pose_plan.q_start).translation
+    end = ee_placement(robot, pose_plan.q_goal).translation
+    assert np.max(np.abs(pts[0] - start)) < TOL_M
+    assert np.max(np.abs(pts[-1] - end)) < TOL_M
+    # every polyline point is the TCP at some time: check against a fine FK sampling
+    qs = pose_plan.sample(pose_plan.duration / 2000)[1]
+    fine = np.array([ee_placement(robot, qk).translation for qk in qs])
+    gaps = np.min(np.linalg.norm(fine[None, :, :] - pts[:, None, :], axis=2), axis=1)
+    assert gaps.max() < 2e-3  # [m]; 2000 samples of a < 2 m path are < 1 mm apart
+    # triads: start at FK(q_start), goal at the requested goal pose (column-major 4x4)
+    for node, expected in ((START_NODE, ee_placement(robot, pose_plan.q_start)),
+                           (GOAL_NODE, pose_plan.goal_pose)):
+        assert objects[f"/meshcat/{node}"]["object"]["object"]["type"] == "LineSegments"
+        matrix = np.array(transforms[f"/meshcat/{node}"]["matrix"]).reshape(4, 4).T
+        np.testing.assert_allclose(matrix, expected.homogeneous, atol=1e-12)
+
+
+def test_play_flag(plan: Any, tmp_path: Path) -> None:
+    text = save_html(plan, tmp_path / "play.html", play=True).read_text(encoding="utf-8")
+    (anim,) = by_type(decode_page(text), "set_animation").values()
+    assert anim["options"]["play"] is True
+
+
+def test_save_html_starts_no_server(plan: Any, tmp_path: Path,
+                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    def no_process(*args: Any, **kwargs: Any) -> None:
+        raise AssertionError("save_html must not start a process")
+
+    monkeypatch.setattr(subprocess, "Popen", no_process)
+    assert save_html(plan, tmp_path / "sub" / "dir" / "x.html").is_file()
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda", "paper5dof"])
+def test_every_bundled_robot(name: str, tmp_path: Path) -> None:
+    import scurve_ptp
+
+    robot = scurve_ptp.load_robot(name)
+    lo, hi = robot.lower, robot.upper
+    q0 = np.clip(robot.home, lo, hi)
+    q1 = np.clip(robot.home + 0.3, lo, hi)
+    plan = scurve_ptp.plan_ptp(robot, q1, start=q0)
+    cmds = decode_page(save_html(plan, tmp_path / f"{name}.html").read_text("utf-8"))
+    objects = by_type(cmds, "set_object")
+    gmodel = robot.visual_model if robot.visual_model is not None else robot.collision_model
+    for go in gmodel.geometryObjects:
+        assert f"/meshcat/{ROBOT_NODE}/visuals/{go.name}" in objects, go.name
+
+
+def test_robot_without_meshes_shows_joint_markers(plan: Any, tmp_path: Path) -> None:
+    bare = dataclasses.replace(plan.robot, visual_model=None, collision_model=None)
+    bare_plan = dataclasses.replace(plan, robot=bare)
+    cmds = decode_page(save_html(bare_plan, tmp_path / "bare.html").read_text("utf-8"))
+    (anim,) = by_type(cmds, "set_animation").values()
+    paths = {a["path"] for a in anim["animations"]}
+    model = plan.robot.model
+    for i in range(1, model.njoints):
+        assert f"/meshcat/{ROBOT_NODE}/joints/{model.names[i]}" in paths
+
+
+@pytest.mark.parametrize("fps", [0, -1.0, float("nan"), float("inf"), 1000, "fast", None])
+def test_bad_fps(plan: Any, tmp_path: Path, fps: Any) -> None:
+    with pytest.raises(InvalidInputError, match=r"fps .*0 < fps <= 240"):
+        save_html(plan, tmp_path / "x.html", fps=fps)
+    assert not (tmp_path / "x.html").exists()
+
+
+def test_bad_plan_and_path(plan: Any, tmp_path: Path) -> None:
+    with pytest.raises(InvalidInputError, match="plan.*PTPPlan"):
+        save_html(object(), tmp_path / "x.html")
+    with pytest.raises(InvalidInputError, match="plan.*PTPPlan"):
+        show("not a plan", wait=False)
+    with pytest.raises(InvalidInputError, match="path.*not an existing folder"):
+        save_html(plan, tmp_path)
+
+
+# --------------------------------------------------------------------------------------
+# show
+# --------------------------------------------------------------------------------------
+
+
+def test_show_serves_on_loopback_only_and_close_stops_it(
+    plan: Any, capsys: pytest.CaptureFixture[str]
+) -> None:
+    handle = show(plan, wait=False)
+    assert handle is not None
+    try:
+        m = re.fullmatch(r"http://127\.0\.0\.1:(\d+)/static/", handle.url)
+        assert m, handle.url
+        assert handle.url in capsys.readouterr().out
+        assert handle.zmq_url.startswith("tcp://127.0.0.1:")
+        sockets = listening_sockets(handle.pid)
+        ports = {port for _, port in sockets}
+        assert int(m.group(1)) in ports
+        assert int(handle.zmq_url.rsplit(":", 1)[1]) in ports
+        assert all(addr == "127.0.0.1" for addr, _ in sockets), sockets
+        with urllib.request.urlopen(handle.url, timeout=10) as resp:
+            assert resp.status == 200
+            assert "MeshCat" in resp.read().decode("utf-8")
+        assert handle.running
+    finally:
+        handle.close()
+    assert not handle.running
+    assert process_gone(handle.pid)
+    handle.close()  # idempotent
+    with pytest.raises(urllib.error.URLError):
+        urllib.request.urlopen(handle.url, timeout=5)
+
+
+SHOW_SCRIPT = """
+import sys
+sys.path.insert(0, {tests!r})
+import browser
+from scurve_ptp.viz import show
+show(browser.ur5_plan(), wait=True)
+print("show returned", flush=True)
+"""
+
+
+def _start_show_process() -> tuple[subprocess.Popen[str], int, str]:
+    proc = subprocess.Popen(
+        [sys.executable, "-c", SHOW_SCRIPT.format(tests=str(TESTS_DIR))],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    assert proc.stdout is not None
+    line = proc.stdout.readline()  # blocks until show() prints its URL (or the child dies)
+    m = re.search(r"http://127\.0\.0\.1:\d+/static/", line)
+    if not m:
+        proc.kill()
+        pytest.fail(f"no URL from show(): {line!r} {proc.communicate()[1][-2000:]}")
+    (server,) = children_of(proc.pid)
+    return proc, server, m.group(0)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_signal_stops_show_and_its_server(sig: int) -> None:
+    proc, server, url = _start_show_process()
+    try:
+        with urllib.request.urlopen(url, timeout=10) as resp:
+            assert resp.status == 200
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=20)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, err[-2000:]
+    assert "show returned" in out
+    assert "Traceback" not in err
+    wait_until(lambda: process_gone(server), 5.0, f"server {server} to exit")
+
+
+def test_server_exits_when_its_parent_is_killed() -> None:
+    proc, server, _ = _start_show_process()
+    proc.kill()  # SIGKILL: no handler runs; the server's parent watchdog must notice
+    proc.communicate(timeout=10)
+    wait_until(lambda: process_gone(server), 5.0, f"orphaned server {server} to exit")
