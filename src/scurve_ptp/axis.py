@@ -181,8 +181,10 @@ def segment_table(q0: float, q1: float, order: int, phases: tuple[float, float, 
     """Segments of a profile as plain lists: knots (m+1), start states q, v, a, j (4m, flat),
     snaps (m). m = 15 (4th order) or 7 (3rd order).
 
-    The state is integrated exactly from knot to knot, except that the values the profile's
-    structure fixes are set exactly rather than integrated: the jerk at every knot (0 or
+    The state is integrated exactly from knot to knot up to the cruise, and the second half
+    is the point-mirror image of the first (so the end state is exactly the goal's, up to
+    the rounding of q0 + q1 - q0). Values that the profile's structure fixes are set exactly
+    rather than integrated: the jerk at every knot (0 or
     ±j_m), the acceleration entering a constant-acceleration or cruise segment (±a_m or 0)
     and the velocity entering the cruise (v_m). Integrating them would let round-off
     (~1e-16 a_m) grow over a long cruise or constant-acceleration phase (a cruise of 1e6 s at
@@ -203,19 +205,27 @@ def segment_table(q0: float, q1: float, order: int, phases: tuple[float, float, 
         jerks = [jm * x for x in _JERK_SIGNS_L]
         fixed_a = _FIXED_A_3
         cruise = 3
+    # First half (up to the cruise) by exact integration ...
     rows: list[float] = []
     q, v, a = q0, 0.0, 0.0
-    for i, (t, sn, j, fa) in enumerate(zip(durs, snap, jerks, fixed_a, strict=True)):
+    for i in range(cruise):
+        t, sn, j, fa = durs[i], snap[i], jerks[i], fixed_a[i]
         if fa is not None:
             a = am * fa
-        if i == cruise:
-            v = vm
         rows += (q, v, a, j)
         q, v, a = (
             q + t * (v + t * (a / 2.0 + t * (j / 6.0 + t * sn / 24.0))),
             v + t * (a + t * (j / 2.0 + t * sn / 6.0)),
             a + t * (j + t * sn / 2.0),
         )
+    rows += (q, vm, 0.0, 0.0)  # entering the cruise
+    # ... the second half by the profile's point symmetry about its centre:
+    # q(T - t) = q0 + q1 - q(t), v(T - t) = v(t), a(T - t) = -a(t), j(T - t) = j(t), so the
+    # state entering segment cruise + 1 + i is the mirror of the state entering cruise - i.
+    qq = q0 + q1
+    for i in range(cruise):
+        b = 4 * (cruise - i)
+        rows += (qq - rows[b], rows[b + 1], -rows[b + 2], jerks[cruise + 1 + i])
     return [0.0, *itertools.accumulate(durs)], rows, snap
 
 
