@@ -20,6 +20,7 @@ import argparse
 import csv
 import json
 import math
+import os
 import pathlib
 import sys
 from collections.abc import Sequence
@@ -291,7 +292,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             ("any orientation" if args.position_only else "the start orientation"))
         goal_text = f"pose xyz {_vec(args.goal)} m, {how}"
     else:
-        goal = np.asarray(args.goal_joints, dtype=float)
+        goal = [float(x) for x in args.goal_joints]
         goal_text = f"joints {_vec(goal)}"
     plan = plan_ptp(robot, goal, start, sync=args.sync, order=args.order,
                     velocity_scaling=args.velocity_scaling,
@@ -359,6 +360,19 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return _check_exit(plan)
 
 
+# Python argument names in error messages -> the command-line option they came from
+_FLAGS = {
+    **{("axis", k): v for k, v in (("q0", "Q0"), ("q1", "Q1"))},
+    **{("plan", k): v for k, v in (
+        ("name_or_urdf", "--robot"), ("ee_frame", "--ee-frame"), ("velocity", "--velocity"),
+        ("acceleration", "--acceleration"), ("jerk", "--jerk"), ("snap", "--snap"),
+        ("goal", "--goal/--goal-joints"), ("start", "--start-joints"), ("xyz", "--goal"),
+        ("quat", "--quat"), ("rpy", "--rpy"), ("velocity_scaling", "--velocity-scaling"),
+        ("acceleration_scaling", "--acceleration-scaling"),
+        ("tcp_speed_limit", "--tcp-speed-limit"), ("vmax", "--velocity"),
+        ("amax", "--acceleration"), ("jmax", "--jerk"), ("smax", "--snap"))},
+}
+
 _COMMANDS = {"demo": _cmd_demo, "plan": _cmd_plan, "axis": _cmd_axis, "robots": _cmd_robots}
 
 
@@ -378,8 +392,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code) if isinstance(exc.code, int) else 2
     try:
         return _COMMANDS[args.command](args)
+    except BrokenPipeError:  # e.g. `scurve-ptp plan ... | head`: stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
     except (ScurvePtpError, ValueError, OSError) as exc:
         msg = " ".join(str(exc).split()) or type(exc).__name__
+        flag = _FLAGS.get((args.command, str(getattr(exc, "argument", ""))))
+        if flag:
+            msg = f"{flag}: {msg}"
         print(f"{PROG}: error: {msg}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
