@@ -118,62 +118,8 @@ UR5_Q_GOAL = np.array([1.2, -0.8, 1.0, -1.5, -1.57, 0.8])   # [rad]
 
 
 def ur5_plan() -> Any:
-    """A joint-space UR5 plan UR5_Q_START -> UR5_Q_GOAL.
+    """A joint-space UR5 :class:`~scurve_ptp.ptp.PTPPlan`, UR5_Q_START -> UR5_Q_GOAL."""
+    from scurve_ptp.ptp import plan_ptp
+    from scurve_ptp.robot import load_robot
 
-    Uses ``scurve_ptp.plan_ptp`` once the robot layer exists; until then a stand-in with the
-    agreed PTPPlan / Robot fields, built from example-robot-data's UR5 and ``plan_joints``.
-    """
-    try:
-        import scurve_ptp.ptp  # noqa: F401
-        import scurve_ptp.robot  # noqa: F401
-    except ImportError:
-        return _standin_ur5_plan()
-    import scurve_ptp
-
-    robot = scurve_ptp.load_robot("ur5")
-    return scurve_ptp.plan_ptp(robot, UR5_Q_GOAL, start=UR5_Q_START)
-
-
-def _standin_ur5_plan() -> Any:
-    import importlib.metadata
-    from dataclasses import dataclass
-
-    import pinocchio as pin
-
-    from scurve_ptp import plan_joints
-
-    @dataclass(frozen=True)
-    class StandinRobot:
-        name: str
-        model: Any
-        visual_model: Any
-        collision_model: Any
-        ee_frame_id: int
-
-        def fk(self, q: Any) -> Any:
-            data = self.model.createData()
-            pin.framesForwardKinematics(self.model, data, np.asarray(q, dtype=float))
-            return data.oMf[self.ee_frame_id]
-
-    @dataclass(frozen=True)
-    class StandinPlan:
-        robot: Any
-        q_start: np.ndarray
-        q_goal: np.ndarray
-        trajectory: Any
-        goal_pose: Any
-
-        @property
-        def duration(self) -> float:
-            return float(self.trajectory.duration)
-
-        def sample(self, dt: float) -> tuple[np.ndarray, ...]:
-            return tuple(self.trajectory.sample(dt))
-
-    dist = importlib.metadata.distribution("example-robot-data")
-    share = str(dist.locate_file("cmeel.prefix/share"))
-    urdf = share + "/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf"
-    model, collision, visual = pin.buildModelsFromUrdf(urdf, package_dirs=[share])
-    robot = StandinRobot("ur5", model, visual, collision, model.getFrameId("tool0"))
-    traj = plan_joints(UR5_Q_START, UR5_Q_GOAL, [3.0] * 6, [8.0] * 6, [40.0] * 6, [400.0] * 6)
-    return StandinPlan(robot, UR5_Q_START.copy(), UR5_Q_GOAL.copy(), traj, None)
+    return plan_ptp(load_robot("ur5"), UR5_Q_GOAL, start=UR5_Q_START)

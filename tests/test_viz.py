@@ -29,6 +29,8 @@ pin = pytest.importorskip("pinocchio")
 umsgpack = pytest.importorskip("umsgpack")
 
 from scurve_ptp import InvalidInputError  # noqa: E402
+from scurve_ptp.ptp import plan_ptp  # noqa: E402
+from scurve_ptp.robot import load_robot  # noqa: E402
 from scurve_ptp.viz import (  # noqa: E402
     GOAL_NODE,
     ROBOT_NODE,
@@ -161,10 +163,8 @@ def plan() -> Any:
 @pytest.fixture(scope="module")
 def pose_plan(plan: Any) -> Any:
     """A UR5 plan to a goal *pose* (FK of UR5_Q_GOAL), so ``goal_pose`` is set."""
-    import scurve_ptp
-
     oMgoal = ee_placement(plan.robot, browser.UR5_Q_GOAL)
-    return scurve_ptp.plan_ptp(plan.robot, oMgoal, start=browser.UR5_Q_START)
+    return plan_ptp(plan.robot, oMgoal, start=browser.UR5_Q_START)
 
 
 @pytest.fixture(scope="module")
@@ -271,17 +271,15 @@ def test_save_html_starts_no_server(plan: Any, tmp_path: Path,
 
 @pytest.mark.parametrize("name", ["ur5", "panda", "paper5dof"])
 def test_every_bundled_robot(name: str, tmp_path: Path) -> None:
-    import scurve_ptp
-
-    robot = scurve_ptp.load_robot(name)
+    robot = load_robot(name)
     lo, hi = robot.lower, robot.upper
     q0 = np.clip(robot.home, lo, hi)
     q1 = np.clip(robot.home + 0.3, lo, hi)
-    plan = scurve_ptp.plan_ptp(robot, q1, start=q0)
+    plan = plan_ptp(robot, q1, start=q0)
     cmds = decode_page(save_html(plan, tmp_path / f"{name}.html").read_text("utf-8"))
     objects = by_type(cmds, "set_object")
-    gmodel = robot.visual_model if robot.visual_model is not None else robot.collision_model
-    for go in gmodel.geometryObjects:
+    assert robot.visual_model is not None  # every bundled robot has visuals
+    for go in robot.visual_model.geometryObjects:
         assert f"/meshcat/{ROBOT_NODE}/visuals/{go.name}" in objects, go.name
 
 

@@ -394,7 +394,7 @@ def _frame_camera(vis: Any, model: Any, data: Any, q: np.ndarray, pts: np.ndarra
         for i in range(1, model.njoints):
             reach = max(reach, float(np.linalg.norm(data.oMi[i].translation)))
     r = max(0.3, 1.1 * reach)
-    eye = np.array([1.6 * r, 1.2 * r, 1.0 * r])
+    eye = np.array([1.3 * r, 1.0 * r, 0.75 * r])
     vis["/Cameras/default/rotated/<object>"].set_property(
         "position", [float(eye[0]), float(eye[2]), float(-eye[1])]
     )
@@ -477,7 +477,7 @@ def _serve() -> None:  # pragma: no cover - runs in the server subprocess
     class LocalBridge(ZMQWebSocketBridge):
         def __init__(self) -> None:  # replaces the all-interfaces constructor
             self.host = "127.0.0.1"
-            self.websocket_pool = set()
+            self.websocket_pool: set[Any] = set()
             self.app = self.make_app()
             self.ioloop = tornado.ioloop.IOLoop.current()
             self.zmq_socket, self.zmq_stream, _ = self.setup_zmq("tcp://127.0.0.1:*")
