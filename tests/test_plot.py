@@ -159,3 +159,27 @@ def test_bad_input(kwargs, case_study):
 def test_not_a_trajectory():
     with pytest.raises(InvalidInputError, match="traj_or_plan"):
         plot_profiles("not a trajectory")
+
+
+def test_third_order_draws_no_snap_limit():
+    tr = plan_joints([0.0], [1.0], 2.0, 7.0, 40.0)
+    fig = plot_profiles(tr, limits=(2.0, 7.0, 40.0, 400.0))
+    assert _hlines(fig.axes[4]) == [0.0]
+    assert sorted(_hlines(fig.axes[3])) == [-40.0, 0.0, 40.0]
+
+
+def test_plan_uses_its_limits_joint_names_and_positions():
+    from scurve_ptp import load_robot, plan_ptp
+
+    robot = load_robot("paper5dof")  # Table 3 limits, s = 400
+    plan = plan_ptp(robot, Q1, [0.0] * 5)
+    fig = plot_profiles(plan)
+    for r, lim in ((1, V), (2, A), (3, J), (4, [S] * 5)):
+        expected = sorted([0.0] + [x for x in lim for x in (x, -x)])
+        np.testing.assert_allclose(sorted(_hlines(fig.axes[r])), expected)
+    texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert texts[:5] == list(robot.joint_names)
+    for k, ln in enumerate(_curves(fig.axes[0])):
+        t = np.asarray(ln.get_xdata(), float)
+        np.testing.assert_allclose(ln.get_ydata(), plan.evaluate(t)[0][:, k], atol=1e-12)
+    assert abs(plan.duration - 1.3461) < 5e-5  # the paper's Table 4

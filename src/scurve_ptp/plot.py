@@ -186,6 +186,8 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
         if over.n != n:
             raise InvalidInputError("overlay", f"{over.n} joints", f"a trajectory of {n} joints")
     lim_rows = _limit_rows(traj_or_plan, limits, n)
+    if traj.order == 3:
+        lim_rows[3] = None  # a 7-segment profile has no snap limit (its snap is a Dirac)
     names = list(joint_names) if joint_names is not None else _joint_names(traj_or_plan, n)
     if len(names) != n:
         raise InvalidInputError("joint_names", joint_names, f"{n} names")
@@ -235,13 +237,16 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
     for tr, lab, lw in ((traj, labels[0], 1.4), (over, labels[1], 0.9)):
         if tr is None or tr.order != 3:
             continue
-        for k, (times, jumps) in enumerate(_jerk_steps(tr)):
+        steps = _jerk_steps(tr)
+        biggest = max((float(np.abs(dj).max()) for _, dj in steps if dj.size), default=1.0)
+        for k, (times, jumps) in enumerate(steps):
             for tk, dj in zip(times, jumps, strict=True):
-                tip = 0.5 + 0.4 * np.sign(dj)
+                tip = 0.5 + 0.45 * dj / biggest  # arrow length ∝ the impulse's weight Δj
                 axs[4].plot([tk, tk], [0.5, tip], color=colours[k], lw=lw, transform=trans)
                 axs[4].plot([tk], [tip], color=colours[k], marker="^" if dj > 0 else "v",
                             ms=4, transform=trans)
-        notes.append(f"{lab or '3rd order'}: jerk steps, snap = Dirac impulse (arrows)")
+        notes.append(f"{lab or '3rd order'}: jerk steps, snap = Dirac impulses "
+                     "(arrows, length ∝ jerk step)")
     if notes:
         axs[4].set_title("; ".join(notes), fontsize=8, loc="left")
         if all(tr is None or tr.order == 3 for tr in (traj, over)):
