@@ -390,3 +390,13 @@ def test_server_exits_when_its_parent_is_killed() -> None:
     proc.kill()  # SIGKILL: no handler runs; the server's parent watchdog must notice
     proc.communicate(timeout=10)
     wait_until(lambda: process_gone(server), 5.0, f"orphaned server {server} to exit")
+
+
+def test_missing_browser_skips_or_fails_in_ci(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(browser, "chromium_path", lambda: None)
+    monkeypatch.delenv("SCURVE_PTP_REQUIRE_BROWSER", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="chromium is not installed"):
+        browser.require_chromium()
+    monkeypatch.setenv("SCURVE_PTP_REQUIRE_BROWSER", "1")
+    with pytest.raises(pytest.fail.Exception, match="SCURVE_PTP_REQUIRE_BROWSER=1"):
+        browser.require_chromium()

@@ -261,3 +261,24 @@ def test_live_viewer_page_receives_the_scene(context: Any, plan: Any) -> None:
     finally:
         page.close()
         handle.close()
+
+
+def test_autoplay_page_plays_to_the_goal(context: Any, plan: Any, tmp_path: Any) -> None:
+    from scurve_ptp.viz import save_html
+
+    path = save_html(plan, tmp_path / "autoplay.html", fps=FPS, play=True)
+    page = context.new_page()
+    log = browser.RequestLog(page)
+    try:
+        page.goto(path.as_uri(), timeout=TIMEOUT_MS)
+        page.wait_for_function("() => window.scurvePtp !== undefined", timeout=TIMEOUT_MS)
+        page.evaluate(JS_NODE)
+        page.wait_for_function("() => viewer.animator.time > 0", timeout=TIMEOUT_MS)
+        page.wait_for_function("() => !viewer.animator.playing", timeout=TIMEOUT_MS)
+        q_goal = plan.sample(1.0 / FPS)[1][-1]
+        paths = visual_paths(plan)
+        for path_, oMg in zip(paths, geometry_poses(plan, q_goal), strict=True):
+            assert_pose_close(page_pose(page, path_), oMg, f"{path_} after autoplay")
+        assert log.outside() == []
+    finally:
+        page.close()
