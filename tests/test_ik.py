@@ -1,0 +1,174 @@
+"""IK: FK <-> IK round trips, joint limits at every step, failures within the budget.
+
+The oracle is Pinocchio's forward kinematics, called directly in the tests (independent of
+the IK that produced q): a target is the FK of a random in-limit configuration, so it is
+reachable by construction.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from robots_fixtures import bundled, fk_direct, pose_errors, random_q, within_model_limits
+
+import scurve_ptp.ik as ik_mod
+from scurve_ptp import IKError, InvalidInputError, ScurvePtpError
+from scurve_ptp.ik import IKResult, solve_ik
+from scurve_ptp.robot import pose
+
+TOL = 1e-6  # [m] and [rad], the default tolerance
+BUDGET = 0.5  # [s]: generous, so that a loaded CI machine does not make a test flaky
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda", "paper5dof"])
+def test_round_trip_full_pose(name):
+    r = bundled(name)
+    rng = np.random.default_rng(42)
+    for _ in range(25):
+        oMdes = fk_direct(r, random_q(r, rng))
+        res = solve_ik(r, oMdes, max_time=BUDGET)
+        assert isinstance(res, IKResult)
+        dp, dr = pose_errors(fk_direct(r, res.q), oMdes)
+        assert dp <= TOL and dr <= TOL
+        assert res.position_error == pytest.approx(dp, abs=1e-12)
+        assert res.rotation_error == pytest.approx(dr, abs=1e-9)
+        assert within_model_limits(r, res.q)
+
+
+@pytest.mark.parametrize("name", ["paper5dof", "ur5"])
+def test_round_trip_position_only(name):
+    r = bundled(name)
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        target = fk_direct(r, random_q(r, rng))
+        # Any orientation: only the position is asked for.
+        oMdes = pose(target.translation, rpy=rng.uniform(-3, 3, 3))
+        res = solve_ik(r, oMdes, position_only=True, max_time=BUDGET)
+        dp, _ = pose_errors(fk_direct(r, res.q), oMdes)
+        assert dp <= TOL and res.position_only
+        assert within_model_limits(r, res.q)
+
+
+def test_tighter_tolerance_is_met():
+    r = bundled("ur5")
+    oMdes = fk_direct(r, random_q(r, np.random.default_rng(3)))
+    res = solve_ik(r, oMdes, tol=1e-9, max_time=BUDGET)
+    dp, dr = pose_errors(fk_direct(r, res.q), oMdes)
+    assert dp <= 1e-9 and dr <= 1e-9
+
+
+def test_seed_at_solution_returns_it_immediately():
+    r = bundled("panda")
+    q = random_q(r, np.random.default_rng(5))
+    res = solve_ik(r, fk_direct(r, q), q_seed=q)
+    assert res.iterations == 0 and res.restarts == 0
+    np.testing.assert_array_equal(res.q, q)
+
+
+def _record_iterates(monkeypatch):
+    seen: list[np.ndarray] = []
+    original = ik_mod._Solver._error
+
+    def spy(self, q):
+        seen.append(np.array(q))
+        return original(self, q)
+
+    monkeypatch.setattr(ik_mod._Solver, "_error", spy)
+    return seen
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), reach=st.floats(0.2, 1.6),
+       name=st.sampled_from(["ur5", "panda", "paper5dof"]))
+def test_every_iterate_within_limits(seed, reach, name):
+    """Every configuration the solver evaluates — reachable target or not — is within limits."""
+    r = bundled(name)
+    rng = np.random.default_rng(seed)
+    direction = rng.normal(size=3)
+    oMdes = pose(reach * direction / np.linalg.norm(direction), rpy=rng.uniform(-3, 3, 3))
+    # A seed far outside the limits is clipped into them first.
+    q_seed = random_q(r, rng) * 3.0
+    with pytest.MonkeyPatch.context() as mp:
+        seen = _record_iterates(mp)
+        try:
+            res = solve_ik(r, oMdes, q_seed, max_time=0.01)
+            q_out = res.q
+        except IKError as exc:
+            q_out = exc.q
+    assert seen, "the solver evaluated no configuration"
+    for q in seen:
+        assert within_model_limits(r, q)
+    assert within_model_limits(r, q_out)
+
+
+def test_unreachable_pose_raises_within_budget():
+    r = bundled("ur5")
+    oMdes = pose([3.0, 0.0, 0.5])  # UR5 reach is about 0.85 m
+    budget = 0.02
+    t0 = time.perf_counter()
+    with pytest.raises(IKError) as exc:
+        solve_ik(r, oMdes, max_time=budget)
+    elapsed = time.perf_counter() - t0
+    # One iteration (~50 us) may run past the deadline; allow 30 ms of scheduling slack.
+    assert elapsed <= budget + 0.03
+    err = exc.value
+    assert isinstance(err, ScurvePtpError)
+    assert within_model_limits(r, err.q)
+    # The best residual is at least the distance beyond the reach (3.0 - 1.0 m).
+    assert err.position_error > 1.9
+    msg = str(err)
+    assert "mm" in msg and "deg" in msg
+    assert f"{err.position_error * 1e3:.4g} mm" in msg
+    assert f"{math.degrees(err.rotation_error):.4g} deg" in msg
+    dp, dr = pose_errors(fk_direct(r, err.q), oMdes)
+    assert dp == pytest.approx(err.position_error, rel=1e-9)
+
+
+def test_unreachable_orientation_for_5dof():
+    # The yaw joint puts the whole pitch chain, the TCP and the roll (tool x) axis in one
+    # vertical plane. A TCP at azimuth atan2(0.25, 0.44) = 0.517 rad with a horizontal tool x
+    # axis at azimuth 1.2 rad (rpy yaw) is outside that plane: unreachable for any q.
+    r = bundled("paper5dof")
+    M0 = fk_direct(r, np.zeros(5))
+    oMdes = pose(M0.translation + [0.0, 0.25, 0.0], rpy=(0.0, 0.0, 1.2))
+    with pytest.raises(IKError) as exc:
+        solve_ik(r, oMdes, max_time=0.02)
+    assert within_model_limits(r, exc.value.q)
+
+
+@pytest.mark.parametrize("kwargs,arg", [
+    (dict(tol=0.0), "tol"), (dict(tol=math.nan), "tol"), (dict(max_time=-1.0), "max_time"),
+    (dict(max_iterations=0), "max_iterations"), (dict(max_restarts=-1), "max_restarts"),
+])
+def test_invalid_arguments(kwargs, arg):
+    r = bundled("ur5")
+    with pytest.raises(InvalidInputError) as exc:
+        solve_ik(r, r.fk(r.home), **kwargs)
+    assert exc.value.argument == arg
+
+
+def test_invalid_pose_and_seed():
+    r = bundled("ur5")
+    with pytest.raises(InvalidInputError, match="oMdes"):
+        solve_ik(r, np.eye(3))
+    bad = np.eye(4)
+    bad[0, 0] = 2.0
+    with pytest.raises(InvalidInputError, match="R\\^T R"):
+        solve_ik(r, bad)
+    with pytest.raises(InvalidInputError, match="q_seed"):
+        solve_ik(r, r.fk(r.home), q_seed=[0.0, 1.0])
+    with pytest.raises(InvalidInputError, match="q_seed"):
+        solve_ik(r, r.fk(r.home), q_seed=[0.0, math.nan, 0, 0, 0, 0])
+
+
+def test_matrix_goal_same_as_se3():
+    r = bundled("ur5")
+    M = fk_direct(r, random_q(r, np.random.default_rng(11)))
+    a = solve_ik(r, M)
+    b = solve_ik(r, M.homogeneous)
+    np.testing.assert_array_equal(a.q, b.q)  # deterministic (seeded restarts)

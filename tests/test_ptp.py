@@ -1,0 +1,297 @@
+"""plan_ptp: goals reached (FK in the test), continuous joints, scaling, TCP speed limit."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robots_fixtures import (
+    TABLE3_GOAL,
+    bundled,
+    fk_direct,
+    kinova,
+    pose_errors,
+    random_q,
+    within_model_limits,
+)
+
+from scurve_ptp import IKError, InvalidInputError
+from scurve_ptp.axis import plan_axis
+from scurve_ptp.ptp import PTPPlan, plan_ptp
+from scurve_ptp.robot import pose
+
+GOAL_TOL = 1e-6  # [m] and [rad]
+
+
+def _end_errors(plan: PTPPlan, goal: pin.SE3) -> tuple[float, float]:
+    """Pose error of the plan's last sample and of its state at t = duration (FK here)."""
+    _, q, *_ = plan.sample(0.01)
+    q_T = plan.evaluate([plan.duration])[0][0]
+    e1 = pose_errors(fk_direct(plan.robot, q[-1]), goal)
+    e2 = pose_errors(fk_direct(plan.robot, q_T), goal)
+    return max(e1[0], e2[0]), max(e1[1], e2[1])
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda", "paper5dof"])
+def test_plan_reaches_goal_pose(name):
+    r = bundled(name)
+    rng = np.random.default_rng(2024)
+    for _ in range(6):
+        goal = fk_direct(r, random_q(r, rng, margin=0.05))
+        plan = plan_ptp(r, goal, ik_max_time=0.5)
+        dp, dr = _end_errors(plan, goal)
+        assert dp <= GOAL_TOL and dr <= GOAL_TOL
+        assert plan.goal_pose is not None
+        assert within_model_limits(r, plan.q_goal)
+        np.testing.assert_array_equal(plan.q_start, r.home)
+        assert plan.check.ok, str(plan.check)
+
+
+def test_sample_shapes_and_ends():
+    r = bundled("panda")
+    goal = fk_direct(r, random_q(r, np.random.default_rng(8), margin=0.1))
+    plan = plan_ptp(r, goal)
+    t, q, v, a, j, s = plan.sample(0.002)
+    n = len(t)
+    assert t[0] == 0.0 and t[-1] == plan.duration
+    assert q.shape == (n, r.nq) and all(x.shape == (n, r.nv) for x in (v, a, j, s))
+    np.testing.assert_allclose(q[0], plan.q_start, atol=1e-15)
+    np.testing.assert_allclose(q[-1], plan.q_goal, atol=1e-12)
+    for x in (v, a, j, s):
+        np.testing.assert_array_equal(x[0], 0.0)
+        np.testing.assert_allclose(x[-1], 0.0, atol=1e-9)
+    assert plan.duration == plan.trajectory.duration
+    np.testing.assert_allclose(plan.delta, pin.difference(r.model, plan.q_start, plan.q_goal),
+                               atol=1e-12)
+
+
+def test_candidates_distinct_sorted_and_valid():
+    r = bundled("ur5")
+    goal = fk_direct(r, random_q(r, np.random.default_rng(21), margin=0.1))
+    plan = plan_ptp(r, goal, candidates=8, ik_max_time=0.5)
+    cands = plan.candidates
+    assert len(cands) >= 1
+    durations = [c.duration for c in cands]
+    assert durations == sorted(durations)
+    assert plan.duration == pytest.approx(durations[0], rel=1e-12)
+    for c in cands:
+        dp, dr = pose_errors(fk_direct(r, c.q), goal)
+        assert dp <= GOAL_TOL and dr <= GOAL_TOL
+        assert within_model_limits(r, c.q)
+    for i in range(len(cands)):
+        for k in range(i + 1, len(cands)):
+            assert np.max(np.abs(cands[i].q - cands[k].q)) > 1e-4
+    # The chosen plan is never slower than the first solve (seeded from the start).
+    first = plan_ptp(r, goal, candidates=1)
+    assert plan.duration <= first.duration + 1e-12
+
+
+def test_configuration_goal_reproduces_table4():
+    # Table 3's move with s = 400 rad/s^4 takes 1.3461 s (paper Table 4; ERRATA.md).
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL))
+    assert plan.duration == pytest.approx(1.3461, abs=5e-5)
+    assert plan.goal_pose is None and len(plan.candidates) == 1
+    np.testing.assert_allclose(plan.q_goal, TABLE3_GOAL, atol=0)
+    assert plan.check.ok
+
+
+def test_paper5dof_reachable_full_pose_and_start_pose():
+    r = bundled("paper5dof")
+    q_goal = np.array(TABLE3_GOAL)
+    goal = fk_direct(r, q_goal)
+    plan = plan_ptp(r, goal.homogeneous)  # a 4x4 matrix works too
+    dp, dr = _end_errors(plan, goal)
+    assert dp <= GOAL_TOL and dr <= GOAL_TOL
+    # A start given as a pose.
+    start = fk_direct(r, np.array([0.2, 0.1, 0.3, -0.2, 0.1]))
+    plan2 = plan_ptp(r, goal, start=start)
+    dp0, dr0 = pose_errors(fk_direct(r, plan2.q_start), start)
+    assert dp0 <= GOAL_TOL and dr0 <= GOAL_TOL
+    assert plan2.start_pose is not None
+
+
+def test_position_only_goal_for_5dof():
+    r = bundled("paper5dof")
+    target = fk_direct(r, np.array([0.4, 0.3, 0.5, 0.2, 0.0])).translation
+    plan = plan_ptp(r, pose(target, rpy=(1.0, 2.0, 3.0)), position_only=True)
+    end = fk_direct(r, plan.sample(0.01)[1][-1])
+    assert np.linalg.norm(end.translation - target) <= GOAL_TOL
+    assert plan.check.ok
+
+
+def test_continuous_joint_takes_the_short_way():
+    # Kinova joint 1 is continuous: from +3.0 rad to -3.0 rad the short way is +0.283 rad
+    # through pi (2 pi - 6), not -6 rad through 0.
+    r = kinova()
+    rng = np.random.default_rng(4)
+    q0 = random_q(r, rng, margin=0.3)
+    q1 = q0.copy()
+    i = r.model.joints[1].idx_q
+    assert r.model.joints[1].nq == 2
+    q0[i:i + 2] = math.cos(3.0), math.sin(3.0)
+    q1[i:i + 2] = math.cos(-3.0), math.sin(-3.0)
+    plan = plan_ptp(r, q1, start=q0)
+    assert plan.trajectory.q1[0] == pytest.approx(2 * math.pi - 6.0, abs=1e-12)
+    _, q, *_ = plan.sample(0.005)
+    theta = np.arctan2(q[:, i + 1], q[:, i])
+    assert np.min(np.abs(theta)) >= 3.0 - 1e-9  # never goes near 0
+    goal = fk_direct(r, q1)
+    dp, dr = _end_errors(plan, goal)
+    assert dp <= GOAL_TOL and dr <= GOAL_TOL
+    # The continuous joint's own move lasts what a 0.283 rad S-curve lasts.
+    ax = plan_axis(0.0, 2 * math.pi - 6.0, r.velocity[0], r.acceleration[0], r.jerk[0],
+                   r.snap[0])
+    assert plan.trajectory.axes[0].duration <= plan.duration + 1e-12
+    assert ax.duration <= plan.duration + 1e-12
+    assert plan.check.ok
+
+
+def test_continuous_joint_pose_goal():
+    r = kinova()
+    rng = np.random.default_rng(9)
+    goal = fk_direct(r, random_q(r, rng, margin=0.3))
+    plan = plan_ptp(r, goal, start=random_q(r, rng, margin=0.3), ik_max_time=0.5)
+    dp, dr = _end_errors(plan, goal)
+    assert dp <= GOAL_TOL and dr <= GOAL_TOL
+    # Every tangent move of a continuous joint is the short way: |delta| <= pi.
+    for jm in r.model.joints[1:]:
+        if jm.nq == 2:
+            assert abs(plan.delta[jm.idx_v]) <= math.pi + 1e-12
+
+
+def test_exact_time_scaling_with_matching_factors():
+    """(velocity_scaling, acceleration_scaling) = (1/2, 1/4) doubles the duration exactly.
+
+    Derivation: plan_ptp plans with (f v, g a, g^1.5 j, g^2 s). With f = 1/2, g = 1/4 these
+    are (v/2, a/4, j/8, s/16) = (v/λ, a/λ², j/λ³, s/λ⁴) for λ = 2, under which the
+    time-optimal profile is the original one with every phase time multiplied by λ, so
+    q_scaled(λ t) = q(t) and T_scaled = λ T (the paper's synchronisation argument, eq. 25).
+    """
+    r = bundled("ur5")
+    goal = fk_direct(r, random_q(r, np.random.default_rng(12), margin=0.1))
+    base = plan_ptp(r, goal, candidates=1)
+    slow = plan_ptp(r, goal, candidates=1, velocity_scaling=0.5, acceleration_scaling=0.25)
+    assert slow.duration == pytest.approx(2.0 * base.duration, rel=1e-12)
+    t = np.linspace(0.0, base.duration, 57)
+    np.testing.assert_allclose(slow.evaluate(2.0 * t)[0], base.evaluate(t)[0], atol=1e-12)
+    # Velocities halve: v_scaled(2t) = v(t) / 2.
+    np.testing.assert_allclose(slow.evaluate(2.0 * t)[1], base.evaluate(t)[1] / 2, atol=1e-12)
+
+
+def test_velocity_scaling_alone_caps_velocity():
+    """velocity_scaling=0.5 alone halves the velocity limit only: T < T' <= 2 T.
+
+    The move takes longer (the cruise is at most half as fast) but at most twice as long:
+    the profile at (v/2, a/4, j/8, s/16) takes exactly 2 T and is admissible under the looser
+    (v/2, a, j, s), and the time-optimal profile under those is no longer.
+    """
+    r = bundled("panda")
+    goal = fk_direct(r, random_q(r, np.random.default_rng(13), margin=0.1))
+    base = plan_ptp(r, goal, candidates=1)
+    slow = plan_ptp(r, goal, candidates=1, velocity_scaling=0.5)
+    assert base.duration < slow.duration <= 2.0 * base.duration + 1e-12
+    peaks = slow.check.peaks
+    assert np.all(peaks[:, 0] <= 0.5 * r.velocity * (1 + 1e-9))
+    np.testing.assert_allclose(slow.limits[0], 0.5 * r.velocity)
+    np.testing.assert_allclose(slow.limits[1], r.acceleration)
+
+
+def test_acceleration_scaling_scales_jerk_and_snap_dimensionally():
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL), acceleration_scaling=0.25)
+    np.testing.assert_allclose(plan.limits[0], r.velocity)
+    np.testing.assert_allclose(plan.limits[1], r.acceleration * 0.25)
+    np.testing.assert_allclose(plan.limits[2], r.jerk * 0.125)
+    np.testing.assert_allclose(plan.limits[3], r.snap * 0.0625)
+
+
+@pytest.mark.parametrize("name", ["ur5", "paper5dof"])
+def test_tcp_speed_limit_met_by_exact_stretch(name):
+    r = bundled(name)
+    goal = fk_direct(r, random_q(r, np.random.default_rng(31), margin=0.1))
+    free = plan_ptp(r, goal, candidates=1)
+    limit = 0.5 * free.check.tcp_peak_speed
+    plan = plan_ptp(r, goal, candidates=1, tcp_speed_limit=limit)
+    # Independent finite differences of Pinocchio FK on a fine grid (0.2 ms).
+    t = np.arange(0.0, plan.duration, 2e-4)
+    q = plan.evaluate(t)[0]
+    p = np.array([fk_direct(r, qi).translation for qi in q])
+    fd_speed = np.linalg.norm(np.diff(p, axis=0), axis=1) / np.diff(t)
+    assert fd_speed.max() <= limit * (1 + 1e-6)
+    assert fd_speed.max() >= limit * 0.99  # the stretch is not more than needed
+    assert plan.check.tcp_peak_speed <= limit * (1 + 1e-9)
+    assert plan.check.ok
+    # Exact stretch: T' = λ T with λ = peak / limit = 2.
+    assert plan.time_scale == pytest.approx(2.0, rel=1e-6)
+    assert plan.duration == pytest.approx(plan.time_scale * free.duration, rel=1e-12)
+
+
+def test_tcp_speed_limit_above_peak_changes_nothing():
+    r = bundled("ur5")
+    goal = fk_direct(r, random_q(r, np.random.default_rng(32), margin=0.1))
+    free = plan_ptp(r, goal, candidates=1)
+    plan = plan_ptp(r, goal, candidates=1, tcp_speed_limit=100.0)
+    assert plan.time_scale == 1.0 and plan.duration == free.duration
+
+
+def test_zero_move():
+    r = bundled("ur5")
+    plan = plan_ptp(r, r.home)
+    assert plan.duration == 0.0
+    t, q, *_ = plan.sample(0.001)
+    np.testing.assert_array_equal(q[-1], r.home)
+    assert plan.check.ok
+
+
+@pytest.mark.parametrize("kwargs,arg", [
+    (dict(velocity_scaling=0.0), "velocity_scaling"),
+    (dict(velocity_scaling=1.5), "velocity_scaling"),
+    (dict(velocity_scaling=math.nan), "velocity_scaling"),
+    (dict(acceleration_scaling=-0.1), "acceleration_scaling"),
+    (dict(tcp_speed_limit=0.0), "tcp_speed_limit"),
+    (dict(tcp_speed_limit=math.inf), "tcp_speed_limit"),
+    (dict(candidates=0), "candidates"),
+    (dict(sync="fast"), "sync"),
+    (dict(order=5), "order"),
+])
+def test_invalid_arguments(kwargs, arg):
+    r = bundled("paper5dof")
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(r, list(TABLE3_GOAL), **kwargs)
+    assert exc.value.argument == arg
+
+
+def test_goal_configuration_outside_limits():
+    r = bundled("paper5dof")
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(r, [0.0, 0.0, 0.0, 2.5, 0.0])
+    assert exc.value.argument == "goal" and exc.value.index == 3
+    with pytest.raises(InvalidInputError, match="5 values"):
+        plan_ptp(r, [0.0, 0.0])
+
+
+def test_unreachable_goal_raises_ikerror():
+    r = bundled("ur5")
+    with pytest.raises(IKError):
+        plan_ptp(r, pose([2.5, 0.0, 0.3]), ik_max_time=0.01, candidates=2)
+
+
+@pytest.mark.parametrize("sync", ["time", "phase", "none"])
+def test_sync_modes_reach_goal(sync):
+    r = bundled("panda")
+    goal = fk_direct(r, random_q(r, np.random.default_rng(40), margin=0.1))
+    plan = plan_ptp(r, goal, sync=sync)
+    dp, dr = _end_errors(plan, goal)
+    assert dp <= GOAL_TOL and dr <= GOAL_TOL
+    assert plan.trajectory.sync == sync
+
+
+def test_third_order_baseline():
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL), order=3)
+    # ERRATA.md: the time-optimal 7-segment profile of joint 4 takes 1.2461 s.
+    assert plan.duration == pytest.approx(1.2461, abs=5e-5)
+    assert plan.trajectory.order == 3

@@ -1,0 +1,278 @@
+"""Robots: bundled configs, URDF loading, locked and continuous joints, poses."""
+
+from __future__ import annotations
+
+import math
+import pathlib
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robots_fixtures import (
+    KINOVA_URDF,
+    PANDA_URDF,
+    TABLE3_A,
+    TABLE3_GOAL,
+    TABLE3_J,
+    TABLE3_S,
+    TABLE3_V,
+    UR5_URDF,
+    bundled,
+    fk_direct,
+    kinova,
+    random_q,
+)
+
+from scurve_ptp import InvalidInputError, ScurvePtpError
+from scurve_ptp.robot import Robot, as_se3, bundled_robots, load_robot, pose, robots_dir
+
+LIMITS = dict(acceleration=5.0, jerk=50.0, snap=1000.0)
+
+
+def test_bundled_robots_listed_and_loadable():
+    info = bundled_robots()
+    assert set(info) >= {"ur5", "panda", "paper5dof"}
+    expected = {"ur5": (6, "tool0"), "panda": (7, "panda_hand_tcp"), "paper5dof": (5, "tool0")}
+    for name, (dof, frame) in expected.items():
+        assert info[name]["dof"] == dof
+        assert info[name]["ee_frame"] == frame
+        r = bundled(name)
+        assert isinstance(r, Robot)
+        assert (r.nv, r.ee_frame) == (dof, frame)
+        for arr in (r.velocity, r.acceleration, r.jerk, r.snap):
+            assert arr.shape == (dof,) and np.all(arr > 0) and np.all(np.isfinite(arr))
+        assert r.lower.shape == r.upper.shape == r.home.shape == (r.nq,)
+        assert r.within_limits(r.home)
+        assert r.visual_model is not None and r.visual_model.ngeoms > 0
+        assert r.collision_model is not None and r.collision_model.ngeoms > 0
+        assert r.model.getFrameId(frame) == r.ee_frame_id
+
+
+def test_bundled_configs_found_in_repository_or_wheel():
+    folder = robots_dir()
+    assert (folder / "ur5.toml").is_file()
+    assert (folder / "paper5dof.urdf").is_file()
+
+
+def test_paper5dof_has_table3_limits_and_reaches_its_goal():
+    r = bundled("paper5dof")
+    np.testing.assert_array_equal(r.velocity, TABLE3_V)
+    np.testing.assert_array_equal(r.acceleration, TABLE3_A)
+    np.testing.assert_array_equal(r.jerk, TABLE3_J)
+    np.testing.assert_array_equal(r.snap, [TABLE3_S] * 5)
+    # The URDF itself carries Table 3's velocities.
+    np.testing.assert_array_equal(r.model.velocityLimit, TABLE3_V)
+    np.testing.assert_array_equal(r.home, np.zeros(5))
+    assert r.within_limits(np.array(TABLE3_GOAL))
+    # Chain of Figure 7: base yaw (z), three pitches (y), wrist roll (x).
+    axes = [j.shortname() for j in r.model.joints[1:]]
+    assert axes == ["JointModelRZ", "JointModelRY", "JointModelRY", "JointModelRY",
+                    "JointModelRX"]
+    # Plausible masses: every link has mass, total a few kg.
+    masses = [r.model.inertias[i].mass for i in range(1, r.model.njoints)]
+    assert all(m > 0 for m in masses) and 2.0 < sum(masses) < 20.0
+
+
+def test_ur5_velocity_defaults_to_the_urdf():
+    r = bundled("ur5")
+    np.testing.assert_array_equal(r.velocity, [3.15, 3.15, 3.15, 3.2, 3.2, 3.2])
+
+
+def test_panda_fingers_locked_and_fk_matches_full_model():
+    r = bundled("panda")
+    assert r.nq == 7 and "panda_finger_joint1" not in r.joint_names
+    full = pin.buildModelFromUrdf(str(PANDA_URDF))
+    data = full.createData()
+    fid = full.getFrameId("panda_hand_tcp")
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        q = random_q(r, rng)
+        q_full = np.concatenate([q, [0.0, 0.0]])  # the fingers are locked at 0
+        pin.framesForwardKinematics(full, data, q_full)
+        M = r.fk(q)
+        np.testing.assert_allclose(M.homogeneous, data.oMf[fid].homogeneous, atol=1e-12)
+    # Geometry follows the reduction: the finger meshes are still there.
+    names = [g.name for g in r.visual_model.geometryObjects]
+    assert any("finger" in n for n in names)
+
+
+def test_fk_matches_pinocchio_called_directly():
+    for name in ("ur5", "panda", "paper5dof"):
+        r = bundled(name)
+        rng = np.random.default_rng(1)
+        for _ in range(5):
+            q = random_q(r, rng)
+            np.testing.assert_allclose(r.fk(q).homogeneous, fk_direct(r, q).homogeneous,
+                                       atol=1e-12)
+
+
+def test_paper5dof_zero_pose_by_construction():
+    # URDF: yaw joint at z = 0.1, shoulder 0.2 above, upper arm 0.35 up, forearm 0.3 along x,
+    # wrist link 0.08, tool 0.06: tool0 at (0.44, 0, 0.65) with the identity rotation.
+    M = bundled("paper5dof").fk(np.zeros(5))
+    np.testing.assert_allclose(M.translation, [0.44, 0.0, 0.65], atol=1e-12)
+    np.testing.assert_allclose(M.rotation, np.eye(3), atol=1e-12)
+
+
+def test_urdf_path_with_python_limits_and_broadcast():
+    r = load_robot(UR5_URDF, ee_frame="tool0", **LIMITS)
+    assert r.name == "ur5_robot" and r.nv == 6
+    np.testing.assert_array_equal(r.acceleration, np.full(6, 5.0))
+    np.testing.assert_array_equal(r.velocity, [3.15, 3.15, 3.15, 3.2, 3.2, 3.2])
+    r2 = load_robot(UR5_URDF, ee_frame="tool0", velocity=[1, 2, 3, 4, 5, 6], **LIMITS)
+    np.testing.assert_array_equal(r2.velocity, [1, 2, 3, 4, 5, 6])
+
+
+def test_urdf_package_meshes_resolve():
+    r = load_robot(UR5_URDF, ee_frame="tool0", **LIMITS)
+    assert r.visual_model is not None
+    for g in r.visual_model.geometryObjects:
+        if g.meshPath:
+            assert pathlib.Path(g.meshPath).is_file(), g.meshPath
+
+
+@pytest.mark.parametrize("missing", ["acceleration", "jerk", "snap"])
+def test_missing_limit_is_an_error_not_a_default(missing):
+    kw = dict(LIMITS)
+    del kw[missing]
+    with pytest.raises(InvalidInputError, match=missing):
+        load_robot(UR5_URDF, ee_frame="tool0", **kw)
+
+
+def test_missing_ee_frame_for_urdf():
+    with pytest.raises(InvalidInputError, match="ee_frame"):
+        load_robot(UR5_URDF, **LIMITS)
+
+
+def test_unknown_frame_lists_the_frames():
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot("ur5", ee_frame="tool_nope")
+    msg = str(exc.value)
+    assert "tool_nope" in msg and "tool0" in msg and "wrist_3_link" in msg
+
+
+def test_unknown_robot_lists_bundled_names():
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot("ur6")
+    assert "ur5" in str(exc.value) and "paper5dof" in str(exc.value)
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, math.nan, math.inf])
+def test_bad_limit_names_joint(bad):
+    acc = [5.0] * 6
+    acc[2] = bad
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot(UR5_URDF, ee_frame="tool0", acceleration=acc, jerk=50.0, snap=1000.0)
+    assert exc.value.argument == "acceleration" and exc.value.index == 2
+
+
+def test_wrong_limit_size():
+    with pytest.raises(InvalidInputError, match="6"):
+        load_robot(UR5_URDF, ee_frame="tool0", acceleration=[1.0, 2.0], jerk=50.0,
+                   snap=1000.0)
+
+
+def test_locked_joints_by_name_and_value():
+    r = load_robot(UR5_URDF, ee_frame="tool0", locked_joints={"wrist_3_joint": 0.5}, **LIMITS)
+    assert r.nv == 5 and "wrist_3_joint" not in r.joint_names
+    full = bundled("ur5")
+    q = np.array([0.1, -1.0, 1.2, -0.3, 0.4])
+    np.testing.assert_allclose(r.fk(q).homogeneous,
+                               full.fk(np.append(q, 0.5)).homogeneous, atol=1e-12)
+    r2 = load_robot(UR5_URDF, ee_frame="tool0", locked_joints=["elbow_joint"], **LIMITS)
+    assert r2.nv == 5 and r2.visual_model is not None
+    with pytest.raises(InvalidInputError, match="shoulder_pan_joint"):
+        load_robot(UR5_URDF, ee_frame="tool0", locked_joints=["nope"], **LIMITS)
+
+
+def test_home_outside_limits_rejected():
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot("paper5dof", home=[0.0, 0.0, 0.0, 3.0, 0.0])
+    assert exc.value.index == 3
+
+
+def test_continuous_joints_are_unbounded():
+    r = kinova()
+    assert (r.nq, r.nv) == (9, 6)
+    cont = [j.idx_q for j in r.model.joints[1:] if j.nq == 2]
+    assert len(cont) == 3
+    for i in cont:
+        assert r.lower[i] == -np.inf and r.upper[i] == np.inf
+    rng = np.random.default_rng(3)
+    q = r.random_configuration(rng)
+    for i in cont:
+        assert math.isclose(math.hypot(q[i], q[i + 1]), 1.0, rel_tol=1e-12)
+    with pytest.raises(InvalidInputError, match="unit norm"):
+        bad = q.copy()
+        bad[cont[0]] = 2.0
+        r.fk(bad)
+
+
+def test_kinova_urdf_path():
+    assert KINOVA_URDF.is_file()
+
+
+def test_pose_quaternion_is_xyzw_and_rpy():
+    th = 0.7
+    M = pose([1, 2, 3], quat=(0.0, 0.0, math.sin(th / 2), math.cos(th / 2)))
+    Rz = np.array([[math.cos(th), -math.sin(th), 0], [math.sin(th), math.cos(th), 0], [0, 0, 1]])
+    np.testing.assert_allclose(M.rotation, Rz, atol=1e-15)
+    np.testing.assert_array_equal(M.translation, [1, 2, 3])
+    # rpy: R = Rz(yaw) Ry(pitch) Rx(roll)
+    r_, p_, y_ = 0.1, -0.4, 2.0
+    cx, sx, cy, sy, cz, sz = (math.cos(r_), math.sin(r_), math.cos(p_), math.sin(p_),
+                              math.cos(y_), math.sin(y_))
+    Rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+    Ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+    Rzz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+    np.testing.assert_allclose(pose([0, 0, 0], rpy=(r_, p_, y_)).rotation, Rzz @ Ry @ Rx,
+                               atol=1e-15)
+    np.testing.assert_array_equal(pose([0, 0, 0]).rotation, np.eye(3))
+    # Unnormalised quaternions are normalised.
+    np.testing.assert_allclose(pose([0, 0, 0], quat=(0, 0, 2 * math.sin(th / 2),
+                                                      2 * math.cos(th / 2))).rotation, Rz,
+                               atol=1e-15)
+
+
+@pytest.mark.parametrize("kwargs", [
+    dict(xyz=[0, 0]), dict(xyz=[0, 0, math.nan]), dict(xyz=[0, 0, 0], quat=(0, 0, 0, 0)),
+    dict(xyz=[0, 0, 0], quat=(0, 0, 0, 1), rpy=(0, 0, 0)), dict(xyz=[0, 0, 0], rpy=(0, 1)),
+])
+def test_pose_rejects_bad_input(kwargs):
+    with pytest.raises(InvalidInputError):
+        pose(**kwargs)
+
+
+def test_as_se3_validates_matrices():
+    M = pose([0.1, 0.2, 0.3], rpy=(0.3, 0.2, 0.1))
+    np.testing.assert_array_equal(as_se3("goal", M.homogeneous).homogeneous, M.homogeneous)
+    bad = M.homogeneous.copy()
+    bad[:3, :3] *= 1.01  # not orthonormal
+    with pytest.raises(InvalidInputError, match="R\\^T R"):
+        as_se3("goal", bad)
+    mirror = M.homogeneous.copy()
+    mirror[:3, 0] *= -1.0  # det = -1
+    with pytest.raises(InvalidInputError, match="det"):
+        as_se3("goal", mirror)
+    nan = M.homogeneous.copy()
+    nan[0, 3] = math.nan
+    with pytest.raises(InvalidInputError, match="finite"):
+        as_se3("goal", nan)
+    with pytest.raises(InvalidInputError, match="4x4"):
+        as_se3("goal", np.eye(3))
+    row = M.homogeneous.copy()
+    row[3, 0] = 1.0
+    with pytest.raises(InvalidInputError, match="last row"):
+        as_se3("goal", row)
+
+
+def test_errors_share_the_root():
+    assert issubclass(InvalidInputError, ScurvePtpError)
+
+
+def test_robot_is_frozen():
+    r = bundled("ur5")
+    with pytest.raises(AttributeError):
+        r.name = "x"  # type: ignore[misc]
+    with pytest.raises(ValueError):
+        r.velocity[0] = 1.0
