@@ -1,0 +1,149 @@
+"""The FK check report: Cartesian quantities against analytic oracles, limit violations."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from robots_fixtures import TABLE3_GOAL, bundled, fk_direct, random_q
+
+from scurve_ptp.check import CheckReport, check_plan
+from scurve_ptp.ptp import plan_ptp
+from scurve_ptp.robot import pose
+
+
+def test_single_joint_rotation_against_the_circle():
+    """Only the base yaw moves by θ: the TCP runs on a horizontal circle of radius R.
+
+    Path length R θ; its largest distance from the chord is the sagitta R (1 − cos(θ/2));
+    peak TCP speed R · peak yaw rate, angular speed = peak yaw rate (other joints still).
+    """
+    r = bundled("paper5dof")
+    q0 = np.array([0.0, 0.3, -0.4, 0.2, 0.0])
+    theta = 1.2
+    q1 = q0.copy()
+    q1[0] = theta
+    plan = plan_ptp(r, q1, start=q0)
+    p = fk_direct(r, q0).translation
+    R = math.hypot(p[0], p[1])
+    rep = plan.check
+    assert rep.ok, str(rep)
+    assert rep.tcp_path_length == pytest.approx(R * theta, rel=1e-6)
+    assert rep.max_line_deviation == pytest.approx(R * (1 - math.cos(theta / 2)), abs=1e-7)
+    w_peak = plan.trajectory.peaks[0][0]
+    assert rep.tcp_peak_speed == pytest.approx(R * w_peak, rel=1e-9)
+    assert rep.tcp_peak_angular_speed == pytest.approx(w_peak, rel=1e-6)
+
+
+def test_peaks_fractions_and_margins():
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL))
+    rep = plan.check
+    assert isinstance(rep, CheckReport) and rep.ok
+    assert rep.peak_fraction.shape == (5, 4) and rep.position_margin.shape == (5,)
+    assert np.all(rep.peak_fraction <= 1 + 1e-9)
+    # Time sync: the slowest joint (4, index 3; ERRATA.md) uses its full limits.
+    assert rep.peak_fraction[3].max() == pytest.approx(1.0, abs=1e-9)
+    # Margins: the goal is the closest point to each upper limit on this monotone move.
+    np.testing.assert_allclose(rep.position_margin, r.upper - np.array(TABLE3_GOAL), atol=1e-12)
+    np.testing.assert_allclose(rep.robot_peak_fraction, rep.peak_fraction)
+    assert rep.final_position_error <= 1e-12 and rep.final_rotation_error <= 1e-12
+    assert rep.jerk_continuous and rep.max_jerk_jump <= 1e-6 and rep.knots_checked > 0
+    assert rep.samples == len(plan.sample(rep.dt)[0])
+
+
+def test_path_length_and_speed_against_finite_differences():
+    r = bundled("ur5")
+    goal = fk_direct(r, random_q(r, np.random.default_rng(5), margin=0.1))
+    plan = plan_ptp(r, goal, candidates=1)
+    rep = plan.check
+    t = np.linspace(0.0, plan.duration, 20001)
+    q = plan.evaluate(t)[0]
+    p = np.array([fk_direct(r, qi).translation for qi in q])
+    steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    assert rep.tcp_path_length == pytest.approx(steps.sum(), rel=1e-5)
+    assert rep.tcp_peak_speed == pytest.approx((steps / np.diff(t)).max(), rel=1e-4)
+    seg = p[-1] - p[0]
+    lam = np.clip((p - p[0]) @ seg / (seg @ seg), 0, 1)
+    dev = np.linalg.norm(p - (p[0] + lam[:, None] * seg), axis=1).max()
+    assert rep.max_line_deviation == pytest.approx(dev, rel=1e-4, abs=1e-6)
+
+
+def test_violated_limits_are_reported():
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL))
+    v, a, j, s = plan.limits
+    tight = dataclasses.replace(plan, limits=(v * 0.5, a, j, s))
+    rep = check_plan(tight)
+    assert not rep.ok
+    assert any("velocity" in p for p in rep.problems)
+    assert rep.peak_fraction[3, 0] == pytest.approx(2.0, rel=1e-9)
+
+
+def test_goal_miss_is_reported():
+    r = bundled("paper5dof")
+    goal = fk_direct(r, np.array(TABLE3_GOAL))
+    plan = plan_ptp(r, goal)
+    moved = pose(goal.translation + [0.0, 0.0, 1e-3], quat=(0, 0, 0, 1))
+    rep = check_plan(dataclasses.replace(plan, goal_pose=goal.__class__(goal.rotation,
+                                                                         moved.translation)))
+    assert not rep.ok
+    assert rep.final_position_error == pytest.approx(1e-3, rel=1e-6)
+    assert any("position error" in p for p in rep.problems)
+
+
+def test_position_limit_violation_is_reported():
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL))
+    lowered = dataclasses.replace(r, upper=r.upper - 0.6)  # joint 4 goal pi/2 > 2.094-0.6
+    rep = check_plan(dataclasses.replace(plan, robot=lowered))
+    assert not rep.ok and rep.position_margin[3] < 0
+    assert any("position limits" in p for p in rep.problems)
+
+
+def test_tcp_speed_limit_violation_is_reported():
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL))
+    rep = check_plan(dataclasses.replace(plan, tcp_speed_limit=0.5 * plan.check.tcp_peak_speed))
+    assert not rep.ok and any("TCP speed" in p for p in rep.problems)
+
+
+def test_third_order_jerk_steps_but_is_ok():
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL), order=3)
+    rep = plan.check
+    # The 7-segment profile's jerk steps from 0 to the limit at t = 0 for the slowest joint.
+    assert not rep.jerk_continuous
+    assert rep.max_jerk_jump == pytest.approx(1.0, rel=1e-9)
+    assert rep.ok  # jerk continuity is only required of the 15-segment profile
+    assert "NOT continuous" in str(rep)
+
+
+def test_str_table_is_readable():
+    r = bundled("ur5")
+    plan = plan_ptp(r, fk_direct(r, random_q(r, np.random.default_rng(1), margin=0.1)))
+    text = str(plan.check)
+    assert "OK" in text and "TCP" in text and "jerk" in text
+    for name in r.joint_names:
+        assert name in text
+    assert len(text.splitlines()) == 2 + 1 + r.nv + 2
+
+
+def test_report_is_frozen_and_cached():
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL))
+    assert plan.check is plan.check
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        plan.check.ok = False  # type: ignore[misc]
+
+
+def test_finer_sampling_agrees():
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL))
+    a = check_plan(plan, 1e-3)
+    b = check_plan(plan, 2.5e-4)
+    assert b.samples > 3 * a.samples
+    assert a.tcp_path_length == pytest.approx(b.tcp_path_length, rel=1e-5)
+    assert a.tcp_peak_speed == pytest.approx(b.tcp_peak_speed, rel=1e-9)
