@@ -175,6 +175,12 @@ def test_time_slider_and_play_button(loaded: Any, plan: Any) -> None:
         float(t[k]),
     )
     assert_pose_close(page_pose(page, paths[-1]), geometry_poses(plan, q[k])[-1], "slider")
+    # meshcat's own "Animations" time control (dat.GUI) seeks too; it rounds to its 1 ms
+    # step, so take a keyframe on a 0.1 s boundary (k = 3 m at 30 fps)
+    k2 = 3 * ((2 * len(t) // 3) // 3)
+    assert abs(t[k2] * 1000 - round(t[k2] * 1000)) < 1e-6
+    page.evaluate("t => viewer.animator.time_scrubber.setValue(t)", float(t[k2]))
+    assert_pose_close(page_pose(page, paths[-1]), geometry_poses(plan, q[k2])[-1], "meshcat")
     page.evaluate("() => viewer.animator.seek(0)")
     page.click("#scurve-ptp-play")
     page.wait_for_function("() => viewer.animator.time > 0", timeout=TIMEOUT_MS)

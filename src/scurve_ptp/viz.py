@@ -9,8 +9,9 @@ polyline, and the start and goal frames as triads (x red, y green, z blue).
 
 Meshcat 0.3.2 quirks handled here (see the project's field notes):
 
-* UR5's multi-material ``.dae`` visuals render with bodies missing, so ``.dae`` meshes are
-  sent as the triangle meshes Pinocchio already loaded (flat colour from the URDF).
+* UR5's multi-material ``.dae`` visuals render with bodies missing, so every mesh is sent
+  as the triangles Pinocchio already loaded (scale applied; flat colour from the URDF,
+  Collada materials are not used).
 * The stock server's web side listens on all interfaces and ``Visualizer.close()`` is
   broken; :func:`show` runs its own server process bound to 127.0.0.1 on free ports, stops
   it on :meth:`LiveViewer.close`, on Ctrl-C and on SIGTERM, and the server exits by itself
@@ -41,7 +42,7 @@ import numpy as np
 
 from .errors import InvalidInputError, ScurvePtpError
 
-__all__ = ["LiveViewer", "save_html", "show"]
+__all__ = ["LiveViewer", "html_string", "save_html", "show"]
 
 #: Scene paths (meshcat's root is ``/meshcat``).
 ROBOT_NODE = "scurve_ptp/robot"
@@ -411,7 +412,11 @@ def _title(plan: Any) -> tuple[str, str]:
 
 
 def html_string(plan: Any, *, fps: float = 30, play: bool = False) -> str:
-    """The standalone animated page of ``plan`` as a string (see :func:`save_html`)."""
+    """The standalone animated page of ``plan`` as a string (see :func:`save_html`).
+
+    Handy in a notebook: ``IPython.display.IFrame`` of a saved file, or an ``<iframe
+    srcdoc=...>`` of this string (HTML-escape it first).
+    """
     meshcat = _import_meshcat()
 
     _check_plan(plan)
