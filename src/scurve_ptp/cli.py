@@ -63,7 +63,15 @@ def _build_parser() -> argparse.ArgumentParser:
     d.add_argument("--out", default="scurve-ptp-demo", metavar="DIR",
                    help="output folder (created; default ./scurve-ptp-demo)")
 
-    pl = sub.add_parser("plan", help="plan a robot move to a pose or joint goal")
+    pl = sub.add_parser(
+        "plan", help="plan a robot move to a pose or joint goal",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="examples:\n"
+        "  scurve-ptp plan --robot ur5 --goal 0.4 0.1 0.4 --rpy 3.14159 0 0 --csv ur5.csv\n"
+        "  scurve-ptp plan --robot panda --goal 0.5 0.2 0.35 --quat 1 0 0 0 "
+        "--tcp-speed-limit 0.3 --html panda.html\n"
+        "  scurve-ptp plan --robot arm.urdf --ee-frame tool0 --acceleration 3 --jerk 30 "
+        "--snap 600 --goal-joints 0 -1 1 0 0 0 --plot arm.png")
     pl.add_argument("--robot", required=True, metavar="NAME|URDF",
                     help="bundled robot name (see 'scurve-ptp robots') or a URDF file")
     pl.add_argument("--ee-frame", metavar="FRAME", help="end-effector frame (URDF)")
@@ -205,7 +213,12 @@ def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
     print(f"duration  {plan.duration:.6f} s  (order {traj.order}, sync {traj.sync}{stretch})")
     _, vn = _coordinate_names(robot)
     w = max(len(n) for n in vn) + 2
-    print("profile   " + "\n          ".join(
+    what = {"time": "the limits each joint's own optimal profile reaches, before the "
+                    "stretch to the slowest",
+            "phase": "the limits the shared path profile reaches",
+            "none": "the limits each joint reaches"}.get(traj.sync, "")
+    print(f"profile   type per joint ({what}):")
+    print("          " + "\n          ".join(
         f"{vn[k]:<{w}}{ax.case}" for k, ax in enumerate(traj.axes)))
     print()
     print(plan.check)
