@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -39,6 +40,7 @@ _C_DOWN = 0.3
 _C_UP = 10.0
 _MU0 = 1e-10
 _MAX_REJECTS = 8
+_FREEZE = True
 
 
 @dataclass(frozen=True)
@@ -147,7 +149,8 @@ def _solve(robot: Robot, oMdes: pin.SE3, q0: np.ndarray, position_only: bool, to
     restarts = 0
     q_init = q0
     while True:
-        q, cost, pos, rot, its, ok = solver.run(q_init, max_iterations, deadline)
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            q, cost, pos, rot, its, ok = solver.run(q_init, max_iterations, deadline)
         iterations += its
         if position_only:
             rot = solver.rotation_error(q)
@@ -253,7 +256,7 @@ class _Solver:
                 break
             J = self._jacobian(q, iMd)
             its += 1
-            if bounded:
+            if bounded and _FREEZE:
                 # Joints at a limit are frozen for this step (their column removed), so the
                 # others still make full progress instead of the step being clipped away.
                 at_lo = q <= lower
@@ -289,10 +292,13 @@ def _solve_numpy(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.linalg.solve(a, b)
 
 
-try:  # numpy's gufunc behind np.linalg.solve, without its ~10 us of Python checks
+_linsolve: Callable[[np.ndarray, np.ndarray], np.ndarray]
+try:  # numpy's gufunc behind np.linalg.solve, without its ~10 us of Python checks. A singular
+    # system gives NaN instead of raising: the NaN step's error is not smaller, so it is
+    # rejected (the iterate never becomes NaN).
     from numpy.linalg import _umath_linalg
 
-    _solve1 = _umath_linalg.solve1
+    _solve1: Any = _umath_linalg.solve1
     _a = np.array([[2.0, 1.0], [1.0, 3.0]])
     if not np.allclose(_solve1(_a, np.array([1.0, 2.0])), np.linalg.solve(_a, [1.0, 2.0])):
         raise ImportError
