@@ -111,7 +111,7 @@ def cascade_array(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
                   s: np.ndarray) -> tuple[np.ndarray, ...]:
     """Branch-free numpy twin of :func:`cascade_scalar` over broadcastable arrays."""
     sqrt, cbrt, mn, mx, where = np.sqrt, np.cbrt, np.minimum, np.maximum, np.where
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         tsj = j / s
         tsa = sqrt(a / s)
         tsv = cbrt(v / (2.0 * s))

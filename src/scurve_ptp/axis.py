@@ -19,6 +19,7 @@ import numpy as np
 
 from . import _validate as val
 from ._cascade import cascade_scalar
+from .errors import InvalidInputError
 
 # Snap signs of the 15 segments (4th order) and jerk signs of the 7 segments (3rd order).
 _SNAP_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1, 0, -1, 0, 1, 0, 1, 0, -1], dtype=float)
@@ -359,7 +360,8 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
         The :class:`AxisProfile`. ``q0 == q1`` gives a zero-duration profile.
 
     Raises:
-        InvalidInputError: A position is not finite or a limit is not in (0, inf).
+        InvalidInputError: A position is not finite, a limit is not in (0, inf), or the move
+            is too long for double precision (|q1 - q0| / limit overflows, ~1e308).
     """
     q0f = val.as_float("q0", q0)
     q1f = val.as_float("q1", q1)
@@ -370,5 +372,10 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
     s = math.inf if smax is None else val.positive_float("smax", smax)
     if q0f == q1f:
         return zero_profile(q0f, order)
-    res = cascade_scalar(abs(q1f - q0f), v, a, j, s)
-    return profile_from_cascade(q0f, q1f, order, res, s)
+    d = abs(q1f - q0f)
+    res = cascade_scalar(d, v, a, j, s)
+    prof = profile_from_cascade(q0f, q1f, order, res, s)
+    if not math.isfinite(prof.duration):
+        raise InvalidInputError("q1", q1f, "a move that double precision can plan",
+                                detail=f"duration overflows for |q1 - q0| = {d:g}")
+    return prof

@@ -10,6 +10,7 @@ import numpy as np
 from . import _validate as val
 from ._cascade import cascade_array
 from .axis import case_name
+from .errors import InvalidInputError
 from .joints import JointTrajectory
 
 
@@ -87,24 +88,34 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
     s = np.full(n, np.inf) if smax is None else val.limit_array("smax", smax, n)
     mode = val.sync_mode(sync)
     dist = np.abs(p1 - p0)
+    if not np.isfinite(dist).all():
+        i, k = (int(x) for x in np.argwhere(~np.isfinite(dist))[0])
+        raise InvalidInputError("Q1", float(p1[i, k]),
+                                "|Q1 - Q0| < inf (the move overflows a float)", k,
+                                detail=f"move {i}")
     moving = dist > 0.0
 
     if mode == "phase":
-        safe = np.where(moving, dist, 1.0)
-        lims = [np.where(moving, lim / safe, np.inf).min(axis=1) for lim in (v, a, j, s)]
+        # as plan_joints: one path profile in units of the longest move D of each row
+        big_d = dist.max(axis=1)
+        any_moving = big_d > 0.0
+        with np.errstate(divide="ignore", over="ignore"):
+            ratio = np.where(moving, big_d[:, None] / np.where(moving, dist, 1.0), np.inf)
+            lims = [np.min(lim * ratio, axis=1) for lim in (v, a, j, s)]
         # rows with no moving joint: any finite limits; their duration is set to 0 below
-        lims = [np.where(np.isfinite(x) | (k == 3), x, 1.0) for k, x in enumerate(lims)]
-        res = cascade_array(np.ones(n_moves), *lims)
+        lims = [np.where(any_moving | (k == 3), x, 1.0) for k, x in enumerate(lims)]
+        res = cascade_array(np.where(any_moving, big_d, 1.0), *lims)
         ts, tj, ta, tv, jm, am, vm = (np.asarray(x) for x in res[:7])
         sm = lims[3] if order == 4 else np.full(n_moves, np.inf)
         ph1 = np.stack([ts, tj, ta, tv], axis=-1)  # (N, 4)
         pk1 = np.stack([vm, am, jm, sm], axis=-1)
         phases = np.where(moving[..., None], ph1[:, None, :], 0.0)
+        frac = dist / np.where(any_moving, big_d, 1.0)[:, None]
         with np.errstate(invalid="ignore"):  # inf snap (3rd order) times a zero distance
-            peaks = np.where(moving[..., None], pk1[:, None, :] * dist[..., None], 0.0)
+            peaks = np.where(moving[..., None], pk1[:, None, :] * frac[..., None], 0.0)
         reached = np.where(moving[..., None], np.stack(res[7:], axis=-1)[:, None, :], False)
-        any_moving = moving.any(axis=1)
         duration = np.where(any_moving, 8.0 * ts + 4.0 * tj + 2.0 * ta + tv, 0.0)
+        _check_finite(duration[:, None], p1, np.argmax(dist, axis=1), dist)
         return BatchPlan(p0, p1, order, mode, duration, phases, peaks, reached)
 
     res = cascade_array(dist, v, a, j, s)
@@ -114,6 +125,7 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
     peaks = np.stack([vm, am, jm, sm], axis=-1)
     reached = np.stack(res[7:], axis=-1)
     dur_k = 8.0 * ts + 4.0 * tj + 2.0 * ta + tv
+    _check_finite(dur_k, p1, None, dist)
     duration = dur_k.max(axis=1)
     if mode == "time":
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -121,3 +133,16 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
         phases = phases * lam[..., None]
         peaks = peaks / lam[..., None] ** np.arange(1, 5)
     return BatchPlan(p0, p1, order, mode, duration, phases, peaks, reached)
+
+
+def _check_finite(dur: np.ndarray, p1: np.ndarray, joint: np.ndarray | None,
+                  dist: np.ndarray) -> None:
+    """Raise if a duration overflowed (moves far beyond any robot's, e.g. |d|/a > 1e308)."""
+    bad = ~np.isfinite(dur)
+    if bad.any():
+        i, k = (int(x) for x in np.argwhere(bad)[0])
+        if joint is not None:
+            k = int(joint[i])
+        raise InvalidInputError("Q1", float(p1[i, k]), "a move that double precision can plan",
+                                k, detail=f"move {i}: duration overflows for |q1 - q0| = "
+                                f"{float(dist[i, k]):g}")

@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _validate as val
 from ._cascade import cascade_scalar
-from .axis import _CASE_OF, AxisProfile, Peaks, Phases, case_name, evaluate_table, piecewise_table
+from .axis import _CASE_OF, AxisProfile, Peaks, Phases, evaluate_table, piecewise_table
 from .errors import InvalidInputError
 
 _ZERO4 = (0.0, 0.0, 0.0, 0.0)
@@ -160,7 +160,7 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
 
     Raises:
         InvalidInputError: Non-finite positions, limits not in (0, inf), mismatched shapes,
-            unknown ``sync``.
+            unknown ``sync``, or a move too long for double precision (~1e308).
     """
     p0 = val.position_vector("q0", q0)
     n = len(p0)
@@ -197,6 +197,10 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
         peaks.append((vm, am, jm, ss[k]))
         cases.append(_CASE_OF[fj, fa, fv])
         durations.append(8.0 * ts + 4.0 * tj + 2.0 * ta + tv)
+    if not all(map(math.isfinite, durations)):
+        k = next(k for k in range(n) if not math.isfinite(durations[k]))
+        raise InvalidInputError("q1", p1[k], "a move that double precision can plan", k,
+                                detail=f"duration overflows for |q1 - q0| = {dist[k]:g}")
     t_sync = max(durations)
     if mode == "time" and t_sync > 0.0:
         for k in range(n):
@@ -218,28 +222,37 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
 def _phase_sync(p0: list[float], p1: list[float], dist: list[float], vs: list[float],
                 as_: list[float], js: list[float], ss: list[float],
                 order: int) -> JointTrajectory:
+    """One path profile p(t) for all joints, planned in units of the longest move D.
+
+    Joint k moves d_k p(t) / D, so it needs path limits lim_k D / d_k; the path runs under
+    the smallest. (Normalising by D rather than to a unit path keeps every ratio in
+    [lim_k, inf]: no overflow to a NaN or underflow to 0 for very short or very long moves.)
+    """
     n = len(p0)
-    moving = [k for k in range(n) if dist[k] > 0.0]
-    if not moving:
+    big_d = max(dist)
+    if big_d == 0.0:
         return JointTrajectory(tuple(p0), tuple(p1), order, "phase", 0.0, (_ZERO4,) * n,
                                (_ZERO4,) * n, ("zero",) * n)
-    vp = min(vs[k] / dist[k] for k in moving)
-    ap = min(as_[k] / dist[k] for k in moving)
-    jp = min(js[k] / dist[k] for k in moving)
-    sp = min(ss[k] / dist[k] for k in moving)
-    for name, lim in (("vmax", vp), ("amax", ap), ("jmax", jp), ("smax", sp)):
-        if lim == 0.0:  # |d_k| so large against the limit that the ratio underflows
-            raise InvalidInputError(name, lim, "a path limit > 0",
-                                    detail="limit / distance underflows for phase sync")
-    ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(1.0, vp, ap, jp, sp)
+    moving = [k for k in range(n) if dist[k] > 0.0]
+    ratio = [big_d / dist[k] for k in moving]  # >= 1, inf for a vanishing move
+    vp = min(vs[k] * r for k, r in zip(moving, ratio, strict=True))
+    ap = min(as_[k] * r for k, r in zip(moving, ratio, strict=True))
+    jp = min(js[k] * r for k, r in zip(moving, ratio, strict=True))
+    sp = min(ss[k] * r for k, r in zip(moving, ratio, strict=True))
+    ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(big_d, vp, ap, jp, sp)
     ph = (ts, tj, ta, tv)
-    case = case_name(fj, fa, fv)
+    t_path = _duration(ph)
+    if not math.isfinite(t_path):
+        k = dist.index(big_d)
+        raise InvalidInputError("q1", p1[k], "a move that double precision can plan", k,
+                                detail=f"duration overflows for |q1 - q0| = {big_d:g}")
+    case = _CASE_OF[fj, fa, fv]
     sm = sp if order == 4 else math.inf
-    peaks = tuple(
-        (vm * dist[k], am * dist[k], jm * dist[k], sm * dist[k]) if dist[k] > 0.0 else _ZERO4
-        for k in range(n)
-    )
+    peaks = []
+    for k in range(n):
+        f = dist[k] / big_d
+        peaks.append((vm * f, am * f, jm * f, sm * f) if f > 0.0 else _ZERO4)
     phases = tuple(ph if dist[k] > 0.0 else _ZERO4 for k in range(n))
     cases = tuple(case if dist[k] > 0.0 else "zero" for k in range(n))
-    return JointTrajectory(tuple(p0), tuple(p1), order, "phase", _duration(ph), phases,
-                           peaks, cases)
+    return JointTrajectory(tuple(p0), tuple(p1), order, "phase", t_path, phases,
+                           tuple(peaks), cases)
