@@ -330,3 +330,28 @@ def test_python_dash_m(tmp_path):
 def test_help_and_version(argv, capsys):
     code, out, _ = run(capsys, *argv)
     assert code == 0 and out
+
+
+def test_plan_continuous_joints_urdf(tmp_path, capsys):
+    # Kinova Gen2 (example-robot-data): joints 1, 4, 6 are continuous, stored as (cos, sin)
+    from scurve_ptp.robot import erd_share_dir, load_robot
+
+    share = erd_share_dir()
+    if share is None:
+        pytest.skip("example-robot-data is not installed")
+    urdf = pathlib.Path(share) / "example-robot-data/robots/kinova_description/robots/kinova.urdf"
+    limits = ["--acceleration", 3, "--jerk", 30, "--snap", 600]
+    csv_p = tmp_path / "k.csv"
+    code, out, err = run(capsys, "plan", "--robot", urdf, "--ee-frame", "j2s6s200_end_effector",
+                         *limits, "--goal", 0.3, 0.2, 0.3, "--position-only", "--csv", csv_p)
+    assert code == 0, err
+    assert "nq 9, nv 6" in out
+    with csv_p.open() as fh:
+        rows = list(csv.reader(fh))
+    header = rows[0]
+    assert header[1:3] == ["q_j2s6s200_joint_1_cos", "q_j2s6s200_joint_1_sin"]
+    assert len(header) == 1 + 9 + 4 * 6
+    q_last = np.array(rows[-1][1:10], dtype=float)
+    robot = load_robot(urdf, ee_frame="j2s6s200_end_effector", acceleration=3, jerk=30,
+                       snap=600)
+    assert np.linalg.norm(robot.fk(q_last).translation - [0.3, 0.2, 0.3]) < 1e-6

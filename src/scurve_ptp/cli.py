@@ -152,7 +152,10 @@ def _coordinate_names(robot: Any) -> tuple[list[str], list[str]]:
     for i in range(1, model.njoints):
         name = str(model.names[i])
         nq_i, nv_i = model.joints[i].nq, model.joints[i].nv
-        qn += [name] if nq_i == 1 else [f"{name}_{k}" for k in range(nq_i)]
+        if nq_i == 2 and nv_i == 1:  # continuous joint: Pinocchio stores (cos, sin)
+            qn += [f"{name}_cos", f"{name}_sin"]
+        else:
+            qn += [name] if nq_i == 1 else [f"{name}_{k}" for k in range(nq_i)]
         vn += [name] if nv_i == 1 else [f"{name}_{k}" for k in range(nv_i)]
     return qn, vn
 
@@ -205,7 +208,9 @@ def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
     print(f"          q_goal  {_vec(plan.q_goal)}")
     cands = tuple(plan.candidates)
     if plan.goal_pose is not None and cands:
-        others = ", ".join(f"{float(c.duration):.4f}" for c in cands[1:]) or "none"
+        others = ", ".join(f"{float(c.duration):.4f}" for c in cands[1:6]) or "none"
+        if len(cands) > 6:
+            others += ", …"
         print(f"IK        {len(cands)} distinct goal solution(s); chosen the fastest, "
               f"{float(cands[0].duration):.4f} s (others: {others} s)")
     stretch = "" if plan.time_scale == 1.0 else \

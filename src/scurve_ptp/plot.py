@@ -165,6 +165,7 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
             order and synchronisation (e.g. ``"4th order, time sync"``).
         limits: ``(v, a, j)`` or ``(v, a, j, s)`` — each a scalar or n values, ``None`` or
             ``inf`` for none — in [u/s], [u/s²], [u/s³], [u/s⁴]. Overrides a plan's limits.
+            Only the main trajectory's limits are drawn (not the overlay's).
         title: Figure title.
         unit: Position unit for the axis labels; default ``"rad"`` for a plan, ``"u"``
             otherwise.
