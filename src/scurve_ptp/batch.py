@@ -87,7 +87,8 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
     order = 3 if smax is None else 4
     s = np.full(n, np.inf) if smax is None else val.limit_array("smax", smax, n)
     mode = val.sync_mode(sync)
-    dist = np.abs(p1 - p0)
+    with np.errstate(over="ignore"):  # an overflowing difference is reported just below
+        dist = np.abs(p1 - p0)
     if not np.isfinite(dist).all():
         i, k = (int(x) for x in np.argwhere(~np.isfinite(dist))[0])
         raise InvalidInputError("Q1", float(p1[i, k]),
