@@ -92,7 +92,8 @@ def solve_ik(
         q_seed: First guess, nq values (clipped into the limits).
         position_only: Solve for the position only (e.g. for a 5-DoF arm).
         tol: Convergence tolerance [m] and [rad], > 0.
-        max_time: Time budget [s], > 0. The first attempt always runs to its end.
+        max_time: Time budget [s], > 0. The deadline is checked at every iteration (one
+            iteration, ~30 us, may run past it); at least one iteration is made.
         max_iterations: Iterations per attempt before a restart.
         max_restarts: Stop after this many random restarts even within the budget
             (``None``: restart until ``max_time``; 0: the seed's attempt only).
