@@ -7,6 +7,8 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from robots_fixtures import (
     TABLE3_GOAL,
     bundled,
@@ -295,3 +297,21 @@ def test_third_order_baseline():
     # ERRATA.md: the time-optimal 7-segment profile of joint 4 takes 1.2461 s.
     assert plan.duration == pytest.approx(1.2461, abs=5e-5)
     assert plan.trajectory.order == 3
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), f=st.floats(0.05, 1.0), g=st.floats(0.05, 1.0),
+       sync=st.sampled_from(["time", "phase", "none"]),
+       name=st.sampled_from(["paper5dof", "ur5", "panda"]))
+def test_property_configuration_moves_are_checked_ok(seed, f, g, sync, name):
+    """Any in-limit start and goal, any scaling: the goal is reached and every limit holds."""
+    r = bundled(name)
+    rng = np.random.default_rng(seed)
+    q0, q1 = random_q(r, rng), random_q(r, rng)
+    plan = plan_ptp(r, q1, start=q0, sync=sync, velocity_scaling=f, acceleration_scaling=g)
+    rep = plan.check
+    assert rep.ok, str(rep)
+    np.testing.assert_allclose(plan.sample(0.01)[1][-1], q1, atol=1e-12)
+    # Peaks within the robot's own limits scaled by (f, g, g^1.5, g^2).
+    scale = np.array([f, g, g**1.5, g**2])
+    assert np.all(rep.robot_peak_fraction <= scale * (1 + 1e-9))
