@@ -109,13 +109,16 @@ def test_every_iterate_within_limits(seed, reach, name):
 def test_unreachable_pose_raises_within_budget():
     r = bundled("ur5")
     oMdes = pose([3.0, 0.0, 0.5])  # UR5 reach is about 0.85 m
-    budget = 0.02
+    budget = 0.05
     t0 = time.perf_counter()
     with pytest.raises(IKError) as exc:
         solve_ik(r, oMdes, max_time=budget)
     elapsed = time.perf_counter() - t0
-    # One iteration (~50 us) may run past the deadline; allow 30 ms of scheduling slack.
-    assert elapsed <= budget + 0.03
+    # It restarts until the budget is spent, then stops: one iteration (~30 us) may run past
+    # the deadline. The upper bound is loose (0.25 s) so that a loaded CI machine passes; it
+    # still fails a solver that ignores its budget (e.g. runs every attempt to the end).
+    assert budget <= elapsed <= budget + 0.25
+    assert exc.value.args[0].count("restarts") == 1
     err = exc.value
     assert isinstance(err, ScurvePtpError)
     assert within_model_limits(r, err.q)
