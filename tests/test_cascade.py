@@ -301,3 +301,27 @@ def test_fourth_order_tends_to_third_order(case):
     for eps, gap in zip((1e-2, 1e-4, 1e-6, 1e-8), gaps, strict=True):
         assert 0.0 <= gap <= 2.0 * eps * t3 + 1e-14 * t3   # 2 j/s = 2 eps t3
     assert gaps[-1] <= 2e-8 * t3
+
+
+def test_rows_twin_agrees_with_scalar():
+    """cascade_rows (the batch path: limits shared per joint, regimes by distance
+    thresholds) equals cascade_scalar: times 1e-12 T, peaks 1e-12 relative, same flags."""
+    from scurve_ptp._cascade import cascade_rows
+
+    rng = np.random.default_rng(11)
+    for trial in range(12):
+        n, m = 6, 300
+        v, a, j, s = (10.0 ** rng.uniform(-3, 6, n) for _ in range(4))
+        if trial % 3 == 0:
+            s = np.full(n, INF)
+        d = 10.0 ** rng.uniform(-9, 4, (n, m))
+        d[:, ::7] = 0.0
+        ph, pk, fl = cascade_rows(d, v, a, j, s)
+        for k in range(n):
+            for i in range(m):
+                r = cascade_scalar(d[k, i], v[k], a[k], j[k], s[k])
+                t = max(_duration(r[:4]), 1e-300)
+                assert np.allclose(ph[:, k, i], r[:4], rtol=0, atol=1e-12 * t)
+                assert np.allclose(pk[:3, k, i], (r[6], r[5], r[4]), rtol=1e-12, atol=0)
+                assert pk[3, k, i] == (s[k] if d[k, i] > 0 else 0.0)
+                assert tuple(fl[:, k, i]) == tuple(r[7:])

@@ -149,3 +149,130 @@ def cascade_array(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
         where(moving, jm, z), where(moving, am, z), where(moving, vm, z),
         jerk & moving, acc & moving, vel & moving,
     )
+
+
+def _regime_constants(v: float, a: float, j: float, s: float) -> tuple[float, ...]:
+    """What the cascade of :func:`cascade_scalar` gives for fixed limits as d grows.
+
+    For fixed limits the cascade's decisions depend on d only through three thresholds
+    ``d0 <= d1 <= d2``: below d0 only the snap saturates (T_s = (d/8s)^(1/4)); in
+    [d0, d1) the jerk phase is distance-limited (T_j by Cardano); in [d1, d2) the
+    acceleration phase (T_a by its quadratic); from d2 on the velocity limit is reached and
+    only T_v = d/v - K grows. (T_s^d, T_j^d and T_a^d increase with d.) Returns
+    ``(ts, tj, ta, A, jm, am, d0, d1, d2, K, jerk, acc)`` of the large-d branch, with the
+    same formulas and tie rules as :func:`cascade_scalar`.
+    """
+    sqrt, cbrt = math.sqrt, math.cbrt
+    tsj, tsa, tsv = j / s, sqrt(a / s), cbrt(v / (2.0 * s))
+    jerk = acc = False
+    tj = ta = 0.0
+    if tsj <= min(tsa, tsv):
+        jerk, ts, jm = True, tsj, j
+        tja = a / j - ts
+        tjv = (v / j - 2.0 * ts * ts) / (sqrt(0.25 * ts * ts + v / j) + 1.5 * ts)
+        if tja <= tjv:
+            acc, tj = True, max(tja, 0.0)
+        else:
+            tj = max(tjv, 0.0)
+        am = a if acc else jm * (ts + tj)
+    elif tsa <= tsv:
+        acc, ts = True, tsa
+        jm, am = s * ts, a
+    else:
+        ts = tsv
+        jm = s * ts
+        am = jm * ts
+    big_a = 2.0 * ts + tj
+    if acc:
+        ta = max(v / a - big_a, 0.0)
+    d0 = 8.0 * s * ts**4 if ts > 0.0 else 0.0
+    d1 = 2.0 * j * (ts + tj) * (2.0 * ts + tj) ** 2 if jerk else d0
+    d2 = a * (big_a + ta) * (2.0 * big_a + ta) if acc else d1
+    return (ts, tj, ta, big_a, jm, am, d0, d1, d2, 4.0 * ts + 2.0 * tj + ta, float(jerk),
+            float(acc))
+
+
+def cascade_rows(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
+                 s: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The cascade for many distances per joint with limits shared by all moves.
+
+    The batch path: ``d`` has shape (n, N) (joint k's N distances in row k), the limits
+    shape (n,). Per joint the cascade reduces to three distance thresholds
+    (:func:`_regime_constants`), so each element evaluates only the closed form of its own
+    regime: the same formulas as :func:`cascade_scalar`, to which it agrees to 1e-12
+    (``tests/test_batch.py``). Loops over the n joints, never over moves.
+
+    Returns:
+        ``(phases, peaks, flags)``: planes of shape (4, n, N) ``Ts, Tj, Ta, Tv`` [s] and
+        ``vm, am, jm, sm`` (sm = s where d > 0, else 0), and (3, n, N) whether the jerk,
+        acceleration and velocity limits are reached.
+    """
+    n, m = d.shape
+    phases = np.empty((4, n, m))  # two blocks rather than one: each stays below glibc's
+    peaks = np.empty((4, n, m))   # mmap threshold for 1e5 6-DoF moves, so memory is reused
+    flags = np.empty((3, n, m), dtype=bool)
+    sqrt, cbrt = np.sqrt, np.cbrt
+    for k in range(n):
+        vk, ak, jk, sk = float(v[k]), float(a[k]), float(j[k]), float(s[k])
+        ts, tj, ta, big_a, jm, am, d0, d1, d2, kk, jerk_b, acc_b = _regime_constants(
+            vk, ak, jk, sk)
+        x = d[k]
+        o_ts, o_tj, o_ta, o_tv = phases[:, k]
+        o_vm, o_am, o_jm, o_sm = peaks[:, k]
+        # the large-d (velocity-limited) regime everywhere, then the shorter moves
+        o_ts.fill(ts)
+        o_tj.fill(tj)
+        o_ta.fill(ta)
+        np.multiply(x, 1.0 / vk, out=o_tv)
+        o_tv -= kk
+        np.maximum(o_tv, 0.0, out=o_tv)
+        o_vm.fill(vk)
+        o_am.fill(am)
+        o_jm.fill(jm)
+        o_sm.fill(sk)
+        np.greater_equal(x, d0, out=flags[0, k])
+        np.greater_equal(x, d1, out=flags[1, k])
+        np.greater_equal(x, d2, out=flags[2, k])
+        short = np.flatnonzero(~flags[2, k])
+        if short.size:
+            xs = x[short]
+            t_s = np.full(xs.shape, ts)
+            t_j = np.full(xs.shape, tj)
+            t_a = np.zeros(xs.shape)
+            r0 = xs < d0  # only the snap saturates: T_s from d = 8 s T_s^4
+            if r0.any():
+                t_s[r0] = sqrt(sqrt(xs[r0] * (0.125 / sk)))
+                t_j[r0] = 0.0
+            r1 = ~r0 & (xs < d1)  # distance-limited jerk phase (Cardano, eq. 16)
+            if r1.any():
+                dd = xs[r1] * (0.5 / jk)
+                ts3 = ts * ts * ts / 27.0
+                c = cbrt(ts3 + 0.5 * dd + sqrt(dd * (ts3 + 0.25 * dd)))
+                tsq9 = ts * ts / 9.0
+                corr = np.divide(tsq9, c, out=np.zeros_like(c), where=c > 0.0)
+                t_j[r1] = np.maximum(c + corr - (5.0 / 3.0) * ts, 0.0)
+            r2 = ~r0 & ~r1  # distance-limited acceleration phase (eq. 23 corrected)
+            if r2.any():
+                da = xs[r2] * (1.0 / ak)
+                t_a[r2] = np.maximum(
+                    (da - 2.0 * big_a * big_a) / (sqrt(0.25 * big_a * big_a + da)
+                                                  + 1.5 * big_a), 0.0)
+            jm_s = np.where(r0, sk * t_s, jm) if sk < math.inf else np.full(xs.shape, jm)
+            am_s = np.where(r0 | r1, jm_s * (t_s + t_j), am)
+            o_ts[short] = t_s
+            o_tj[short] = t_j
+            o_ta[short] = t_a
+            o_tv[short] = 0.0
+            o_vm[short] = am_s * (2.0 * t_s + t_j + t_a)
+            o_am[short] = am_s
+            o_jm[short] = jm_s
+        if not jerk_b:
+            flags[0, k] = False
+        if not acc_b:
+            flags[1, k] = False
+        zero = np.flatnonzero(x <= 0.0)
+        if zero.size:
+            phases[:, k, zero] = 0.0
+            peaks[:, k, zero] = 0.0
+            flags[:, k, zero] = False
+    return phases, peaks, flags

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as val
-from ._cascade import cascade_array
+from ._cascade import cascade_array, cascade_rows
 from .axis import case_name
 from .errors import InvalidInputError
 from .joints import JointTrajectory
@@ -24,7 +24,9 @@ class BatchPlan:
         order: 4 or 3.
         sync: ``"time"``, ``"phase"`` or ``"none"``.
         duration: Per-move duration, shape (N,) [s].
-        phases: Per-move, per-joint ``(Ts, Tj, Ta, Tv)`` as executed, shape (N, n, 4) [s].
+        phases: Per-move, per-joint ``(Ts, Tj, Ta, Tv)`` as executed, shape (N, n, 4) [s]
+            (like ``peaks`` and ``reached``, a transposed view of joint-major planes: use
+            ``np.ascontiguousarray`` where a C-ordered array matters).
         peaks: Reached ``(|v|, |a|, |j|, |s|)`` as executed, shape (N, n, 4).
         reached: Whether the jerk, acceleration and velocity limits shape each profile,
             shape (N, n, 3) of bool.
@@ -87,63 +89,74 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
     order = 3 if smax is None else 4
     s = np.full(n, np.inf) if smax is None else val.limit_array("smax", smax, n)
     mode = val.sync_mode(sync)
+    # joint-major planes (n, N): every per-joint loop below runs over contiguous rows
     with np.errstate(over="ignore"):  # an overflowing difference is reported just below
-        dist = np.abs(p1 - p0)
+        dist = np.abs(p1.T - p0.T)
     if not np.isfinite(dist).all():
-        i, k = (int(x) for x in np.argwhere(~np.isfinite(dist))[0])
+        k, i = (int(x) for x in np.argwhere(~np.isfinite(dist))[0])
         raise InvalidInputError("Q1", float(p1[i, k]),
                                 "|Q1 - Q0| < inf (the move overflows a float)", k,
                                 detail=f"move {i}")
     moving = dist > 0.0
 
     if mode == "phase":
-        # as plan_joints: one path profile in units of the longest move D of each row
-        big_d = dist.max(axis=1)
-        any_moving = big_d > 0.0
-        with np.errstate(divide="ignore", over="ignore"):
-            ratio = np.where(moving, big_d[:, None] / np.where(moving, dist, 1.0), np.inf)
-            lims = [np.min(lim * ratio, axis=1) for lim in (v, a, j, s)]
-        # rows with no moving joint: any finite limits; their duration is set to 0 below
-        lims = [np.where(any_moving | (k == 3), x, 1.0) for k, x in enumerate(lims)]
-        res = cascade_array(np.where(any_moving, big_d, 1.0), *lims)
-        ts, tj, ta, tv, jm, am, vm = (np.asarray(x) for x in res[:7])
-        sm = lims[3] if order == 4 else np.full(n_moves, np.inf)
-        ph1 = np.stack([ts, tj, ta, tv], axis=-1)  # (N, 4)
-        pk1 = np.stack([vm, am, jm, sm], axis=-1)
-        phases = np.where(moving[..., None], ph1[:, None, :], 0.0)
-        frac = dist / np.where(any_moving, big_d, 1.0)[:, None]
-        with np.errstate(invalid="ignore"):  # inf snap (3rd order) times a zero distance
-            peaks = np.where(moving[..., None], pk1[:, None, :] * frac[..., None], 0.0)
-        reached = np.where(moving[..., None], np.stack(res[7:], axis=-1)[:, None, :], False)
-        duration = np.where(any_moving, 8.0 * ts + 4.0 * tj + 2.0 * ta + tv, 0.0)
-        _check_finite(duration[:, None], p1, np.argmax(dist, axis=1), dist)
-        return BatchPlan(p0, p1, order, mode, duration, phases, peaks, reached)
+        ph, pk, reached, duration = _phase_planes(dist, moving, v, a, j, s, order, p1)
+    else:
+        ph, pk, reached = cascade_rows(dist, v, a, j, s)  # (k, n, N) planes
+        dur_k = 8.0 * ph[0] + 4.0 * ph[1] + 2.0 * ph[2] + ph[3]
+        _check_finite(dur_k, p1, None, dist)
+        duration = dur_k.max(axis=0)
+        if mode == "time":
+            # Algorithm 1: stretch joint k by lam = T_sync / T_k (peaks scale by lam^-1..-4)
+            lam = np.divide(duration, dur_k, out=np.ones_like(dur_k), where=dur_k > 0.0)
+            ph *= lam
+            inv = 1.0 / lam
+            pk[0] *= inv
+            inv2 = inv * inv
+            pk[1] *= inv2
+            pk[2] *= inv2 * inv
+            with np.errstate(invalid="ignore"):  # inf snap (3rd order) stays inf
+                pk[3] *= inv2 * inv2
+    # (k, n, N) planes -> (N, n, k) arrays as documented (transposed views, no copy)
+    return BatchPlan(p0, p1, order, mode, duration, ph.transpose(2, 1, 0),
+                     pk.transpose(2, 1, 0), reached.transpose(2, 1, 0))
 
-    res = cascade_array(dist, v, a, j, s)
+
+def _phase_planes(dist: np.ndarray, moving: np.ndarray, v: np.ndarray, a: np.ndarray,
+                  j: np.ndarray, s: np.ndarray, order: int,
+                  p1: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Phase sync of every move: as plan_joints, one path profile per move in units of its
+    longest move D (planes of shape (k, n, N))."""
+    n, n_moves = dist.shape
+    big_d = dist.max(axis=0)
+    any_moving = big_d > 0.0
+    safe_d = np.where(any_moving, big_d, 1.0)
+    with np.errstate(divide="ignore", over="ignore"):
+        ratio = np.where(moving, big_d / np.where(moving, dist, 1.0), np.inf)  # >= 1
+        lims = [np.min(lim[:, None] * ratio, axis=0) for lim in (v, a, j, s)]
+    # rows with no moving joint: any finite limits; their duration is set to 0 below
+    lims = [np.where(any_moving | (k == 3), x, 1.0) for k, x in enumerate(lims)]
+    res = cascade_array(safe_d, *lims)
     ts, tj, ta, tv, jm, am, vm = (np.asarray(x) for x in res[:7])
-    sm = np.where(moving, s if order == 4 else np.inf, 0.0)
-    phases = np.stack([ts, tj, ta, tv], axis=-1)
-    peaks = np.stack([vm, am, jm, sm], axis=-1)
-    reached = np.stack(res[7:], axis=-1)
-    dur_k = 8.0 * ts + 4.0 * tj + 2.0 * ta + tv
-    _check_finite(dur_k, p1, None, dist)
-    duration = dur_k.max(axis=1)
-    if mode == "time":
-        with np.errstate(divide="ignore", invalid="ignore"):
-            lam = np.where(dur_k > 0.0, duration[:, None] / np.where(dur_k > 0, dur_k, 1.0), 1.0)
-        phases = phases * lam[..., None]
-        peaks = peaks / lam[..., None] ** np.arange(1, 5)
-    return BatchPlan(p0, p1, order, mode, duration, phases, peaks, reached)
+    duration = np.where(any_moving, 8.0 * ts + 4.0 * tj + 2.0 * ta + tv, 0.0)
+    _check_finite(duration[None, :], p1, np.argmax(dist, axis=0), dist)
+    sm = lims[3] if order == 4 else np.full(n_moves, np.inf)
+    frac = dist / safe_d  # joint k moves frac_k of the path
+    ph = np.where(moving, np.stack([ts, tj, ta, tv])[:, None, :], 0.0)
+    with np.errstate(invalid="ignore"):  # inf snap (3rd order) times a zero distance
+        pk = np.where(moving, np.stack([vm, am, jm, sm])[:, None, :] * frac, 0.0)
+    reached = moving & np.stack(res[7:])[:, None, :]
+    return ph, pk, reached, duration
 
 
 def _check_finite(dur: np.ndarray, p1: np.ndarray, joint: np.ndarray | None,
                   dist: np.ndarray) -> None:
-    """Raise if a duration overflowed (moves far beyond any robot's, e.g. |d|/a > 1e308)."""
+    """Raise if a duration (planes (n or 1, N)) overflowed (e.g. |d|/a > 1e308)."""
     bad = ~np.isfinite(dur)
     if bad.any():
-        i, k = (int(x) for x in np.argwhere(bad)[0])
+        k, i = (int(x) for x in np.argwhere(bad)[0])
         if joint is not None:
             k = int(joint[i])
         raise InvalidInputError("Q1", float(p1[i, k]), "a move that double precision can plan",
                                 k, detail=f"move {i}: duration overflows for |q1 - q0| = "
-                                f"{float(dist[i, k]):g}")
+                                f"{float(dist[k, i]):g}")
