@@ -192,15 +192,21 @@ def _regime_constants(v: float, a: float, j: float, s: float) -> tuple[float, ..
             float(acc))
 
 
+CHUNK = 8192
+"""Moves per block in the batch kernels: the temporaries stay small (cache-resident and
+recycled by the allocator instead of fresh pages); measured best of 1024..1e5 here."""
+
+
 def cascade_rows(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
-                 s: np.ndarray) -> tuple[np.ndarray, ...]:
+                 s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The cascade for many distances per joint with limits shared by all moves.
 
     The batch path: ``d`` has shape (n, N) (joint k's N distances in row k), the limits
     shape (n,). Per joint the cascade reduces to three distance thresholds
     (:func:`_regime_constants`), so each element evaluates only the closed form of its own
     regime: the same formulas as :func:`cascade_scalar`, to which it agrees to 1e-12
-    (``tests/test_batch.py``). Loops over the n joints, never over moves.
+    (``tests/test_cascade.py``). Vectorised over the moves (in blocks of :data:`CHUNK`);
+    the Python loops run over joints and blocks, never over moves.
 
     Returns:
         ``(phases, peaks, flags)``: planes of shape (4, n, N) ``Ts, Tj, Ta, Tv`` [s] and
@@ -208,14 +214,34 @@ def cascade_rows(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
         acceleration and velocity limits are reached.
     """
     n, m = d.shape
-    phases = np.empty((4, n, m))  # two blocks rather than one: each stays below glibc's
-    peaks = np.empty((4, n, m))   # mmap threshold for 1e5 6-DoF moves, so memory is reused
+    phases = np.empty((4, n, m))
+    peaks = np.empty((4, n, m))
     flags = np.empty((3, n, m), dtype=bool)
+    consts = regime_table(v, a, j, s)
+    for c0 in range(0, m, CHUNK):
+        sl = slice(c0, c0 + CHUNK)
+        cascade_rows_into(d[:, sl], consts, phases[:, :, sl], peaks[:, :, sl], flags[:, :, sl])
+    return phases, peaks, flags
+
+
+def regime_table(v: np.ndarray, a: np.ndarray, j: np.ndarray,
+                 s: np.ndarray) -> list[tuple[float, ...]]:
+    """Per joint ``(v, a, j, s, *_regime_constants(v, a, j, s))`` as Python floats."""
+    out = []
+    for vk, ak, jk, sk in zip(np.asarray(v, dtype=float).tolist(),
+                              np.asarray(a, dtype=float).tolist(),
+                              np.asarray(j, dtype=float).tolist(),
+                              np.asarray(s, dtype=float).tolist(), strict=True):
+        out.append((vk, ak, jk, sk, *_regime_constants(vk, ak, jk, sk)))
+    return out
+
+
+def cascade_rows_into(d: np.ndarray, consts: list[tuple[float, ...]], phases: np.ndarray,
+                      peaks: np.ndarray, flags: np.ndarray) -> None:
+    """Kernel of :func:`cascade_rows` for one block: fill the given (k, n, C) planes."""
     sqrt, cbrt = np.sqrt, np.cbrt
-    for k in range(n):
-        vk, ak, jk, sk = float(v[k]), float(a[k]), float(j[k]), float(s[k])
-        ts, tj, ta, big_a, jm, am, d0, d1, d2, kk, jerk_b, acc_b = _regime_constants(
-            vk, ak, jk, sk)
+    for k, cst in enumerate(consts):
+        vk, ak, jk, sk, ts, tj, ta, big_a, jm, am, d0, d1, d2, kk, jerk_b, acc_b = cst
         x = d[k]
         o_ts, o_tj, o_ta, o_tv = phases[:, k]
         o_vm, o_am, o_jm, o_sm = peaks[:, k]
@@ -230,49 +256,52 @@ def cascade_rows(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
         o_am.fill(am)
         o_jm.fill(jm)
         o_sm.fill(sk)
-        np.greater_equal(x, d0, out=flags[0, k])
-        np.greater_equal(x, d1, out=flags[1, k])
-        np.greater_equal(x, d2, out=flags[2, k])
-        short = np.flatnonzero(~flags[2, k])
-        if short.size:
-            xs = x[short]
-            t_s = np.full(xs.shape, ts)
-            t_j = np.full(xs.shape, tj)
-            t_a = np.zeros(xs.shape)
-            r0 = xs < d0  # only the snap saturates: T_s from d = 8 s T_s^4
-            if r0.any():
-                t_s[r0] = sqrt(sqrt(xs[r0] * (0.125 / sk)))
-                t_j[r0] = 0.0
-            r1 = ~r0 & (xs < d1)  # distance-limited jerk phase (Cardano, eq. 16)
-            if r1.any():
-                dd = xs[r1] * (0.5 / jk)
-                ts3 = ts * ts * ts / 27.0
-                c = cbrt(ts3 + 0.5 * dd + sqrt(dd * (ts3 + 0.25 * dd)))
-                tsq9 = ts * ts / 9.0
-                corr = np.divide(tsq9, c, out=np.zeros_like(c), where=c > 0.0)
-                t_j[r1] = np.maximum(c + corr - (5.0 / 3.0) * ts, 0.0)
-            r2 = ~r0 & ~r1  # distance-limited acceleration phase (eq. 23 corrected)
-            if r2.any():
-                da = xs[r2] * (1.0 / ak)
-                t_a[r2] = np.maximum(
-                    (da - 2.0 * big_a * big_a) / (sqrt(0.25 * big_a * big_a + da)
-                                                  + 1.5 * big_a), 0.0)
-            jm_s = np.where(r0, sk * t_s, jm) if sk < math.inf else np.full(xs.shape, jm)
-            am_s = np.where(r0 | r1, jm_s * (t_s + t_j), am)
-            o_ts[short] = t_s
-            o_tj[short] = t_j
-            o_ta[short] = t_a
-            o_tv[short] = 0.0
-            o_vm[short] = am_s * (2.0 * t_s + t_j + t_a)
-            o_am[short] = am_s
-            o_jm[short] = jm_s
+        f0, f1, f2 = flags[0, k], flags[1, k], flags[2, k]
+        np.greater_equal(x, d0, out=f0)
+        np.greater_equal(x, d1, out=f1)
+        np.greater_equal(x, d2, out=f2)
+        # Shorter moves by integer index sets (random boolean masks are ~10x slower in numpy).
+        # d < d0: only the snap saturates, T_s from d = 8 s T_s^4.
+        idx = np.flatnonzero(~f0)
+        if idx.size:
+            t_s = sqrt(sqrt(x[idx] * (0.125 / sk)))
+            o_ts[idx] = t_s
+            for o in (o_tj, o_ta, o_tv):
+                o[idx] = 0.0
+            j_m = sk * t_s
+            a_m = j_m * t_s
+            o_jm[idx] = j_m
+            o_am[idx] = a_m
+            o_vm[idx] = 2.0 * a_m * t_s
+        # d0 <= d < d1: distance-limited jerk phase, T_j by Cardano (eq. 16).
+        idx = np.flatnonzero(f0 & ~f1)
+        if idx.size:
+            dd = x[idx] * (0.5 / jk)
+            ts3 = ts * ts * ts / 27.0
+            c = cbrt(ts3 + 0.5 * dd + sqrt(dd * (ts3 + 0.25 * dd)))
+            corr = np.divide(ts * ts / 9.0, c, out=np.zeros_like(c), where=c > 0.0)
+            t_j = np.maximum(c + corr - (5.0 / 3.0) * ts, 0.0)
+            o_tj[idx] = t_j
+            o_ta[idx] = 0.0
+            o_tv[idx] = 0.0
+            a_m = jm * (ts + t_j)
+            o_am[idx] = a_m
+            o_vm[idx] = a_m * (2.0 * ts + t_j)
+        # d1 <= d < d2: distance-limited acceleration phase, T_a by eq. 23 (corrected).
+        idx = np.flatnonzero(f1 & ~f2)
+        if idx.size:
+            da = x[idx] * (1.0 / ak)
+            t_a = np.maximum((da - 2.0 * big_a * big_a)
+                             / (sqrt(0.25 * big_a * big_a + da) + 1.5 * big_a), 0.0)
+            o_ta[idx] = t_a
+            o_tv[idx] = 0.0
+            o_vm[idx] = am * (big_a + t_a)
         if not jerk_b:
-            flags[0, k] = False
+            f0.fill(False)
         if not acc_b:
-            flags[1, k] = False
+            f1.fill(False)
         zero = np.flatnonzero(x <= 0.0)
         if zero.size:
             phases[:, k, zero] = 0.0
             peaks[:, k, zero] = 0.0
             flags[:, k, zero] = False
-    return phases, peaks, flags

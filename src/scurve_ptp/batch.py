@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as val
-from ._cascade import cascade_array, cascade_rows
+from ._cascade import CHUNK, cascade_array, cascade_rows_into, regime_table
 from .axis import case_name
 from .errors import InvalidInputError
 from .joints import JointTrajectory
@@ -89,74 +89,83 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
     order = 3 if smax is None else 4
     s = np.full(n, np.inf) if smax is None else val.limit_array("smax", smax, n)
     mode = val.sync_mode(sync)
-    # joint-major planes (n, N): every per-joint loop below runs over contiguous rows
-    with np.errstate(over="ignore"):  # an overflowing difference is reported just below
-        dist = np.abs(p1.T - p0.T)
-    if not np.isfinite(dist).all():
-        k, i = (int(x) for x in np.argwhere(~np.isfinite(dist))[0])
-        raise InvalidInputError("Q1", float(p1[i, k]),
-                                "|Q1 - Q0| < inf (the move overflows a float)", k,
-                                detail=f"move {i}")
-    moving = dist > 0.0
-
-    if mode == "phase":
-        ph, pk, reached, duration = _phase_planes(dist, moving, v, a, j, s, order, p1)
-    else:
-        ph, pk, reached = cascade_rows(dist, v, a, j, s)  # (k, n, N) planes
-        dur_k = 8.0 * ph[0] + 4.0 * ph[1] + 2.0 * ph[2] + ph[3]
-        _check_finite(dur_k, p1, None, dist)
-        duration = dur_k.max(axis=0)
+    # Joint-major planes (k, n, N), filled block by block of CHUNK moves: every temporary
+    # stays small; the loops run over blocks and joints, never over single moves.
+    ph = np.empty((4, n, n_moves))
+    pk = np.empty((4, n, n_moves))
+    reached = np.empty((3, n, n_moves), dtype=bool)
+    duration = np.empty(n_moves)
+    consts = regime_table(v, a, j, s)
+    for c0 in range(0, n_moves, CHUNK):
+        sl = slice(c0, c0 + CHUNK)
+        with np.errstate(over="ignore"):  # an overflowing difference is reported just below
+            dist = np.abs(p1[sl].T - p0[sl].T)
+        if not np.isfinite(dist).all():
+            k, i = (int(x) for x in np.argwhere(~np.isfinite(dist))[0])
+            raise InvalidInputError("Q1", float(p1[c0 + i, k]),
+                                    "|Q1 - Q0| < inf (the move overflows a float)", k,
+                                    detail=f"move {c0 + i}")
+        ph_c, pk_c, fl_c = ph[:, :, sl], pk[:, :, sl], reached[:, :, sl]
+        if mode == "phase":
+            duration[sl] = _phase_block(dist, v, a, j, s, order, p1[sl], c0, ph_c, pk_c, fl_c)
+            continue
+        cascade_rows_into(dist, consts, ph_c, pk_c, fl_c)
+        dur_k = 8.0 * ph_c[0] + 4.0 * ph_c[1] + 2.0 * ph_c[2] + ph_c[3]
+        _check_finite(dur_k, p1[sl], None, dist, c0)
+        dur = dur_k.max(axis=0)
+        duration[sl] = dur
         if mode == "time":
             # Algorithm 1: stretch joint k by lam = T_sync / T_k (peaks scale by lam^-1..-4)
-            lam = np.divide(duration, dur_k, out=np.ones_like(dur_k), where=dur_k > 0.0)
-            ph *= lam
+            lam = np.divide(dur, dur_k, out=np.ones_like(dur_k), where=dur_k > 0.0)
+            ph_c *= lam
             inv = 1.0 / lam
-            pk[0] *= inv
+            pk_c[0] *= inv
             inv2 = inv * inv
-            pk[1] *= inv2
-            pk[2] *= inv2 * inv
+            pk_c[1] *= inv2
+            pk_c[2] *= inv2 * inv
             with np.errstate(invalid="ignore"):  # inf snap (3rd order) stays inf
-                pk[3] *= inv2 * inv2
+                pk_c[3] *= inv2 * inv2
     # (k, n, N) planes -> (N, n, k) arrays as documented (transposed views, no copy)
     return BatchPlan(p0, p1, order, mode, duration, ph.transpose(2, 1, 0),
                      pk.transpose(2, 1, 0), reached.transpose(2, 1, 0))
 
 
-def _phase_planes(dist: np.ndarray, moving: np.ndarray, v: np.ndarray, a: np.ndarray,
-                  j: np.ndarray, s: np.ndarray, order: int,
-                  p1: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Phase sync of every move: as plan_joints, one path profile per move in units of its
-    longest move D (planes of shape (k, n, N))."""
-    n, n_moves = dist.shape
+def _phase_block(dist: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
+                 s: np.ndarray, order: int, p1: np.ndarray, c0: int, ph: np.ndarray,
+                 pk: np.ndarray, fl: np.ndarray) -> np.ndarray:
+    """Phase sync of a block of moves (dist (n, C)): as plan_joints, one path profile per
+    move in units of its longest move D. Fills the (k, n, C) planes, returns durations."""
+    moving = dist > 0.0
     big_d = dist.max(axis=0)
     any_moving = big_d > 0.0
     safe_d = np.where(any_moving, big_d, 1.0)
     with np.errstate(divide="ignore", over="ignore"):
         ratio = np.where(moving, big_d / np.where(moving, dist, 1.0), np.inf)  # >= 1
         lims = [np.min(lim[:, None] * ratio, axis=0) for lim in (v, a, j, s)]
-    # rows with no moving joint: any finite limits; their duration is set to 0 below
+    # moves with no moving joint: any finite limits; their duration is set to 0 below
     lims = [np.where(any_moving | (k == 3), x, 1.0) for k, x in enumerate(lims)]
     res = cascade_array(safe_d, *lims)
     ts, tj, ta, tv, jm, am, vm = (np.asarray(x) for x in res[:7])
     duration = np.where(any_moving, 8.0 * ts + 4.0 * tj + 2.0 * ta + tv, 0.0)
-    _check_finite(duration[None, :], p1, np.argmax(dist, axis=0), dist)
-    sm = lims[3] if order == 4 else np.full(n_moves, np.inf)
+    _check_finite(duration[None, :], p1, np.argmax(dist, axis=0), dist, c0)
+    sm = lims[3] if order == 4 else np.full(big_d.shape, np.inf)
     frac = dist / safe_d  # joint k moves frac_k of the path
-    ph = np.where(moving, np.stack([ts, tj, ta, tv])[:, None, :], 0.0)
+    ph[...] = np.where(moving, np.stack([ts, tj, ta, tv])[:, None, :], 0.0)
     with np.errstate(invalid="ignore"):  # inf snap (3rd order) times a zero distance
-        pk = np.where(moving, np.stack([vm, am, jm, sm])[:, None, :] * frac, 0.0)
-    reached = moving & np.stack(res[7:])[:, None, :]
-    return ph, pk, reached, duration
+        pk[...] = np.where(moving, np.stack([vm, am, jm, sm])[:, None, :] * frac, 0.0)
+    fl[...] = moving & np.stack(res[7:])[:, None, :]
+    return duration
 
 
 def _check_finite(dur: np.ndarray, p1: np.ndarray, joint: np.ndarray | None,
-                  dist: np.ndarray) -> None:
-    """Raise if a duration (planes (n or 1, N)) overflowed (e.g. |d|/a > 1e308)."""
+                  dist: np.ndarray, c0: int) -> None:
+    """Raise if a duration (planes (n or 1, C) of the block starting at move c0)
+    overflowed (e.g. |d|/a > 1e308)."""
     bad = ~np.isfinite(dur)
     if bad.any():
         k, i = (int(x) for x in np.argwhere(bad)[0])
         if joint is not None:
             k = int(joint[i])
         raise InvalidInputError("Q1", float(p1[i, k]), "a move that double precision can plan",
-                                k, detail=f"move {i}: duration overflows for |q1 - q0| = "
-                                f"{float(dist[k, i]):g}")
+                                k, detail=f"move {c0 + i}: duration overflows for "
+                                f"|q1 - q0| = {float(dist[k, i]):g}")
