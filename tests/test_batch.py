@@ -80,3 +80,28 @@ def test_batch_single_move_and_single_joint():
     b = plan_joints_batch([[0.0]], [[1.0]], 1.0, 2.0, 10.0)
     assert b.order == 3 and len(b) == 1
     assert b.duration[0] == plan_joints([0.0], [1.0], 1.0, 2.0, 10.0).duration
+
+
+@pytest.mark.parametrize("sync", ["time", "phase", "none"])
+def test_blocks_are_seamless(monkeypatch, sync):
+    """The batch runs in blocks of CHUNK moves: force tiny, uneven blocks and compare."""
+    import scurve_ptp.batch as batch_mod
+
+    rng = np.random.default_rng(21)
+    q0, q1 = random_moves(rng, 103, 4)
+    lim = ([1.0, 2.0, 3.0, 4.0], 5.0, [50.0, 60.0, 70.0, 80.0], 500.0)
+    whole = plan_joints_batch(q0, q1, *lim, sync=sync)
+    monkeypatch.setattr(batch_mod, "CHUNK", 10)
+    blocks = plan_joints_batch(q0, q1, *lim, sync=sync)
+    for name in ("duration", "phases", "peaks", "reached"):
+        assert np.array_equal(getattr(whole, name), getattr(blocks, name)), name
+    for i in (0, 9, 10, 55, 102):
+        assert_same(blocks[i], plan_joints(q0[i], q1[i], *lim, sync=sync))
+    # errors name the move across blocks
+    bad = q1.copy()
+    bad[57, 2] = -np.inf
+    from scurve_ptp import InvalidInputError
+
+    with pytest.raises(InvalidInputError, match="move 57") as exc:
+        plan_joints_batch(q0, bad, *lim, sync=sync)
+    assert exc.value.index == 2
