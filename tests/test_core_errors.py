@@ -168,3 +168,9 @@ def test_error_constructors_keep_their_data():
     ik = IKError("no convergence", q=[0.0, 1.0], position_error=1e-3, rotation_error=0.01)
     assert isinstance(ik, ScurvePtpError) and not isinstance(ik, ValueError)
     assert ik.q == [0.0, 1.0] and ik.position_error == 1e-3 and ik.rotation_error == 0.01
+
+
+def test_time_scaled_rejects_bad_factor():
+    p = plan_axis(0.0, 1.0, **GOOD)
+    for lam in (0.0, -1.0, NAN, INF):
+        assert raised(p.time_scaled, lam).argument == "lam"

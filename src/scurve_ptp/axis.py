@@ -117,7 +117,12 @@ class AxisProfile:
         """The same path stretched in time by ``lam`` ≥ 1 (peaks scale as 1/lam^k).
 
         It is exactly the time-optimal profile under the limits (v/λ, a/λ², j/λ³, s/λ⁴).
+        (``lam`` < 1 compresses it and then exceeds the original limits.)
+
+        Raises:
+            InvalidInputError: ``lam`` is not in (0, inf).
         """
+        lam = val.positive_float("lam", lam)
         if lam == 1.0:
             return self
         ts, tj, ta, tv = self.phases
