@@ -1,9 +1,10 @@
 """One joint: the rest-to-rest S-curve profile and :func:`plan_axis`.
 
 A profile is stored as its segments — 15 of constant snap (4th order) or 7 of constant jerk
-(3rd order). The state (q, v, a, j) is integrated exactly from knot to knot and, inside a
-segment, evaluated by its Taylor polynomial, so the paper's Table 1 (which has typos) is not
-needed.
+(3rd order). The state (q, v, a, j) is integrated exactly from knot to knot over the first
+half, the second half is its point-mirror image, and inside a segment the state is evaluated
+by its Taylor polynomial, so the paper's Table 1 (which has typos) is not needed. A last
+"goal" segment (q1, 0, 0, 0, 0) makes the goal state exact from the end on.
 """
 
 from __future__ import annotations
@@ -190,9 +191,9 @@ def segment_table(q0: float, q1: float, order: int, phases: tuple[float, float, 
     The state is integrated exactly from knot to knot up to the cruise, and the second half
     is the point-mirror image of the first (so the end state is exactly the goal's, up to
     the rounding of q0 + q1 - q0). Values that the profile's structure fixes are set exactly
-    rather than integrated: the jerk at every knot (0 or
-    ±j_m), the acceleration entering a constant-acceleration or cruise segment (±a_m or 0)
-    and the velocity entering the cruise (v_m). Integrating them would let round-off
+    rather than integrated: the jerk at every knot (0 or ±j_m), the acceleration entering a
+    constant-acceleration or cruise segment (±a_m or 0) and the velocity entering the cruise
+    (v_m). Integrating them would let round-off
     (~1e-16 a_m) grow over a long cruise or constant-acceleration phase (a cruise of 1e6 s at
     1e-3 u/s drifted the velocity by 4e-9 relative).
     """
