@@ -105,3 +105,14 @@ def test_blocks_are_seamless(monkeypatch, sync):
     with pytest.raises(InvalidInputError, match="move 57") as exc:
         plan_joints_batch(q0, bad, *lim, sync=sync)
     assert exc.value.index == 2
+
+
+def test_batch_plan_is_frozen_and_owns_its_positions():
+    q0 = np.zeros((3, 2))
+    q1 = np.ones((3, 2))
+    b = plan_joints_batch(q0, q1, 1.0, 2.0, 10.0, 100.0)
+    q1[0, 0] = 5.0  # the caller's array changes; the plan does not
+    assert b.q1[0, 0] == 1.0
+    for arr in (b.q0, b.q1, b.duration, b.phases, b.peaks, b.reached):
+        with pytest.raises(ValueError):
+            arr[(0,) * arr.ndim] = 0

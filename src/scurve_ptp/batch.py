@@ -1,4 +1,9 @@
-"""Batch planning: N moves of n joints in one vectorised numpy pass."""
+"""Batch planning: N moves of n joints, vectorised over the moves.
+
+numpy works on all moves at once, in blocks of :data:`scurve_ptp._cascade.CHUNK` moves (so
+that temporaries stay in cache); the Python loops run over joints and blocks, never over
+single moves.
+"""
 
 from __future__ import annotations
 
@@ -63,7 +68,7 @@ class BatchPlan:
 
 def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,
                       sync: str = "time") -> BatchPlan:
-    """Plan N rest-to-rest moves of n joints at once (no Python loop over moves).
+    """Plan N rest-to-rest moves of n joints at once (vectorised; no Python loop over moves).
 
     Same semantics as :func:`scurve_ptp.plan_joints`, applied row by row; ``result[i]`` is
     the trajectory ``plan_joints(Q0[i], Q1[i], ...)`` gives.
@@ -125,9 +130,14 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
             pk_c[2] *= inv2 * inv
             with np.errstate(invalid="ignore"):  # inf snap (3rd order) stays inf
                 pk_c[3] *= inv2 * inv2
-    # (k, n, N) planes -> (N, n, k) arrays as documented (transposed views, no copy)
-    return BatchPlan(p0, p1, order, mode, duration, ph.transpose(2, 1, 0),
-                     pk.transpose(2, 1, 0), reached.transpose(2, 1, 0))
+    # (k, n, N) planes -> (N, n, k) arrays as documented (transposed views, no copy);
+    # the plan is frozen: its arrays are read-only, the positions are our own copies
+    arrays = (p0.copy(), p1.copy(), duration, ph.transpose(2, 1, 0), pk.transpose(2, 1, 0),
+              reached.transpose(2, 1, 0))
+    for arr in arrays:
+        arr.flags.writeable = False
+    q0c, q1c, dur, phases, peaks, flags = arrays
+    return BatchPlan(q0c, q1c, order, mode, dur, phases, peaks, flags)
 
 
 def _phase_block(dist: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
