@@ -1,7 +1,7 @@
 """Benchmark of the S-curve core against Ruckig, measured in the same run.
 
-Run:  .venv/bin/python benchmarks/bench_core.py            (about 30 s)
-      .venv/bin/python benchmarks/bench_core.py --quick    (fewer repeats, ~10 s)
+Run:  .venv/bin/python benchmarks/bench_core.py            (about 5 s)
+      .venv/bin/python benchmarks/bench_core.py --quick    (fewer repeats, ~2 s)
 
 Prints one table: per-call median and 95th percentile, throughput, and the ratio to the
 peer (Ruckig 3rd-order, time-synchronised, called from Python in a loop with one reused
@@ -110,7 +110,7 @@ def main() -> None:
         rows.append((label, fmt_t(med), fmt_t(float(np.percentile(t, 95))),
                      f"{1 / med:12,.0f} plans/s", f"{rk_med / med:5.2f}x"))
 
-    rows.append(("Ruckig 0.x, 6-DoF 3rd order, time sync (peer)", fmt_t(rk_med),
+    rows.append(("Ruckig, 6-DoF 3rd order, time sync (peer)", fmt_t(rk_med),
                  fmt_t(float(np.percentile(t_rk, 95))), f"{1 / rk_med:12,.0f} plans/s",
                  " 1.00x"))
     single("plan_joints 6-DoF 4th order, sync='time'", S)
