@@ -325,3 +325,21 @@ def test_rows_twin_agrees_with_scalar():
                 assert np.allclose(pk[:3, k, i], (r[6], r[5], r[4]), rtol=1e-12, atol=0)
                 assert pk[3, k, i] == (s[k] if d[k, i] > 0 else 0.0)
                 assert tuple(fl[:, k, i]) == tuple(r[7:])
+
+
+@settings(max_examples=200, deadline=None)
+@given(b=st.sampled_from(BOUNDARIES), length=_log_uniform(1e-6, 1e4),
+       tau=_log_uniform(1e-3, 1e3), side=st.sampled_from([-1.0, 1.0]))
+def test_case_boundaries_at_every_scale(b, length, tau, side):
+    """Units change (lengths by L, times by tau): d -> L d, v -> L/tau v, a -> L/tau^2 a,
+    j -> L/tau^3 j, s -> L/tau^4 s. The profile type must not change and T scales by tau,
+    on both sides of every boundary (relative offset 1e-9) and over 12+ decades."""
+    name, x, others, below, above, _ = b
+    kw = dict(others, **{name: x * (1.0 + side * 1e-9)})
+    ref = plan_axis(0.0, kw["d"], kw["v"], kw["a"], kw["j"], kw["s"])
+    assert ref.case == (below if side < 0 else above)
+    p = plan_axis(0.0, length * kw["d"], length / tau * kw["v"], length / tau**2 * kw["a"],
+                  length / tau**3 * kw["j"], length / tau**4 * kw["s"])
+    assert p.case == ref.case
+    assert p.duration == pytest.approx(tau * ref.duration, rel=1e-12)
+    assert np.allclose(p.phases, tau * np.array(ref.phases), rtol=0, atol=1e-12 * p.duration)
