@@ -183,28 +183,25 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
     peaks: list[tuple[float, float, float, float]] = []
     cases: list[str] = []
     durations: list[float] = []
-    for k in range(n):
-        if dist[k] == 0.0:
+    for d, vk, ak, jk, sk in zip(dist, vs, as_, js, ss, strict=True):
+        if d == 0.0:
             phase_times.append(_ZERO4)
             peaks.append(_ZERO4)
             cases.append("zero")
             durations.append(0.0)
             continue
-        ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(
-            dist[k], vs[k], as_[k], js[k], ss[k]
-        )
+        ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(d, vk, ak, jk, sk)
         phase_times.append((ts, tj, ta, tv))
-        peaks.append((vm, am, jm, ss[k]))
+        peaks.append((vm, am, jm, sk))
         cases.append(_CASE_OF[fj, fa, fv])
         durations.append(8.0 * ts + 4.0 * tj + 2.0 * ta + tv)
+    t_sync = max(durations)
     if not all(map(math.isfinite, durations)):
         k = next(k for k in range(n) if not math.isfinite(durations[k]))
         raise InvalidInputError("q1", p1[k], "a move that double precision can plan", k,
                                 detail=f"duration overflows for |q1 - q0| = {dist[k]:g}")
-    t_sync = max(durations)
     if mode == "time" and t_sync > 0.0:
-        for k in range(n):
-            tk = durations[k]
+        for k, tk in enumerate(durations):
             if tk <= 0.0 or tk == t_sync:
                 continue
             lam = t_sync / tk
