@@ -63,6 +63,19 @@ def check_common(tr, q0, q1, v, a, j, s, t_sync):
     assert np.all(np.abs(jj) <= np.array(j) * (1 + LIMIT_RTOL))
     if s is not None:
         assert np.all(np.abs(ss) <= np.array(s) * (1 + LIMIT_RTOL))
+    # C3 (C2 for 3rd order) at every knot of every joint as executed, through the joint
+    # trajectory's own evaluation: the tolerance of tests/test_axis.py::check_continuity
+    # (derivative bound x time step + 64 eps (magnitude + derivative bound x T))
+    T = max(t_sync, 1e-300)
+    for k, ax in enumerate(tr.axes):
+        kn = ax.knots
+        tm, tp = np.nextafter(kn, -np.inf), np.nextafter(kn, np.inf)
+        left, right = tr.evaluate(tm), tr.evaluate(tp)
+        dx = (v[k], a[k], j[k], math.inf if s is None else s[k])
+        mag = (max(abs(q0[k]), abs(q1[k])), v[k], a[k], j[k])
+        for i in range(3 if s is None else 4):
+            tol = dx[i] * (tp - tm) + 64 * EPS * (mag[i] + dx[i] * T)
+            assert np.all(np.abs(right[i][:, k] - left[i][:, k]) <= tol)
     # joints that do not move stay still
     for k in range(n):
         if q0[k] == q1[k]:
