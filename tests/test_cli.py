@@ -208,8 +208,8 @@ def test_plan_order_sync_and_scaling(capsys):
     assert abs(_duration(out_none) - T4) < 1e-6  # the slowest joint still sets the end
     assert _duration(out_phase) >= T4 - 1e-6  # one shared profile is never faster
     assert "sync phase" in out_phase
-    # (f, g) = (1/λ, 1/λ²) is exactly the plan stretched by λ = 2 (ptp.plan_ptp docstring)
-    _, out, _ = run(capsys, *base, "--velocity-scaling", 0.5, "--acceleration-scaling", 0.25)
+    # velocity scaling f = 1/λ is exactly the plan stretched by λ = 2 (plan_ptp docstring)
+    _, out, _ = run(capsys, *base, "--velocity-scaling", 0.5)
     assert abs(_duration(out) - 2 * T4) < 2e-6
 
 

@@ -164,41 +164,41 @@ def test_continuous_joint_pose_goal():
             assert abs(plan.delta[jm.idx_v]) <= math.pi + 1e-12
 
 
-def test_exact_time_scaling_with_matching_factors():
-    """(velocity_scaling, acceleration_scaling) = (1/2, 1/4) doubles the duration exactly.
+def test_velocity_scaling_half_doubles_duration_exactly():
+    """velocity_scaling=0.5 doubles the duration exactly (a speed override).
 
-    Derivation: plan_ptp plans with (f v, g a, g^1.5 j, g^2 s). With f = 1/2, g = 1/4 these
-    are (v/2, a/4, j/8, s/16) = (v/λ, a/λ², j/λ³, s/λ⁴) for λ = 2, under which the
-    time-optimal profile is the original one with every phase time multiplied by λ, so
-    q_scaled(λ t) = q(t) and T_scaled = λ T (the paper's synchronisation argument, eq. 25).
+    Derivation: plan_ptp plans with (f v, f^2 a, f^3 j, f^4 s). With f = 1/2 these are
+    (v/λ, a/λ², j/λ³, s/λ⁴) for λ = 2, under which the time-optimal profile is the original
+    one with every phase time multiplied by λ, so q_scaled(λ t) = q(t), v_scaled(λ t) =
+    v(t) / λ and T_scaled = λ T (the paper's synchronisation argument, Algorithm 1 step 5).
     """
     r = bundled("ur5")
     goal = fk_direct(r, random_q(r, np.random.default_rng(12), margin=0.1))
     base = plan_ptp(r, goal, candidates=1)
-    slow = plan_ptp(r, goal, candidates=1, velocity_scaling=0.5, acceleration_scaling=0.25)
+    slow = plan_ptp(r, goal, candidates=1, velocity_scaling=0.5)
     assert slow.duration == pytest.approx(2.0 * base.duration, rel=1e-12)
     t = np.linspace(0.0, base.duration, 57)
     np.testing.assert_allclose(slow.evaluate(2.0 * t)[0], base.evaluate(t)[0], atol=1e-12)
-    # Velocities halve: v_scaled(2t) = v(t) / 2.
     np.testing.assert_allclose(slow.evaluate(2.0 * t)[1], base.evaluate(t)[1] / 2, atol=1e-12)
+    np.testing.assert_allclose(slow.limits[0], 0.5 * r.velocity)
+    np.testing.assert_allclose(slow.limits[1], 0.25 * r.acceleration)
 
 
-def test_velocity_scaling_alone_caps_velocity():
-    """velocity_scaling=0.5 alone halves the velocity limit only: T < T' <= 2 T.
+def test_acceleration_scaling_alone_keeps_velocity_limit():
+    """acceleration_scaling=0.25 alone: T < T' <= 2 T, velocity limits unchanged.
 
-    The move takes longer (the cruise is at most half as fast) but at most twice as long:
-    the profile at (v/2, a/4, j/8, s/16) takes exactly 2 T and is admissible under the looser
-    (v/2, a, j, s), and the time-optimal profile under those is no longer.
+    The profile at (v/2, a/4, j/8, s/16) takes exactly 2 T and is admissible under the
+    looser (v, a/4, j/8, s/16), and the time-optimal profile under those is no longer; it is
+    strictly longer than T because the acceleration phases (non-empty here) slow down.
     """
     r = bundled("panda")
     goal = fk_direct(r, random_q(r, np.random.default_rng(13), margin=0.1))
     base = plan_ptp(r, goal, candidates=1)
-    slow = plan_ptp(r, goal, candidates=1, velocity_scaling=0.5)
-    assert base.duration < slow.duration <= 2.0 * base.duration + 1e-12
+    slow = plan_ptp(r, goal, candidates=1, acceleration_scaling=0.25)
+    assert base.duration < slow.duration <= 2.0 * base.duration * (1 + 1e-12)
     peaks = slow.check.peaks
-    assert np.all(peaks[:, 0] <= 0.5 * r.velocity * (1 + 1e-9))
-    np.testing.assert_allclose(slow.limits[0], 0.5 * r.velocity)
-    np.testing.assert_allclose(slow.limits[1], r.acceleration)
+    assert np.all(peaks[:, 1] <= 0.25 * r.acceleration * (1 + 1e-9))
+    np.testing.assert_allclose(slow.limits[0], r.velocity)
 
 
 def test_acceleration_scaling_scales_jerk_and_snap_dimensionally():

@@ -105,9 +105,9 @@ def _build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--tcp-speed-limit", type=float, metavar="V",
                     help="limit of the end-effector speed [m/s]")
     pl.add_argument("--velocity-scaling", type=float, default=1.0, metavar="K",
-                    help="scale of the velocity limits, 0 < K <= 1")
+                    help="speed override, 0 < K <= 1: the same motion, exactly 1/K times longer")
     pl.add_argument("--acceleration-scaling", type=float, default=1.0, metavar="K",
-                    help="scale of the acceleration (and jerk, snap) limits, 0 < K <= 1")
+                    help="scale of the acceleration limits (jerk K^1.5, snap K^2), 0 < K <= 1")
     pl.add_argument("--csv", metavar="FILE", help="write samples t, q, v, a, j, s as CSV")
     pl.add_argument("--json", metavar="FILE", help="write samples as JSON")
     pl.add_argument("--npz", metavar="FILE", help="write samples as numpy .npz")

@@ -146,11 +146,16 @@ def plan_ptp(
     """Plan a synchronised S-curve point-to-point motion to a pose or configuration.
 
     Limits: with ``f = velocity_scaling`` and ``g = acceleration_scaling`` the joints are
-    planned with ``(f v, g a, g^1.5 j, g² s)``. Jerk and snap follow the acceleration factor
-    with the exponents of time scaling, so ``(f, g) = (1/λ, 1/λ²)`` is exactly the plan
-    stretched in time by λ: ``velocity_scaling=0.5, acceleration_scaling=0.25`` doubles the
-    duration exactly. ``velocity_scaling=0.5`` alone caps the velocities at half and
-    lengthens the motion by a factor between 1 and 2 (2 only when cruising dominates).
+    planned with ``(f v, f² g a, f³ g^1.5 j, f⁴ g² s)``.
+
+    * ``velocity_scaling`` is a speed override (the teach pendant's speed slider): the same
+      motion, stretched exactly in time by ``1/f``. The time-optimal profile under
+      ``(v/λ, a/λ², j/λ³, s/λ⁴)`` is the original one with every phase time multiplied by λ,
+      so ``velocity_scaling=0.5`` doubles the duration exactly and halves every velocity.
+    * ``acceleration_scaling`` softens only the dynamics: acceleration by ``g``, jerk and
+      snap with the exponents of time scaling (``g^1.5``, ``g²``); velocity limits are kept,
+      so the move lengthens by a factor between 1 and ``1/sqrt(g)``.
+
     ``tcp_speed_limit`` then stretches the plan by ``λ = peak / limit`` ≥ 1 (the peak TCP
     linear speed scales as 1/λ), planned as the limits ``(v/λ, a/λ², j/λ³, s/λ⁴)``.
 
@@ -161,7 +166,7 @@ def plan_ptp(
         start: Start configuration or pose; default ``robot.home``. A start pose is solved
             by IK seeded from ``robot.home``.
         sync: ``"time"`` (default), ``"phase"`` (straight line in joint space) or ``"none"``.
-        velocity_scaling: Factor ``f`` on the velocity limits, 0 < f ≤ 1.
+        velocity_scaling: Speed override ``f``, 0 < f ≤ 1: exact time scaling by 1/f.
         acceleration_scaling: Factor ``g`` on acceleration (jerk g^1.5, snap g²), 0 < g ≤ 1.
         tcp_speed_limit: Cap on the peak TCP linear speed [m/s], > 0, or ``None``.
         candidates: IK solves for a goal pose (≥ 1): the first seeded from the start (with
@@ -198,9 +203,9 @@ def plan_ptp(
         raise InvalidInputError("sync", sync, "one of 'time', 'phase', 'none'")
 
     v = robot.velocity * f
-    a = robot.acceleration * g
-    j = robot.jerk * g**1.5
-    s = robot.snap * g**2
+    a = robot.acceleration * (g * f**2)
+    j = robot.jerk * (g**1.5 * f**3)
+    s = robot.snap * (g**2 * f**4)
 
     # -- start ------------------------------------------------------------------------------
     start_pose: pin.SE3 | None = None
