@@ -49,12 +49,20 @@ def _commands(block: str) -> list[str]:
             if ln.strip() and not ln.strip().startswith("#")]
 
 
-def test_minimal_snippet_runs(tmp_path):
-    code = _section_block("Minimal", "python")
-    if code is None:
-        pytest.skip("README has no ```python block under a 'Minimal' heading yet")
+def _minimal_blocks() -> list[str]:
+    for heading, body in _sections(README.read_text()):
+        if "minimal" in heading.lower():
+            return re.findall(r"^```python[^\n]*\n(.*?)^```", body, re.S | re.M)
+    return []
+
+
+@pytest.mark.parametrize("k", [0, 1])
+def test_minimal_snippets_run(tmp_path, k):
+    """Every ```python block under the README's 'Minimal' heading runs as it is."""
+    blocks = _minimal_blocks()
+    assert len(blocks) >= 2, "README's 'Minimal example' should show the robot and core snippets"
     script = tmp_path / "readme_snippet.py"
-    script.write_text(code)
+    script.write_text(blocks[k])
     env = dict(os.environ, MPLBACKEND="Agg", SCURVE_PTP_OUT=str(tmp_path))
     res = subprocess.run([sys.executable, str(script)], cwd=tmp_path, env=env,
                          capture_output=True, text=True, timeout=600)
