@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from ._validate import positive_float as _positive
 from .errors import IKError, InvalidInputError
 from .robot import Robot, as_se3
 
@@ -168,16 +169,6 @@ def _solve(robot: Robot, oMdes: pin.SE3, q0: np.ndarray, position_only: bool, to
         q_init = robot.random_configuration(rng)
         restarts += 1
     return best_q, best_pos, best_rot, restarts, iterations
-
-
-def _positive(name: str, value: Any) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InvalidInputError(name, value, "0 < value < inf") from None
-    if not (x > 0.0 and math.isfinite(x)):
-        raise InvalidInputError(name, value, "0 < value < inf")
-    return x
 
 
 class _Solver:

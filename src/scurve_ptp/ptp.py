@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
+from ._validate import positive_float as _positive
 from .errors import IKError, InvalidInputError
 from .ik import IKResult, _solve, solve_ik
 from .joints import JointTrajectory, plan_joints
@@ -310,12 +311,3 @@ def _factor(name: str, value: Any) -> float:
         raise InvalidInputError(name, value, "0 < factor <= 1")
     return x
 
-
-def _positive(name: str, value: Any) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InvalidInputError(name, value, "0 < value < inf") from None
-    if not (x > 0.0 and math.isfinite(x)):
-        raise InvalidInputError(name, value, "0 < value < inf")
-    return x
