@@ -56,11 +56,11 @@ def _minimal_blocks() -> list[str]:
     return []
 
 
-@pytest.mark.parametrize("k", [0, 1])
+@pytest.mark.parametrize("k", [0, 1, 2])
 def test_minimal_snippets_run(tmp_path, k):
     """Every ```python block under the README's 'Minimal' heading runs as it is."""
     blocks = _minimal_blocks()
-    assert len(blocks) >= 2, "README's 'Minimal example' should show the robot and core snippets"
+    assert len(blocks) >= 3, "README's 'Minimal example' should show robot, URDF and core snippets"
     script = tmp_path / "readme_snippet.py"
     script.write_text(blocks[k])
     env = dict(os.environ, MPLBACKEND="Agg", SCURVE_PTP_OUT=str(tmp_path))
