@@ -74,7 +74,8 @@ def test_limits_drawn_dashed_at_plus_minus(case_study):
     for r, lim in ((1, V), (2, A), (3, J)):
         ys = sorted(_hlines(fig.axes[r]))
         expected = sorted([0.0] + [x for x in lim for x in (x, -x)])
-        np.testing.assert_allclose(ys, expected)
+        # the lines sit at the given values themselves (only a sign change): exact
+        np.testing.assert_allclose(ys, expected, rtol=0, atol=0)
     dashed = [ln for ln in fig.axes[1].get_lines() if ln.get_linestyle() == "--"]
     assert len(dashed) == 10
     # no limits given for a bare trajectory: only the zero line
@@ -94,7 +95,7 @@ def test_overlay_is_drawn_dashed_and_thinner(case_study):
         assert o.get_linewidth() < m.get_linewidth()
         t = np.asarray(o.get_xdata(), float)
         np.testing.assert_allclose(o.get_ydata(), t3.evaluate(t)[1][:, main.index(m)],
-                                   atol=1e-12)
+                                   rtol=0, atol=1e-12)
     texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert "4th" in texts and "3rd" in texts
 
@@ -126,6 +127,39 @@ def test_png_written(tmp_path, case_study):
     img = imread(path)
     assert img.shape[:2] == (1100, 900)  # 9 x 11 in at 100 dpi
     assert fig._suptitle.get_text() == "Figure 8"
+
+
+# magic bytes of each format (PNG spec, PDF 1.x header, JPEG SOI marker, SVG as XML)
+MAGIC = {".png": b"\x89PNG\r\n\x1a\n", ".pdf": b"%PDF-", ".jpg": b"\xff\xd8\xff",
+         ".JPEG": b"\xff\xd8\xff"}
+
+
+@pytest.mark.parametrize("ext", [".png", ".pdf", ".jpg", ".JPEG", ".svg"])
+def test_format_follows_the_extension(tmp_path, ext):
+    tr = plan_joints([0.0], [1.0], 2.0, 7.0, 40.0, 400.0)
+    path = tmp_path / "new" / "sub" / f"fig{ext}"  # missing parent folders are created
+    plot_profiles(tr, path)
+    data = path.read_bytes()
+    if ext == ".svg":
+        assert b"<svg" in data[:2000]
+    else:
+        assert data.startswith(MAGIC[ext])
+
+
+def test_path_is_a_folder(tmp_path):
+    tr = plan_joints([0.0], [1.0], 2.0, 7.0, 40.0)
+    with pytest.raises(InvalidInputError, match="folder"):
+        plot_profiles(tr, tmp_path)
+
+
+@pytest.mark.parametrize("name", ["fig.jpgg", "fig", "fig.txt"])
+def test_unknown_extension_lists_the_supported_ones(tmp_path, name):
+    tr = plan_joints([0.0], [1.0], 2.0, 7.0, 40.0)
+    with pytest.raises(InvalidInputError) as exc:
+        plot_profiles(tr, tmp_path / name)
+    for ext in (".png", ".pdf", ".svg", ".jpg"):
+        assert ext in str(exc.value)
+    assert not (tmp_path / name).exists()
 
 
 def test_does_not_import_pyplot():
@@ -176,7 +210,8 @@ def test_plan_uses_its_limits_joint_names_and_positions():
     fig = plot_profiles(plan)
     for r, lim in ((1, V), (2, A), (3, J), (4, [S] * 5)):
         expected = sorted([0.0] + [x for x in lim for x in (x, -x)])
-        np.testing.assert_allclose(sorted(_hlines(fig.axes[r])), expected)
+        # plan.limits are Table 3's values times the scaling 1.0: equal to rounding
+        np.testing.assert_allclose(sorted(_hlines(fig.axes[r])), expected, rtol=1e-12, atol=0)
     texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert texts[:5] == list(robot.joint_names)
     for k, ln in enumerate(_curves(fig.axes[0])):

@@ -26,6 +26,32 @@ _ROWS = ("position", "velocity", "acceleration", "jerk", "snap")
 _SYMBOLS = ("q", "v", "a", "j", "s")
 _POWERS = ("", "/s", "/s²", "/s³", "/s⁴")
 _N_SAMPLES = 1500
+# file formats of ``path``, chosen by its extension (matplotlib writes each natively)
+FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg", ".jpg": "jpg", ".jpeg": "jpg"}
+
+
+def figure_path(path: str | os.PathLike[str]) -> tuple[pathlib.Path, str]:
+    """Check an output path of :func:`plot_profiles` and return it with its file format.
+
+    Args:
+        path: The file to write; its extension picks the format (``.png``, ``.pdf``,
+            ``.svg``, ``.jpg`` / ``.jpeg``, any case).
+
+    Returns:
+        ``(path, format)``, e.g. ``(PosixPath("fig.pdf"), "pdf")``.
+
+    Raises:
+        InvalidInputError: ``path`` is an existing folder, or its extension is not one of
+            the supported ones.
+    """
+    p = pathlib.Path(path).expanduser()
+    if p.is_dir():
+        raise InvalidInputError("path", str(path), "a file path (it is an existing folder)")
+    fmt = FORMATS.get(p.suffix.lower())
+    if fmt is None:
+        raise InvalidInputError("path", str(path), "a file name ending in "
+                                + ", ".join(FORMATS), detail="the extension picks the format")
+    return p, fmt
 
 
 def _is_plan(obj: Any) -> bool:
@@ -158,7 +184,10 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
 
     Args:
         traj_or_plan: A ``JointTrajectory`` or a ``PTPPlan``.
-        path: If given, the figure is also saved there as PNG (100 dpi).
+        path: If given, the figure is also saved there (100 dpi for the raster formats),
+            in the format its extension names: ``.png``, ``.pdf``, ``.svg``, ``.jpg`` or
+            ``.jpeg``. Missing parent folders are created (as
+            :func:`~scurve_ptp.viz.save_html` does).
         overlay: Another ``JointTrajectory`` / ``PTPPlan`` with the same number of joints,
             drawn dashed and thinner (e.g. the unsynchronised or the 3rd-order version).
         labels: Legend names of the main and the overlay trajectory; default from their
@@ -177,8 +206,11 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
 
     Raises:
         InvalidInputError: Not a trajectory or plan, overlay with another number of joints,
-            limits of the wrong shape.
+            limits of the wrong shape, ``path`` an existing folder or with an unsupported
+            extension (checked before anything is drawn).
+        OSError: ``path`` cannot be written.
     """
+    target = figure_path(path) if path is not None else None
     traj = _trajectory(traj_or_plan)
     n = traj.n
     over = None
@@ -271,9 +303,10 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
         if over is not None:
             title += f"   (dashed — {labels[1]}: T = {over.duration:.4f} s)"
     fig.suptitle(title)
-    if path is not None:
-        p = pathlib.Path(path)
-        fig.savefig(p, dpi=100, format="png")
+    if target is not None:
+        p, fmt = target
+        p.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(p, dpi=100, format=fmt)
     return fig
 
 
@@ -284,4 +317,4 @@ def _describe(traj: Any) -> str:
     return f"{order}, {sync}"
 
 
-__all__ = ["plot_profiles"]
+__all__ = ["FORMATS", "figure_path", "plot_profiles"]
