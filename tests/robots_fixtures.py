@@ -87,3 +87,23 @@ def within_model_limits(robot: Robot, q: np.ndarray, tol: float = 0.0) -> bool:
                     <= model.upperPositionLimit[i] + tol):
                 return False
     return True
+
+
+_ONE_DOF_URDF = """<robot name="one_{kind}"><link name="base"/><link name="l1"/><link name="tool"/>
+<joint name="j1" type="{kind}"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+<limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+<joint name="jf" type="fixed"><parent link="l1"/><child link="tool"/><origin xyz="0.5 0 0"/>
+</joint></robot>
+"""
+
+
+def one_dof_robot(tmp_path: pathlib.Path, kind: str) -> Robot:
+    """A 1-DoF arm written here: joint ``j1`` (``kind``: prismatic or continuous) about or
+    along the world z axis, then a tool frame 0.5 m along the link's x axis.
+
+    Prismatic: the tool is at (0.5, 0, q) with the identity rotation. Continuous: at
+    (0.5 cos θ, 0.5 sin θ, 0) rotated by θ about z.
+    """
+    path = tmp_path / f"one_{kind}.urdf"
+    path.write_text(_ONE_DOF_URDF.format(kind=kind))
+    return load_robot(path, ee_frame="tool", acceleration=2.0, jerk=20.0, snap=400.0)

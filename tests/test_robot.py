@@ -228,10 +228,9 @@ def test_pose_quaternion_is_xyzw_and_rpy():
     np.testing.assert_allclose(pose([0, 0, 0], rpy=(r_, p_, y_)).rotation, Rzz @ Ry @ Rx,
                                atol=1e-15)
     np.testing.assert_array_equal(pose([0, 0, 0]).rotation, np.eye(3))
-    # Unnormalised quaternions are normalised.
-    np.testing.assert_allclose(pose([0, 0, 0], quat=(0, 0, 2 * math.sin(th / 2),
-                                                      2 * math.cos(th / 2))).rotation, Rz,
-                               atol=1e-15)
+    # A quaternion of norm 2 is a mistake (review 1, finding 6), not silently normalised.
+    with pytest.raises(InvalidInputError, match="unit quaternion"):
+        pose([0, 0, 0], quat=(0, 0, 2 * math.sin(th / 2), 2 * math.cos(th / 2)))
 
 
 @pytest.mark.parametrize("kwargs", [
@@ -276,3 +275,109 @@ def test_robot_is_frozen():
         r.name = "x"  # type: ignore[misc]
     with pytest.raises(ValueError):
         r.velocity[0] = 1.0
+
+
+# -- review 1 ---------------------------------------------------------------------------------
+@pytest.mark.parametrize("value,match", [
+    (math.nan, "finite"), (10.0, r"\[-3\.14159, 3\.14159\]"), ("abc", "elbow_joint"),
+    (True, "elbow_joint"),
+])
+def test_locked_joint_values_validated(value, match):
+    with pytest.raises(InvalidInputError, match=match) as exc:
+        load_robot("ur5", locked_joints={"elbow_joint": value})
+    assert "elbow_joint" in str(exc.value)
+
+
+def test_locked_joints_merge_with_the_config_and_lock_at_its_home():
+    # panda.toml locks the two fingers; locking joint 7 too must keep them locked (nv 6, not
+    # 8) and lock joint 7 at the config's home value pi/4 (the "ready" pose).
+    full = bundled("panda")
+    r = load_robot("panda", locked_joints=["panda_joint7"])
+    assert r.nv == 6 and r.joint_names == full.joint_names[:6]
+    np.testing.assert_array_equal(r.home, full.home[:6])
+    q = np.array([0.1, -0.5, 0.2, -2.0, 0.3, 1.5])
+    np.testing.assert_allclose(r.fk(q).homogeneous,
+                               full.fk(np.append(q, math.pi / 4)).homogeneous, atol=1e-12)
+    r2 = load_robot("panda", locked_joints={"panda_joint7": 0.0})
+    np.testing.assert_allclose(r2.fk(q).homogeneous,
+                               full.fk(np.append(q, 0.0)).homogeneous, atol=1e-12)
+
+
+def test_robot_names_case_insensitive():
+    assert load_robot("UR5").name == "ur5"
+    assert load_robot("Paper5DOF").nv == 5
+
+
+def test_bad_argument_types_are_typed_errors(tmp_path):
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot("ur5", ee_frame=3)
+    assert exc.value.argument == "ee_frame"
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot("ur5", acceleration=True)
+    assert exc.value.argument == "acceleration"
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot("ur5", jerk=[30.0, 30.0, True, 60.0, 60.0, 60.0])
+    assert exc.value.argument == "jerk"
+
+
+def test_package_dirs_single_string_is_one_folder():
+    # A str is one folder, not a sequence of one-character folders.
+    r = load_robot("ur5", package_dirs="/tmp")
+    assert "/tmp" in r.package_dirs and "/" not in r.package_dirs and "t" not in r.package_dirs
+
+
+def test_limit_error_names_the_joint():
+    with pytest.raises(InvalidInputError, match="shoulder_pan_joint") as exc:
+        load_robot("ur5", acceleration=[-1.0, 3, 3, 6, 6, 6])
+    assert exc.value.index == 0
+
+
+@pytest.mark.parametrize("quat", [(0, 0, 0, 5), (0, 0, 0, 0), (0.1, 0, 0, 1.0)])
+def test_pose_rejects_unnormalised_quaternion(quat):
+    with pytest.raises(InvalidInputError, match="unit") as exc:
+        pose([0, 0, 0], quat=quat)
+    assert exc.value.argument == "quat"
+
+
+def test_pose_accepts_nearly_unit_quaternion():
+    # |q| = 1.0005 is within the 1e-3 tolerance; the rotation is that of q / |q|: 90 deg about z.
+    s = math.sqrt(0.5) * 1.0005
+    M = pose([0, 0, 0], quat=(0, 0, s, s))
+    np.testing.assert_allclose(M.rotation, [[0, -1, 0], [1, 0, 0], [0, 0, 1]], atol=1e-12)
+
+
+def test_pose_rejects_degrees():
+    with pytest.raises(InvalidInputError, match="radians") as exc:
+        pose([0, 0, 0], rpy=(180, 0, 0))
+    assert exc.value.argument == "rpy"
+    pose([0, 0, 0], rpy=(2 * math.pi, -2 * math.pi, 0))  # the bounds themselves are fine
+
+
+def test_one_dof_urdfs_load(tmp_path):
+    from robots_fixtures import one_dof_robot
+
+    r = one_dof_robot(tmp_path, "prismatic")
+    assert (r.nq, r.nv) == (1, 1)
+    np.testing.assert_allclose(r.fk([0.3]).translation, [0.5, 0.0, 0.3], atol=1e-15)
+    c = one_dof_robot(tmp_path, "continuous")
+    assert (c.nq, c.nv) == (2, 1)
+
+
+def test_reach_bounds_the_workspace():
+    # UR5 (DH, Universal Robots): a2 = 0.425, a3 = 0.39225, d4 = 0.10915, d5 = 0.09465,
+    # d6 = 0.0823; the farthest TCP from the shoulder is ~0.95 m; the bound is the sum of the
+    # joint-to-joint distances, >= that.
+    r = bundled("ur5")
+    reach = r.reach
+    sampled, bound = reach.sampled, reach.bound
+    assert 0.85 <= sampled <= bound
+    assert bound <= 1.3
+    rng = np.random.default_rng(3)
+    data = r.model.createData()
+    for _ in range(200):
+        q = random_q(r, rng)
+        pin.forwardKinematics(r.model, data, q)
+        pin.updateFramePlacements(r.model, data)
+        d = np.linalg.norm(data.oMf[r.ee_frame_id].translation - data.oMi[1].translation)
+        np.testing.assert_allclose(data.oMi[1].translation, reach.origin, atol=1e-15)
+        assert d <= bound + 1e-12

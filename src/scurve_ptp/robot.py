@@ -20,7 +20,7 @@ import pathlib
 import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, cached_property
 from typing import Any
 
 import numpy as np
@@ -28,7 +28,7 @@ import pinocchio as pin
 
 from .errors import InvalidInputError, ScurvePtpError
 
-__all__ = ["Robot", "bundled_robots", "load_robot", "pose", "robots_dir", "erd_share_dir"]
+__all__ = ["Reach", "Robot", "bundled_robots", "load_robot", "pose", "robots_dir", "erd_share_dir"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -71,16 +71,19 @@ def pose(xyz: Any, quat: Any = None, rpy: Any = None) -> pin.SE3:
 
     Args:
         xyz: Position (x, y, z) [m].
-        quat: Orientation quaternion ``(x, y, z, w)`` (normalised here; must not be zero).
-        rpy: Orientation as roll, pitch, yaw [rad] (``R = Rz(yaw) Ry(pitch) Rx(roll)``).
+        quat: Orientation quaternion ``(x, y, z, w)``, of unit norm within 1e-3 (then
+            normalised exactly).
+        rpy: Orientation as roll, pitch, yaw [rad], each within [-2π, 2π]
+            (``R = Rz(yaw) Ry(pitch) Rx(roll)``).
             Give at most one of ``quat`` and ``rpy``; neither means the identity rotation.
 
     Returns:
         The ``pin.SE3`` placement.
 
     Raises:
-        InvalidInputError: Wrong sizes, non-finite values, a zero quaternion, or both
-            ``quat`` and ``rpy``.
+        InvalidInputError: Wrong sizes, non-finite values, a quaternion whose norm is not
+            1 within 1e-3 (zero included), an rpy angle beyond ±2π (degrees given as
+            radians, most likely), or both ``quat`` and ``rpy``.
     """
     p = _finite_vector("xyz", xyz, 3)
     if quat is not None and rpy is not None:
@@ -88,12 +91,20 @@ def pose(xyz: Any, quat: Any = None, rpy: Any = None) -> pin.SE3:
     if quat is not None:
         qv = _finite_vector("quat", quat, 4)
         nrm = float(np.linalg.norm(qv))
-        if nrm < 1e-12:
-            raise InvalidInputError("quat", quat, "a non-zero quaternion (x, y, z, w)")
+        if not abs(nrm - 1.0) <= _QUAT_NORM_TOL:
+            raise InvalidInputError(
+                "quat", [float(x) for x in qv], "a unit quaternion (x, y, z, w), "
+                f"| |q| - 1 | <= {_QUAT_NORM_TOL:g}", detail=f"got |q| = {nrm:.6g}")
         qv = qv / nrm
         rot = pin.Quaternion(qv[3], qv[0], qv[1], qv[2]).toRotationMatrix()
     elif rpy is not None:
         r = _finite_vector("rpy", rpy, 3)
+        for i, x in enumerate(r.tolist()):
+            if abs(x) > _TWO_PI:
+                raise InvalidInputError(
+                    "rpy", x, "an angle in [-2π, 2π] [rad]",
+                    detail=f"rpy[{i}]; angles are in radians, not degrees: "
+                    f"{x:g} deg would be {math.radians(x):.6g} rad")
         rot = pin.rpy.rpyToMatrix(float(r[0]), float(r[1]), float(r[2]))
     else:
         rot = np.eye(3)
@@ -137,6 +148,8 @@ def as_se3(name: str, value: Any) -> pin.SE3:
 
 
 _EYE3 = np.eye(3)
+_QUAT_NORM_TOL = 1e-3  # | |q| - 1 | allowed for a quaternion given to pose()
+_TWO_PI = 2.0 * math.pi
 
 
 def _finite_vector(name: str, value: Any, n: int) -> np.ndarray:
@@ -234,6 +247,16 @@ class Robot:
         """``(velocity, acceleration, jerk, snap)`` limits, each (nv,)."""
         return self.velocity, self.acceleration, self.jerk, self.snap
 
+    @cached_property
+    def reach(self) -> Reach:
+        """How far the end-effector frame can get from the first joint (computed once).
+
+        See :class:`Reach`: a sampled estimate (2000 random in-limit configurations, a
+        lower bound) and a sure upper bound (the sum of the joint-to-joint distances along
+        the chain, plus the travel of prismatic joints).
+        """
+        return _reach(self)
+
     @property
     def frame_names(self) -> tuple[str, ...]:
         """All frame names of the model."""
@@ -286,12 +309,14 @@ class Robot:
                                     detail=f"got shape {qv.shape}")
         for i, x in enumerate(qv.tolist()):
             if not math.isfinite(x):
-                raise InvalidInputError(name, x, "a finite real number", i)
+                raise InvalidInputError(name, x, "a finite real number", self._qi(i),
+                                        detail=self._q_where(i))
         for i in self._continuous_q.tolist():
             nrm = math.hypot(qv[i], qv[i + 1])
             if abs(nrm - 1.0) > 1e-6:
                 raise InvalidInputError(name, (qv[i], qv[i + 1]),
-                                        "(cos, sin) of unit norm for a continuous joint", i)
+                                        "(cos, sin) of unit norm for a continuous joint",
+                                        self._qi(i), detail=self._q_where(i))
             qv[i] /= nrm
             qv[i + 1] /= nrm
         if limits:
@@ -299,7 +324,8 @@ class Robot:
                 if not (self.lower[i] - tol <= qv[i] <= self.upper[i] + tol):
                     raise InvalidInputError(
                         name, float(qv[i]), f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}] "
-                        f"({self._q_joint_name(i)})", i)
+                        f"({self._q_joint_name(i)})", self._qi(i),
+                        detail=None if self.nq == self.nv else f"q[{i}]")
         return qv
 
     def within_limits(self, q: Any, tol: float = 0.0) -> bool:
@@ -359,6 +385,14 @@ class Robot:
             q[i], q[i + 1] = 1.0, 0.0
         return q
 
+    def _qi(self, iq: int) -> int | None:
+        """``iq`` as the error's joint index when q entries and joints coincide, else None."""
+        return iq if self.nq == self.nv else None
+
+    def _q_where(self, iq: int) -> str:
+        return self._q_joint_name(iq) if self.nq == self.nv else \
+            f"q[{iq}], {self._q_joint_name(iq)}"
+
     def _q_joint_name(self, iq: int) -> str:
         for jid, jm in enumerate(self.model.joints):
             if jid > 0 and jm.idx_q <= iq < jm.idx_q + jm.nq:
@@ -386,6 +420,60 @@ class Robot:
     def __repr__(self) -> str:
         return (f"Robot(name={self.name!r}, nq={self.nq}, nv={self.nv}, "
                 f"ee_frame={self.ee_frame!r})")
+
+
+@dataclass(frozen=True)
+class Reach:
+    """Reach of a robot's end-effector frame, measured from its first joint.
+
+    Attributes:
+        origin: World position of the first joint of the end-effector's chain [m] (fixed:
+            the point the joint's own motion does not move).
+        sampled: Largest distance of the end-effector frame from ``origin`` over 2000
+            random in-limit configurations [m] (a lower bound of the true reach).
+        bound: Sure upper bound of that distance [m]: the sum of the constant
+            joint-to-joint distances along the chain and of the prismatic travels. A
+            target farther than this is outside the workspace.
+    """
+
+    origin: np.ndarray
+    sampled: float
+    bound: float
+
+
+_REACH_SAMPLES = 2000
+
+
+def _reach(robot: Robot) -> Reach:
+    model = robot.model
+    fr = model.frames[robot.ee_frame_id]
+    chain = []
+    jid = int(fr.parentJoint)
+    while jid > 0:
+        chain.append(jid)
+        jid = int(model.parents[jid])
+    chain.reverse()
+    if not chain:  # the frame is fixed to the world
+        p = np.array(robot.fk(robot.home).translation)
+        return Reach(p, 0.0, 0.0)
+    first = chain[0]
+    origin = np.array(model.jointPlacements[first].translation, dtype=float)
+    bound = float(np.linalg.norm(fr.placement.translation))
+    for k in chain:
+        if k != first:
+            bound += float(np.linalg.norm(model.jointPlacements[k].translation))
+        jm = model.joints[k]
+        if jm.shortname().startswith("JointModelP") and jm.nq == 1:
+            i = jm.idx_q
+            bound += max(abs(float(robot.lower[i])), abs(float(robot.upper[i])))
+    rng = np.random.default_rng(0)
+    data = model.createData()
+    best = 0.0
+    for _ in range(_REACH_SAMPLES):
+        pin.forwardKinematics(model, data, robot.random_configuration(rng))
+        p = pin.updateFramePlacement(model, data, robot.ee_frame_id).translation
+        best = max(best, float(np.linalg.norm(p - origin)))
+    return Reach(origin, best, max(bound, best))
 
 
 # --------------------------------------------------------------------------------------------
@@ -452,7 +540,8 @@ def load_robot(
 ) -> Robot:
     """Load a bundled robot by name, or any URDF file.
 
-    Bundled names: see :func:`bundled_robots` (``"ur5"``, ``"panda"``, ``"paper5dof"``).
+    Bundled names: see :func:`bundled_robots` (``"ur5"``, ``"panda"``, ``"paper5dof"``;
+    case-insensitive).
     For a URDF path, ``ee_frame`` and the acceleration, jerk and snap limits are required
     (URDFs carry none); velocity defaults to the URDF's ``velocity`` limits. For a bundled
     robot, any argument given overrides its config. Scalars broadcast to every joint.
@@ -460,31 +549,46 @@ def load_robot(
     Args:
         name_or_urdf: Bundled name or path to a ``.urdf`` file.
         ee_frame: End-effector frame name.
-        package_dirs: Extra folders for ``package://`` paths (example-robot-data's share
-            folder and the URDF's own folder are always searched).
-        locked_joints: Joint names to remove (locked at the home value, or the neutral value
-            clipped into the limits), or a mapping name -> locked value [rad or m].
+        package_dirs: Extra folders for ``package://`` paths, one folder (str or path) or
+            a sequence (example-robot-data's share folder and the URDF's own folder are
+            always searched).
+        locked_joints: Joints to remove, added to the config's locks (a joint in both: the
+            value given here wins). Joint names, or a mapping name -> locked value [rad or
+            m] (continuous joint: its angle [rad]). A value must be finite and within the
+            joint's limits. A joint given without a value is locked at the config's home
+            value for it (bundled robots), else at the neutral value (0, or the middle of
+            the limits when 0 is outside them).
         velocity: Velocity limits [rad/s], scalar or one per remaining joint (nv).
         acceleration: Acceleration limits [rad/s²].
         jerk: Jerk limits [rad/s³].
         snap: Snap limits [rad/s⁴].
-        home: Home configuration of the reduced model (nq); default the config's, else the
-            neutral configuration clipped into the limits.
+        home: Home configuration of the reduced model (nq); default the config's (without
+            the entries of joints locked here), else the neutral configuration clipped
+            into the limits.
 
     Returns:
         The :class:`Robot`.
 
     Raises:
         InvalidInputError: Unknown name or missing file, unknown ``ee_frame`` (the message
-            lists the frames), unknown locked joint, missing or invalid limits, unsupported
+            lists the frames), unknown locked joint or a locked value that is not finite or
+            outside the joint's limits, missing or invalid limits, unsupported
             joint types, a home outside the limits.
     """
     configs = _bundled_configs()
     cfg: dict[str, Any] = {}
     key = str(name_or_urdf)
-    extra_dirs = [str(p) for p in (package_dirs or ())]
+    if isinstance(package_dirs, str | pathlib.Path):
+        package_dirs = (package_dirs,)  # one folder, not a sequence of characters
+    try:
+        extra_dirs = [str(pathlib.Path(p)) for p in (package_dirs or ())]
+    except TypeError:
+        raise InvalidInputError("package_dirs", package_dirs,
+                                "a folder or a sequence of folders") from None
     share = erd_share_dir()
-    if key in configs:
+    by_lower = {k.lower(): k for k in configs}
+    if key.lower() in by_lower and not key.lower().endswith(".urdf"):
+        key = by_lower[key.lower()]
         cfg = _read_toml(configs[key])
         name = key
         base = configs[key].parent
@@ -513,35 +617,42 @@ def load_robot(
     if ee is None:
         raise InvalidInputError("ee_frame", None, "the name of the end-effector frame "
                                 "(required for a URDF path)")
+    if not isinstance(ee, str):
+        raise InvalidInputError("ee_frame", ee, "a frame name (str)")
 
     model, collision, visual = _build_models(urdf_path, dirs)
 
     # -- locked joints --------------------------------------------------------------------
-    lock_spec: dict[str, float | None] = {}
-    src: Mapping[str, Any]
+    cfg_locks: dict[str, Any] = dict(cfg.get("locked_joints", {}))
+    user_locks: dict[Any, Any]
     if isinstance(locked_joints, Mapping):
-        src = locked_joints
-    elif locked_joints:
-        if isinstance(locked_joints, str):
-            locked_joints = (locked_joints,)
-        src = dict.fromkeys(locked_joints)
+        user_locks = dict(locked_joints)
+    elif isinstance(locked_joints, str):
+        user_locks = {locked_joints: None}
     else:
-        src = cfg.get("locked_joints", {})
-    for jname, val in dict(src).items():
-        lock_spec[str(jname)] = None if val is None else float(val)
+        try:
+            user_locks = dict.fromkeys(locked_joints or ())
+        except TypeError:
+            raise InvalidInputError("locked_joints", locked_joints,
+                                    "joint names, or a mapping name -> value") from None
+    # The config's home (of the model reduced by the config's locks), by joint name.
+    cfg_home = _home_by_joint(model, cfg.get("home"), set(cfg_locks)) if home is None else {}
+    full_model = model
+    lock_spec = {**cfg_locks, **user_locks}
     if lock_spec:
         ref = _clipped_neutral(model)
         ids = []
         for jname, val in lock_spec.items():
-            if not model.existJointName(jname):
+            if not isinstance(jname, str) or not model.existJointName(jname):
                 raise InvalidInputError("locked_joints", jname, "joint names of the URDF: "
                                         + ", ".join(model.names[1:]))
             jid = model.getJointId(jname)
             jm = model.joints[jid]
-            if val is not None:
-                if jm.nq != 1:
-                    raise InvalidInputError("locked_joints", jname, "a 1-DoF joint for a value")
-                ref[jm.idx_q] = val
+            if val is None:
+                if jname in cfg_home:
+                    ref[jm.idx_q:jm.idx_q + jm.nq] = cfg_home[jname]
+            else:
+                ref[jm.idx_q:jm.idx_q + jm.nq] = _lock_value(model, jid, val)
             ids.append(jid)
         geoms = [g for g in (visual, collision) if g is not None]
         if geoms:
@@ -580,13 +691,20 @@ def load_robot(
                                         "finite lower <= upper", i,
                                         detail=f"joint {model.names[jid]!r}")
 
+    joint_names = tuple(model.names[1:])
+
     def limit(arg_name: str, given: Any, default: Any) -> np.ndarray:
         value = given if given is not None else default
+        if given is None and user_locks and value is not None:
+            # The config's per-joint limits without the entries of the joints locked here.
+            split = _home_by_joint(full_model, value, set(cfg_locks), tangent=True)
+            if split and all(n in split for n in joint_names):
+                value = np.concatenate([split[n] for n in joint_names])
         if value is None:
             raise InvalidInputError(
                 arg_name, None, f"a positive limit per joint ({nv} values or a scalar)",
                 detail="URDFs carry no acceleration, jerk or snap limits; pass them")
-        return _limit_array(arg_name, value, nv)
+        return _limit_array(arg_name, value, nv, joint_names)
 
     urdf_vel = np.array(model.velocityLimit, dtype=float)
     vel_default = cfg.get("velocity") if cfg.get("velocity") is not None else urdf_vel
@@ -594,18 +712,21 @@ def load_robot(
         bad = [k for k in range(nv) if not (np.isfinite(urdf_vel[k]) and urdf_vel[k] > 0)]
         if bad:
             raise InvalidInputError("velocity", float(urdf_vel[bad[0]]), "0 < value < inf",
-                                    bad[0], detail="the URDF gives no usable velocity limit; "
-                                    "pass velocity=")
+                                    bad[0], detail=f"joint {joint_names[bad[0]]!r}: the "
+                                    "URDF gives no usable velocity limit; pass velocity=")
     vel = limit("velocity", velocity, vel_default)
     acc = limit("acceleration", acceleration, cfg.get("acceleration"))
     jrk = limit("jerk", jerk, cfg.get("jerk"))
     snp = limit("snap", snap, cfg.get("snap"))
 
     data = model.createData()
-    joint_names = tuple(model.names[1:])
     proto = Robot(name, model, data, visual, collision, ee, fid, vel, acc, jrk, snp, lower,
                   upper, np.zeros(nq), urdf_path, tuple(dirs), joint_names)
     home_src = home if home is not None else cfg.get("home")
+    if home is None and cfg_home and user_locks:
+        # The config's home without the entries of the joints locked here.
+        home_src = np.concatenate([cfg_home[n] for n in joint_names]) \
+            if all(n in cfg_home for n in joint_names) else home_src
     if home_src is None:
         home_q = proto.clip(_clipped_neutral(model))
     else:
@@ -614,11 +735,67 @@ def load_robot(
                  upper, home_q, urdf_path, tuple(dirs), joint_names)
 
 
-def _limit_array(name: str, value: Any, n: int) -> np.ndarray:
+def _home_by_joint(model: pin.Model, home: Any, locked: set[str],
+                   tangent: bool = False) -> dict[str, np.ndarray]:
+    """A config's home (for the model without ``locked``) split by joint name; {} if none.
+
+    ``tangent``: a per-tangent-joint vector (limits, nv entries) instead of a configuration.
+    """
+    if home is None or isinstance(home, int | float):
+        return {}
     try:
+        vals = np.asarray(home, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        return {}
+    out: dict[str, np.ndarray] = {}
+    i = 0
+    for jid in range(1, model.njoints):
+        jname = model.names[jid]
+        if jname in locked:
+            continue
+        nq = model.joints[jid].nv if tangent else model.joints[jid].nq
+        out[jname] = vals[i:i + nq]
+        i += nq
+    return out if i == vals.size else {}
+
+
+def _lock_value(model: pin.Model, jid: int, val: Any) -> np.ndarray:
+    """The configuration entries of joint ``jid`` locked at ``val`` (validated)."""
+    jname = model.names[jid]
+    jm = model.joints[jid]
+    if jm.nq == 1:
+        lo = float(model.lowerPositionLimit[jm.idx_q])
+        hi = float(model.upperPositionLimit[jm.idx_q])
+        valid = f"a finite value within the joint's limits [{lo:.6g}, {hi:.6g}] [rad or m]"
+    else:
+        lo, hi = -math.inf, math.inf
+        valid = "a finite angle [rad] (continuous joint)"
+    try:
+        if isinstance(val, bool | np.bool_):
+            raise TypeError
+        x = float(val)
+    except (TypeError, ValueError):
+        raise InvalidInputError("locked_joints", val, valid,
+                                detail=f"joint {jname!r}") from None
+    if not math.isfinite(x) or not (lo <= x <= hi):
+        raise InvalidInputError("locked_joints", x, valid, detail=f"joint {jname!r}")
+    if jm.nq == 1:
+        return np.array([x])
+    return np.array([math.cos(x), math.sin(x)])
+
+
+def _limit_array(name: str, value: Any, n: int,
+                 joint_names: Sequence[str] = ()) -> np.ndarray:
+    valid = f"a positive scalar or {n} positive values"
+    try:
+        if isinstance(value, bool | np.bool_) or np.asarray(value).dtype == bool or (
+                isinstance(value, list | tuple)
+                and any(isinstance(x, bool | np.bool_) for x in value)):
+            raise TypeError
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidInputError(name, value, f"a positive scalar or {n} positive values") from None
+        raise InvalidInputError(name, value, valid, detail="real numbers, not booleans "
+                                "or text") from None
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):
@@ -626,7 +803,8 @@ def _limit_array(name: str, value: Any, n: int) -> np.ndarray:
                                 "(one per joint)", detail=f"got shape {arr.shape}")
     for i, x in enumerate(arr.tolist()):
         if not (x > 0.0 and math.isfinite(x)):
-            raise InvalidInputError(name, x, "0 < value < inf", i)
+            jn = f"joint {joint_names[i]!r}" if i < len(joint_names) else None
+            raise InvalidInputError(name, x, "0 < value < inf", i, detail=jn)
     return arr.copy()
 
 
