@@ -1,7 +1,7 @@
 """The ``scurve-ptp`` command line: every sub-command, outputs, bad input (exit 2, one line).
 
 Expected durations come from closed forms (all four limits active: T = d/v + v/a + a/j + j/s,
-ERRATA.md) and the paper's Table 4 (1.3461 s with s = 400 rad/s⁴); reached goals are checked
+docs/errata.md) and the paper's Table 4 (1.3461 s with s = 400 rad/s⁴); reached goals are checked
 with Pinocchio's FK, independent of the IK that produced the configuration.
 """
 
@@ -114,8 +114,6 @@ BAD = [
     ["plan", "--robot", "ur5", "--goal-joints", "0", "-1.5", "1.5", "-1.5", "-1.5", "0",
      "--jerk", "-1"],
     ["plan", "--robot", "ur5", "--goal-joints", "0", "-1.5", "1.5", "-1.5", "-1.5", "0",
-     "--csv", "/nonexistent-dir/x/samples.csv"],
-    ["plan", "--robot", "ur5", "--goal-joints", "0", "-1.5", "1.5", "-1.5", "-1.5", "0",
      "--tcp-speed-limit", "0"],
 ]
 
@@ -187,8 +185,22 @@ def test_plan_urdf_reproduces_the_paper(tmp_path, capsys):
     q = np.array(doc["q"])
     assert q.shape == (len(doc["t"]), 5)
     np.testing.assert_allclose(q[-1], Q_GOAL, atol=1e-12)
-    np.testing.assert_allclose(np.array(doc["v"]).max(axis=0), [0.7722, 1.1142, 1.3032, 2.0,
-                                                                1.5559], atol=5e-3)
+    # time sync stretches joint k's own optimal profile (duration T_k, peak speed vm_k) by
+    # λ_k = T_sync / T_k (AxisProfile.time_scaled), so its peak speed becomes vm_k T_k / T_sync;
+    # each joint planned alone with plan_axis gives T_k and vm_k. Sampling at dt = 0.01 s
+    # misses the peak by at most ½ j (dt/2)² ≤ ½·40·0.005² = 5e-4 rad/s (a = 0 there, |j| ≤ 40)
+    from scurve_ptp.axis import plan_axis
+
+    v_lim, a_lim, j_lim = (
+        [float(x) for x in LIMITS[LIMITS.index(flag) + 1:LIMITS.index(flag) + 6]]
+        for flag in ("--velocity", "--acceleration", "--jerk"))
+    alone = [plan_axis(0.0, Q_GOAL[k], v_lim[k], a_lim[k], j_lim[k], 400.0) for k in range(5)]
+    t_sync = max(ax.duration for ax in alone)
+    assert abs(t_sync - T4) < 1e-9
+    expected_peaks = [ax.peak.v * ax.duration / t_sync for ax in alone]
+    v_max = np.abs(np.array(doc["v"])).max(axis=0)
+    np.testing.assert_allclose(v_max, expected_peaks, rtol=0, atol=1e-3)
+    assert np.all(v_max <= np.array(expected_peaks) + 1e-9)  # samples never exceed the peak
 
     with np.load(npz_p) as z:
         assert list(z["q_names"]) == names
@@ -355,3 +367,190 @@ def test_plan_continuous_joints_urdf(tmp_path, capsys):
     robot = load_robot(urdf, ee_frame="j2s6s200_end_effector", acceleration=3, jerk=30,
                        snap=600)
     assert np.linalg.norm(robot.fk(q_last).translation - [0.3, 0.2, 0.3]) < 1e-6
+
+
+# -- exit codes, orientation options, output paths ----------------------------------------------
+UR5_JOINTS = ["--robot", "ur5", "--goal-joints", 0, -1.5, 1.5, -1.5, -1.5, 0]
+
+
+def _one_error_line(err: str) -> str:
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("scurve-ptp: error: ") and "Traceback" not in err
+    return lines[0]
+
+
+def test_help_documents_the_exit_codes(capsys):
+    for argv in (["--help"], ["plan", "--help"]):
+        code, out, _ = run(capsys, *argv)
+        assert code == 0
+        text = " ".join(out.split())
+        for line in ("0 success", "1 the plan's check failed", "2 bad input",
+                     "no IK solution", "3 internal error"):
+            assert line in text, (argv, out)
+    _, out, _ = run(capsys, "plan", "--help")
+    assert "--position-only" in out and "--package-dir" in out
+
+
+def test_internal_error_is_not_reported_as_bad_input(capsys, monkeypatch):
+    import scurve_ptp.ptp as ptp
+
+    def broken(*args, **kwargs):
+        raise ValueError("solve1: Input operand 1 does not have enough dimensions")
+
+    monkeypatch.setattr(ptp, "plan_ptp", broken)
+    code, out, err = run(capsys, "plan", *UR5_JOINTS)
+    assert code == 3, err
+    assert "Traceback" in err  # the traceback, for the bug report
+    last = err.strip().splitlines()[-1]
+    assert last.startswith("scurve-ptp: internal error: ValueError: solve1")
+    assert "scurve-ptp: error:" not in err and out == ""
+
+
+def test_ik_error_is_exit_2(capsys, monkeypatch):
+    import scurve_ptp.ptp as ptp
+    from scurve_ptp.errors import IKError
+
+    def no_solution(*args, **kwargs):
+        raise IKError("IK did not reach the pose", np.zeros(6), 0.1, 0.2)
+
+    monkeypatch.setattr(ptp, "plan_ptp", no_solution)
+    code, _, err = run(capsys, "plan", "--robot", "ur5", "--goal", 0.4, 0, 0.4)
+    assert code == 2
+    assert "IK did not reach the pose" in _one_error_line(err)
+
+
+@pytest.mark.parametrize("orientation", [["--rpy", 3.14, 0, 0], ["--quat", 1, 0, 0, 0]])
+def test_position_only_with_an_orientation_is_an_error(orientation, capsys):
+    code, out, err = run(capsys, "plan", "--robot", "ur5", "--goal", 0.4, 0, 0.4,
+                         *orientation, "--position-only")
+    assert code == 2 and out == ""
+    line = _one_error_line(err)
+    assert "--position-only" in line and "--rpy/--quat" in line
+
+
+@pytest.mark.parametrize("extra", [["--rpy", 0, 0, 0], ["--quat", 0, 0, 0, 1],
+                                   ["--position-only"]])
+def test_goal_joints_with_orientation_options(extra, capsys):
+    code, _, err = run(capsys, "plan", *UR5_JOINTS, *extra)
+    assert code == 2
+    assert "--rpy/--quat/--position-only cannot be combined with --goal-joints" in \
+        _one_error_line(err)
+
+
+def test_limit_vector_error_prints_a_plain_list(capsys):
+    code, _, err = run(capsys, "plan", *UR5_JOINTS, "--jerk", 1, 2)
+    assert code == 2
+    line = _one_error_line(err)
+    assert "--jerk" in line and "array(" not in line
+
+
+def test_fewer_than_6_joints_default_to_position_only(tmp_path, capsys):
+    from scurve_ptp.robot import load_robot
+
+    npz_p = tmp_path / "s.npz"
+    xyz = (0.4, 0.1, 0.3)
+    code, out, err = run(capsys, "plan", "--robot", "paper5dof", "--goal", *xyz,
+                         "--npz", npz_p)
+    assert code == 0, err
+    assert "position only" in out and "5 joints" in out
+    robot = load_robot("paper5dof")
+    with np.load(npz_p) as z:
+        q_last = z["q"][-1]
+    assert np.linalg.norm(robot.fk(q_last).translation - xyz) < 1e-6  # Pinocchio FK
+
+
+def test_fewer_than_6_joints_with_orientation_suggests_position_only(capsys):
+    # tool0 of paper5dof pointing along world x with zero roll/pitch/yaw is not reachable at
+    # this position by the 5-joint arm (the IK's best residual is tens of mm)
+    code, _, err = run(capsys, "plan", "--robot", "paper5dof", "--goal", 0.4, 0.1, 0.3,
+                       "--rpy", 0, 0, 0)
+    assert code == 2
+    assert "--position-only" in _one_error_line(err)
+
+
+def test_malformed_urdf_gives_one_line(tmp_path):
+    # urdfdom prints its own parse errors on fd 2; only our line may reach the user
+    bad = tmp_path / "bad.urdf"
+    bad.write_text('<robot name="x"><link name="a"></robot>')
+    res = subprocess.run([str(SCRIPT), "plan", "--robot", str(bad), "--ee-frame", "a",
+                          "--goal-joints", "0"], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2
+    line = _one_error_line(res.stderr)
+    assert str(bad) in line
+
+
+def _no_planning(monkeypatch):
+    import scurve_ptp.cli as cli
+    import scurve_ptp.ptp as ptp
+
+    def fail(*args, **kwargs):
+        raise AssertionError("planned before the output paths were checked")
+
+    monkeypatch.setattr(ptp, "plan_ptp", fail)
+    monkeypatch.setattr(cli, "demo_plan", fail)
+
+
+@pytest.mark.parametrize("flag", ["--csv", "--json", "--npz", "--plot", "--html"])
+def test_output_path_is_a_folder_fails_before_planning(flag, tmp_path, capsys, monkeypatch):
+    _no_planning(monkeypatch)
+    code, out, err = run(capsys, "plan", *UR5_JOINTS, flag, tmp_path)
+    assert code == 2 and out == ""
+    line = _one_error_line(err)
+    assert flag in line and "folder" in line
+
+
+@pytest.mark.parametrize("flag,name", [("--csv", "s.csv"), ("--json", "s.json"),
+                                       ("--npz", "s.npz"), ("--plot", "p.png"),
+                                       ("--html", "p.html")])
+def test_output_under_a_file_fails_before_planning(flag, name, tmp_path, capsys, monkeypatch):
+    _no_planning(monkeypatch)
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    good = tmp_path / "first.csv"
+    argv = ["plan", *UR5_JOINTS, flag, blocker / "sub" / name]
+    if flag != "--csv":
+        argv += ["--csv", good]  # an earlier output is not written either
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == ""
+    line = _one_error_line(err)
+    assert flag in line and str(blocker) in line
+    assert not good.exists()
+    assert blocker.read_text() == "x"
+
+
+def test_plot_extension_checked_before_planning(tmp_path, capsys, monkeypatch):
+    _no_planning(monkeypatch)
+    code, out, err = run(capsys, "plan", *UR5_JOINTS, "--plot", tmp_path / "p.jpgg")
+    assert code == 2 and out == ""
+    line = _one_error_line(err)
+    assert "--plot" in line and ".png" in line and ".pdf" in line
+    assert not (tmp_path / "p.jpgg").exists()
+
+
+def test_missing_parent_folders_are_created(tmp_path, capsys):
+    paths = {"--csv": tmp_path / "a" / "s.csv", "--json": tmp_path / "b" / "c" / "s.json",
+             "--npz": tmp_path / "d" / "s.npz", "--plot": tmp_path / "e" / "p.pdf",
+             "--html": tmp_path / "f" / "p.html"}
+    argv: list[object] = ["plan", "--robot", "paper5dof", "--start-joints", 0, 0, 0, 0, 0,
+                          "--goal-joints", *Q_GOAL, "--dt", 0.05]
+    for flag, path in paths.items():
+        argv += [flag, path]
+    code, out, err = run(capsys, *argv)
+    assert code == 0, err
+    for path in paths.values():
+        assert path.is_file() and f"wrote     {path}" in out
+    assert paths["--plot"].read_bytes().startswith(b"%PDF-")  # the format of the extension
+
+
+def test_demo_out_not_writable_fails_before_planning(tmp_path, capsys, monkeypatch):
+    _no_planning(monkeypatch)
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    code, out, err = run(capsys, "demo", "--out", blocker / "demo")
+    assert code == 2 and out == ""
+    assert "--out" in _one_error_line(err)
+    if pathlib.Path("/proc/self").is_dir():  # Linux: /proc takes no new folders, even as root
+        code, out, err = run(capsys, "demo", "--out", "/proc/scurve-ptp-forbidden")
+        assert code == 2 and out == ""
+        assert "--out" in _one_error_line(err)

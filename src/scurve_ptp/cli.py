@@ -10,25 +10,30 @@ Sub-commands:
   no Pinocchio import, fast).
 * ``robots`` — the bundled robots with their DoF, end-effector frame and limits.
 
-Bad input gives one line ``scurve-ptp: error: ...`` on stderr and exit code 2; a plan whose
-check fails prints its table and exits with 1.
+Exit codes (also in ``scurve-ptp --help``): 0 success; 1 the plan's check failed (its table
+is printed); 2 bad input, an output path that cannot be written, or no IK solution — one line
+``scurve-ptp: error: ...`` on stderr; 3 internal error (a bug: the traceback is printed, then
+one line ``scurve-ptp: internal error: ...``); 130 interrupted.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import json
 import math
 import os
 import pathlib
 import sys
-from collections.abc import Sequence
+import tempfile
+import traceback
+from collections.abc import Iterator, Sequence
 from typing import Any, NoReturn
 
 import numpy as np
 
-from .errors import ScurvePtpError
+from .errors import IKError, ScurvePtpError
 
 PROG = "scurve-ptp"
 
@@ -42,6 +47,18 @@ DEMO_RPY = (math.pi, 0.0, 0.0)  # [rad] roll-pitch-yaw of tool0: z axis down
 DEMO_DT = 0.002  # [s]
 DEFAULT_DT = 0.002  # [s] sample period of --csv/--json/--npz (500 Hz)
 
+EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+EXIT_CODES = ("exit codes:\n"
+              "  0  success\n"
+              "  1  the plan's check failed (its table is printed)\n"
+              "  2  bad input, an output path that cannot be written, or no IK solution\n"
+              "     (one line 'scurve-ptp: error: ...' on stderr)\n"
+              "  3  internal error, a bug: traceback, then 'scurve-ptp: internal error: ...'")
+
+
+class CliError(ScurvePtpError):
+    """A command-line usage error whose message is printed as it is (exit code 2)."""
+
 
 class _Parser(argparse.ArgumentParser):
     """argparse with a one-line error message (exit code 2, as argparse)."""
@@ -52,7 +69,8 @@ class _Parser(argparse.ArgumentParser):
 
 def _build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Time-optimal jerk-continuous S-curve point-to-point "
-                "motion for robots (Wu & Zhang 2023), with IK, checks, plots and Meshcat.")
+                "motion for robots (Wu & Zhang 2023), with IK, checks, plots and Meshcat.",
+                formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EXIT_CODES)
     from . import __version__
 
     p.add_argument("--version", action="version", version=f"{PROG} {__version__}")
@@ -71,7 +89,10 @@ def _build_parser() -> argparse.ArgumentParser:
         "  scurve-ptp plan --robot panda --goal 0.5 0.2 0.35 --quat 1 0 0 0 "
         "--tcp-speed-limit 0.3 --html panda.html\n"
         "  scurve-ptp plan --robot arm.urdf --ee-frame tool0 --acceleration 3 --jerk 30 "
-        "--snap 600 --goal-joints 0 -1 1 0 0 0 --plot arm.png")
+        "--snap 600 --goal-joints 0 -1 1 0 0 0 --plot arm.png\n"
+        "  scurve-ptp plan --robot paper5dof --goal 0.4 0.1 0.3 --position-only\n\n"
+        "output files: missing parent folders are created; every output path is checked\n"
+        "before planning.\n\n" + EXIT_CODES)
     pl.add_argument("--robot", required=True, metavar="NAME|URDF",
                     help="bundled robot name (see 'scurve-ptp robots') or a URDF file")
     pl.add_argument("--ee-frame", metavar="FRAME", help="end-effector frame (URDF)")
@@ -89,13 +110,14 @@ def _build_parser() -> argparse.ArgumentParser:
     rot = pl.add_mutually_exclusive_group()
     rot.add_argument("--rpy", type=float, nargs=3, metavar=("R", "P", "Y"),
                      help="goal orientation as roll, pitch, yaw [rad] (default: keep the "
-                     "start orientation)")
+                     "start orientation; robots with fewer than 6 joints: position only)")
     rot.add_argument("--quat", type=float, nargs=4, metavar=("X", "Y", "Z", "W"),
                      help="goal orientation as a quaternion (x, y, z, w)")
     pl.add_argument("--start-joints", type=float, nargs="+", metavar="Q",
                     help="start configuration [rad | m], nq values (default: home)")
     pl.add_argument("--position-only", action="store_true",
-                    help="with --goal: reach the position in any orientation")
+                    help="with --goal: reach the position in any orientation (the default "
+                    "for robots with fewer than 6 joints when no --rpy/--quat is given)")
     pl.add_argument("--sync", choices=("time", "phase", "none"), default="time",
                     help="joint synchronisation (default: time)")
     pl.add_argument("--order", type=int, choices=(3, 4), default=4,
@@ -111,7 +133,8 @@ def _build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--csv", metavar="FILE", help="write samples t, q, v, a, j, s as CSV")
     pl.add_argument("--json", metavar="FILE", help="write samples as JSON")
     pl.add_argument("--npz", metavar="FILE", help="write samples as numpy .npz")
-    pl.add_argument("--plot", metavar="PNG", help="write the profile plot")
+    pl.add_argument("--plot", metavar="FILE", help="write the profile plot; the extension "
+                    "picks the format: .png, .pdf, .svg, .jpg")
     pl.add_argument("--html", metavar="FILE", help="write the offline Meshcat page")
     pl.add_argument("--show", action="store_true",
                     help="play the plan in a live Meshcat viewer (127.0.0.1) until Ctrl-C")
@@ -138,10 +161,92 @@ def _vec(x: Any) -> str:
     return "[" + ", ".join(f"{float(v):.4f}" for v in np.asarray(x).reshape(-1)) + "]"
 
 
-def _limit_arg(values: Sequence[float] | None) -> float | np.ndarray | None:
+def _limit_arg(values: Sequence[float] | None) -> float | list[float] | None:
+    # a plain list (not an array), so an error message shows [1.0, 2.0]
     if values is None:
         return None
-    return float(values[0]) if len(values) == 1 else np.asarray(values, dtype=float)
+    return float(values[0]) if len(values) == 1 else [float(v) for v in values]
+
+
+def _output_path(flag: str, value: str | os.PathLike[str]) -> pathlib.Path:
+    """Check before planning that an output file can be written; create its parent folders.
+
+    Missing parent folders are created (as ``save_html`` does). The file itself is not left
+    behind: a probe file is created and removed again if it did not exist.
+
+    Raises:
+        CliError: The path is an existing folder, its parent cannot be created, or the file
+            cannot be opened for writing.
+    """
+    path = pathlib.Path(value).expanduser()
+    if path.is_dir():
+        raise CliError(f"{flag}: {path} is a folder; give a file path")
+    for folder in path.parents:  # the nearest existing ancestor must be a folder
+        if folder.exists():
+            if not folder.is_dir():
+                raise CliError(f"{flag}: cannot write {path}: {folder} is a file, not a folder")
+            break
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise CliError(f"{flag}: cannot create the folder {path.parent}: "
+                       f"{exc.strerror or exc}") from None
+    existed = path.exists()
+    try:
+        with path.open("ab"):
+            pass
+    except OSError as exc:
+        raise CliError(f"{flag}: cannot write {path}: {exc.strerror or exc}") from None
+    if not existed:
+        with contextlib.suppress(OSError):
+            path.unlink()
+    return path
+
+
+def _plot_path(flag: str, value: str | os.PathLike[str]) -> pathlib.Path:
+    from .errors import InvalidInputError
+    from .plot import figure_path
+
+    try:
+        figure_path(value)
+    except InvalidInputError as exc:
+        raise CliError(f"{flag}: {exc}") from None
+    return _output_path(flag, value)
+
+
+@contextlib.contextmanager
+def _native_stderr_held() -> Iterator[None]:
+    """Hold what native code (urdfdom, Pinocchio) writes to fd 2 during the block.
+
+    If the block raises a :class:`ScurvePtpError`, the held text is dropped — the error's
+    one line says what went wrong (e.g. a malformed URDF, which urdfdom also reports in two
+    lines of its own). Otherwise (success, or any other exception) it is written out after
+    the block, so no warning is lost.
+    """
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError):  # no usable fd 2: nothing to hold
+        yield
+        return
+    keep = True
+    with tempfile.TemporaryFile() as held:
+        os.dup2(held.fileno(), 2)
+        try:
+            yield
+        except ScurvePtpError:
+            keep = False
+            raise
+        finally:
+            with contextlib.suppress(OSError, ValueError):
+                sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+            if keep:
+                held.seek(0)
+                data = held.read()
+                if data:
+                    os.write(2, data)
 
 
 def _coordinate_names(robot: Any) -> tuple[list[str], list[str]]:
@@ -160,8 +265,9 @@ def _coordinate_names(robot: Any) -> tuple[list[str], list[str]]:
     return qn, vn
 
 
-def _write_samples(plan: Any, dt: float, csv_path: str | None, json_path: str | None,
-                   npz_path: str | None) -> list[pathlib.Path]:
+def _write_samples(plan: Any, dt: float, csv_path: pathlib.Path | None,
+                   json_path: pathlib.Path | None,
+                   npz_path: pathlib.Path | None) -> list[pathlib.Path]:
     t, q, v, a, j, s = plan.sample(dt)
     qn, vn = _coordinate_names(plan.robot)
     written = []
@@ -285,14 +391,23 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         raise InvalidInputError("--dt", args.dt, "0 < dt < inf [s]")
     if args.goal_joints is not None and (args.rpy is not None or args.quat is not None
                                          or args.position_only):
-        raise InvalidInputError("--rpy/--quat/--position-only", "given with --goal-joints",
-                                "orientation options only with --goal X Y Z")
-    robot = load_robot(
-        args.robot, ee_frame=args.ee_frame,
-        package_dirs=tuple(args.package_dir) if args.package_dir else None,
-        velocity=_limit_arg(args.velocity), acceleration=_limit_arg(args.acceleration),
-        jerk=_limit_arg(args.jerk), snap=_limit_arg(args.snap),
-    )
+        raise CliError("--rpy/--quat/--position-only cannot be combined with --goal-joints "
+                       "(they apply to a pose goal, --goal X Y Z)")
+    if args.position_only and (args.rpy is not None or args.quat is not None):
+        raise CliError("--position-only cannot be combined with --rpy/--quat "
+                       "(it reaches the position in any orientation)")
+    # every output path is checked (and its folder created) before any planning or printing
+    outputs = {flag: _output_path(flag, getattr(args, flag[2:]))
+               for flag in ("--csv", "--json", "--npz", "--html") if getattr(args, flag[2:])}
+    if args.plot:
+        outputs["--plot"] = _plot_path("--plot", args.plot)
+    with _native_stderr_held():  # a malformed URDF: our one line, not urdfdom's two
+        robot = load_robot(
+            args.robot, ee_frame=args.ee_frame,
+            package_dirs=tuple(args.package_dir) if args.package_dir else None,
+            velocity=_limit_arg(args.velocity), acceleration=_limit_arg(args.acceleration),
+            jerk=_limit_arg(args.jerk), snap=_limit_arg(args.snap),
+        )
     from .ptp import plan_ptp
 
     if args.start_joints is None:
@@ -303,31 +418,48 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         start = robot.check_configuration("--start-joints", args.start_joints, limits=True)
         q_ref = start
         start_text = "joints " + _vec(start)
+    position_only = bool(args.position_only)
+    oriented = args.rpy is not None or args.quat is not None
     if args.goal is not None:
+        if robot.nv < 6 and not oriented and not position_only:
+            # fewer than 6 joints cannot reach an arbitrary 6-D pose, and keeping the start
+            # orientation at another position is in general one of those: position only
+            position_only = True
+            how = (f"any orientation (position only: {robot.name} has {robot.nv} joints, "
+                   "too few for a full pose; give --rpy/--quat to ask for one)")
+        else:
+            how = ("rpy " + _vec(args.rpy) + " rad") if args.rpy is not None else (
+                "quat " + _vec(args.quat) if args.quat is not None else
+                ("any orientation" if position_only else "the start orientation"))
         goal: Any = _oMgoal(robot, args.goal, args.rpy, args.quat, np.asarray(q_ref))
-        how = ("rpy " + _vec(args.rpy) + " rad") if args.rpy else (
-            "quat " + _vec(args.quat) if args.quat else
-            ("any orientation" if args.position_only else "the start orientation"))
         goal_text = f"pose xyz {_vec(args.goal)} m, {how}"
     else:
         goal = [float(x) for x in args.goal_joints]
         goal_text = f"joints {_vec(goal)}"
-    plan = plan_ptp(robot, goal, start, sync=args.sync, order=args.order,
-                    velocity_scaling=args.velocity_scaling,
-                    acceleration_scaling=args.acceleration_scaling,
-                    tcp_speed_limit=args.tcp_speed_limit, position_only=args.position_only)
+    try:
+        plan = plan_ptp(robot, goal, start, sync=args.sync, order=args.order,
+                        velocity_scaling=args.velocity_scaling,
+                        acceleration_scaling=args.acceleration_scaling,
+                        tcp_speed_limit=args.tcp_speed_limit, position_only=position_only)
+    except IKError as exc:
+        if args.goal is None or position_only or robot.nv >= 6 or "--position-only" in str(exc):
+            raise
+        raise IKError(f"{exc}; {robot.name} has {robot.nv} joints and cannot reach an "
+                      "arbitrary 6-D pose: try --position-only", exc.q, exc.position_error,
+                      exc.rotation_error) from exc
     _print_summary(plan, start_text, goal_text)
-    written = _write_samples(plan, dt, args.csv, args.json, args.npz)
-    if args.plot:
+    written = _write_samples(plan, dt, outputs.get("--csv"), outputs.get("--json"),
+                             outputs.get("--npz"))
+    if "--plot" in outputs:
         from .plot import plot_profiles
 
-        plot_profiles(plan, args.plot, title=f"{robot.name}: {goal_text}, "
+        plot_profiles(plan, outputs["--plot"], title=f"{robot.name}: {goal_text}, "
                       f"T = {plan.duration:.4f} s")
-        written.append(pathlib.Path(args.plot))
-    if args.html:
+        written.append(outputs["--plot"])
+    if "--html" in outputs:
         from .viz import save_html
 
-        written.append(pathlib.Path(save_html(plan, args.html)))
+        written.append(pathlib.Path(save_html(plan, outputs["--html"])))
     for path in written:
         print(f"wrote     {path}")
     if args.show:
@@ -339,10 +471,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 def _check_exit(plan: Any) -> int:
     if getattr(plan.check, "ok", True):
-        return 0
+        return EXIT_OK
     print(f"{PROG}: check FAILED: the plan does not meet the tolerances above",
           file=sys.stderr)
-    return 1
+    return EXIT_CHECK_FAILED
 
 
 def demo_plan() -> Any:
@@ -357,22 +489,21 @@ def demo_plan() -> Any:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    out = pathlib.Path(args.out)
+    out = pathlib.Path(args.out).expanduser()
     if out.exists() and not out.is_dir():
-        from .errors import InvalidInputError
-
-        raise InvalidInputError("--out", str(out), "a folder (it exists as a file)")
+        raise CliError(f"--out: {out} exists as a file; give a folder")
+    # the folder is created and both files checked before planning or printing anything
+    png = _plot_path("--out", out / "profiles.png")
+    html_path = _output_path("--out", out / "ur5_ptp.html")
     plan = demo_plan()
     _print_summary(plan, f"pose xyz {_vec(DEMO_START_XYZ)} m, rpy {_vec(DEMO_RPY)} rad",
                    f"pose xyz {_vec(DEMO_GOAL_XYZ)} m, rpy {_vec(DEMO_RPY)} rad")
     from .plot import plot_profiles
     from .viz import save_html
 
-    out.mkdir(parents=True, exist_ok=True)
-    png = out / "profiles.png"
     plot_profiles(plan, png, title=f"scurve-ptp demo: UR5 Cartesian PTP, "
                   f"T = {plan.duration:.4f} s")
-    html = pathlib.Path(save_html(plan, out / "ur5_ptp.html"))
+    html = pathlib.Path(save_html(plan, html_path))
     print(f"wrote     {png}")
     print(f"wrote     {html}  (open it in a browser, press Play; works offline)")
     return _check_exit(plan)
@@ -401,29 +532,41 @@ def main(argv: Sequence[str] | None = None) -> int:
         argv: Arguments without the program name; ``None`` for ``sys.argv[1:]``.
 
     Returns:
-        Exit code: 0 success, 1 the plan's check failed, 2 bad input (one line on stderr).
+        Exit code: 0 success; 1 the plan's check failed; 2 bad input, an output path that
+        cannot be written, or no IK solution (one line on stderr); 3 internal error (a bug:
+        traceback and one line on stderr); 130 interrupted.
     """
     parser = _build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, argparse errors (code 2)
-        return int(exc.code) if isinstance(exc.code, int) else 2
+        return int(exc.code) if isinstance(exc.code, int) else EXIT_BAD_INPUT
     try:
         return _COMMANDS[args.command](args)
     except BrokenPipeError:  # e.g. `scurve-ptp plan ... | head`: stop quietly
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 1
-    except (ScurvePtpError, ValueError, OSError) as exc:
+    except ScurvePtpError as exc:  # InvalidInputError, IKError, CliError: the user's input
         msg = " ".join(str(exc).split()) or type(exc).__name__
         flag = _FLAGS.get((args.command, str(getattr(exc, "argument", ""))))
         if flag:
             msg = f"{flag}: {msg}"
         print(f"{PROG}: error: {msg}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
+    except OSError as exc:  # a file that cannot be read or written (names the file)
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        print(f"{PROG}: error: {msg}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug: never disguised as bad input
+        traceback.print_exc()
+        msg = " ".join(str(exc).split())
+        print(f"{PROG}: internal error: {type(exc).__name__}: {msg} (a bug in scurve-ptp; "
+              "please report it with the traceback above)", file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":  # pragma: no cover
