@@ -12,7 +12,7 @@ from scurve_ptp import plan_axis, plan_joints
 from scurve_ptp.plot import plot_profiles
 
 # joint 4 of the paper's Table 3: 0 -> pi/2 rad, v 2 rad/s, a 7 rad/s², j 40 rad/s³,
-# s 400 rad/s⁴ (the snap limit the paper does not print, see ERRATA.md)
+# s 400 rad/s⁴ (the snap limit the paper does not print, see docs/errata.md)
 q0, q1, v, a, j, s = 0.0, math.pi / 2, 2.0, 7.0, 40.0, 400.0
 
 p4 = plan_axis(q0, q1, v, a, j, s)

@@ -14,7 +14,7 @@ from matplotlib.image import imread
 from scurve_ptp import InvalidInputError, plan_joints
 from scurve_ptp.plot import plot_profiles
 
-# Table 3 of the paper (s = 400 rad/s^4 for every joint, see ERRATA.md)
+# Table 3 of the paper (s = 400 rad/s^4 for every joint, see docs/errata.md)
 Q1 = [math.pi / 6, math.pi / 4, math.pi / 3, math.pi / 2, math.pi / 3]
 V = [1.0, 1.4, 1.4, 2.0, 3.0]
 A = [3.0, 5.0, 5.0, 7.0, 8.0]
@@ -60,7 +60,7 @@ def test_five_rows_and_curves_match_the_trajectory(case_study):
             y = np.asarray(ln.get_ydata(), float)
             np.testing.assert_allclose(y, t4.evaluate(t)[r][:, k], rtol=0, atol=1e-12)
     # joint 4 reaches its velocity limit 2 rad/s and the snap limit 400 (all four limits
-    # active: T = d/v + v/a + a/j + j/s, ERRATA.md); nothing exceeds its limit
+    # active: T = d/v + v/a + a/j + j/s, docs/errata.md); nothing exceeds its limit
     v4 = np.asarray(_curves(axs[1])[3].get_ydata(), float)
     assert abs(v4.max() - 2.0) < 1e-9
     for r, lim in ((1, V), (2, A), (3, J), (4, [S] * 5)):
