@@ -91,8 +91,9 @@ def test_every_iterate_within_limits(seed, reach, name):
     rng = np.random.default_rng(seed)
     direction = rng.normal(size=3)
     oMdes = pose(reach * direction / np.linalg.norm(direction), rpy=rng.uniform(-3, 3, 3))
-    # A seed far outside the limits is clipped into them first.
-    q_seed = random_q(r, rng) * 3.0
+    # A seed on the limits (a corner of the box; a seed outside them is an error now).
+    lo, hi = r.model.lowerPositionLimit, r.model.upperPositionLimit
+    q_seed = np.where(rng.random(r.nq) < 0.5, lo, hi)
     with pytest.MonkeyPatch.context() as mp:
         seen = _record_iterates(mp)
         try:
@@ -175,3 +176,58 @@ def test_matrix_goal_same_as_se3():
     a = solve_ik(r, M)
     b = solve_ik(r, M.homogeneous)
     np.testing.assert_array_equal(a.q, b.q)  # deterministic (seeded restarts)
+
+
+# -- review 1 ---------------------------------------------------------------------------------
+def test_one_dof_prismatic(tmp_path):
+    from robots_fixtures import one_dof_robot
+
+    r = one_dof_robot(tmp_path, "prismatic")
+    # The tool is at (0.5, 0, q), identity rotation (see one_dof_robot): q = 0.3.
+    res = solve_ik(r, pose([0.5, 0.0, 0.3]), q_seed=[0.0], max_time=BUDGET)
+    assert res.q[0] == pytest.approx(0.3, abs=TOL)
+    res = solve_ik(r, pose([0.5, 0.0, -0.2]), position_only=True, max_time=BUDGET)
+    assert res.q[0] == pytest.approx(-0.2, abs=TOL)
+
+
+def test_one_dof_continuous(tmp_path):
+    from robots_fixtures import one_dof_robot
+
+    r = one_dof_robot(tmp_path, "continuous")
+    th = 2.5  # the tool at (0.5 cos θ, 0.5 sin θ, 0), rotated by θ about z
+    res = solve_ik(r, pose([0.5 * math.cos(th), 0.5 * math.sin(th), 0.0], rpy=(0, 0, th)),
+                   max_time=BUDGET)
+    np.testing.assert_allclose(res.q, [math.cos(th), math.sin(th)], atol=1e-6)
+
+
+def test_seed_outside_limits_is_an_error():
+    r = bundled("paper5dof")
+    with pytest.raises(InvalidInputError, match=r"q_seed.*\[-2\.094, 2\.094\]") as exc:
+        solve_ik(r, r.fk(r.home), q_seed=[0.0, 0.0, 0.0, 2.5, 0.0])
+    assert exc.value.argument == "q_seed" and exc.value.index == 3
+    assert r.joint_names[3] in str(exc.value)
+
+
+def test_fewer_than_six_joints_hint_position_only():
+    r = bundled("paper5dof")
+    M0 = fk_direct(r, np.zeros(5))
+    oMdes = pose(M0.translation + [0.0, 0.25, 0.0], rpy=(0.0, 0.0, 1.2))
+    with pytest.raises(IKError, match="position_only=True") as exc:
+        solve_ik(r, oMdes, max_time=0.02)
+    assert "5 joints" in str(exc.value)
+
+
+def test_target_beyond_reach_says_outside_workspace():
+    r = bundled("ur5")
+    with pytest.raises(IKError, match="outside the workspace"):
+        solve_ik(r, pose([3.0, 0.0, 0.4]), max_time=0.01)
+
+
+def test_bad_robot_and_seed_types():
+    r = bundled("ur5")
+    with pytest.raises(InvalidInputError) as exc:
+        solve_ik("ur5", r.fk(r.home))
+    assert exc.value.argument == "robot"
+    with pytest.raises(InvalidInputError) as exc:
+        solve_ik(r, r.fk(r.home), seed="x")
+    assert exc.value.argument == "seed"

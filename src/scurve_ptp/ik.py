@@ -25,7 +25,7 @@ import pinocchio as pin
 
 from ._validate import positive_float as _positive
 from .errors import IKError, InvalidInputError
-from .robot import Robot, as_se3
+from .robot import _REACH_SAMPLES, Robot, as_se3
 
 __all__ = ["IKResult", "solve_ik"]
 
@@ -90,7 +90,7 @@ def solve_ik(
         robot: The robot.
         oMdes: Desired placement of ``robot.ee_frame`` in the world: ``pin.SE3`` or a 4x4
             homogeneous matrix.
-        q_seed: First guess, nq values (clipped into the limits).
+        q_seed: First guess, nq values, within the joint limits (1e-9 tolerance).
         position_only: Solve for the position only (e.g. for a 5-DoF arm).
         tol: Convergence tolerance [m] and [rad], > 0.
         max_time: Time budget [s], > 0. The deadline is checked at every iteration (one
@@ -105,10 +105,14 @@ def solve_ik(
 
     Raises:
         IKError: Not converged within ``max_time``; carries the best q (within the limits)
-            and its residuals, reported in mm and degrees in the message.
-        InvalidInputError: Invalid pose, seed, tolerance or budget.
+            and its residuals, reported in mm and degrees in the message, with hints: a
+            target beyond the arm's reach (:attr:`Robot.reach`), or fewer than 6 joints
+            for a full pose (use ``position_only``).
+        InvalidInputError: Not a Robot; invalid pose, seed (a ``q_seed`` outside the
+            limits names the joint and its range), tolerance or budget.
     """
     t_start = time.perf_counter()
+    check_robot(robot)
     oMdes = as_se3("oMdes", oMdes)
     tol = _positive("tol", tol)
     max_time = _positive("max_time", max_time)
@@ -116,10 +120,11 @@ def solve_ik(
         raise InvalidInputError("max_iterations", max_iterations, "an integer >= 1")
     if max_restarts is not None and (not isinstance(max_restarts, int) or max_restarts < 0):
         raise InvalidInputError("max_restarts", max_restarts, "None or an integer >= 0")
+    check_seed(seed)
     if q_seed is None:
         q0 = robot.home.copy()
-    else:
-        q0 = robot.clip(robot.check_configuration("q_seed", q_seed))
+    else:  # within the limits (1e-9 for rounding, then clipped exactly onto them)
+        q0 = robot.clip(robot.check_configuration("q_seed", q_seed, limits=True))
     res = _solve(robot, oMdes, q0, position_only, tol, max_time, max_iterations,
                  max_restarts, seed, t_start)
     if isinstance(res, IKResult):
@@ -132,9 +137,43 @@ def solve_ik(
         f"{restarts} restarts, {iterations} iterations): best "
         f"residual {best_pos * 1e3:.4g} mm, {math.degrees(best_rot):.4g} deg "
         f"(tolerance {tol * 1e3:.3g} mm / {math.degrees(tol):.3g} deg); best q = "
-        f"{np.array2string(best_q, precision=4)}",
+        f"{np.array2string(best_q, precision=4)}" + _hints(robot, oMdes, position_only),
         best_q, best_pos, best_rot,
     )
+
+
+def check_robot(robot: Any) -> Robot:
+    """``robot`` if it is a :class:`Robot`, else :class:`InvalidInputError`."""
+    if not isinstance(robot, Robot):
+        raise InvalidInputError("robot", robot, "a Robot (from load_robot(name_or_urdf))")
+    return robot
+
+
+def check_seed(seed: Any) -> None:
+    """A random seed: ``None`` or an integer >= 0 (not a bool)."""
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)
+                             or seed < 0):
+        raise InvalidInputError("seed", seed, "None or an integer >= 0")
+
+
+def _hints(robot: Robot, oMdes: pin.SE3, position_only: bool) -> str:
+    """Likely reasons for an IK failure, as sentences appended to the IKError message."""
+    out = ""
+    reach = robot.reach
+    dist = float(np.linalg.norm(np.asarray(oMdes.translation) - reach.origin))
+    if dist > reach.bound:
+        out += (f". The target is {dist:.4g} m from the first joint, beyond the arm's reach "
+                f"(at most {reach.bound:.4g} m): it is outside the workspace")
+    elif dist > 1.05 * reach.sampled:
+        out += (f". The target is {dist:.4g} m from the first joint, farther than the "
+                f"end-effector gets in {_REACH_SAMPLES} random configurations "
+                f"({reach.sampled:.4g} m): it is probably outside the workspace")
+    if robot.nv < 6 and not position_only:
+        out += (f". {robot.name} has {robot.nv} joints, so it cannot reach an arbitrary 6-D "
+                "pose; to reach the position in any orientation use position_only=True "
+                "(CLI: --position-only)")
+    return out
+
 
 
 def _solve(robot: Robot, oMdes: pin.SE3, q0: np.ndarray, position_only: bool, tol: float,
@@ -214,10 +253,12 @@ class _Solver:
         return math.sqrt(float(w @ w))
 
     def _jacobian(self, q: np.ndarray, iMd: pin.SE3) -> np.ndarray:
+        # eigenpy returns a (6, 1) matrix as a flat (6,) array: reshape (1-DoF robots).
         if self.position_only:
-            return pin.computeFrameJacobian(self.model, self.data, q, self.fid, _LWA)[:3]
+            J = pin.computeFrameJacobian(self.model, self.data, q, self.fid, _LWA)
+            return J.reshape(6, self.nv)[:3]
         J = pin.computeFrameJacobian(self.model, self.data, q, self.fid, _LOCAL)
-        return -pin.Jlog6(iMd.inverse()) @ J
+        return (-pin.Jlog6(iMd.inverse()) @ J.reshape(6, self.nv)).reshape(6, self.nv)
 
     def _step(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         if self.simple:
