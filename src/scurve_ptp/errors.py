@@ -2,7 +2,8 @@
 
 Every error the package raises on purpose derives from :class:`ScurvePtpError`.
 Bad input raises :class:`InvalidInputError`, which is also a :class:`ValueError`, and
-names the argument, the joint index (where there is one), the value and the valid range.
+names the argument, the index (and whether it is a joint) where there is one, the value and
+the valid range.
 """
 
 from __future__ import annotations
@@ -19,9 +20,17 @@ class InvalidInputError(ScurvePtpError, ValueError):
 
     Attributes:
         argument: Name of the offending argument (e.g. ``"vmax"``).
-        index: Joint index inside the argument, or ``None`` for a whole argument.
+        index: Index of the offending element inside the argument (a joint, a move's joint,
+            a vector component), or ``None`` for a whole argument.
         value: The offending value.
         valid: Human-readable description of the valid range or choices.
+        what: What ``index`` counts, for the message: ``"joint"`` (default) reads
+            ``vmax[3] (joint 3)``; ``"component"`` or ``None`` reads just ``xyz[2]`` (a vector
+            component, not a joint); any other string is a joint name and reads
+            ``vmax[0] (joint 'shoulder_pan_joint')``.
+
+    The message is ``<argument>[<index>] (joint …) = <value> is invalid; valid: <valid>
+    (<detail>)``; numpy values are shown as plain Python numbers and lists.
     """
 
     def __init__(
@@ -31,16 +40,40 @@ class InvalidInputError(ScurvePtpError, ValueError):
         valid: str,
         index: int | None = None,
         detail: str | None = None,
+        *,
+        what: str | None = "joint",
     ) -> None:
         self.argument = argument
         self.index = index
         self.value = value
         self.valid = valid
-        where = argument if index is None else f"{argument}[{index}] (joint {index})"
-        msg = f"{where} = {value!r} is invalid; valid: {valid}"
+        self.what = what
+        where = argument
+        if index is not None:
+            where = f"{argument}[{index}]"
+            if what == "joint":
+                where += f" (joint {index})"
+            elif what not in (None, "component"):
+                where += f" (joint {what!r})"
+        msg = f"{where} = {_show(value)} is invalid; valid: {valid}"
         if detail:
             msg += f" ({detail})"
         super().__init__(msg)
+
+
+def _show(value: Any) -> str:
+    """``repr`` of a value for a message; numpy arrays and scalars as plain Python values,
+    arrays of more than 20 elements abbreviated (shape and first and last elements)."""
+    tolist = getattr(value, "tolist", None)
+    if tolist is None or type(value) in (bool, int, float, str, bytes):
+        return repr(value)
+    size = getattr(value, "size", 0)
+    if isinstance(size, int) and size > 20:
+        flat = value.reshape(-1).tolist()
+        head = ", ".join(map(repr, flat[:3]))
+        tail = ", ".join(map(repr, flat[-3:]))
+        return f"<array of shape {tuple(value.shape)}: {head}, ..., {tail}>"
+    return repr(tolist())
 
 
 class IKError(ScurvePtpError):
