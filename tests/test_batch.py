@@ -60,9 +60,30 @@ def test_batch_scalar_limits_and_indexing():
     b = plan_joints_batch(q0, q1, 1.0, 2.0, 10.0, 100.0)
     assert_same(b[-1], plan_joints(q0[-1], q1[-1], 1.0, 2.0, 10.0, 100.0))
     assert_same(b[np.int64(4)], plan_joints(q0[4], q1[4], 1.0, 2.0, 10.0, 100.0))
-    for bad in (20, -21, 1.5, "0"):
-        with pytest.raises(IndexError):
+    for bad in (20, -21):
+        with pytest.raises(IndexError, match="out of range for 20 moves"):
             b[bad]  # noqa: B018
+    # review 10: a non-integer index is a TypeError saying what an index must be (it used to
+    # be "move index slice(...) out of range"); a bool is not a move index
+    for bad in (1.5, "0", True, np.bool_(False), None):
+        with pytest.raises(TypeError, match="must be an int or a slice"):
+            b[bad]  # noqa: B018
+
+
+def test_batch_slices_give_lists_of_trajectories():
+    """review 10: plan[a:b:c] is the list [plan[i] for i in range(a, b, c)], each move as
+    plan_joints plans it (checked against plan_joints directly)."""
+    rng = np.random.default_rng(4)
+    q0, q1 = random_moves(rng, 9, 2, lo_d=-2, hi_d=1)
+    b = plan_joints_batch(q0, q1, 1.0, 2.0, 10.0, 100.0)
+    cases = ((slice(0, 1), [0]), (slice(2, 8, 3), [2, 5]), (slice(-2, None), [7, 8]),
+             (slice(None, None, -4), [8, 4, 0]), (slice(5, 2), []),
+             (slice(None), list(range(9))))
+    for sl, idx in cases:
+        got = b[sl]
+        assert isinstance(got, list) and len(got) == len(idx)
+        for tr, i in zip(got, idx, strict=True):
+            assert_same(tr, plan_joints(q0[i], q1[i], 1.0, 2.0, 10.0, 100.0))
 
 
 def test_batch_trajectory_evaluates_like_plan_joints():

@@ -114,9 +114,70 @@ def test_move_too_long_for_double_precision():
         assert err.argument == "q1" and err.index == 1
         err = raised(plan_joints_batch, [[0.0, -1e308]], [[0.0, 1e308]], sync=sync, **GOOD)
         assert err.argument == "Q1" and err.index == 1
+    # a finite move whose duration overflows: the limit with the largest time scale is
+    # named, here vmax (d/v = 1e311 s, against sqrt(d/a) = 3e155 s, ...)
     err = raised(plan_joints, [0.0], [1e308], 1e-3, 1e-3, 1e-3, 1e-3)
-    assert err.argument == "q1" and err.index == 0 and "overflows" in str(err)
-    assert raised(plan_axis, 0.0, 1e308, 1e-3, 1e-3, 1e-3, 1e-3).argument == "q1"
+    assert err.argument == "vmax" and err.index == 0 and "overflow" in str(err)
+    assert raised(plan_axis, 0.0, 1e308, 1e-3, 1e-3, 1e-3, 1e-3).argument == "vmax"
+
+
+@pytest.mark.parametrize("sync", ["time", "phase", "none"])
+def test_overflow_names_the_limit_not_the_goal(sync):
+    """review 11: plan_axis(0, 1, vmax=1, amax=1, jmax=1e-320) blamed q1 = 1.0. A move of 1
+    at jerk 1e-320 needs Tj ~ a/j = 1e320 s > 1.8e308: jmax is the cause and is named."""
+    err = raised(plan_axis, 0.0, 1.0, vmax=1.0, amax=1.0, jmax=1e-320)
+    assert err.argument == "jmax" and err.value == 1e-320 and err.index is None
+    msg = str(err)
+    assert msg.startswith("jmax = 1e-320 is invalid")
+    assert "too small for a move of |q1 - q0| = 1" in msg and "overflow" in msg
+    err = raised(plan_joints, [0.0, 0.0], [1.0, 1.0], 1.0, 1.0, [1.0, 1e-320], sync=sync)
+    assert (err.argument, err.index, err.value) == ("jmax", 1, 1e-320)
+    err = raised(plan_joints_batch, [[0.0, 0.0]] * 3, [[1.0, 1.0]] * 2 + [[1.0, 2.0]],
+                 [1e-310, 1.0], 1.0, 1.0, sync=sync)
+    # moves 0 and 1 overflow (joint 0 at v = 1e-310): the first one is reported
+    assert (err.argument, err.index, err.value) == ("vmax", 0, 1e-310)
+    assert "move 0" in str(err)
+
+
+@pytest.mark.parametrize("bad", [True, False, np.True_, [1.0, True], (np.False_, 1.0),
+                                 np.array([True, True])])
+def test_bools_are_not_limits(bad):
+    """review 10: True read as 1.0 was accepted as a limit; a bool is rejected."""
+    for arg in ("vmax", "amax", "jmax", "smax"):
+        kw = dict(q0=[0.0, 0.0], q1=[1.0, 2.0], **GOOD)
+        kw[arg] = bad
+        err = raised(plan_joints, **kw)
+        assert err.argument == arg and "bool" in str(err)
+        err = raised(plan_joints_batch, [kw["q0"]], [kw["q1"]],
+                     **{k: kw[k] for k in GOOD})
+        assert err.argument == arg
+        if np.ndim(bad) == 0:
+            kw1 = dict(q0=0.0, q1=1.0, **GOOD)
+            kw1[arg] = bad
+            assert raised(plan_axis, **kw1).argument == arg
+
+
+def test_bools_are_not_positions_times_or_factors():
+    assert raised(plan_axis, True, 1.0, **GOOD).argument == "q0"
+    assert raised(plan_joints, [0.0, True], [1.0, 1.0], **GOOD).argument == "q0"
+    assert raised(plan_joints_batch, [[0.0, 0.0]], [[1.0, np.True_]], **GOOD).argument == "Q1"
+    tr = plan_joints([0.0], [1.0], **GOOD)
+    assert raised(tr.sample, True).argument == "dt"
+    assert raised(plan_axis(0.0, 1.0, **GOOD).time_scaled, True).argument == "lam"
+
+
+def test_batch_errors_show_the_value_and_the_move():
+    """review 11: batch shape errors printed Q1 = 'array'."""
+    q0 = [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]
+    err = raised(plan_joints_batch, q0, [[1.0, 1.0], [1.0, 1.0], [1.0, "x"]], **GOOD)
+    assert (err.argument, err.index, err.value) == ("Q1", 1, "x")
+    assert "Q1[1] (joint 1) = 'x'" in str(err) and "move 2" in str(err)
+    err = raised(plan_joints_batch, q0, [[1.0, 1.0], [1.0], [1.0, 1.0]], **GOOD)
+    assert err.argument == "Q1" and "Q1 = [1.0]" in str(err) and "move 1" in str(err)
+    err = raised(plan_joints_batch, q0, np.ones((3, 3)), **GOOD)
+    assert "'array'" not in str(err) and "Q1 = [[1.0, 1.0, 1.0]," in str(err)
+    err = raised(plan_joints_batch, np.zeros(30), np.ones(30), **GOOD)
+    assert "'array'" not in str(err) and "<array of shape (30,)" in str(err)
 
 
 # -- plan_joints_batch -------------------------------------------------------------------
@@ -165,6 +226,9 @@ def test_error_constructors_keep_their_data():
     assert (e.argument, e.value, e.valid, e.index) == ("vmax", -1.0, "0 < value < inf", 3)
     assert str(e) == ("vmax[3] (joint 3) = -1.0 is invalid; valid: 0 < value < inf "
                       "(from robot limits)")
+    # the positional signature (robot.py, ptp.py, cli.py call it) is unchanged
+    e = InvalidInputError("xyz", float("nan"), "a finite real number", 2, None)
+    assert str(e) == "xyz[2] (joint 2) = nan is invalid; valid: a finite real number"
     ik = IKError("no convergence", q=[0.0, 1.0], position_error=1e-3, rotation_error=0.01)
     assert isinstance(ik, ScurvePtpError) and not isinstance(ik, ValueError)
     assert ik.q == [0.0, 1.0] and ik.position_error == 1e-3 and ik.rotation_error == 0.01
@@ -174,3 +238,26 @@ def test_time_scaled_rejects_bad_factor():
     p = plan_axis(0.0, 1.0, **GOOD)
     for lam in (0.0, -1.0, NAN, INF):
         assert raised(p.time_scaled, lam).argument == "lam"
+
+
+def test_error_index_says_joint_only_for_joints():
+    """review 11: "(joint i)" was printed for xyz and quaternion components too."""
+    e = InvalidInputError("xyz", float("nan"), "a finite real number", 2, what="component")
+    assert str(e) == "xyz[2] = nan is invalid; valid: a finite real number"
+    assert e.what == "component" and e.index == 2
+    e = InvalidInputError("quat", 5.0, "a unit quaternion", 3, what=None)
+    assert str(e) == "quat[3] = 5.0 is invalid; valid: a unit quaternion"
+    e = InvalidInputError("velocity", -1.0, "0 < value < inf", 0, what="shoulder_pan_joint")
+    assert str(e) == ("velocity[0] (joint 'shoulder_pan_joint') = -1.0 is invalid; "
+                      "valid: 0 < value < inf")
+    e = InvalidInputError("vmax", -1.0, "0 < value < inf", 3)
+    assert e.what == "joint" and "vmax[3] (joint 3) = -1.0" in str(e)
+
+
+def test_error_shows_numpy_values_plainly():
+    """N7: --jerk 1 2 printed jerk = array([1., 2.])."""
+    e = InvalidInputError("jerk", np.array([1.0, 2.0]), "3 values")
+    assert str(e) == "jerk = [1.0, 2.0] is invalid; valid: 3 values"
+    e = InvalidInputError("vmax", np.float64(-2.0), "0 < value < inf", 1)
+    assert str(e) == "vmax[1] (joint 1) = -2.0 is invalid; valid: 0 < value < inf"
+    assert isinstance(e.value, np.float64)  # the attribute keeps the original value

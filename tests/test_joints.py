@@ -9,8 +9,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import scurve_ptp.axis as axis_mod
+import scurve_ptp.joints as joints_mod
 from scurve_ptp import InvalidInputError, plan_axis, plan_joints
-from scurve_ptp.joints import MAX_SAMPLES, sample_times
+from scurve_ptp.joints import MAX_JOINT_SAMPLES, sample_times
 
 EPS = np.finfo(float).eps
 LIMIT_RTOL = 1e-9
@@ -223,5 +225,88 @@ def test_sample_rejects_bad_dt(dt):
 def test_sample_rejects_too_many_samples():
     tr = plan_joints([0], [1], 1.0, 2.0, 10.0, 100.0)
     with pytest.raises(InvalidInputError, match="dt") as exc:
-        tr.sample(tr.duration / (10 * MAX_SAMPLES))
+        tr.sample(tr.duration / (10 * MAX_JOINT_SAMPLES))
     assert isinstance(exc.value, ValueError)
+    with pytest.raises(InvalidInputError, match="dt"):
+        tr.sample(5e-324)  # duration / dt overflows to inf
+
+
+def test_sample_cap_counts_joint_samples():
+    """review 5: the cap is on samples x joints (the output memory, 5 x 8 B each), not on
+    samples. 6 joints, the longest |d| = 3 under v 1, a 2, j 10, s 100 reaches every limit,
+    so T = d/v + v/a + a/j + j/s = 3 + 0.5 + 0.2 + 0.1 = 3.8 s; dt = T / 4e6 would make
+    4e6 (+1) samples x 6 = 2.4e7 joint-samples > the cap 2e7."""
+    assert MAX_JOINT_SAMPLES == 2 * 10**7  # the documented cap
+    tr = plan_joints([0.0] * 6, [1.0, 2.0, 3.0, -1.0, -2.0, -3.0], 1.0, 2.0, 10.0, 100.0)
+    with pytest.raises(InvalidInputError) as exc:
+        tr.sample(tr.duration / 4e6)
+    err = exc.value
+    msg = str(err)
+    assert err.argument == "dt" and msg.startswith("dt = ")
+    assert "4e+06 samples x 6 joints = 2.4e+07 joint-samples" in msg
+    assert "the cap is 2e+07 joint-samples" in msg
+
+
+def test_sample_cap_message_gives_an_accepted_dt(monkeypatch):
+    """The smallest dt the message proposes is accepted, and just below the cap too."""
+    monkeypatch.setattr(joints_mod, "MAX_JOINT_SAMPLES", 6000)
+    tr = plan_joints([0.0] * 6, [1.0, 2.0, 3.0, -1.0, -2.0, -3.0], 1.0, 2.0, 10.0, 100.0)
+    with pytest.raises(InvalidInputError) as exc:
+        tr.sample(tr.duration / 1500)  # 1502 samples x 6 > 6000
+    dt_min = float(str(exc.value).split("dt >= ")[1].split(" s")[0])
+    t = tr.sample(dt_min)[0]
+    assert len(t) * 6 <= 6000
+    assert len(tr.sample(tr.duration / 990)[0]) * 6 <= 6000
+
+
+def test_evaluate_memory_is_bounded():
+    """review 5: evaluating N times of n joints needs the outputs (5 N n floats) plus a
+    bounded extra. Before, it gathered 12 N n coefficients at once (2.4 x the outputs).
+    Measured with tracemalloc (numpy reports its buffers to it); the extra must stay below
+    16 MB for N = 2e5, n = 6, where the outputs are 48 MB and the old gather was 115 MB."""
+    import tracemalloc
+
+    tr = plan_joints([0.0] * 6, [1.0, 2.0, 3.0, -1.0, -2.0, -3.0], 1.0, 2.0, 10.0, 100.0)
+    t = np.linspace(0.0, tr.duration, 200_000)
+    tr.evaluate(t[:10])  # build the evaluation table first
+    tracemalloc.start()
+    try:
+        out = tr.evaluate(t)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    outputs = sum(x.nbytes for x in out)
+    assert outputs == 5 * 200_000 * 6 * 8
+    assert peak - outputs < 16e6
+
+
+@pytest.mark.parametrize("chunk", [1, 7, 64])
+def test_chunked_evaluation_is_seamless(monkeypatch, chunk):
+    """Chunk boundaries change nothing: every time evaluated alone (one call per time, a
+    single chunk each) equals the chunked evaluation of all times, bit for bit."""
+    tr = plan_joints([0.0, 1.0, 2.0], [1.0, -2.0, 2.0], [1.0, 2.0, 1.0], 2.0, 10.0, 100.0)
+    t = np.concatenate([[-1.0, 0.0], np.linspace(0.0, tr.duration, 201), [tr.duration + 1.0]])
+    alone = [np.stack([x for x in tr.evaluate(np.array([ti]))]) for ti in t]
+    monkeypatch.setattr(axis_mod, "EVAL_CHUNK", chunk)
+    got = np.stack(tr.evaluate(t))  # (5, len(t), n)
+    for i in range(len(t)):
+        np.testing.assert_array_equal(got[:, i], alone[i][:, 0], err_msg=f"t = {t[i]}")
+
+
+def test_cases_name_the_unstretched_profile():
+    """review 15: cases / axes[k].case are the type of joint k's own time-optimal profile
+    (plan_axis under its own limits), while its peaks as executed are those divided by
+    lambda^k (lambda = T_sync / T_k)."""
+    q0, q1 = [0.0, 0.0], [3.0, 0.5]
+    tr = plan_joints(q0, q1, 1.0, 2.0, 10.0, 100.0)
+    for k in range(2):
+        own = plan_axis(q0[k], q1[k], 1.0, 2.0, 10.0, 100.0)
+        assert tr.cases[k] == own.case == tr.axes[k].case
+        lam = tr.duration / own.duration
+        exp = [p / lam ** (i + 1) for i, p in enumerate(own.peak)]
+        np.testing.assert_allclose(tr.peaks[k], exp, rtol=1e-12, atol=0)
+    # joint 1 is stretched (lambda > 2): as executed it stays below every limit by lambda^k,
+    # yet its case names the limits its own profile reaches
+    assert tr.duration / plan_axis(0.0, 0.5, 1.0, 2.0, 10.0, 100.0).duration > 2
+    assert tr.cases[1] == "jerk+acceleration" and all(p < lim for p, lim in
+                                         zip(tr.peaks[1], (1.0, 2.0, 10.0, 100.0), strict=True))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Sequence
 from typing import Any
 
@@ -13,8 +14,25 @@ from .errors import InvalidInputError
 SYNC_MODES = ("time", "phase", "none")
 
 
+def _is_bool(value: Any) -> bool:
+    return isinstance(value, bool | np.bool_)
+
+
+def _has_bool(value: Any) -> bool:
+    """Whether a (nested) list/tuple or array holds a bool (numpy would read it as 0/1)."""
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind == "b":
+            return True
+        return value.dtype.kind == "O" and any(map(_has_bool, value.reshape(-1).tolist()))
+    if isinstance(value, list | tuple):
+        return any(map(_has_bool, value))
+    return _is_bool(value)
+
+
 def as_float(name: str, value: Any) -> float:
-    """Return ``value`` as a finite float or raise :class:`InvalidInputError`."""
+    """Return ``value`` as a finite float or raise :class:`InvalidInputError` (also for a bool)."""
+    if _is_bool(value):
+        raise InvalidInputError(name, value, "a finite real number (not a bool)")
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -25,7 +43,12 @@ def as_float(name: str, value: Any) -> float:
 
 
 def positive_float(name: str, value: Any, index: int | None = None) -> float:
-    """Return ``value`` as a float in (0, inf) or raise :class:`InvalidInputError`."""
+    """Return ``value`` as a float in (0, inf) or raise :class:`InvalidInputError`.
+
+    A bool (``True`` would read as 1) is rejected.
+    """
+    if _is_bool(value):
+        raise InvalidInputError(name, value, "0 < value < inf (a number, not a bool)", index)
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -36,6 +59,9 @@ def positive_float(name: str, value: Any, index: int | None = None) -> float:
 
 
 def _as_array(name: str, value: Any) -> np.ndarray:
+    """``value`` as a float array; bools (``True`` would read as 1) are rejected."""
+    if _has_bool(value):
+        raise InvalidInputError(name, value, "an array of real numbers (not bools)")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -50,9 +76,11 @@ def _fast_floats(value: Any) -> list[float] | None:
     """
     if isinstance(value, list | tuple):
         try:
-            return [float(x) for x in value]
+            vals = [float(x) for x in value]
         except (TypeError, ValueError):
             return None
+        types = set(map(type, value))
+        return None if bool in types or np.bool_ in types else vals
     if isinstance(value, np.ndarray) and value.ndim == 1 and value.dtype.kind in "fiu":
         return value.astype(float).tolist()  # type: ignore[no-any-return]
     return None
@@ -87,6 +115,11 @@ def limit_vector(name: str, value: Any, n: int) -> list[float]:
         return [positive_float(name, value)] * n
     vals = _fast_floats(value)
     if vals is None:
+        if _is_bool(value):
+            positive_float(name, value)  # raises
+        for i, x in enumerate(value if isinstance(value, list | tuple) else ()):
+            if _is_bool(x):
+                positive_float(name, x, i)  # raises, naming the joint
         arr = _as_array(name, value)
         if arr.ndim == 0:
             return [positive_float(name, float(arr))] * n
@@ -115,16 +148,24 @@ def sync_mode(value: Any) -> str:
 
 
 def matrix(name: str, value: Any, shape: Sequence[int] | None = None) -> np.ndarray:
-    """Validate a finite 2-D array (N moves, n joints)."""
-    arr = _as_array(name, value)
+    """Validate a finite 2-D array (N moves, n joints).
+
+    Errors show the offending value (an element with its move and joint, or the array,
+    abbreviated when large) rather than a placeholder.
+    """
+    try:
+        arr = _as_array(name, value)
+    except InvalidInputError:
+        _raise_bad_row(name, value)
+        raise
     if arr.ndim != 2 or arr.shape[1] == 0:
         raise InvalidInputError(
-            name, "array", "a 2-D array of shape (N moves, n joints)",
+            name, arr, "a 2-D array of shape (N moves, n joints)",
             detail=f"got shape {arr.shape}",
         )
     if shape is not None and arr.shape != tuple(shape):
         raise InvalidInputError(
-            name, "array", f"shape {tuple(shape)} (like Q0)", detail=f"got {arr.shape}"
+            name, arr, f"shape {tuple(shape)} (like Q0)", detail=f"got {arr.shape}"
         )
     bad = ~np.isfinite(arr)
     if bad.any():
@@ -133,6 +174,68 @@ def matrix(name: str, value: Any, shape: Sequence[int] | None = None) -> np.ndar
             name, float(arr[i, k]), "a finite real number", k, detail=f"move {i}"
         )
     return arr
+
+
+def _raise_bad_row(name: str, value: Any) -> None:
+    """For a sequence of rows that numpy cannot read as a float matrix, raise naming the
+    first offending move (and joint); return if no single row is to blame."""
+    if not isinstance(value, Sequence) or isinstance(value, str | bytes):
+        return
+    n_first: int | None = None
+    for i, row in enumerate(value):
+        try:
+            r = _as_array(name, row)
+        except InvalidInputError:
+            for k, x in enumerate(row if isinstance(row, Sequence) else ()):
+                if _is_bool(x) or not isinstance(x, Sequence | str | bytes):
+                    try:
+                        if not _is_bool(x):
+                            float(x)
+                            continue
+                    except (TypeError, ValueError):
+                        pass
+                raise InvalidInputError(
+                    name, x, "a finite real number" + (" (not a bool)" if _is_bool(x) else ""),
+                    k, detail=f"move {i}") from None
+            raise InvalidInputError(name, row, "a row of real numbers",
+                                    detail=f"move {i}") from None
+        if r.ndim != 1:
+            raise InvalidInputError(name, row, "a row of n joint values",
+                                    detail=f"move {i}: got shape {r.shape}")
+        if n_first is None:
+            n_first = len(r)
+        elif len(r) != n_first:
+            raise InvalidInputError(name, row, f"a row of {n_first} joints (like move 0)",
+                                    detail=f"move {i}: got {len(r)} values")
+
+
+LIMIT_NAMES = ("vmax", "amax", "jmax", "smax")
+
+
+def overflow_error(dist: float, limits: Sequence[float], index: int | None = None,
+                   move: int | None = None,
+                   names: Sequence[str] = LIMIT_NAMES) -> InvalidInputError:
+    """The error for a move of length ``dist`` whose duration overflows a float.
+
+    It names the limit that makes the move too long: the one with the largest time scale
+    ``(dist / limit)^(1/p)`` (p = 1 for velocity ... 4 for snap), compared in logarithms so
+    that nothing overflows here. The time-optimal duration is within a small constant factor
+    of the largest of these scales, so that limit is the one to raise.
+    """
+    logd = math.log(dist)
+    best, scale = 0, -math.inf
+    for p, lim in enumerate(limits):
+        if math.isfinite(lim):
+            sc = (logd - math.log(lim)) / (p + 1)
+            if sc > scale:
+                best, scale = p, sc
+    move_txt = f"move {move}: " if move is not None else ""
+    return InvalidInputError(
+        names[best], limits[best],
+        f"a limit large enough for the move (duration < {sys.float_info.max:.3g} s)", index,
+        detail=f"{move_txt}too small for a move of |q1 - q0| = {dist:g}: the duration "
+        "would overflow a float",
+    )
 
 
 def limit_array(name: str, value: Any, n: int) -> np.ndarray:

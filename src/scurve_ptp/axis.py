@@ -20,7 +20,6 @@ import numpy as np
 
 from . import _validate as val
 from ._cascade import cascade_scalar
-from .errors import InvalidInputError
 
 # Snap signs of the 15 segments (4th order) and jerk signs of the 7 segments (3rd order).
 _SNAP_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1, 0, -1, 0, 1, 0, 1, 0, -1], dtype=float)
@@ -118,7 +117,10 @@ class AxisProfile:
         """The same path stretched in time by ``lam`` ≥ 1 (peaks scale as 1/lam^k).
 
         It is exactly the time-optimal profile under the limits (v/λ, a/λ², j/λ³, s/λ⁴).
-        (``lam`` < 1 compresses it and then exceeds the original limits.)
+        (``lam`` < 1 compresses it and then exceeds the original limits.) The ``case`` is
+        kept: it still names the limits the *unstretched* profile reaches (the phase
+        structure, which the stretch preserves); as executed, the stretched profile reaches
+        the original limits only for ``lam == 1``.
 
         Raises:
             InvalidInputError: ``lam`` is not in (0, inf).
@@ -133,17 +135,6 @@ class AxisProfile:
             Phases(ts * lam, tj * lam, ta * lam, tv * lam),
             Peaks(v / lam, a / lam**2, j / lam**3, s / lam**4),
             self.case,
-        )
-
-    def mapped(self, q0: float, q1: float) -> AxisProfile:
-        """The same timing with positions mapped affinely onto ``q0 → q1`` (phase sync)."""
-        d_old = self.q1 - self.q0
-        k = abs((q1 - q0) / d_old) if d_old != 0.0 else 0.0
-        v, a, j, s = self.peak
-        if k == 0.0:
-            return zero_profile(q0, self.order, self.duration)
-        return AxisProfile(
-            q0, q1, self.order, self.phases, Peaks(v * k, a * k, j * k, s * k), self.case
         )
 
     # -- segments -------------------------------------------------------------------------
@@ -284,22 +275,44 @@ def piecewise_table(q0s: Sequence[float], q1s: Sequence[float], order: int,
     return starts, coef
 
 
+EVAL_CHUNK = 2048
+"""Times evaluated per pass of :func:`evaluate_table`: its temporaries are about
+15 x EVAL_CHUNK x n floats (1.5 MB for 6 joints), whatever the number of times."""
+
+
 def evaluate_table(starts: np.ndarray, coef: np.ndarray, t: np.ndarray,
                    t_end: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           np.ndarray]:
     """``(q, v, a, j, s)``, each (len(t), n), of a :func:`piecewise_table` at flat times t.
 
     Times are clamped to [0, t_end]; for ``t ≤ 0`` the start state (jerk and snap 0).
+    Evaluated :data:`EVAL_CHUNK` times at a time into the outputs, so the memory beyond the
+    outputs themselves (5 x len(t) x n floats) is bounded, and the temporaries stay in cache.
     """
-    tt = np.clip(t, 0.0, t_end)
     n, m1 = starts.shape
+    size = t.size
+    q, v, a, j, s = (np.empty((size, n)) for _ in range(5))
+    offsets = np.arange(-1, n * m1 - 1, m1)
+    for c0 in range(0, size, EVAL_CHUNK):
+        c1 = min(c0 + EVAL_CHUNK, size)
+        _evaluate_chunk(starts, coef, offsets, t[c0:c1], t_end,
+                        (q[c0:c1], v[c0:c1], a[c0:c1], j[c0:c1], s[c0:c1]))
+    return q, v, a, j, s
+
+
+def _evaluate_chunk(starts: np.ndarray, coef: np.ndarray, offsets: np.ndarray, t: np.ndarray,
+                    t_end: float, out: tuple[np.ndarray, ...]) -> None:
+    """Fill ``out`` = (q, v, a, j, s) slices (len(t), n) for one chunk of times."""
+    tt = np.clip(t, 0.0, t_end)
+    n = starts.shape[0]
     idx = np.empty((tt.size, n), dtype=np.intp)
     for k in range(n):
         idx[:, k] = np.searchsorted(starts[k], tt, side="right")
-    idx += np.arange(-1, n * m1 - 1, m1)
+    idx += offsets
     g = coef[:, idx]
     tau = tt[:, None] - g[0]
-    q = g[11] * tau
+    q, v, a, j, s = out
+    np.multiply(g[11], tau, out=q)
     q += g[7]
     q *= tau
     q += g[4]
@@ -307,24 +320,23 @@ def evaluate_table(starts: np.ndarray, coef: np.ndarray, t: np.ndarray,
     q += g[2]
     q *= tau
     q += g[1]
-    v = g[10] * tau
+    np.multiply(g[10], tau, out=v)
     v += g[6]
     v *= tau
     v += g[3]
     v *= tau
     v += g[2]
-    a = g[9] * tau
+    np.multiply(g[9], tau, out=a)
     a += g[5]
     a *= tau
     a += g[3]
-    j = g[8] * tau
+    np.multiply(g[8], tau, out=j)
     j += g[5]
-    s = g[8].copy()
+    s[...] = g[8]
     before = t <= 0.0
     if before.any():
         j[before] = 0.0
         s[before] = 0.0
-    return q, v, a, j, s
 
 
 def zero_profile(q: float, order: int, duration: float = 0.0) -> AxisProfile:
@@ -367,7 +379,8 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
 
     Raises:
         InvalidInputError: A position is not finite, a limit is not in (0, inf), or the move
-            is too long for double precision (|q1 - q0| / limit overflows, ~1e308).
+            is too long for double precision at these limits (the duration would overflow,
+            ~1e308 s; the error names the limit that makes it so).
     """
     q0f = val.as_float("q0", q0)
     q1f = val.as_float("q1", q1)
@@ -382,6 +395,5 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
     res = cascade_scalar(d, v, a, j, s)
     prof = profile_from_cascade(q0f, q1f, order, res, s)
     if not math.isfinite(prof.duration):
-        raise InvalidInputError("q1", q1f, "a move that double precision can plan",
-                                detail=f"duration overflows for |q1 - q0| = {d:g}")
+        raise val.overflow_error(d, (v, a, j, s))
     return prof

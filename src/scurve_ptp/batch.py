@@ -8,7 +8,7 @@ single moves.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 
@@ -16,7 +16,7 @@ from . import _validate as val
 from ._cascade import CHUNK, cascade_array, cascade_rows_into, regime_table
 from .axis import case_name
 from .errors import InvalidInputError
-from .joints import JointTrajectory
+from .joints import JointTrajectory, _phase_overflow
 
 
 @dataclass(frozen=True)
@@ -33,8 +33,9 @@ class BatchPlan:
             (like ``peaks`` and ``reached``, a transposed view of joint-major planes: use
             ``np.ascontiguousarray`` where a C-ordered array matters).
         peaks: Reached ``(|v|, |a|, |j|, |s|)`` as executed, shape (N, n, 4).
-        reached: Whether the jerk, acceleration and velocity limits shape each profile,
-            shape (N, n, 3) of bool.
+        reached: Whether the jerk, acceleration and velocity limits shape each joint's own
+            time-optimal profile before the synchronising stretch (its case, see
+            :attr:`scurve_ptp.JointTrajectory.cases`), shape (N, n, 3) of bool.
     """
 
     q0: np.ndarray
@@ -49,11 +50,31 @@ class BatchPlan:
     def __len__(self) -> int:
         return int(self.duration.shape[0])
 
-    def __getitem__(self, i: int) -> JointTrajectory:
-        """The :class:`JointTrajectory` of move ``i`` (as :func:`plan_joints` gives it)."""
+    @overload
+    def __getitem__(self, i: int) -> JointTrajectory: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> list[JointTrajectory]: ...
+
+    def __getitem__(self, i: int | slice) -> JointTrajectory | list[JointTrajectory]:
+        """The :class:`JointTrajectory` of move ``i`` (as :func:`plan_joints` gives it).
+
+        A slice gives a list of them (``plan[10:20]``).
+
+        Raises:
+            TypeError: ``i`` is neither an integer nor a slice (a bool is not a move index).
+            IndexError: ``i`` is out of range.
+        """
         n_moves = len(self)
-        if not isinstance(i, int | np.integer) or not -n_moves <= i < n_moves:
-            raise IndexError(f"move index {i!r} out of range for {n_moves} moves")
+        if isinstance(i, slice):
+            return [self._move(k) for k in range(*i.indices(n_moves))]
+        if not isinstance(i, int | np.integer) or isinstance(i, bool | np.bool_):
+            raise TypeError(f"move index must be an int or a slice, not {type(i).__name__}")
+        if not -n_moves <= i < n_moves:
+            raise IndexError(f"move index {int(i)} out of range for {n_moves} moves")
+        return self._move(int(i))
+
+    def _move(self, i: int) -> JointTrajectory:
         q0, q1 = self.q0[i].tolist(), self.q1[i].tolist()
         cases = tuple(
             "zero" if a == b else case_name(*map(bool, r))
@@ -116,7 +137,7 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
             continue
         cascade_rows_into(dist, consts, ph_c, pk_c, fl_c)
         dur_k = 8.0 * ph_c[0] + 4.0 * ph_c[1] + 2.0 * ph_c[2] + ph_c[3]
-        _check_finite(dur_k, p1[sl], None, dist, c0)
+        _check_finite(dur_k, dist, (v, a, j, s), c0, phase=False)
         dur = dur_k.max(axis=0)
         duration[sl] = dur
         if mode == "time":
@@ -157,7 +178,7 @@ def _phase_block(dist: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
     res = cascade_array(safe_d, *lims)
     ts, tj, ta, tv, jm, am, vm = (np.asarray(x) for x in res[:7])
     duration = np.where(any_moving, 8.0 * ts + 4.0 * tj + 2.0 * ta + tv, 0.0)
-    _check_finite(duration[None, :], p1, np.argmax(dist, axis=0), dist, c0)
+    _check_finite(duration[None, :], dist, (v, a, j, s), c0, phase=True)
     sm = lims[3] if order == 4 else np.full(big_d.shape, np.inf)
     frac = dist / safe_d  # joint k moves frac_k of the path
     ph[...] = np.where(moving, np.stack([ts, tj, ta, tv])[:, None, :], 0.0)
@@ -167,15 +188,15 @@ def _phase_block(dist: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
     return duration
 
 
-def _check_finite(dur: np.ndarray, p1: np.ndarray, joint: np.ndarray | None,
-                  dist: np.ndarray, c0: int) -> None:
-    """Raise if a duration (planes (n or 1, C) of the block starting at move c0)
-    overflowed (e.g. |d|/a > 1e308)."""
+def _check_finite(dur: np.ndarray, dist: np.ndarray, lims: tuple[np.ndarray, ...], c0: int,
+                  phase: bool) -> None:
+    """Raise if a duration (planes (n or 1, C) of the block starting at move c0) overflowed
+    (e.g. |d|/a > 1e308), naming the limit that makes the move too long and the move."""
     bad = ~np.isfinite(dur)
     if bad.any():
         k, i = (int(x) for x in np.argwhere(bad)[0])
-        if joint is not None:
-            k = int(joint[i])
-        raise InvalidInputError("Q1", float(p1[i, k]), "a move that double precision can plan",
-                                k, detail=f"move {c0 + i}: duration overflows for "
-                                f"|q1 - q0| = {float(dist[k, i]):g}")
+        if phase:
+            raise _phase_overflow(dist[:, i].tolist(), tuple(x.tolist() for x in lims),
+                                  move=c0 + i)
+        raise val.overflow_error(float(dist[k, i]), [float(x[k]) for x in lims], k,
+                                 move=c0 + i)

@@ -15,8 +15,11 @@ from .axis import _CASE_OF, AxisProfile, Peaks, Phases, evaluate_table, piecewis
 from .errors import InvalidInputError
 
 _ZERO4 = (0.0, 0.0, 0.0, 0.0)
-MAX_SAMPLES = 10**8
-"""Most samples :meth:`JointTrajectory.sample` makes (a larger request is an error)."""
+MAX_JOINT_SAMPLES = 2 * 10**7
+"""Most joint-samples (samples x joints) :meth:`JointTrajectory.sample` makes; a larger
+request is an :class:`~scurve_ptp.InvalidInputError` naming ``dt``. Its output arrays
+(q, v, a, j, s) are 5 x 8 bytes per joint-sample: at most 800 MB; the evaluation itself needs
+only a bounded ~1.5 MB more (:data:`scurve_ptp.axis.EVAL_CHUNK`)."""
 
 
 def _duration(ph: tuple[float, float, float, float]) -> float:
@@ -35,7 +38,13 @@ class JointTrajectory:
         duration: Time at which the last joint arrives [s].
         phase_times: Per joint ``(Ts, Tj, Ta, Tv)`` as executed [s].
         peaks: Per joint reached ``(|v|, |a|, |j|, |s|)`` as executed.
-        cases: Per joint profile type (see :func:`scurve_ptp.axis.case_name`).
+        cases: Per joint profile type (see :func:`scurve_ptp.axis.case_name`) of that joint's
+            own time-optimal profile under its own limits, *before* the synchronising
+            stretch: which of its jerk, acceleration and velocity limits that profile reaches.
+            With ``sync="time"`` a stretched joint (λ > 1) reaches none of its limits as
+            executed (its peaks are ``peak/λ^k``), but it keeps the same phase structure,
+            which is what the case names. With ``sync="phase"`` it is the type of the shared
+            path profile (under the path limits); ``"zero"`` for a joint that does not move.
     """
 
     q0: tuple[float, ...]
@@ -59,7 +68,12 @@ class JointTrajectory:
 
     @cached_property
     def axes(self) -> tuple[AxisProfile, ...]:
-        """Per-joint profiles as executed (synchronised)."""
+        """Per-joint profiles as executed (synchronised): phases and peaks after the stretch.
+
+        Each ``.case`` is the type of the joint's unstretched time-optimal profile (the
+        limits that profile reaches), not of the limits reached as executed; see
+        :attr:`cases`.
+        """
         return tuple(
             AxisProfile(q0, q1, self.order, Phases(*ph), Peaks(*pk), c)
             for q0, q1, ph, pk, c in zip(
@@ -98,17 +112,26 @@ class JointTrajectory:
 
         The last interval is shorter than ``dt`` when the duration is not a multiple of it.
 
+        Memory: the outputs take 5 x 8 bytes per joint-sample (plus 8 bytes per sample for
+        ``t``); the evaluation needs only a bounded extra (it runs in chunks).
+
         Raises:
             InvalidInputError: ``dt`` is not in (0, inf), or it would give more than
-                :data:`MAX_SAMPLES` samples.
+                :data:`MAX_JOINT_SAMPLES` joint-samples (samples x joints).
         """
         dt = val.positive_float("dt", dt)
-        if self.duration / dt > MAX_SAMPLES:
+        n_samples = self.duration / dt + 2.0 if self.duration > 0.0 else 1.0  # may be inf
+        if n_samples * self.n > MAX_JOINT_SAMPLES:
+            dt_min = self.duration / (MAX_JOINT_SAMPLES // self.n - 2)
+            e = 10.0 ** (math.floor(math.log10(dt_min)) - 2)
+            dt_min = math.ceil(dt_min / e) * e  # 3 digits, rounded up: that dt is accepted
             raise InvalidInputError(
                 "dt", dt,
-                f"dt >= duration / {MAX_SAMPLES:.0e} = {self.duration / MAX_SAMPLES:.3g} s",
-                detail=f"duration {self.duration:.6g} s would give more than "
-                f"{MAX_SAMPLES:.0e} samples",
+                f"dt >= {dt_min:.3g} s for this {self.duration:.6g} s "
+                f"move of {self.n} joints",
+                detail=f"it would make {n_samples:.4g} samples x {self.n} joints = "
+                f"{n_samples * self.n:.4g} joint-samples ({n_samples * self.n * 40 / 1e9:.3g} "
+                f"GB of output); the cap is {MAX_JOINT_SAMPLES:.0e} joint-samples",
             )
         t = sample_times(self.duration, dt)
         return (t, *self._evaluate(t))
@@ -198,8 +221,7 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
     t_sync = max(durations)
     if not all(map(math.isfinite, durations)):
         k = next(k for k in range(n) if not math.isfinite(durations[k]))
-        raise InvalidInputError("q1", p1[k], "a move that double precision can plan", k,
-                                detail=f"duration overflows for |q1 - q0| = {dist[k]:g}")
+        raise val.overflow_error(dist[k], (vs[k], as_[k], js[k], ss[k]), k)
     if mode == "time" and t_sync > 0.0:
         for k, tk in enumerate(durations):
             if tk <= 0.0 or tk == t_sync:
@@ -213,6 +235,24 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
     return JointTrajectory(
         tuple(p0), tuple(p1), order, mode, t_sync, tuple(phase_times), tuple(peaks),
         tuple(cases),
+    )
+
+
+def _phase_overflow(dist: list[float], lims: tuple[list[float], ...],
+                    move: int | None = None) -> InvalidInputError:
+    """The overflow error of a phase-synchronised move: the path limit (in units of the
+    longest move D) with the largest time scale, blamed on the joint that sets it."""
+    big_d = max(dist)
+    moving = [k for k in range(len(dist)) if dist[k] > 0.0]
+    path = [min(lim[k] * (big_d / dist[k]) for k in moving) for lim in lims]
+    p = val.overflow_error(big_d, path).argument
+    li = val.LIMIT_NAMES.index(p)
+    k = min(moving, key=lambda k: lims[li][k] * (big_d / dist[k]))
+    return InvalidInputError(
+        p, lims[li][k], "a limit large enough for the move (duration < 1.8e+308 s)", k,
+        detail=("" if move is None else f"move {move}: ")
+        + f"too small for a move of |q1 - q0| = {dist[k]:g} (the longest is {big_d:g}) "
+        "under phase sync: the duration would overflow a float",
     )
 
 
@@ -240,9 +280,7 @@ def _phase_sync(p0: list[float], p1: list[float], dist: list[float], vs: list[fl
     ph = (ts, tj, ta, tv)
     t_path = _duration(ph)
     if not math.isfinite(t_path):
-        k = dist.index(big_d)
-        raise InvalidInputError("q1", p1[k], "a move that double precision can plan", k,
-                                detail=f"duration overflows for |q1 - q0| = {big_d:g}")
+        raise _phase_overflow(dist, (vs, as_, js, ss))
     case = _CASE_OF[fj, fa, fv]
     sm = sp if order == 4 else math.inf
     peaks = []
