@@ -76,11 +76,14 @@ def _fast_floats(value: Any) -> list[float] | None:
     """
     if isinstance(value, list | tuple):
         try:
-            vals = [float(x) for x in value]
+            vals = list(map(float, value))
         except (TypeError, ValueError):
             return None
-        types = set(map(type, value))
-        return None if bool in types or np.bool_ in types else vals
+        if 1.0 in vals or 0.0 in vals:  # only then can a bool hide in it (cheap test first)
+            types = set(map(type, value))
+            if bool in types or np.bool_ in types:
+                return None
+        return vals
     if isinstance(value, np.ndarray) and value.ndim == 1 and value.dtype.kind in "fiu":
         return value.astype(float).tolist()  # type: ignore[no-any-return]
     return None
