@@ -48,7 +48,8 @@ def test_peaks_fractions_and_margins():
     assert rep.peak_fraction[3].max() == pytest.approx(1.0, abs=1e-9)
     # Margins: the goal is the closest point to each upper limit on this monotone move.
     np.testing.assert_allclose(rep.position_margin, r.upper - np.array(TABLE3_GOAL), atol=1e-12)
-    np.testing.assert_allclose(rep.robot_peak_fraction, rep.peak_fraction)
+    # Unscaled plan: plan limits are the robot's, so the two fractions are the same numbers.
+    np.testing.assert_allclose(rep.robot_peak_fraction, rep.peak_fraction, rtol=1e-15, atol=0)
     assert rep.final_position_error <= 1e-12 and rep.final_rotation_error <= 1e-12
     assert rep.jerk_continuous and rep.max_jerk_jump <= 1e-6 and rep.knots_checked > 0
     assert rep.samples == len(plan.sample(rep.dt)[0])

@@ -21,6 +21,7 @@ from robots_fixtures import (
 
 from scurve_ptp import IKError, InvalidInputError
 from scurve_ptp.axis import plan_axis
+from scurve_ptp.joints import plan_joints
 from scurve_ptp.ptp import PTPPlan, plan_ptp
 from scurve_ptp.robot import pose
 
@@ -180,8 +181,8 @@ def test_velocity_scaling_half_doubles_duration_exactly():
     t = np.linspace(0.0, base.duration, 57)
     np.testing.assert_allclose(slow.evaluate(2.0 * t)[0], base.evaluate(t)[0], atol=1e-12)
     np.testing.assert_allclose(slow.evaluate(2.0 * t)[1], base.evaluate(t)[1] / 2, atol=1e-12)
-    np.testing.assert_allclose(slow.limits[0], 0.5 * r.velocity)
-    np.testing.assert_allclose(slow.limits[1], 0.25 * r.acceleration)
+    np.testing.assert_allclose(slow.limits[0], 0.5 * r.velocity, rtol=1e-15, atol=0)
+    np.testing.assert_allclose(slow.limits[1], 0.25 * r.acceleration, rtol=1e-15, atol=0)
 
 
 def test_acceleration_scaling_alone_keeps_velocity_limit():
@@ -198,16 +199,16 @@ def test_acceleration_scaling_alone_keeps_velocity_limit():
     assert base.duration < slow.duration <= 2.0 * base.duration * (1 + 1e-12)
     peaks = slow.check.peaks
     assert np.all(peaks[:, 1] <= 0.25 * r.acceleration * (1 + 1e-9))
-    np.testing.assert_allclose(slow.limits[0], r.velocity)
+    np.testing.assert_allclose(slow.limits[0], r.velocity, rtol=1e-15, atol=0)
 
 
 def test_acceleration_scaling_scales_jerk_and_snap_dimensionally():
     r = bundled("paper5dof")
     plan = plan_ptp(r, list(TABLE3_GOAL), acceleration_scaling=0.25)
-    np.testing.assert_allclose(plan.limits[0], r.velocity)
-    np.testing.assert_allclose(plan.limits[1], r.acceleration * 0.25)
-    np.testing.assert_allclose(plan.limits[2], r.jerk * 0.125)
-    np.testing.assert_allclose(plan.limits[3], r.snap * 0.0625)
+    np.testing.assert_allclose(plan.limits[0], r.velocity, rtol=1e-15, atol=0)
+    np.testing.assert_allclose(plan.limits[1], r.acceleration * 0.25, rtol=1e-15, atol=0)
+    np.testing.assert_allclose(plan.limits[2], r.jerk * 0.125, rtol=1e-15, atol=0)
+    np.testing.assert_allclose(plan.limits[3], r.snap * 0.0625, rtol=1e-15, atol=0)
 
 
 @pytest.mark.parametrize("name", ["ur5", "paper5dof"])
@@ -315,3 +316,112 @@ def test_property_configuration_moves_are_checked_ok(seed, f, g, sync, name):
     # Peaks within the robot's own limits scaled by (f, g, g^1.5, g^2).
     scale = np.array([f, g, g**1.5, g**2])
     assert np.all(rep.robot_peak_fraction <= scale * (1 + 1e-9))
+
+
+# -- review 1 ---------------------------------------------------------------------------------
+def _tcp_peak_speed_direct(r, q_start, traj, n=4001):
+    """Peak TCP linear speed by Pinocchio called here (fresh Data), on n samples."""
+    data = r.model.createData()
+    fid = r.model.getFrameId(r.ee_frame)
+    t = np.linspace(0.0, traj.duration, n)
+    d, v = traj.evaluate(t)[:2]
+    best = 0.0
+    for k in range(n):
+        q = pin.integrate(r.model, q_start, d[k])
+        pin.forwardKinematics(r.model, data, q, v[k])
+        nu = pin.getFrameVelocity(r.model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        best = max(best, float(np.linalg.norm(nu.linear)))
+    return best
+
+
+def test_candidate_durations_recomputed_with_plan_joints():
+    """Each candidate's duration is plan_joints(0, difference(q_start, c.q)) under the limits."""
+    r = bundled("ur5")
+    goal = fk_direct(r, random_q(r, np.random.default_rng(21), margin=0.1))
+    plan = plan_ptp(r, goal, candidates=8, ik_max_time=0.5)
+    assert len(plan.candidates) >= 2
+    for c in plan.candidates:
+        d = pin.difference(r.model, plan.q_start, c.q)
+        tr = plan_joints(np.zeros(r.nv), d, r.velocity, r.acceleration, r.jerk, r.snap)
+        assert c.duration == pytest.approx(tr.duration, rel=1e-12)
+        assert c.time_scale == 1.0
+
+
+def test_tcp_speed_limit_picks_the_fastest_stretched_candidate():
+    """With a TCP limit the candidates are compared after their own stretch.
+
+    Stretching candidate c by λ_c = peak_c / limit takes λ_c T_c exactly (time scaling, see
+    test_velocity_scaling...); the peak here is measured by Pinocchio directly on 4001
+    samples (below the true peak by at most ~1e-6 relative at this density), so the check
+    tolerance is 1e-5 relative. Goal: review 1's /tmp/rev/tcp.py goal 6 (UR5, 0.1 m/s),
+    where the unstretched shortest candidate ends 58.9 s against 43.8 s for another.
+    """
+    r = bundled("ur5")
+    rng = np.random.default_rng(0)
+    for _ in range(7):
+        q = r.random_configuration(rng)
+    goal = r.fk(q)
+    limit = 0.1
+    plan = plan_ptp(r, goal, tcp_speed_limit=limit, seed=6)
+    assert len(plan.candidates) >= 2
+    stretched = []
+    for c in plan.candidates:
+        d = pin.difference(r.model, plan.q_start, c.q)
+        tr = plan_joints(np.zeros(r.nv), d, r.velocity, r.acceleration, r.jerk, r.snap)
+        lam = max(1.0, _tcp_peak_speed_direct(r, plan.q_start, tr) / limit)
+        stretched.append(lam * tr.duration)
+        assert c.duration == pytest.approx(lam * tr.duration, rel=1e-5)
+        assert c.time_scale == pytest.approx(lam, rel=1e-5)
+    assert [c.duration for c in plan.candidates] == sorted(c.duration for c in plan.candidates)
+    assert plan.duration == pytest.approx(min(stretched), rel=1e-5)
+    assert plan.duration == pytest.approx(plan.candidates[0].duration, rel=1e-12)
+    assert plan.check.ok and plan.check.tcp_peak_speed <= limit * (1 + 1e-9)
+
+
+def test_three_numbers_as_goal_hint_pose():
+    r = bundled("ur5")
+    with pytest.raises(InvalidInputError, match=r"pose\(xyz") as exc:
+        plan_ptp(r, (0.3, 0.2, 0.4))
+    assert exc.value.argument == "goal"
+
+
+def test_ik_failure_says_goal_or_start():
+    r = bundled("ur5")
+    with pytest.raises(IKError, match=r"^goal pose.*outside the workspace"):
+        plan_ptp(r, pose([3.0, 0.0, 0.4]), ik_max_time=0.01, candidates=2)
+    with pytest.raises(IKError, match=r"^start pose"):
+        plan_ptp(r, r.home, start=pose([3.0, 0.0, 0.4]), ik_max_time=0.01)
+
+
+@pytest.mark.parametrize("kwargs,arg", [
+    (dict(seed="x"), "seed"), (dict(seed=True), "seed"),
+    (dict(tcp_speed_limit=True), "tcp_speed_limit"),
+    (dict(velocity_scaling=True), "velocity_scaling"), (dict(check_dt=True), "check_dt"),
+])
+def test_invalid_argument_types(kwargs, arg):
+    r = bundled("paper5dof")
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(r, list(TABLE3_GOAL), **kwargs)
+    assert exc.value.argument == arg
+
+
+def test_robot_must_be_a_robot():
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp("ur5", [0.0] * 6)
+    assert exc.value.argument == "robot" and "load_robot" in str(exc.value)
+
+
+@pytest.mark.parametrize("kind", ["prismatic", "continuous"])
+def test_one_dof_robot_pose_goal(tmp_path, kind):
+    from robots_fixtures import one_dof_robot
+
+    r = one_dof_robot(tmp_path, kind)
+    if kind == "prismatic":
+        goal = pose([0.5, 0.0, 0.4])  # q = 0.4 (see one_dof_robot)
+    else:
+        th = 1.0
+        goal = pose([0.5 * math.cos(th), 0.5 * math.sin(th), 0.0], rpy=(0, 0, th))
+    plan = plan_ptp(r, goal, tcp_speed_limit=0.2)
+    dp, dr = _end_errors(plan, goal)
+    assert dp <= GOAL_TOL and dr <= GOAL_TOL
+    assert plan.check.ok, str(plan.check)

@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from ._validate import positive_float as _positive
 from .errors import IKError, InvalidInputError
-from .ik import IKResult, _solve, solve_ik
+from .ik import IKResult, _solve, check_robot, check_seed, solve_ik
 from .joints import JointTrajectory, plan_joints
 from .robot import Robot, as_se3
 
@@ -41,14 +41,19 @@ class Candidate:
 
     Attributes:
         q: Goal configuration, nq values (within the limits).
-        duration: Synchronised S-curve duration from the start to ``q`` [s] (before any TCP
-            speed stretch).
+        duration: Duration of the move from the start to ``q`` as it would be planned [s]:
+            the synchronised S-curve duration under the (scaled) limits, times
+            ``time_scale`` — i.e. after this candidate's own TCP speed stretch when a
+            ``tcp_speed_limit`` is given. Candidates are sorted by it.
         ik: The IK result that produced it (``None`` for a configuration goal).
+        time_scale: This candidate's TCP speed stretch λ ≥ 1 (1: no limit, or not needed);
+            ``duration / time_scale`` is the unstretched duration.
     """
 
     q: np.ndarray
     duration: float
     ik: IKResult | None = None
+    time_scale: float = 1.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,7 +69,8 @@ class PTPPlan:
             space: from 0 to ``pin.difference(model, q_start, q_goal)`` (nv joints).
         limits: ``(v, a, j, s)`` limits the trajectory was planned with (after scaling and
             any TCP-speed stretch), each (nv,).
-        candidates: Every distinct goal configuration considered, shortest first.
+        candidates: Every distinct goal configuration considered, shortest first (by
+            :attr:`Candidate.duration`, after each one's TCP speed stretch).
         goal_pose: The requested goal placement, or ``None`` for a configuration goal.
         start_pose: The requested start placement, or ``None``.
         time_scale: The TCP speed stretch λ ≥ 1 applied (1: none).
@@ -158,7 +164,9 @@ def plan_ptp(
       so the move lengthens by a factor between 1 and ``1/sqrt(g)``.
 
     ``tcp_speed_limit`` then stretches the plan by ``λ = peak / limit`` ≥ 1 (the peak TCP
-    linear speed scales as 1/λ), planned as the limits ``(v/λ, a/λ², j/λ³, s/λ⁴)``.
+    linear speed scales as 1/λ), planned as the limits ``(v/λ, a/λ², j/λ³, s/λ⁴)``. Each
+    goal candidate is stretched by its own λ and the candidates are compared after the
+    stretch (:attr:`Candidate.duration`), so the fastest move under the limit is chosen.
 
     Args:
         robot: The robot.
@@ -174,32 +182,38 @@ def plan_ptp(
             restarts until ``ik_max_time``), the others one attempt each from a random
             in-limit seed. Each solution's revolute joints with a range over 2π are moved by
             multiples of 2π towards the start (same pose, shorter move); the distinct
-            solutions are compared and the one with the shortest duration is planned.
+            solutions are compared and the one with the shortest duration (after its TCP
+            speed stretch, if any) is planned.
         order: 4 (15-segment, snap-limited; default) or 3 (7-segment baseline, no snap).
         position_only: Solve a goal (and start) pose for its position only.
         ik_tol: IK tolerance [m] and [rad].
         ik_max_time: Time budget of each IK solve [s].
-        check_dt: Sample period of the check report [s].
-        seed: Seed of the IK restarts (reproducible plans).
+        check_dt: Sample period of the check report [s] (refined to at most
+            duration / 1000, see :func:`scurve_ptp.check.check_plan`).
+        seed: Seed of the IK restarts (reproducible plans), an integer >= 0.
 
     Returns:
         The :class:`PTPPlan`; the one of ``candidates`` with the shortest duration.
 
     Raises:
-        InvalidInputError: Invalid argument (named, with its valid range), a start or goal
-            configuration outside the joint limits.
-        IKError: No IK solution for the start or goal pose.
+        InvalidInputError: Invalid argument (named, with its valid range), ``robot`` not a
+            :class:`Robot`, a start or goal configuration outside the joint limits (or 3
+            numbers: the message suggests :func:`~scurve_ptp.robot.pose`).
+        IKError: No IK solution for the start or goal pose; the message begins with
+            ``"start pose: "`` or ``"goal pose: "``.
     """
+    check_robot(robot)
+    check_seed(seed)
     f = _factor("velocity_scaling", velocity_scaling)
     g = _factor("acceleration_scaling", acceleration_scaling)
     if tcp_speed_limit is not None:
-        tcp_speed_limit = _positive("tcp_speed_limit", tcp_speed_limit)
+        tcp_speed_limit = _positive_real("tcp_speed_limit", tcp_speed_limit)
     if isinstance(candidates, bool) or not isinstance(candidates, int | np.integer) \
             or candidates < 1:
         raise InvalidInputError("candidates", candidates, "an integer >= 1")
     if order not in (3, 4):
         raise InvalidInputError("order", order, "3 or 4")
-    check_dt = _positive("check_dt", check_dt)
+    check_dt = _positive_real("check_dt", check_dt)
     if sync not in ("time", "phase", "none"):
         raise InvalidInputError("sync", sync, "one of 'time', 'phase', 'none'")
 
@@ -214,15 +228,25 @@ def plan_ptp(
         q_start = robot.home.copy()
     elif _is_pose(start):
         start_pose = as_se3("start", start)
-        q_start = solve_ik(robot, start_pose, robot.home, position_only=position_only,
-                           tol=ik_tol, max_time=ik_max_time, seed=seed).q
+        try:
+            q_start = solve_ik(robot, start_pose, robot.home, position_only=position_only,
+                               tol=ik_tol, max_time=ik_max_time, seed=seed).q
+        except IKError as exc:
+            raise _which("start", exc) from None
     else:
-        q_start = robot.check_configuration("start", start, limits=True)
+        q_start = _configuration(robot, "start", start)
 
     def duration_to(q: np.ndarray) -> tuple[float, JointTrajectory]:
         d = pin.difference(robot.model, q_start, q)
         traj = _plan(d, v, a, j, s, order, sync)
         return traj.duration, traj
+
+    def candidate(q: np.ndarray, res: IKResult | None) -> Candidate:
+        # With a TCP limit each candidate is stretched by its own λ = peak / limit, which
+        # takes exactly λ T (time scaling): compare them after the stretch.
+        T, traj = duration_to(q)
+        lam = _stretch(robot, q_start, traj, tcp_speed_limit)
+        return Candidate(q, T * lam, res, lam)
 
     # -- goal -------------------------------------------------------------------------------
     goal_pose: pin.SE3 | None = None
@@ -251,29 +275,24 @@ def plan_ptp(
             q_c = robot.nearest_equivalent(res.q, q_start)
             if any(_same(robot, q_c, c.q) for c in cands):
                 continue
-            cands.append(Candidate(q_c, duration_to(q_c)[0], res))
+            cands.append(candidate(q_c, res))
         if not cands:
             if first_error is None:  # pragma: no cover - the first solve raised or succeeded
-                raise IKError("IK failed", q_start, math.inf, math.inf)
-            raise first_error
+                raise IKError("goal pose: IK failed", q_start, math.inf, math.inf)
+            raise _which("goal", first_error) from None
     else:
-        q_goal = robot.check_configuration("goal", goal, limits=True)
-        cands.append(Candidate(q_goal, duration_to(q_goal)[0], None))
+        q_goal = _configuration(robot, "goal", goal)
+        cands.append(candidate(q_goal, None))
     cands.sort(key=lambda c: c.duration)
     best = cands[0]
     q_goal = robot.clip(best.q)
     _, traj = duration_to(q_goal)
 
     # -- TCP speed limit ----------------------------------------------------------------------
-    lam = 1.0
-    if tcp_speed_limit is not None and traj.duration > 0.0:
-        from .check import peak_tcp_speed
-
-        peak = peak_tcp_speed(robot, q_start, traj)
-        if peak > tcp_speed_limit:
-            lam = peak / tcp_speed_limit
-            v, a, j, s = v / lam, a / lam**2, j / lam**3, s / lam**4
-            traj = _plan(np.asarray(traj.q1), v, a, j, s, order, sync)
+    lam = best.time_scale
+    if lam != 1.0:
+        v, a, j, s = v / lam, a / lam**2, j / lam**3, s / lam**4
+        traj = _plan(np.asarray(traj.q1), v, a, j, s, order, sync)
 
     return PTPPlan(
         robot=robot, q_start=q_start, q_goal=q_goal, duration=traj.duration, trajectory=traj,
@@ -281,6 +300,43 @@ def plan_ptp(
         start_pose=start_pose, time_scale=lam, tcp_speed_limit=tcp_speed_limit,
         position_only=position_only, check_dt=check_dt,
     )
+
+
+def _stretch(robot: Robot, q_start: np.ndarray, traj: JointTrajectory,
+             tcp_speed_limit: float | None) -> float:
+    """The time scale λ ≥ 1 that brings the peak TCP speed of ``traj`` to the limit."""
+    if tcp_speed_limit is None or traj.duration <= 0.0:
+        return 1.0
+    from .check import peak_tcp_speed
+
+    peak = peak_tcp_speed(robot, q_start, traj)
+    return peak / tcp_speed_limit if peak > tcp_speed_limit else 1.0
+
+
+def _which(what: str, exc: IKError) -> IKError:
+    """``exc`` with its message prefixed by which pose failed (start or goal)."""
+    return IKError(f"{what} pose: {exc}", exc.q, exc.position_error, exc.rotation_error)
+
+
+def _configuration(robot: Robot, name: str, value: Any) -> np.ndarray:
+    """A start or goal configuration within the limits; a hint for 3 (or 7) numbers."""
+    try:
+        shape = np.shape(value)
+    except (TypeError, ValueError):
+        shape = None
+    if shape in ((3,), (6,), (7,)) and shape != (robot.nq,):
+        hint = ("for a position use pose(xyz, rpy=...) or pose(xyz, quat=(x, y, z, w))"
+                if shape == (3,) else "for a pose use pose(xyz, rpy=...) or a 4x4 matrix")
+        raise InvalidInputError(
+            name, value, f"a pose (pin.SE3 or 4x4 matrix) or a configuration of {robot.nq} "
+            f"values (model.nq for {robot.name})", detail=f"got {shape[0]} numbers; {hint}")
+    return robot.check_configuration(name, value, limits=True)
+
+
+def _positive_real(name: str, value: Any) -> float:
+    if isinstance(value, bool | np.bool_):
+        raise InvalidInputError(name, value, "0 < value < inf (a number, not a bool)")
+    return _positive(name, value)
 
 
 def _plan(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray, s: np.ndarray,
@@ -303,6 +359,8 @@ def _is_pose(x: Any) -> bool:
 
 
 def _factor(name: str, value: Any) -> float:
+    if isinstance(value, bool | np.bool_):
+        raise InvalidInputError(name, value, "0 < factor <= 1 (a number, not a bool)")
     try:
         x = float(value)
     except (TypeError, ValueError):
