@@ -148,3 +148,40 @@ def test_finer_sampling_agrees():
     assert b.samples > 3 * a.samples
     assert a.tcp_path_length == pytest.approx(b.tcp_path_length, rel=1e-5)
     assert a.tcp_peak_speed == pytest.approx(b.tcp_peak_speed, rel=1e-9)
+
+
+def test_coarse_check_dt_still_samples_the_move_densely():
+    """Review 1, finding 4: check_dt = 10 s on a 1.35 s move must not check 2 samples.
+
+    The report samples at min(dt, duration / 1000), so >= 1001 samples; its line deviation
+    and peak angular speed match Pinocchio's FK run here on 4001 samples (the sampled
+    maximum of a smooth function is below the true one by O(h²); 1e-5 m and 1e-3 relative).
+    """
+    r = bundled("paper5dof")
+    plan = plan_ptp(r, list(TABLE3_GOAL))
+    rep = check_plan(plan, 10.0)
+    assert rep.samples >= 1001 and rep.dt <= plan.duration / 1000 * (1 + 1e-12)
+    assert rep.samples == len(plan.sample(rep.dt)[0])
+    coarse = plan_ptp(r, list(TABLE3_GOAL), check_dt=10.0).check
+    assert coarse.samples >= 1001
+    # Independent oracle: FK at 4001 times.
+    import pinocchio as pin
+
+    t = np.linspace(0.0, plan.duration, 4001)
+    q, v = plan.evaluate(t)[:2]
+    data = r.model.createData()
+    fid = r.model.getFrameId(r.ee_frame)
+    pos, ang = [], []
+    for k in range(len(t)):
+        pin.forwardKinematics(r.model, data, q[k], v[k])
+        pin.updateFramePlacements(r.model, data)
+        pos.append(np.array(data.oMf[fid].translation))
+        nu = pin.getFrameVelocity(r.model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        ang.append(float(np.linalg.norm(nu.angular)))
+    pos = np.array(pos)
+    seg = pos[-1] - pos[0]
+    lam = np.clip((pos - pos[0]) @ seg / (seg @ seg), 0.0, 1.0)
+    dev = float(np.max(np.linalg.norm(pos - (pos[0] + lam[:, None] * seg), axis=1)))
+    assert dev > 1e-3  # the move is not a straight line: the check has something to find
+    assert rep.max_line_deviation == pytest.approx(dev, abs=1e-5)
+    assert rep.tcp_peak_angular_speed == pytest.approx(max(ang), rel=1e-3)

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from .errors import InvalidInputError
 from .joints import JointTrajectory, sample_times
 
 if TYPE_CHECKING:
@@ -42,7 +43,8 @@ class CheckReport:
     Attributes:
         robot: Robot name.
         duration: Plan duration [s].
-        dt: Sample period [s].
+        dt: Sample period used [s]: the requested one, or ``duration / 1000`` if that is
+            finer (at least 1001 samples over a move).
         samples: Number of samples.
         order: 4 (15-segment) or 3 (7-segment).
         goal_is_pose: Whether the goal was a pose (else a configuration).
@@ -196,11 +198,30 @@ def peak_tcp_speed(robot: Robot, q_start: np.ndarray, traj: JointTrajectory,
     return _refine_peak(robot, q_start, traj, t, speed)
 
 
+#: The check samples every move at least this many intervals (dt <= duration / MIN_INTERVALS).
+MIN_INTERVALS = 1000
+
+
 def check_plan(plan: PTPPlan, dt: float = 1e-3) -> CheckReport:
-    """Check a plan by FK at period ``dt`` [s] (see :class:`CheckReport`)."""
+    """Check a plan by FK at period ``min(dt, duration / 1000)`` [s] (see :class:`CheckReport`).
+
+    A ``dt`` coarser than a thousandth of the move is refined, so that the report never
+    rests on a handful of samples (at least 1001 for a move of non-zero duration); the
+    period used is :attr:`CheckReport.dt`.
+
+    Raises:
+        InvalidInputError: ``dt`` not a positive finite number.
+    """
+    from ._validate import positive_float
+
+    if isinstance(dt, bool):
+        raise InvalidInputError("dt", dt, "0 < value < inf (a number, not a bool)")
+    dt = positive_float("dt", dt)
     robot = plan.robot
     model = robot.model
     traj = plan.trajectory
+    if plan.duration > 0.0:
+        dt = min(dt, plan.duration / MIN_INTERVALS)
     t, q, v, a, j, s = plan.sample(dt)
     n = len(t)
     nv = robot.nv

@@ -76,7 +76,8 @@ class PTPPlan:
         time_scale: The TCP speed stretch λ ≥ 1 applied (1: none).
         tcp_speed_limit: The requested TCP speed limit [m/s], or ``None``.
         position_only: Whether the goal pose was solved for its position only.
-        check_dt: Sample period of :attr:`check` [s].
+        check_dt: Requested sample period of :attr:`check` [s] (the report uses at most
+            duration / 1000; :attr:`CheckReport.dt` is the period used).
     """
 
     robot: Robot
