@@ -233,11 +233,14 @@ def overflow_error(dist: float, limits: Sequence[float], index: int | None = Non
             if sc > scale:
                 best, scale = p, sc
     move_txt = f"move {move}: " if move is not None else ""
+    valid = f"a limit large enough for the move (duration < {sys.float_info.max:.3g} s)"
+    if limits[best] < sys.float_info.min:
+        valid = f"a limit >= {sys.float_info.min:.3g} (not subnormal) large enough for the move"
     return InvalidInputError(
-        names[best], limits[best],
-        f"a limit large enough for the move (duration < {sys.float_info.max:.3g} s)", index,
-        detail=f"{move_txt}too small for a move of |q1 - q0| = {dist:g}: the duration "
-        "would overflow a float",
+        names[best], limits[best], valid, index,
+        detail=f"{move_txt}too small for a move of |q1 - q0| = {dist:g}: "
+        + ("the duration would overflow a float" if limits[best] >= sys.float_info.min else
+           "a subnormal limit, the closed form overflows a float"),
     )
 
 
