@@ -1,7 +1,7 @@
 """The closed-form phase cascade: constructed cases, case boundaries, twins, limits.
 
 Expected values are derived in the comments from the paper's eq. (6) (errata corrected,
-``shared/paper/ERRATA.md``): with T_s, T_j, T_a, T_v the phase times,
+``docs/errata.md``): with T_s, T_j, T_a, T_v the phase times,
 
     j_m = s T_s,  a_m = j_m (T_s + T_j),  v_m = a_m (2 T_s + T_j + T_a),
     d = v_m (4 T_s + 2 T_j + T_a + T_v),  T = 8 T_s + 4 T_j + 2 T_a + T_v.

@@ -1,4 +1,4 @@
-"""The paper's worked examples (Wu & Zhang 2023, Tables 2-4), with ERRATA.md's corrections.
+"""The paper's worked examples (Wu & Zhang 2023, Tables 2-4), corrected by docs/errata.md.
 
 The paper gives no snap limit; ERRATA: with s = 400 for every joint / axis the printed
 4th-order figures are reproduced.

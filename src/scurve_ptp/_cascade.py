@@ -10,7 +10,7 @@ twin for the batch path. ``tests/test_cascade.py`` checks that they agree to 1e-
 case. The 3rd-order (7-segment) profile is the limit ``s → ∞`` of the same cascade:
 T_s = 0 and the remaining steps reduce to the classic jerk-limited formulas.
 
-Derivations (see ``shared/paper/ERRATA.md``):
+Derivations (see ``docs/errata.md``):
 
 * step 1, T_j = T_a = T_v = 0: d = 8 s T_s^4, v = 2 s T_s^3, a = s T_s^2, j = s T_s.
 * step 2, T_s = j/s, T_a = T_v = 0:
