@@ -24,7 +24,7 @@ UR5_URDF = ERD_ROBOTS / "ur_description" / "urdf" / "ur5_robot.urdf"
 PANDA_URDF = ERD_ROBOTS / "panda_description" / "urdf" / "panda.urdf"
 KINOVA_URDF = ERD_ROBOTS / "kinova_description" / "robots" / "kinova.urdf"
 
-#: Table 3 of Wu & Zhang (2023) and the snap of shared/paper/ERRATA.md.
+#: Table 3 of Wu & Zhang (2023) and the snap of docs/errata.md.
 TABLE3_GOAL = (math.pi / 6, math.pi / 4, math.pi / 3, math.pi / 2, math.pi / 3)
 TABLE3_V = (1.0, 1.4, 1.4, 2.0, 3.0)
 TABLE3_A = (3.0, 5.0, 5.0, 7.0, 8.0)

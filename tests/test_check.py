@@ -44,7 +44,7 @@ def test_peaks_fractions_and_margins():
     assert isinstance(rep, CheckReport) and rep.ok
     assert rep.peak_fraction.shape == (5, 4) and rep.position_margin.shape == (5,)
     assert np.all(rep.peak_fraction <= 1 + 1e-9)
-    # Time sync: the slowest joint (4, index 3; ERRATA.md) uses its full limits.
+    # Time sync: the slowest joint (4, index 3; docs/errata.md) uses its full limits.
     assert rep.peak_fraction[3].max() == pytest.approx(1.0, abs=1e-9)
     # Margins: the goal is the closest point to each upper limit on this monotone move.
     np.testing.assert_allclose(rep.position_margin, r.upper - np.array(TABLE3_GOAL), atol=1e-12)

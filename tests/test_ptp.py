@@ -92,7 +92,7 @@ def test_candidates_distinct_sorted_and_valid():
 
 
 def test_configuration_goal_reproduces_table4():
-    # Table 3's move with s = 400 rad/s^4 takes 1.3461 s (paper Table 4; ERRATA.md).
+    # Table 3's move with s = 400 rad/s^4 takes 1.3461 s (paper Table 4; docs/errata.md).
     r = bundled("paper5dof")
     plan = plan_ptp(r, list(TABLE3_GOAL))
     assert plan.duration == pytest.approx(1.3461, abs=5e-5)
@@ -295,7 +295,7 @@ def test_sync_modes_reach_goal(sync):
 def test_third_order_baseline():
     r = bundled("paper5dof")
     plan = plan_ptp(r, list(TABLE3_GOAL), order=3)
-    # ERRATA.md: the time-optimal 7-segment profile of joint 4 takes 1.2461 s.
+    # docs/errata.md: the time-optimal 7-segment profile of joint 4 takes 1.2461 s.
     assert plan.duration == pytest.approx(1.2461, abs=5e-5)
     assert plan.trajectory.order == 3
 
