@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from ._validate import positive_float as _positive
+from ._validate import sync_mode
 from .errors import IKError, InvalidInputError
 from .ik import IKResult, _solve, check_robot, check_seed, solve_ik
 from .joints import JointTrajectory, plan_joints
@@ -208,15 +209,14 @@ def plan_ptp(
     f = _factor("velocity_scaling", velocity_scaling)
     g = _factor("acceleration_scaling", acceleration_scaling)
     if tcp_speed_limit is not None:
-        tcp_speed_limit = _positive_real("tcp_speed_limit", tcp_speed_limit)
+        tcp_speed_limit = _positive("tcp_speed_limit", tcp_speed_limit)
     if isinstance(candidates, bool) or not isinstance(candidates, int | np.integer) \
             or candidates < 1:
         raise InvalidInputError("candidates", candidates, "an integer >= 1")
     if order not in (3, 4):
         raise InvalidInputError("order", order, "3 or 4")
-    check_dt = _positive_real("check_dt", check_dt)
-    if sync not in ("time", "phase", "none"):
-        raise InvalidInputError("sync", sync, "one of 'time', 'phase', 'none'")
+    check_dt = _positive("check_dt", check_dt)
+    sync = sync_mode(sync)
 
     v = robot.velocity * f
     a = robot.acceleration * (g * f**2)
@@ -332,12 +332,6 @@ def _configuration(robot: Robot, name: str, value: Any) -> np.ndarray:
             name, value, f"a pose (pin.SE3 or 4x4 matrix) or a configuration of {robot.nq} "
             f"values (model.nq for {robot.name})", detail=f"got {shape[0]} numbers; {hint}")
     return robot.check_configuration(name, value, limits=True)
-
-
-def _positive_real(name: str, value: Any) -> float:
-    if isinstance(value, bool | np.bool_):
-        raise InvalidInputError(name, value, "0 < value < inf (a number, not a bool)")
-    return _positive(name, value)
 
 
 def _plan(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray, s: np.ndarray,
