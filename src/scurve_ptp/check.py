@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from .errors import InvalidInputError
+from ._validate import positive_float
 from .joints import JointTrajectory, sample_times
 
 if TYPE_CHECKING:
@@ -146,10 +146,19 @@ def _tcp_state(robot: Robot, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, 
     return np.array(oMf.translation), np.array(nu.linear), np.array(nu.angular)
 
 
+def _tcp_speeds(robot: Robot, q_start: np.ndarray, traj: JointTrajectory,
+                t: np.ndarray) -> np.ndarray:
+    """TCP linear speed [m/s] at times ``t`` [s] of a tangent-space trajectory from ``q_start``."""
+    d, v = traj.evaluate(t)[:2]
+    speed = np.empty(len(t))
+    for k in range(len(t)):
+        q = pin.integrate(robot.model, q_start, d[k])
+        speed[k] = np.linalg.norm(_tcp_state(robot, q, v[k])[1])
+    return speed
+
+
 def _speed_at(robot: Robot, q_start: np.ndarray, traj: JointTrajectory, t: float) -> float:
-    d, v = (x[0] for x in traj.evaluate(np.array([t]))[:2])
-    q = pin.integrate(robot.model, q_start, d)
-    return float(np.linalg.norm(_tcp_state(robot, q, v)[1]))
+    return float(_tcp_speeds(robot, q_start, traj, np.array([t]))[0])
 
 
 def _refine_peak(robot: Robot, q_start: np.ndarray, traj: JointTrajectory, t: np.ndarray,
@@ -190,12 +199,7 @@ def peak_tcp_speed(robot: Robot, q_start: np.ndarray, traj: JointTrajectory,
     if dt is None:
         dt = min(1e-3, traj.duration / 1000.0)
     t = sample_times(traj.duration, dt)
-    d, v = traj.evaluate(t)[:2]
-    speed = np.empty(len(t))
-    for k in range(len(t)):
-        q = pin.integrate(robot.model, q_start, d[k])
-        speed[k] = np.linalg.norm(_tcp_state(robot, q, v[k])[1])
-    return _refine_peak(robot, q_start, traj, t, speed)
+    return _refine_peak(robot, q_start, traj, t, _tcp_speeds(robot, q_start, traj, t))
 
 
 #: The check samples every move at least this many intervals (dt <= duration / MIN_INTERVALS).
@@ -212,11 +216,7 @@ def check_plan(plan: PTPPlan, dt: float = 1e-3) -> CheckReport:
     Raises:
         InvalidInputError: ``dt`` not a positive finite number.
     """
-    from ._validate import positive_float
-
-    if isinstance(dt, bool):
-        raise InvalidInputError("dt", dt, "0 < value < inf (a number, not a bool)")
-    dt = positive_float("dt", dt)
+    dt = positive_float("dt", dt)  # a bool is rejected there
     robot = plan.robot
     model = robot.model
     traj = plan.trajectory
