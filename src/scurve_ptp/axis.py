@@ -339,9 +339,8 @@ def _evaluate_chunk(starts: np.ndarray, coef: np.ndarray, offsets: np.ndarray, t
         s[before] = 0.0
 
 
-def zero_profile(q: float, order: int, duration: float = 0.0) -> AxisProfile:
-    """A profile that stays at ``q`` (a joint that does not move)."""
-    del duration  # a resting joint is at its goal from t = 0 on
+def zero_profile(q: float, order: int) -> AxisProfile:
+    """A profile that stays at ``q`` (a joint that does not move; at its goal from t = 0)."""
     return AxisProfile(q, q, order, Phases(0.0, 0.0, 0.0, 0.0), Peaks(0.0, 0.0, 0.0, 0.0), "zero")
 
 
