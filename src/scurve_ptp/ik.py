@@ -41,7 +41,6 @@ _C_DOWN = 0.3
 _C_UP = 10.0
 _MU0 = 1e-10
 _MAX_REJECTS = 8
-_FREEZE = True
 
 
 @dataclass(frozen=True)
@@ -289,7 +288,7 @@ class _Solver:
                 break
             J = self._jacobian(q, iMd)
             its += 1
-            if bounded and _FREEZE:
+            if bounded:
                 # Joints at a limit are frozen for this step (their column removed), so the
                 # others still make full progress instead of the step being clipped away.
                 at_lo = q <= lower
