@@ -259,6 +259,9 @@ def test_zero_move():
     (dict(candidates=0), "candidates"),
     (dict(sync="fast"), "sync"),
     (dict(order=5), "order"),
+    (dict(seed="x"), "seed"), (dict(seed=True), "seed"),
+    (dict(tcp_speed_limit=True), "tcp_speed_limit"),
+    (dict(velocity_scaling=True), "velocity_scaling"), (dict(check_dt=True), "check_dt"),
 ])
 def test_invalid_arguments(kwargs, arg):
     r = bundled("paper5dof")
@@ -391,18 +394,6 @@ def test_ik_failure_says_goal_or_start():
         plan_ptp(r, pose([3.0, 0.0, 0.4]), ik_max_time=0.01, candidates=2)
     with pytest.raises(IKError, match=r"^start pose"):
         plan_ptp(r, r.home, start=pose([3.0, 0.0, 0.4]), ik_max_time=0.01)
-
-
-@pytest.mark.parametrize("kwargs,arg", [
-    (dict(seed="x"), "seed"), (dict(seed=True), "seed"),
-    (dict(tcp_speed_limit=True), "tcp_speed_limit"),
-    (dict(velocity_scaling=True), "velocity_scaling"), (dict(check_dt=True), "check_dt"),
-])
-def test_invalid_argument_types(kwargs, arg):
-    r = bundled("paper5dof")
-    with pytest.raises(InvalidInputError) as exc:
-        plan_ptp(r, list(TABLE3_GOAL), **kwargs)
-    assert exc.value.argument == arg
 
 
 def test_robot_must_be_a_robot():
