@@ -8,15 +8,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from strategies import log_uniform
 
 from scurve_ptp import AxisProfile, InvalidInputError, plan_axis
 
 EPS = np.finfo(float).eps
 LIMIT_RTOL = 1e-9  # issue 2: no limit exceeded by more than 1e-9 relative
-
-
-def log_uniform(lo: float, hi: float) -> st.SearchStrategy[float]:
-    return st.floats(math.log10(lo), math.log10(hi)).map(lambda e: 10.0**e)
 
 
 moves = log_uniform(1e-9, 1e4)

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from strategies import log_uniform
 
 from scurve_ptp import plan_axis
 from scurve_ptp._cascade import cascade_array, cascade_scalar
@@ -198,16 +199,12 @@ def test_case_boundaries_from_both_sides(name, x, others, below, above, phases_b
 # Inverting eq. (6): pick the phase times, build the limits that they reach exactly (and
 # give the limits that are not reached some slack); the cascade must return those phases
 # and flags. The time-optimal rest-to-rest profile is unique, so this covers every type.
-def _log_uniform(lo: float, hi: float) -> st.SearchStrategy[float]:
-    return st.floats(math.log10(lo), math.log10(hi)).map(lambda e: 10.0**e)
-
-
 @settings(max_examples=400, deadline=None)
 @given(
     flags=st.tuples(st.booleans(), st.booleans(), st.booleans()),
-    s=_log_uniform(1e-3, 1e6), ts=_log_uniform(1e-6, 1e2),
-    ratios=st.tuples(*[_log_uniform(1e-6, 1e2)] * 3),
-    slack=st.tuples(*[_log_uniform(1e-6, 1e3)] * 3),
+    s=log_uniform(1e-3, 1e6), ts=log_uniform(1e-6, 1e2),
+    ratios=st.tuples(*[log_uniform(1e-6, 1e2)] * 3),
+    slack=st.tuples(*[log_uniform(1e-6, 1e3)] * 3),
 )
 def test_cascade_inverts_eq6(flags, s, ts, ratios, slack):
     tj, ta, tv = (r * ts if f else 0.0 for r, f in zip(ratios, flags, strict=True))
@@ -227,8 +224,8 @@ def test_cascade_inverts_eq6(flags, s, ts, ratios, slack):
 
 
 @settings(max_examples=300, deadline=None)
-@given(d=_log_uniform(1e-9, 1e4), v=_log_uniform(1e-3, 1e6), a=_log_uniform(1e-3, 1e6),
-       j=_log_uniform(1e-3, 1e6), s=_log_uniform(1e-3, 1e6))
+@given(d=log_uniform(1e-9, 1e4), v=log_uniform(1e-3, 1e6), a=log_uniform(1e-3, 1e6),
+       j=log_uniform(1e-3, 1e6), s=log_uniform(1e-3, 1e6))
 def test_twins_agree_over_wide_ranges(d, v, a, j, s):
     assert_twins(d, v, a, j, s)
     assert_twins(d, v, a, j, INF)
@@ -260,8 +257,8 @@ def test_zero_distance():
 # ---------------------------------------------------------------------------------------
 # Full profile and the limit s -> inf.
 @settings(max_examples=200, deadline=None)
-@given(s=_log_uniform(1e-3, 1e6), ts=_log_uniform(1e-4, 1e2),
-       r=st.tuples(*[_log_uniform(1e-3, 1e3)] * 3))
+@given(s=log_uniform(1e-3, 1e6), ts=log_uniform(1e-4, 1e2),
+       r=st.tuples(*[log_uniform(1e-3, 1e3)] * 3))
 def test_full_profile_duration(s, ts, r):
     # all four limits reached: T = d/v + v/a + a/j + j/s (ERRATA "the model")
     tj, ta, tv = (x * ts for x in r)
@@ -275,8 +272,8 @@ def test_full_profile_duration(s, ts, r):
 
 
 @settings(max_examples=300, deadline=None)
-@given(d=_log_uniform(1e-9, 1e4), v=_log_uniform(1e-3, 1e6), a=_log_uniform(1e-3, 1e6),
-       j=_log_uniform(1e-3, 1e6), s=_log_uniform(1e-3, 1e6))
+@given(d=log_uniform(1e-9, 1e4), v=log_uniform(1e-3, 1e6), a=log_uniform(1e-3, 1e6),
+       j=log_uniform(1e-3, 1e6), s=log_uniform(1e-3, 1e6))
 def test_fourth_order_between_third_order_and_its_smoothing(d, v, a, j, s):
     """T3 <= T4 <= T3 + 2 j/s, so T4 -> T3 as s -> inf.
 
@@ -328,8 +325,8 @@ def test_rows_twin_agrees_with_scalar():
 
 
 @settings(max_examples=200, deadline=None)
-@given(b=st.sampled_from(BOUNDARIES), length=_log_uniform(1e-6, 1e4),
-       tau=_log_uniform(1e-3, 1e3), side=st.sampled_from([-1.0, 1.0]))
+@given(b=st.sampled_from(BOUNDARIES), length=log_uniform(1e-6, 1e4),
+       tau=log_uniform(1e-3, 1e3), side=st.sampled_from([-1.0, 1.0]))
 def test_case_boundaries_at_every_scale(b, length, tau, side):
     """Units change (lengths by L, times by tau): d -> L d, v -> L/tau v, a -> L/tau^2 a,
     j -> L/tau^3 j, s -> L/tau^4 s. The profile type must not change and T scales by tau,

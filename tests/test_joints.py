@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from strategies import log_uniform
 
 import scurve_ptp.axis as axis_mod
 import scurve_ptp.joints as joints_mod
@@ -16,10 +17,6 @@ from scurve_ptp.joints import MAX_JOINT_SAMPLES, sample_times
 
 EPS = np.finfo(float).eps
 LIMIT_RTOL = 1e-9
-
-
-def log_uniform(lo: float, hi: float) -> st.SearchStrategy[float]:
-    return st.floats(math.log10(lo), math.log10(hi)).map(lambda e: 10.0**e)
 
 
 @st.composite
