@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from ._validate import _has_bool
 from .errors import InvalidInputError, ScurvePtpError
 
 __all__ = ["Reach", "Robot", "bundled_robots", "load_robot", "pose", "robots_dir", "erd_share_dir"]
@@ -788,9 +789,7 @@ def _limit_array(name: str, value: Any, n: int,
                  joint_names: Sequence[str] = ()) -> np.ndarray:
     valid = f"a positive scalar or {n} positive values"
     try:
-        if isinstance(value, bool | np.bool_) or np.asarray(value).dtype == bool or (
-                isinstance(value, list | tuple)
-                and any(isinstance(x, bool | np.bool_) for x in value)):
+        if _has_bool(value):
             raise TypeError
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
