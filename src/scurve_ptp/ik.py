@@ -41,6 +41,7 @@ _C_DOWN = 0.3
 _C_UP = 10.0
 _MU0 = 1e-10
 _MAX_REJECTS = 8
+MAX_ITERATIONS = 60  # LM iterations per attempt (default of solve_ik and plan_ptp's solves)
 
 
 @dataclass(frozen=True)
@@ -75,7 +76,7 @@ def solve_ik(
     position_only: bool = False,
     tol: float = 1e-6,
     max_time: float = 0.05,
-    max_iterations: int = 60,
+    max_iterations: int = MAX_ITERATIONS,
     max_restarts: int | None = None,
     seed: int | None = 0,
 ) -> IKResult:

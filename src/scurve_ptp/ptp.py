@@ -24,7 +24,7 @@ import pinocchio as pin
 from ._validate import positive_float as _positive
 from ._validate import sync_mode
 from .errors import IKError, InvalidInputError
-from .ik import IKResult, _solve, check_robot, check_seed, solve_ik
+from .ik import MAX_ITERATIONS, IKResult, _solve, check_robot, check_seed, solve_ik
 from .joints import JointTrajectory, plan_joints
 from .robot import Robot, as_se3
 
@@ -269,7 +269,7 @@ def plan_ptp(
                     continue
             else:
                 out = _solve(robot, goal_pose, q_seed, position_only, ik_tol, ik_max_time,
-                             60, 0, None, time.perf_counter())
+                             MAX_ITERATIONS, 0, None, time.perf_counter())
                 if not isinstance(out, IKResult):
                     continue
                 res = out
