@@ -33,7 +33,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from .errors import IKError, ScurvePtpError
+from .errors import ScurvePtpError
 
 PROG = "scurve-ptp"
 
@@ -436,17 +436,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     else:
         goal = [float(x) for x in args.goal_joints]
         goal_text = f"joints {_vec(goal)}"
-    try:
-        plan = plan_ptp(robot, goal, start, sync=args.sync, order=args.order,
-                        velocity_scaling=args.velocity_scaling,
-                        acceleration_scaling=args.acceleration_scaling,
-                        tcp_speed_limit=args.tcp_speed_limit, position_only=position_only)
-    except IKError as exc:
-        if args.goal is None or position_only or robot.nv >= 6 or "--position-only" in str(exc):
-            raise
-        raise IKError(f"{exc}; {robot.name} has {robot.nv} joints and cannot reach an "
-                      "arbitrary 6-D pose: try --position-only", exc.q, exc.position_error,
-                      exc.rotation_error) from exc
+    # an IKError for a full pose on < 6 joints already suggests --position-only (ik._hints)
+    plan = plan_ptp(robot, goal, start, sync=args.sync, order=args.order,
+                    velocity_scaling=args.velocity_scaling,
+                    acceleration_scaling=args.acceleration_scaling,
+                    tcp_speed_limit=args.tcp_speed_limit, position_only=position_only)
     _print_summary(plan, start_text, goal_text)
     written = _write_samples(plan, dt, outputs.get("--csv"), outputs.get("--json"),
                              outputs.get("--npz"))
