@@ -53,6 +53,22 @@ def fk_direct(robot: Robot, q: np.ndarray) -> pin.SE3:
     return data.oMf[robot.model.getFrameId(robot.ee_frame)].copy()
 
 
+def tcp_states(robot: Robot, q: np.ndarray, v: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """End-effector position [m], linear [m/s] and angular [rad/s] velocity (world axes),
+    each (N, 3), at the N states (q[k], v[k]), by Pinocchio directly on a fresh Data."""
+    model, data = robot.model, robot.model.createData()
+    fid = model.getFrameId(robot.ee_frame)
+    pos, lin, ang = (np.empty((len(q), 3)) for _ in range(3))
+    for k in range(len(q)):
+        pin.forwardKinematics(model, data, np.asarray(q[k], dtype=float), v[k])
+        pin.updateFramePlacements(model, data)
+        pos[k] = data.oMf[fid].translation
+        nu = pin.getFrameVelocity(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        lin[k], ang[k] = nu.linear, nu.angular
+    return pos, lin, ang
+
+
 def pose_errors(a: pin.SE3, b: pin.SE3) -> tuple[float, float]:
     """(position error [m], rotation angle [rad]) between two placements."""
     dp = float(np.linalg.norm(a.translation - b.translation))

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from robots_fixtures import TABLE3_GOAL, bundled, fk_direct, random_q
+from robots_fixtures import TABLE3_GOAL, bundled, fk_direct, random_q, tcp_states
 
 from scurve_ptp.check import CheckReport, check_plan
 from scurve_ptp.ptp import plan_ptp
@@ -165,20 +165,10 @@ def test_coarse_check_dt_still_samples_the_move_densely():
     coarse = plan_ptp(r, list(TABLE3_GOAL), check_dt=10.0).check
     assert coarse.samples >= 1001
     # Independent oracle: FK at 4001 times.
-    import pinocchio as pin
-
     t = np.linspace(0.0, plan.duration, 4001)
     q, v = plan.evaluate(t)[:2]
-    data = r.model.createData()
-    fid = r.model.getFrameId(r.ee_frame)
-    pos, ang = [], []
-    for k in range(len(t)):
-        pin.forwardKinematics(r.model, data, q[k], v[k])
-        pin.updateFramePlacements(r.model, data)
-        pos.append(np.array(data.oMf[fid].translation))
-        nu = pin.getFrameVelocity(r.model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        ang.append(float(np.linalg.norm(nu.angular)))
-    pos = np.array(pos)
+    pos, _, ang_vel = tcp_states(r, q, v)
+    ang = np.linalg.norm(ang_vel, axis=1)
     seg = pos[-1] - pos[0]
     lam = np.clip((pos - pos[0]) @ seg / (seg @ seg), 0.0, 1.0)
     dev = float(np.max(np.linalg.norm(pos - (pos[0] + lam[:, None] * seg), axis=1)))

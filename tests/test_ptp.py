@@ -16,6 +16,7 @@ from robots_fixtures import (
     kinova,
     pose_errors,
     random_q,
+    tcp_states,
     within_model_limits,
 )
 
@@ -324,17 +325,10 @@ def test_property_configuration_moves_are_checked_ok(seed, f, g, sync, name):
 # -- review 1 ---------------------------------------------------------------------------------
 def _tcp_peak_speed_direct(r, q_start, traj, n=4001):
     """Peak TCP linear speed by Pinocchio called here (fresh Data), on n samples."""
-    data = r.model.createData()
-    fid = r.model.getFrameId(r.ee_frame)
     t = np.linspace(0.0, traj.duration, n)
     d, v = traj.evaluate(t)[:2]
-    best = 0.0
-    for k in range(n):
-        q = pin.integrate(r.model, q_start, d[k])
-        pin.forwardKinematics(r.model, data, q, v[k])
-        nu = pin.getFrameVelocity(r.model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        best = max(best, float(np.linalg.norm(nu.linear)))
-    return best
+    q = [pin.integrate(r.model, q_start, dk) for dk in d]
+    return float(np.max(np.linalg.norm(tcp_states(r, q, v)[1], axis=1)))
 
 
 def test_candidate_durations_recomputed_with_plan_joints():
