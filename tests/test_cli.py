@@ -554,3 +554,46 @@ def test_demo_out_not_writable_fails_before_planning(tmp_path, capsys, monkeypat
         code, out, err = run(capsys, "demo", "--out", "/proc/scurve-ptp-forbidden")
         assert code == 2 and out == ""
         assert "--out" in _one_error_line(err)
+
+
+@pytest.mark.parametrize("first,second,name", [
+    ("--csv", "--json", "same"), ("--json", "--npz", "o.out"), ("--csv", "--plot", "p.png"),
+    ("--npz", "--html", "p.html"), ("--plot", "--html", "x.svg")])
+def test_duplicate_output_paths_fail_before_planning(first, second, name, tmp_path, capsys,
+                                                     monkeypatch):
+    """review2 7: --csv o/same --json o/same silently wrote one file over the other."""
+    _no_planning(monkeypatch)
+    target = tmp_path / "o" / name
+    # the same file spelled differently: through '..' of a folder that does not exist yet
+    alias = tmp_path / "o" / "sub" / ".." / name
+    code, out, err = run(capsys, "plan", *UR5_JOINTS, first, target, second, alias)
+    assert code == 2 and out == ""
+    line = _one_error_line(err)
+    assert first in line and second in line and name in line
+    assert not (tmp_path / "o").exists()  # rejected before any folder is created
+
+
+def test_duplicate_output_through_a_symlink_or_hard_link(tmp_path, capsys, monkeypatch):
+    _no_planning(monkeypatch)
+    real = tmp_path / "real.csv"
+    real.write_text("keep")
+    (tmp_path / "link.json").symlink_to(real)
+    code, _, err = run(capsys, "plan", *UR5_JOINTS, "--csv", real, "--json",
+                       tmp_path / "link.json")
+    assert code == 2 and "--json" in _one_error_line(err)
+    (tmp_path / "hard.npz").hardlink_to(real)
+    code, _, err = run(capsys, "plan", *UR5_JOINTS, "--csv", real, "--npz",
+                       tmp_path / "hard.npz")
+    assert code == 2 and "--npz" in _one_error_line(err)
+    assert real.read_text() == "keep"
+
+
+def test_distinct_outputs_in_one_folder_are_all_written(tmp_path, capsys):
+    argv: list[object] = ["plan", "--robot", "paper5dof", "--start-joints", 0, 0, 0, 0, 0,
+                          "--goal-joints", *Q_GOAL, "--dt", 0.05,
+                          "--csv", tmp_path / "s", "--json", tmp_path / "s.json",
+                          "--npz", tmp_path / "s.npz"]
+    code, out, err = run(capsys, *argv)
+    assert code == 0, err
+    for n in ("s", "s.json", "s.npz"):
+        assert (tmp_path / n).is_file()

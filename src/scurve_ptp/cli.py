@@ -92,7 +92,7 @@ def _build_parser() -> argparse.ArgumentParser:
         "--snap 600 --goal-joints 0 -1 1 0 0 0 --plot arm.png\n"
         "  scurve-ptp plan --robot paper5dof --goal 0.4 0.1 0.3 --position-only\n\n"
         "output files: missing parent folders are created; every output path is checked\n"
-        "before planning.\n\n" + EXIT_CODES)
+        "before planning; two outputs may not name the same file.\n\n" + EXIT_CODES)
     pl.add_argument("--robot", required=True, metavar="NAME|URDF",
                     help="bundled robot name (see 'scurve-ptp robots') or a URDF file")
     pl.add_argument("--ee-frame", metavar="FRAME", help="end-effector frame (URDF)")
@@ -201,6 +201,35 @@ def _output_path(flag: str, value: str | os.PathLike[str]) -> pathlib.Path:
         with contextlib.suppress(OSError):
             path.unlink()
     return path
+
+
+_OUTPUT_FLAGS = ("--csv", "--json", "--npz", "--plot", "--html")
+
+
+def _distinct_outputs(values: dict[str, str | os.PathLike[str] | None]) -> None:
+    """Reject two output options that name the same file (the later would overwrite it).
+
+    Paths are compared after ``~`` expansion and resolution (``a/../o.csv`` and a symlink to
+    the same file are the same path); two existing files are also compared with
+    ``os.path.samefile`` (hard links).
+
+    Raises:
+        CliError: Two options name the same file.
+    """
+    seen: list[tuple[str, pathlib.Path]] = []
+    for flag, value in values.items():
+        if not value:
+            continue
+        path = pathlib.Path(value).expanduser()
+        for other, prev in seen:
+            same = path.resolve() == prev.resolve()
+            if not same and path.is_file() and prev.is_file():
+                with contextlib.suppress(OSError):
+                    same = os.path.samefile(path, prev)
+            if same:
+                raise CliError(f"{flag}: {path} is also the {other} output; give each "
+                               "output its own file")
+        seen.append((flag, path))
 
 
 def _plot_path(flag: str, value: str | os.PathLike[str]) -> pathlib.Path:
@@ -397,6 +426,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         raise CliError("--position-only cannot be combined with --rpy/--quat "
                        "(it reaches the position in any orientation)")
     # every output path is checked (and its folder created) before any planning or printing
+    _distinct_outputs({flag: getattr(args, flag[2:]) for flag in _OUTPUT_FLAGS})
     outputs = {flag: _output_path(flag, getattr(args, flag[2:]))
                for flag in ("--csv", "--json", "--npz", "--html") if getattr(args, flag[2:])}
     if args.plot:
