@@ -597,3 +597,17 @@ def test_distinct_outputs_in_one_folder_are_all_written(tmp_path, capsys):
     assert code == 0, err
     for n in ("s", "s.json", "s.npz"):
         assert (tmp_path / n).is_file()
+
+
+def test_help_says_what_goal_joints_takes(capsys):
+    """review2 6: the help said only 'nq values'; a Kinova user (continuous joints, nq 9 for
+    6 joints) could not tell that one angle per joint is the other accepted form."""
+    _, out, _ = run(capsys, "plan", "--help")
+    text = " ".join(out.split())
+    m = re.search(r"--goal-joints Q \[Q \.\.\.\] (.*?) --rpy", text)
+    assert m, out
+    goal_help = m.group(1)
+    for needle in ("nq", "Pinocchio", "cos, sin", "continuous", "one angle", "nv"):
+        assert needle in goal_help, goal_help
+    m = re.search(r"--start-joints Q \[Q \.\.\.\] (.*?) --position-only", text)
+    assert m and "nq" in m.group(1) and "home" in m.group(1), out

@@ -106,7 +106,10 @@ def _build_parser() -> argparse.ArgumentParser:
     goal.add_argument("--goal", type=float, nargs=3, metavar=("X", "Y", "Z"),
                       help="goal position of the end-effector frame [m] (world)")
     goal.add_argument("--goal-joints", type=float, nargs="+", metavar="Q",
-                      help="goal configuration [rad | m], nq values")
+                      help="goal configuration [rad | m]: the robot's nq Pinocchio "
+                      "coordinates (a continuous joint as its cos, sin), or for a robot with "
+                      "continuous joints (nq > nv) one angle [rad] per joint, nv values "
+                      "('scurve-ptp robots' lists dof = nv and nq)")
     rot = pl.add_mutually_exclusive_group()
     rot.add_argument("--rpy", type=float, nargs=3, metavar=("R", "P", "Y"),
                      help="goal orientation as roll, pitch, yaw [rad] (default: keep the "
@@ -114,7 +117,8 @@ def _build_parser() -> argparse.ArgumentParser:
     rot.add_argument("--quat", type=float, nargs=4, metavar=("X", "Y", "Z", "W"),
                      help="goal orientation as a quaternion (x, y, z, w)")
     pl.add_argument("--start-joints", type=float, nargs="+", metavar="Q",
-                    help="start configuration [rad | m], nq values (default: home)")
+                    help="start configuration [rad | m]: the robot's nq Pinocchio "
+                    "coordinates (a continuous joint as its cos, sin) (default: home)")
     pl.add_argument("--position-only", action="store_true",
                     help="with --goal: reach the position in any orientation (the default "
                     "for robots with fewer than 6 joints when no --rpy/--quat is given)")
