@@ -74,7 +74,9 @@ def test_paper5dof_has_table3_limits_and_reaches_its_goal():
 
 
 def test_ur5_velocity_defaults_to_the_urdf():
-    r = bundled("ur5")
+    # A URDF path without velocity= takes the URDF's limits (the bundled "ur5" overrides
+    # them with the datasheet's pi rad/s: test_ur5_velocity_is_the_datasheet_180_deg_per_s).
+    r = load_robot(UR5_URDF, ee_frame="tool0", **LIMITS)
     np.testing.assert_array_equal(r.velocity, [3.15, 3.15, 3.15, 3.2, 3.2, 3.2])
 
 
@@ -381,3 +383,79 @@ def test_reach_bounds_the_workspace():
         d = np.linalg.norm(data.oMf[r.ee_frame_id].translation - data.oMi[1].translation)
         np.testing.assert_allclose(data.oMi[1].translation, reach.origin, atol=1e-15)
         assert d <= bound + 1e-12
+
+
+# -- review 2 -------------------------------------------------------------------------------
+@pytest.mark.parametrize("kwargs,where", [
+    (dict(xyz=(math.nan, 0.0, 0.4)), "xyz[0] = nan"),
+    (dict(xyz=(0.0, 0.0, 0.4), quat=(0.0, math.inf, 0.0, 1.0)), "quat[1] = inf"),
+    (dict(xyz=(0.0, 0.0, 0.4), rpy=(0.0, 0.0, math.nan)), "rpy[2] = nan"),
+])
+def test_pose_component_errors_do_not_say_joint(kwargs, where):
+    """Review 2, finding 1: xyz/quat/rpy entries are vector components, not joints."""
+    with pytest.raises(InvalidInputError) as exc:
+        pose(**kwargs)
+    assert where in str(exc.value) and "joint" not in str(exc.value)
+
+
+def test_joint_vector_errors_name_the_joint():
+    """Review 2, finding 1: a limit or configuration entry names its joint, not 'joint 2'."""
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot("ur5", acceleration=[3.0, 3.0, -1.0, 6.0, 6.0, 6.0])
+    assert "acceleration[2] (joint 'elbow_joint') = -1.0" in str(exc.value)
+    assert exc.value.index == 2
+    r = bundled("ur5")
+    q = np.array(r.home)
+    q[4] = math.nan
+    with pytest.raises(InvalidInputError) as exc:
+        r.fk(q)
+    assert "q[4] (joint 'wrist_2_joint') = nan" in str(exc.value)
+    q = np.array(r.home)
+    q[1] = 7.0
+    with pytest.raises(InvalidInputError) as exc:
+        r.check_configuration("goal", q, limits=True)
+    assert "goal[1] (joint 'shoulder_lift_joint') = 7.0" in str(exc.value)
+
+
+def test_locking_every_joint_is_a_typed_error():
+    """Review 2, finding 4: a model with no free joint is refused by name."""
+    names = list(bundled("ur5").joint_names)
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot("ur5", locked_joints=names)
+    assert exc.value.argument == "locked_joints"
+    assert "at least one joint must stay free" in str(exc.value)
+
+
+def test_non_rotation_matrix_message_shows_det_and_rows():
+    """Review 2, finding 8: det R is printed (finite) with the rotation rows."""
+    M = np.eye(4)
+    M[:3, :3] = np.diag([2.0, 1.0, 1.0])  # det 2, R^T R - I = diag(3, 0, 0)
+    with pytest.raises(InvalidInputError) as exc:
+        as_se3("goal", M)
+    msg = str(exc.value)
+    assert "det R = 2" in msg and "nan" not in msg
+    assert "max |R^T R - I| = 3" in msg
+    assert "[[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]" in msg
+    se3 = pin.SE3.Identity()
+    se3.rotation = np.diag([1.0, 1.0, -1.0])  # a mirror: orthonormal, det -1
+    with pytest.raises(InvalidInputError) as exc:
+        as_se3("goal", se3)
+    assert "det R = -1" in str(exc.value) and "nan" not in str(exc.value)
+
+
+def test_ur5_velocity_is_the_datasheet_180_deg_per_s():
+    """Review 2, finding 11: UR5 datasheet: every joint ±180 °/s = π rad/s (URDF: 3.15/3.2)."""
+    r = bundled("ur5")
+    np.testing.assert_array_equal(r.velocity, [math.pi] * 6)
+    assert bundled_robots()["ur5"]["velocity"] == [math.pi] * 6
+
+
+def test_continuous_joint_norm_error_prints_plain_floats():
+    """Review 2, finding 14: (2.0, 0.0), not (np.float64(2.0), np.float64(0.0))."""
+    r = kinova()
+    q = np.array(r.home)
+    i = r.model.joints[1].idx_q
+    q[i], q[i + 1] = 2.0, 0.0
+    with pytest.raises(InvalidInputError) as exc:
+        r.fk(q)
+    assert "(2.0, 0.0)" in str(exc.value) and "np.float64" not in str(exc.value)

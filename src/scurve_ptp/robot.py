@@ -139,11 +139,13 @@ def as_se3(name: str, value: Any) -> pin.SE3:
     if not (np.all(np.isfinite(rot)) and np.all(np.isfinite(trans))):
         raise InvalidInputError(name, "placement", "finite entries", detail="got NaN or inf")
     ortho = float(np.max(np.abs(rot.T @ rot - _EYE3)))
-    det = float(np.linalg.det(rot)) if ortho <= 1e-6 else math.nan
+    det = float(np.linalg.det(rot))  # finite: the entries are
     if ortho > 1e-6 or abs(det - 1.0) > 1e-6:
+        rows = [[float(x) for x in row] for row in np.asarray(rot, dtype=float)]
         raise InvalidInputError(
-            name, "matrix", "a rotation with R^T R = I and det R = +1 (tolerance 1e-6)",
-            detail=f"max |R^T R - I| = {ortho:.3g}, det R = {det:.6g}",
+            name, rows, "a rotation with R^T R = I and det R = +1 (tolerance 1e-6)",
+            detail=f"the value shown is R, the rotation block; max |R^T R - I| = "
+            f"{ortho:.3g}, det R = {det:.6g}",
         )
     return pin.SE3(np.array(rot), np.array(trans))
 
@@ -162,7 +164,7 @@ def _finite_vector(name: str, value: Any, n: int) -> np.ndarray:
         raise InvalidInputError(name, value, f"{n} real numbers", detail=f"got shape {arr.shape}")
     for i, x in enumerate(arr.tolist()):
         if not math.isfinite(x):
-            raise InvalidInputError(name, x, "a finite real number", i)
+            raise InvalidInputError(name, x, "a finite real number", i, what="component")
     return arr
 
 
@@ -310,14 +312,15 @@ class Robot:
                                     detail=f"got shape {qv.shape}")
         for i, x in enumerate(qv.tolist()):
             if not math.isfinite(x):
-                raise InvalidInputError(name, x, "a finite real number", self._qi(i),
-                                        detail=self._q_where(i))
+                raise InvalidInputError(name, x, "a finite real number", i,
+                                        what=self._q_joint(i))
         for i in self._continuous_q.tolist():
             nrm = math.hypot(qv[i], qv[i + 1])
             if abs(nrm - 1.0) > 1e-6:
-                raise InvalidInputError(name, (qv[i], qv[i + 1]),
+                raise InvalidInputError(name, (float(qv[i]), float(qv[i + 1])),
                                         "(cos, sin) of unit norm for a continuous joint",
-                                        self._qi(i), detail=self._q_where(i))
+                                        i, what=self._q_joint(i),
+                                        detail=f"{name}[{i}:{i + 2}], norm {nrm:.6g}")
             qv[i] /= nrm
             qv[i + 1] /= nrm
         if limits:
@@ -325,8 +328,7 @@ class Robot:
                 if not (self.lower[i] - tol <= qv[i] <= self.upper[i] + tol):
                     raise InvalidInputError(
                         name, float(qv[i]), f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}] "
-                        f"({self._q_joint_name(i)})", self._qi(i),
-                        detail=None if self.nq == self.nv else f"q[{i}]")
+                        f"({self._q_joint_name(i)})", i, what=self._q_joint(i))
         return qv
 
     def within_limits(self, q: Any, tol: float = 0.0) -> bool:
@@ -386,19 +388,15 @@ class Robot:
             q[i], q[i + 1] = 1.0, 0.0
         return q
 
-    def _qi(self, iq: int) -> int | None:
-        """``iq`` as the error's joint index when q entries and joints coincide, else None."""
-        return iq if self.nq == self.nv else None
-
-    def _q_where(self, iq: int) -> str:
-        return self._q_joint_name(iq) if self.nq == self.nv else \
-            f"q[{iq}], {self._q_joint_name(iq)}"
-
-    def _q_joint_name(self, iq: int) -> str:
+    def _q_joint(self, iq: int) -> str:
+        """Name of the joint that configuration entry ``iq`` belongs to."""
         for jid, jm in enumerate(self.model.joints):
             if jid > 0 and jm.idx_q <= iq < jm.idx_q + jm.nq:
-                return f"joint {self.model.names[jid]!r}"
-        return "joint ?"
+                return str(self.model.names[jid])
+        return "?"  # pragma: no cover - every entry belongs to a joint
+
+    def _q_joint_name(self, iq: int) -> str:
+        return f"joint {self._q_joint(iq)!r}"
 
     def summary(self) -> dict[str, Any]:
         """A JSON-friendly summary: dof, ee_frame, joint names and limits."""
@@ -655,6 +653,10 @@ def load_robot(
             else:
                 ref[jm.idx_q:jm.idx_q + jm.nq] = _lock_value(model, jid, val)
             ids.append(jid)
+        if len(set(ids)) == model.njoints - 1:
+            raise InvalidInputError("locked_joints", sorted(lock_spec),
+                                    "at least one joint must stay free",
+                                    detail=f"the URDF has {model.njoints - 1} joints, all locked")
         geoms = [g for g in (visual, collision) if g is not None]
         if geoms:
             model, new_geoms = pin.buildReducedModel(model, geoms, ids, ref)
@@ -688,9 +690,8 @@ def load_robot(
         else:
             i = jm.idx_q
             if not (np.isfinite(lower[i]) and np.isfinite(upper[i]) and lower[i] <= upper[i]):
-                raise InvalidInputError("urdf limits", (lower[i], upper[i]),
-                                        "finite lower <= upper", i,
-                                        detail=f"joint {model.names[jid]!r}")
+                raise InvalidInputError("urdf limits", (float(lower[i]), float(upper[i])),
+                                        "finite lower <= upper", i, what=str(model.names[jid]))
 
     joint_names = tuple(model.names[1:])
 
@@ -713,8 +714,8 @@ def load_robot(
         bad = [k for k in range(nv) if not (np.isfinite(urdf_vel[k]) and urdf_vel[k] > 0)]
         if bad:
             raise InvalidInputError("velocity", float(urdf_vel[bad[0]]), "0 < value < inf",
-                                    bad[0], detail=f"joint {joint_names[bad[0]]!r}: the "
-                                    "URDF gives no usable velocity limit; pass velocity=")
+                                    bad[0], what=joint_names[bad[0]], detail="the URDF gives "
+                                    "no usable velocity limit; pass velocity=")
     vel = limit("velocity", velocity, vel_default)
     acc = limit("acceleration", acceleration, cfg.get("acceleration"))
     jrk = limit("jerk", jerk, cfg.get("jerk"))
@@ -802,8 +803,8 @@ def _limit_array(name: str, value: Any, n: int,
                                 "(one per joint)", detail=f"got shape {arr.shape}")
     for i, x in enumerate(arr.tolist()):
         if not (x > 0.0 and math.isfinite(x)):
-            jn = f"joint {joint_names[i]!r}" if i < len(joint_names) else None
-            raise InvalidInputError(name, x, "0 < value < inf", i, detail=jn)
+            raise InvalidInputError(name, x, "0 < value < inf", i,
+                                    what=joint_names[i] if i < len(joint_names) else "joint")
     return arr.copy()
 
 
