@@ -166,6 +166,69 @@ def test_bools_are_not_positions_times_or_factors():
     assert raised(plan_axis(0.0, 1.0, **GOOD).time_scaled, True).argument == "lam"
 
 
+STRINGS = ["1", b"1", np.str_("1"), np.bytes_(b"1"), " 1.0 "]  # float() reads each as 1.0
+
+
+@pytest.mark.parametrize("text", STRINGS)
+def test_strings_are_not_numbers(text):
+    """review2 10: plan_axis("0", "1", 1, 1, 1, 1) returned a duration (float() reads "1" as
+    1.0); a string is rejected like a bool, naming the argument and the joint."""
+    for arg in ("q0", "q1", "vmax", "amax", "jmax", "smax"):
+        kw = dict(q0=0.0, q1=2.0, **GOOD)
+        kw[arg] = text
+        err = raised(plan_axis, **kw)
+        assert err.argument == arg and err.value == text and "string" in str(err)
+        kw = dict(q0=[0.0, 0.0], q1=[1.0, 2.0], **GOOD)
+        kw[arg] = [1.0, text]  # the second joint
+        err = raised(plan_joints, **kw)
+        assert (err.argument, err.index, err.value) == (arg, 1, text)
+        assert f"{arg}[1] (joint 1)" in str(err) and "string" in str(err)
+        if arg.endswith("max"):
+            kw[arg] = text  # a scalar limit for every joint
+            assert raised(plan_joints, **kw).argument == arg
+            bkw = {k: kw[k] for k in GOOD}
+            assert raised(plan_joints_batch, [[0.0, 0.0]], [[1.0, 2.0]], **bkw).argument == arg
+        else:
+            Q = [[0.0, 0.0], [1.0, 1.0]]
+            Qbad = [[0.0, 0.0], [1.0, text]]
+            bkw = dict(Q0=Qbad, Q1=Q) if arg == "q0" else dict(Q0=Q, Q1=Qbad)
+            err = raised(plan_joints_batch, **bkw, **GOOD)
+            assert (err.argument, err.index) == (arg.upper(), 1) and "move 1" in str(err)
+    tr = plan_joints([0.0], [1.0], **GOOD)
+    assert raised(tr.sample, text).argument == "dt"
+    assert raised(tr.evaluate, text).argument == "t"
+    assert raised(tr.evaluate, [0.0, text]).argument == "t"
+    assert raised(plan_axis(0.0, 1.0, **GOOD).evaluate, text).argument == "t"
+    assert raised(plan_axis(0.0, 1.0, **GOOD).time_scaled, text).argument == "lam"
+
+
+def test_string_arrays_are_not_numbers():
+    """numpy's float cast reads a str/bytes array ('<U1', '|S1') as numbers; rejected."""
+    for dtype in ("U", "S"):
+        q = np.array(["0", "1"]).astype(dtype)
+        err = raised(plan_joints, q, [1.0, 2.0], **GOOD)
+        assert err.argument == "q0" and "strings" in str(err)
+        err = raised(plan_joints, [0.0, 0.0], [1.0, 2.0], **{**GOOD, "jmax": q})
+        assert err.argument == "jmax" and "strings" in str(err)
+        err = raised(plan_joints_batch, np.zeros((1, 2)), q.reshape(1, 2), **GOOD)
+        assert err.argument == "Q1" and "strings" in str(err)
+        tr = plan_joints([0.0], [1.0], **GOOD)
+        assert raised(tr.evaluate, q).argument == "t"
+    # an object array mixing numbers and text
+    err = raised(plan_joints, np.array([0.0, "1"], dtype=object), [1.0, 2.0], **GOOD)
+    assert err.argument == "q0" and "string" in str(err)
+
+
+def test_number_types_other_than_float_still_accepted():
+    """The validators' fast path takes only plain int/float; everything else real goes the
+    slow path and must still plan (a Fraction, numpy scalars of other widths)."""
+    from fractions import Fraction
+
+    tr = plan_joints([Fraction(0), np.float32(0.0)], [np.int8(1), Fraction(2)], **GOOD)
+    ref = plan_joints([0.0, 0.0], [1.0, 2.0], **GOOD)
+    assert tr.duration == ref.duration and tr.q1 == (1.0, 2.0)
+
+
 def test_batch_errors_show_the_value_and_the_move():
     """review 11: batch shape errors printed Q1 = 'array'."""
     q0 = [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]

@@ -18,6 +18,44 @@ def _is_bool(value: Any) -> bool:
     return isinstance(value, bool | np.bool_)
 
 
+def _not_a_number(value: Any) -> str | None:
+    """``"a bool"`` or ``"a string"`` if ``value`` is one, else ``None``.
+
+    ``float()`` reads both as numbers (``True`` as 1.0, ``"1"`` and ``b"1"`` as 1.0), so they
+    are rejected before any conversion. ``np.str_`` / ``np.bytes_`` subclass ``str`` / ``bytes``.
+    """
+    if isinstance(value, bool | np.bool_):
+        return "a bool"
+    if isinstance(value, str | bytes | bytearray):
+        return "a string"
+    return None
+
+
+def _find_not_a_number(value: Any) -> str | None:
+    """The first bool or string in a (nested) list/tuple or array (see :func:`_not_a_number`)."""
+    if isinstance(value, np.ndarray):
+        kind = value.dtype.kind
+        if kind == "b":
+            return "a bool"
+        if kind in "US":
+            return "a string"
+        if kind != "O":
+            return None
+        value = value.reshape(-1).tolist()
+    if isinstance(value, list | tuple):
+        for x in value:
+            found = _find_not_a_number(x)
+            if found:
+                return found
+        return None
+    return _not_a_number(value)
+
+
+_PLURAL = {"a bool": "bools", "a string": "strings"}
+# element types the fast path converts without a look at each value (no bool, no text)
+_PLAIN_TYPES = frozenset({float, int, np.float64, np.float32, np.int64, np.int32})
+
+
 def _has_bool(value: Any) -> bool:
     """Whether a (nested) list/tuple or array holds a bool (numpy would read it as 0/1)."""
     if isinstance(value, np.ndarray):
@@ -30,9 +68,13 @@ def _has_bool(value: Any) -> bool:
 
 
 def as_float(name: str, value: Any) -> float:
-    """Return ``value`` as a finite float or raise :class:`InvalidInputError` (also for a bool)."""
-    if _is_bool(value):
-        raise InvalidInputError(name, value, "a finite real number (not a bool)")
+    """Return ``value`` as a finite float or raise :class:`InvalidInputError`.
+
+    A bool or a string (``float`` reads ``True`` and ``"1"`` as 1.0) is rejected.
+    """
+    what = _not_a_number(value)
+    if what:
+        raise InvalidInputError(name, value, f"a finite real number (not {what})")
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -45,10 +87,11 @@ def as_float(name: str, value: Any) -> float:
 def positive_float(name: str, value: Any, index: int | None = None) -> float:
     """Return ``value`` as a float in (0, inf) or raise :class:`InvalidInputError`.
 
-    A bool (``True`` would read as 1) is rejected.
+    A bool or a string (``True`` and ``"1"`` would read as 1) is rejected.
     """
-    if _is_bool(value):
-        raise InvalidInputError(name, value, "0 < value < inf (a number, not a bool)", index)
+    what = _not_a_number(value)
+    if what:
+        raise InvalidInputError(name, value, f"0 < value < inf (a real number, not {what})", index)
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -59,9 +102,10 @@ def positive_float(name: str, value: Any, index: int | None = None) -> float:
 
 
 def _as_array(name: str, value: Any) -> np.ndarray:
-    """``value`` as a float array; bools (``True`` would read as 1) are rejected."""
-    if _has_bool(value):
-        raise InvalidInputError(name, value, "an array of real numbers (not bools)")
+    """``value`` as a float array; bools and strings (``True``, ``"1"`` read as 1) are rejected."""
+    what = _find_not_a_number(value)
+    if what:
+        raise InvalidInputError(name, value, f"an array of real numbers (not {_PLURAL[what]})")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -72,18 +116,14 @@ def _as_array(name: str, value: Any) -> np.ndarray:
 def _fast_floats(value: Any) -> list[float] | None:
     """A flat list/tuple/1-D array of reals as a list of floats, or ``None`` (use the slow path).
 
-    The fast path of the validators: one Python-level conversion, no temporary array.
+    The fast path of the validators: one Python-level conversion, no temporary array. Only
+    plain int/float elements take it (:data:`_PLAIN_TYPES`); a bool, a string or anything
+    else goes the slow path, which rejects bools and strings.
     """
     if isinstance(value, list | tuple):
-        try:
-            vals = list(map(float, value))
-        except (TypeError, ValueError):
+        if not _PLAIN_TYPES.issuperset(map(type, value)):
             return None
-        if 1.0 in vals or 0.0 in vals:  # only then can a bool hide in it (cheap test first)
-            types = set(map(type, value))
-            if bool in types or np.bool_ in types:
-                return None
-        return vals
+        return list(map(float, value))
     if isinstance(value, np.ndarray) and value.ndim == 1 and value.dtype.kind in "fiu":
         return value.astype(float).tolist()  # type: ignore[no-any-return]
     return None
@@ -93,6 +133,10 @@ def position_vector(name: str, value: Any, n: int | None = None) -> list[float]:
     """Validate a 1-D vector of finite positions; return it as a list of floats."""
     vals = _fast_floats(value)
     if vals is None:
+        for i, x in enumerate(value if isinstance(value, list | tuple) else ()):
+            what = _not_a_number(x)
+            if what:  # name the joint
+                raise InvalidInputError(name, x, f"a finite real number (not {what})", i)
         arr = _as_array(name, value)
         if arr.ndim != 1:
             raise InvalidInputError(
@@ -118,10 +162,10 @@ def limit_vector(name: str, value: Any, n: int) -> list[float]:
         return [positive_float(name, value)] * n
     vals = _fast_floats(value)
     if vals is None:
-        if _is_bool(value):
+        if _not_a_number(value):
             positive_float(name, value)  # raises
         for i, x in enumerate(value if isinstance(value, list | tuple) else ()):
-            if _is_bool(x):
+            if _not_a_number(x):
                 positive_float(name, x, i)  # raises, naming the joint
         arr = _as_array(name, value)
         if arr.ndim == 0:
@@ -197,8 +241,9 @@ def _raise_bad_row(name: str, value: Any) -> None:
                             continue
                     except (TypeError, ValueError):
                         pass
+                what = _not_a_number(x)
                 raise InvalidInputError(
-                    name, x, "a finite real number" + (" (not a bool)" if _is_bool(x) else ""),
+                    name, x, "a finite real number" + (f" (not {what})" if what else ""),
                     k, detail=f"move {i}") from None
             raise InvalidInputError(name, row, "a row of real numbers",
                                     detail=f"move {i}") from None
@@ -250,7 +295,13 @@ def limit_array(name: str, value: Any, n: int) -> np.ndarray:
 
 
 def times(name: str, value: Any) -> np.ndarray:
-    """Validate evaluation times [s]: real, not NaN (±inf allowed: start / goal state)."""
+    """Validate evaluation times [s]: real, not NaN (±inf allowed: start / goal state).
+
+    Bools and strings (``True``, ``"1"`` read as 1) are rejected.
+    """
+    what = _find_not_a_number(value)
+    if what:
+        raise InvalidInputError(name, value, f"real times [s] (not {_PLURAL[what]})")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
