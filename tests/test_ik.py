@@ -11,6 +11,7 @@ import math
 import time
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -19,7 +20,7 @@ from robots_fixtures import bundled, fk_direct, pose_errors, random_q, within_mo
 import scurve_ptp.ik as ik_mod
 from scurve_ptp import IKError, InvalidInputError, ScurvePtpError
 from scurve_ptp.ik import IKResult, solve_ik
-from scurve_ptp.robot import pose
+from scurve_ptp.robot import load_robot, pose
 
 TOL = 1e-6  # [m] and [rad], the default tolerance
 BUDGET = 0.5  # [s]: generous, so that a loaded CI machine does not make a test flaky
@@ -108,8 +109,12 @@ def test_every_iterate_within_limits(seed, reach, name):
 
 
 def test_unreachable_pose_raises_within_budget():
+    # 1.15 m from the shoulder (z = 0.089159 m, UR5 DH d1): beyond the UR5's reach (about
+    # 0.95 m to tool0, see test_robot's reach test) but within the sure bound (1.24 m), so
+    # the solver restarts until its budget (a target beyond the bound fails at once:
+    # test_target_beyond_the_sure_bound_fails_fast).
     r = bundled("ur5")
-    oMdes = pose([3.0, 0.0, 0.5])  # UR5 reach is about 0.85 m
+    oMdes = pose([1.15, 0.0, 0.089159])
     budget = 0.05
     t0 = time.perf_counter()
     with pytest.raises(IKError) as exc:
@@ -123,8 +128,8 @@ def test_unreachable_pose_raises_within_budget():
     err = exc.value
     assert isinstance(err, ScurvePtpError)
     assert within_model_limits(r, err.q)
-    # The best residual is at least the distance beyond the reach (3.0 - 1.0 m).
-    assert err.position_error > 1.9
+    # The best residual is at least the distance beyond the reach (1.15 - 0.96 m).
+    assert err.position_error > 0.15
     msg = str(err)
     assert "mm" in msg and "deg" in msg
     assert f"{err.position_error * 1e3:.4g} mm" in msg
@@ -231,3 +236,63 @@ def test_bad_robot_and_seed_types():
     with pytest.raises(InvalidInputError) as exc:
         solve_ik(r, r.fk(r.home), seed="x")
     assert exc.value.argument == "seed"
+
+
+# -- review 2 -------------------------------------------------------------------------------
+def _shoulder(r):
+    """World position of the UR5's first joint, by Pinocchio FK here (fresh Data)."""
+    data = r.model.createData()
+    pin.forwardKinematics(r.model, data, r.home)
+    return np.array(data.oMi[1].translation)
+
+
+def test_target_beyond_the_sure_bound_fails_fast():
+    """Review 2, finding 5: a target beyond Reach.bound raises at once, without iterating,
+    and without computing the sampled reach (2000 FKs, ~24 ms) on a fresh robot."""
+    r = load_robot("ur5")  # fresh: nothing cached
+    oMdes = pose([3.0, 0.0, 0.5])
+    budget = 5.0
+    t0 = time.perf_counter()
+    with pytest.raises(IKError) as exc:
+        solve_ik(r, oMdes, max_time=budget)
+    elapsed = time.perf_counter() - t0
+    assert elapsed < 0.5  # a budget-spending solver takes >= 5 s
+    assert "reach" not in vars(r)  # the sampled estimate was not computed
+    err = exc.value
+    msg = str(err)
+    assert "outside the workspace" in msg and "0 iterations" in msg
+    dist = float(np.linalg.norm(oMdes.translation - _shoulder(r)))
+    assert f"{(dist - r.reach.bound) * 1e3:.4g} mm" in msg
+    # The error still carries a configuration and its own residuals (the seed, home).
+    assert within_model_limits(r, err.q)
+    dp, dr = pose_errors(fk_direct(r, err.q), oMdes)
+    assert dp == pytest.approx(err.position_error, rel=1e-9)
+    assert dr == pytest.approx(err.rotation_error, abs=1e-9)
+    assert err.position_error > 1.9  # at least 3.03 - 1.24 m
+    assert f"{err.position_error * 1e3:.4g} mm" in msg
+    with pytest.raises(IKError, match="outside the workspace"):
+        solve_ik(r, oMdes, position_only=True, max_time=budget)
+
+
+def test_failure_does_not_compute_the_sampled_reach_past_the_deadline():
+    """Review 2, finding 5: the 'probably outside' hint uses the sampled reach only when it
+    is already known; on a fresh robot a failure does not spend ~24 ms after the deadline."""
+    r = load_robot("ur5")
+    with pytest.raises(IKError) as exc:
+        solve_ik(r, pose([1.15, 0.0, 0.089159]), max_time=0.01)
+    assert "reach" not in vars(r)
+    assert "probably outside" not in str(exc.value)
+    _ = r.reach  # now known: the hint uses it
+    with pytest.raises(IKError, match="probably outside the workspace"):
+        solve_ik(r, pose([1.15, 0.0, 0.089159]), max_time=0.01)
+
+
+def test_position_only_failure_reports_no_rotation():
+    """Review 2, finding 9: a position-only failure reports the position residual only."""
+    r = bundled("ur5")
+    with pytest.raises(IKError) as exc:
+        solve_ik(r, pose([1.15, 0.0, 0.089159]), position_only=True, max_time=0.01)
+    msg = str(exc.value)
+    assert "did not reach the position" in msg
+    assert f"best residual {exc.value.position_error * 1e3:.4g} mm (tolerance" in msg
+    assert "deg" not in msg

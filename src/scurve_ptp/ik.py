@@ -105,9 +105,13 @@ def solve_ik(
 
     Raises:
         IKError: Not converged within ``max_time``; carries the best q (within the limits)
-            and its residuals, reported in mm and degrees in the message, with hints: a
-            target beyond the arm's reach (:attr:`Robot.reach`), or fewer than 6 joints
-            for a full pose (use ``position_only``).
+            and its residuals, reported in mm (and degrees, unless ``position_only``) in
+            the message, with hints: a target farther than the sampled reach
+            (:attr:`Robot.reach`, when already computed or when the budget leaves time for
+            it), or fewer than 6 joints for a full pose (use ``position_only``). A target
+            beyond the sure bound (:attr:`Robot.reach_bound`) raises at once, without
+            iterating: the message gives distance − bound, the error carries the seed
+            and its residuals.
         InvalidInputError: Not a Robot; invalid pose, seed (a ``q_seed`` outside the
             limits names the joint and its range), tolerance or budget.
     """
@@ -125,19 +129,37 @@ def solve_ik(
         q0 = robot.home.copy()
     else:  # within the limits (1e-9 for rounding, then clipped exactly onto them)
         q0 = robot.clip(robot.check_configuration("q_seed", q_seed, limits=True))
+    what = "position" if position_only else "pose"
+    origin, bound = robot.reach_bound
+    dist = float(np.linalg.norm(np.asarray(oMdes.translation) - origin))
+    if dist > bound + tol:
+        # Fail fast: no configuration comes closer than dist - bound. The error carries the
+        # seed and its own residuals.
+        solver = _Solver(robot, oMdes, False, tol)
+        _, pos, rot, _ = solver._error(q0)
+        raise IKError(
+            f"IK for {robot.name} frame {robot.ee_frame!r} cannot reach the {what} (0 "
+            f"iterations): the target is {dist:.4g} m from the first joint, beyond the "
+            f"arm's reach (at most {bound:.4g} m): it is outside the workspace, at least "
+            f"{(dist - bound) * 1e3:.4g} mm from any reachable point; the seed's residual "
+            f"is {pos * 1e3:.4g} mm" + ("" if position_only else f", {math.degrees(rot):.4g} "
+                                        "deg") + _hints(robot, oMdes, position_only, 0.0),
+            q0, pos, rot,
+        )
     res = _solve(robot, oMdes, q0, position_only, tol, max_time, max_iterations,
                  max_restarts, seed, t_start)
     if isinstance(res, IKResult):
         return res
     best_q, best_pos, best_rot, restarts, iterations = res
-    what = "position" if position_only else "pose"
+    residual = f"{best_pos * 1e3:.4g} mm (tolerance {tol * 1e3:.3g} mm)" if position_only \
+        else (f"{best_pos * 1e3:.4g} mm, {math.degrees(best_rot):.4g} deg (tolerance "
+              f"{tol * 1e3:.3g} mm / {math.degrees(tol):.3g} deg)")
     raise IKError(
         f"IK for {robot.name} frame {robot.ee_frame!r} did not reach the {what} within "
         f"{(time.perf_counter() - t_start) * 1e3:.3g} ms (budget {max_time * 1e3:.3g} ms, "
-        f"{restarts} restarts, {iterations} iterations): best "
-        f"residual {best_pos * 1e3:.4g} mm, {math.degrees(best_rot):.4g} deg "
-        f"(tolerance {tol * 1e3:.3g} mm / {math.degrees(tol):.3g} deg); best q = "
-        f"{np.array2string(best_q, precision=4)}" + _hints(robot, oMdes, position_only),
+        f"{restarts} restarts, {iterations} iterations): best residual {residual}; best q = "
+        f"{np.array2string(best_q, precision=4)}"
+        + _hints(robot, oMdes, position_only, t_start + max_time - time.perf_counter()),
         best_q, best_pos, best_rot,
     )
 
@@ -156,15 +178,25 @@ def check_seed(seed: Any) -> None:
         raise InvalidInputError("seed", seed, "None or an integer >= 0")
 
 
-def _hints(robot: Robot, oMdes: pin.SE3, position_only: bool) -> str:
-    """Likely reasons for an IK failure, as sentences appended to the IKError message."""
+#: Budget left [s] below which a failed solve does not compute the sampled reach (~24 ms
+#: for a 6-joint arm) for its hint; an already computed :attr:`Robot.reach` is always used.
+_REACH_COST = 0.05
+
+
+def _hints(robot: Robot, oMdes: pin.SE3, position_only: bool, time_left: float) -> str:
+    """Likely reasons for an IK failure, as sentences appended to the IKError message.
+
+    A target beyond the sure reach bound is reported by :func:`solve_ik` before solving.
+    The "probably outside" hint needs the sampled reach: used when already computed, or
+    computed when ``time_left`` [s] of the budget allows it.
+    """
     out = ""
-    reach = robot.reach
-    dist = float(np.linalg.norm(np.asarray(oMdes.translation) - reach.origin))
-    if dist > reach.bound:
-        out += (f". The target is {dist:.4g} m from the first joint, beyond the arm's reach "
-                f"(at most {reach.bound:.4g} m): it is outside the workspace")
-    elif dist > 1.05 * reach.sampled:
+    reach = robot.__dict__.get("reach")
+    if reach is None and time_left >= _REACH_COST:
+        reach = robot.reach
+    dist = math.inf if reach is None else float(
+        np.linalg.norm(np.asarray(oMdes.translation) - reach.origin))
+    if reach is not None and reach.bound >= dist > 1.05 * reach.sampled:
         out += (f". The target is {dist:.4g} m from the first joint, farther than the "
                 f"end-effector gets in {_REACH_SAMPLES} random configurations "
                 f"({reach.sampled:.4g} m): it is probably outside the workspace")

@@ -260,6 +260,13 @@ class Robot:
         """
         return _reach(self)
 
+    @cached_property
+    def reach_bound(self) -> tuple[np.ndarray, float]:
+        """``(origin, bound)`` of :attr:`reach` without the sampled estimate (cheap: a sum
+        over the chain, no FK): the first joint's world position [m] and the sure upper
+        bound of the end-effector's distance from it [m]."""
+        return _reach_bound(self)
+
     @property
     def frame_names(self) -> tuple[str, ...]:
         """All frame names of the model."""
@@ -443,7 +450,8 @@ class Reach:
 _REACH_SAMPLES = 2000
 
 
-def _reach(robot: Robot) -> Reach:
+def _reach_bound(robot: Robot) -> tuple[np.ndarray, float]:
+    """(origin, sure bound) of the end-effector's distance from its chain's first joint."""
     model = robot.model
     fr = model.frames[robot.ee_frame_id]
     chain = []
@@ -453,8 +461,7 @@ def _reach(robot: Robot) -> Reach:
         jid = int(model.parents[jid])
     chain.reverse()
     if not chain:  # the frame is fixed to the world
-        p = np.array(robot.fk(robot.home).translation)
-        return Reach(p, 0.0, 0.0)
+        return np.array(robot.fk(robot.home).translation), 0.0
     first = chain[0]
     origin = np.array(model.jointPlacements[first].translation, dtype=float)
     bound = float(np.linalg.norm(fr.placement.translation))
@@ -465,6 +472,14 @@ def _reach(robot: Robot) -> Reach:
         if jm.shortname().startswith("JointModelP") and jm.nq == 1:
             i = jm.idx_q
             bound += max(abs(float(robot.lower[i])), abs(float(robot.upper[i])))
+    return origin, bound
+
+
+def _reach(robot: Robot) -> Reach:
+    model = robot.model
+    origin, bound = robot.reach_bound
+    if bound == 0.0:  # the frame is fixed to the world
+        return Reach(origin, 0.0, 0.0)
     rng = np.random.default_rng(0)
     data = model.createData()
     best = 0.0
