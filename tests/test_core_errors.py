@@ -324,3 +324,11 @@ def test_error_shows_numpy_values_plainly():
     e = InvalidInputError("vmax", np.float64(-2.0), "0 < value < inf", 1)
     assert str(e) == "vmax[1] (joint 1) = -2.0 is invalid; valid: 0 < value < inf"
     assert isinstance(e.value, np.float64)  # the attribute keeps the original value
+    # review2 14: a continuous joint's (cos, sin) pair printed (np.float64(2.0), np.float64(0.0))
+    pair = (np.float64(2.0), np.float64(0.0))
+    e = InvalidInputError("goal", pair, "(cos, sin) of unit norm", 0, what="joint_1")
+    assert str(e) == ("goal[0] (joint 'joint_1') = (2.0, 0.0) is invalid; "
+                      "valid: (cos, sin) of unit norm")
+    assert e.value is pair
+    e = InvalidInputError("q", [np.float32(0.5), np.array([1, 2]), "x", None], "numbers")
+    assert str(e) == "q = [0.5, [1, 2], 'x', None] is invalid; valid: numbers"

@@ -64,6 +64,8 @@ class InvalidInputError(ScurvePtpError, ValueError):
 def _show(value: Any) -> str:
     """``repr`` of a value for a message; numpy arrays and scalars as plain Python values,
     arrays of more than 20 elements abbreviated (shape and first and last elements)."""
+    if type(value) in (list, tuple):  # e.g. a (cos, sin) pair of numpy scalars: (2.0, 0.0)
+        return repr(_plain(value))
     tolist = getattr(value, "tolist", None)
     if tolist is None or type(value) in (bool, int, float, str, bytes):
         return repr(value)
@@ -74,6 +76,16 @@ def _show(value: Any) -> str:
         tail = ", ".join(map(repr, flat[-3:]))
         return f"<array of shape {tuple(value.shape)}: {head}, ..., {tail}>"
     return repr(tolist())
+
+
+def _plain(value: Any) -> Any:
+    """``value`` with numpy scalars and arrays inside plain lists/tuples as Python values."""
+    if type(value) in (list, tuple):
+        return type(value)(map(_plain, value))
+    tolist = getattr(value, "tolist", None)
+    if tolist is None or type(value) in (bool, int, float, str, bytes):
+        return value
+    return tolist()
 
 
 class IKError(ScurvePtpError):
