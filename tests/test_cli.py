@@ -611,3 +611,12 @@ def test_help_says_what_goal_joints_takes(capsys):
         assert needle in goal_help, goal_help
     m = re.search(r"--start-joints Q \[Q \.\.\.\] (.*?) --position-only", text)
     assert m and "nq" in m.group(1) and "home" in m.group(1), out
+
+
+def test_goal_joints_error_names_the_option_given(capsys):
+    """A wrong --goal-joints count is reported under --goal-joints (not '--goal/--goal-joints')
+    and says how many values the robot takes (UR5: nq = nv = 6)."""
+    code, out, err = run(capsys, "plan", "--robot", "ur5", "--goal-joints", 0, 1)
+    assert code == 2 and out == ""
+    line = _one_error_line(err)
+    assert line.startswith("scurve-ptp: error: --goal-joints: ") and "6 values" in line, line

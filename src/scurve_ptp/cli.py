@@ -578,6 +578,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ScurvePtpError as exc:  # InvalidInputError, IKError, CliError: the user's input
         msg = " ".join(str(exc).split()) or type(exc).__name__
         flag = _FLAGS.get((args.command, str(getattr(exc, "argument", ""))))
+        if flag == "--goal/--goal-joints":  # the one of the two that was given
+            flag = "--goal" if getattr(args, "goal_joints", None) is None else "--goal-joints"
         if flag:
             msg = f"{flag}: {msg}"
         print(f"{PROG}: error: {msg}", file=sys.stderr)
