@@ -620,3 +620,13 @@ def test_goal_joints_error_names_the_option_given(capsys):
     assert code == 2 and out == ""
     line = _one_error_line(err)
     assert line.startswith("scurve-ptp: error: --goal-joints: ") and "6 values" in line, line
+
+
+def test_output_symlink_loop_is_bad_input_not_a_crash(tmp_path, capsys, monkeypatch):
+    _no_planning(monkeypatch)
+    (tmp_path / "a").symlink_to(tmp_path / "b")
+    (tmp_path / "b").symlink_to(tmp_path / "a")
+    code, out, err = run(capsys, "plan", *UR5_JOINTS, "--csv", tmp_path / "a", "--json",
+                         tmp_path / "x.json")
+    assert code == 2 and out == ""
+    assert "--csv" in _one_error_line(err)

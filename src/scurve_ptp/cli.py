@@ -213,27 +213,28 @@ _OUTPUT_FLAGS = ("--csv", "--json", "--npz", "--plot", "--html")
 def _distinct_outputs(values: dict[str, str | os.PathLike[str] | None]) -> None:
     """Reject two output options that name the same file (the later would overwrite it).
 
-    Paths are compared after ``~`` expansion and resolution (``a/../o.csv`` and a symlink to
-    the same file are the same path); two existing files are also compared with
+    Paths are compared after ``~`` expansion and ``os.path.realpath`` (``a/../o.csv`` and a
+    symlink to the same file are the same path); two existing files are also compared with
     ``os.path.samefile`` (hard links).
 
     Raises:
         CliError: Two options name the same file.
     """
-    seen: list[tuple[str, pathlib.Path]] = []
+    seen: list[tuple[str, pathlib.Path, str]] = []
     for flag, value in values.items():
         if not value:
             continue
         path = pathlib.Path(value).expanduser()
-        for other, prev in seen:
-            same = path.resolve() == prev.resolve()
-            if not same and path.is_file() and prev.is_file():
-                with contextlib.suppress(OSError):
-                    same = os.path.samefile(path, prev)
+        real = os.path.realpath(path)  # never raises (a symlink loop is left to _output_path)
+        for other, prev, prev_real in seen:
+            same = real == prev_real
+            if not same:
+                with contextlib.suppress(OSError, ValueError):
+                    same = path.is_file() and prev.is_file() and os.path.samefile(path, prev)
             if same:
                 raise CliError(f"{flag}: {path} is also the {other} output; give each "
                                "output its own file")
-        seen.append((flag, path))
+        seen.append((flag, path, real))
 
 
 def _plot_path(flag: str, value: str | os.PathLike[str]) -> pathlib.Path:
