@@ -87,9 +87,15 @@ def test_candidates_distinct_sorted_and_valid():
     for i in range(len(cands)):
         for k in range(i + 1, len(cands)):
             assert np.max(np.abs(cands[i].q - cands[k].q)) > 1e-4
-    # The chosen plan is never slower than the first solve (seeded from the start).
-    first = plan_ptp(r, goal, candidates=1)
-    assert plan.duration <= first.duration + 1e-12
+    # The plan is the fastest candidate: every candidate's duration recomputed here with
+    # plan_joints (independent of the sort), the plan's duration is their minimum and its
+    # goal is the argmin candidate's configuration (review 2, T2).
+    recomputed = [plan_joints(np.zeros(r.nv), pin.difference(r.model, plan.q_start, c.q),
+                              r.velocity, r.acceleration, r.jerk, r.snap).duration
+                  for c in cands]
+    assert plan.duration == pytest.approx(min(recomputed), rel=1e-12)
+    best = cands[int(np.argmin(recomputed))]
+    np.testing.assert_allclose(plan.q_goal, best.q, rtol=0, atol=1e-12)
 
 
 def test_configuration_goal_reproduces_table4():
@@ -410,3 +416,62 @@ def test_one_dof_robot_pose_goal(tmp_path, kind):
     dp, dr = _end_errors(plan, goal)
     assert dp <= GOAL_TOL and dr <= GOAL_TOL
     assert plan.check.ok, str(plan.check)
+
+
+# -- review 2 -------------------------------------------------------------------------------
+@pytest.mark.parametrize("limit", [1e-300, 1e-200, 5e-324])
+def test_tiny_tcp_speed_limit_is_a_typed_error(limit):
+    """Review 2, finding 2: λ = peak / limit overflows (λ⁴ = inf): name tcp_speed_limit."""
+    r = bundled("ur5")
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(r, r.home + 0.5, tcp_speed_limit=limit)
+    assert exc.value.argument == "tcp_speed_limit"
+
+
+@pytest.mark.parametrize("kwargs,arg", [
+    (dict(velocity_scaling=1e-300), "velocity_scaling"),  # f² underflows to 0
+    (dict(velocity_scaling=1e-80), "velocity_scaling"),  # f⁴ s is subnormal
+    (dict(acceleration_scaling=1e-300), "acceleration_scaling"),  # g² underflows
+])
+def test_extreme_scaling_names_the_scaling(kwargs, arg):
+    """Review 2, finding 3: scaled limits that underflow blame the scaling, not amax."""
+    r = bundled("ur5")
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(r, r.home + 0.5, **kwargs)
+    assert exc.value.argument == arg
+
+
+def test_goal_as_joint_angles_for_continuous_joints():
+    """Review 2, finding 6: nv angles for a robot with continuous joints (nq != nv).
+
+    The Kinova has 3 continuous joints (nq = 9, nv = 6): 6 angles θ map to the Pinocchio
+    configuration with (cos θ, sin θ) for each continuous joint, θ itself for the others.
+    """
+    r = kinova()
+    rng = np.random.default_rng(5)
+    q_ref = random_q(r, rng, margin=0.3)
+    angles = np.zeros(r.nv)
+    for jm in r.model.joints[1:]:
+        if jm.nq == 2:
+            angles[jm.idx_v] = math.atan2(q_ref[jm.idx_q + 1], q_ref[jm.idx_q])
+        else:
+            angles[jm.idx_v] = q_ref[jm.idx_q]
+    plan = plan_ptp(r, angles)
+    np.testing.assert_allclose(plan.q_goal, q_ref, rtol=0, atol=1e-12)
+    dp, dr = _end_errors(plan, fk_direct(r, q_ref))
+    assert dp <= GOAL_TOL and dr <= GOAL_TOL
+    plan_s = plan_ptp(r, r.home, start=angles)
+    np.testing.assert_allclose(plan_s.q_start, q_ref, rtol=0, atol=1e-12)
+    # A bounded joint's angle is still checked against its limits, by joint name.
+    bounded = next(jm for jm in r.model.joints[1:] if jm.nq == 1)
+    bad = angles.copy()
+    bad[bounded.idx_v] = 10.0
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(r, bad)
+    assert exc.value.argument == "goal"
+    assert r.model.names[bounded.id] in str(exc.value)
+    # Neither nq nor nv values: the message says both sizes and is not Python-only.
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(r, np.zeros(7))
+    msg = str(exc.value)
+    assert "9 values" in msg and "6 joint angles" in msg and "--goal" in msg

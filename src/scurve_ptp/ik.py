@@ -130,9 +130,9 @@ def solve_ik(
     else:  # within the limits (1e-9 for rounding, then clipped exactly onto them)
         q0 = robot.clip(robot.check_configuration("q_seed", q_seed, limits=True))
     what = "position" if position_only else "pose"
-    origin, bound = robot.reach_bound
-    dist = float(np.linalg.norm(np.asarray(oMdes.translation) - origin))
-    if dist > bound + tol:
+    if beyond_reach(robot, oMdes, tol):
+        origin, bound = robot.reach_bound
+        dist = float(np.linalg.norm(np.asarray(oMdes.translation) - origin))
         # Fail fast: no configuration comes closer than dist - bound. The error carries the
         # seed and its own residuals.
         solver = _Solver(robot, oMdes, False, tol)
@@ -162,6 +162,13 @@ def solve_ik(
         + _hints(robot, oMdes, position_only, t_start + max_time - time.perf_counter()),
         best_q, best_pos, best_rot,
     )
+
+
+def beyond_reach(robot: Robot, oMdes: pin.SE3, tol: float) -> bool:
+    """Whether the target position is farther than ``tol`` [m] beyond the sure reach bound
+    (:attr:`Robot.reach_bound`): no configuration reaches it."""
+    origin, bound = robot.reach_bound
+    return float(np.linalg.norm(np.asarray(oMdes.translation) - origin)) > bound + tol
 
 
 def check_robot(robot: Any) -> Robot:

@@ -13,6 +13,7 @@ the short way round.
 from __future__ import annotations
 
 import math
+import sys
 import time
 from dataclasses import dataclass
 from functools import cached_property
@@ -24,7 +25,15 @@ import pinocchio as pin
 from ._validate import positive_float as _positive
 from ._validate import sync_mode
 from .errors import IKError, InvalidInputError
-from .ik import MAX_ITERATIONS, IKResult, _solve, check_robot, check_seed, solve_ik
+from .ik import (
+    MAX_ITERATIONS,
+    IKResult,
+    _solve,
+    beyond_reach,
+    check_robot,
+    check_seed,
+    solve_ik,
+)
 from .joints import JointTrajectory, plan_joints
 from .robot import Robot, as_se3
 
@@ -172,10 +181,16 @@ def plan_ptp(
 
     Args:
         robot: The robot.
-        goal: Goal pose (``pin.SE3`` or 4x4 matrix of ``robot.ee_frame`` in the world) or
-            configuration (nq values).
-        start: Start configuration or pose; default ``robot.home``. A start pose is solved
-            by IK seeded from ``robot.home``.
+        goal: Goal, one of: a pose (``pin.SE3`` or 4x4 homogeneous matrix of
+            ``robot.ee_frame`` in the world; build one with
+            :func:`~scurve_ptp.robot.pose`); a Pinocchio configuration (``robot.nq``
+            values, a continuous joint as its (cos θ, sin θ) pair); or, for a robot with
+            continuous joints (``nq != nv``), ``robot.nv`` joint angles [rad or m] in
+            joint order, a continuous joint's angle θ converted to (cos θ, sin θ). For
+            ``nq == nv`` the two last forms are the same. Bounded joints must be within
+            their position limits (1e-9 tolerance).
+        start: Start, in the same forms as ``goal``; default ``robot.home``. A start pose is
+            solved by IK seeded from ``robot.home``.
         sync: ``"time"`` (default), ``"phase"`` (straight line in joint space) or ``"none"``.
         velocity_scaling: Speed override ``f``, 0 < f ≤ 1: exact time scaling by 1/f.
         acceleration_scaling: Factor ``g`` on acceleration (jerk g^1.5, snap g²), 0 < g ≤ 1.
@@ -199,8 +214,11 @@ def plan_ptp(
 
     Raises:
         InvalidInputError: Invalid argument (named, with its valid range), ``robot`` not a
-            :class:`Robot`, a start or goal configuration outside the joint limits (or 3
-            numbers: the message suggests :func:`~scurve_ptp.robot.pose`).
+            :class:`Robot`, a start or goal configuration outside the joint limits (or 3,
+            6 or 7 numbers that are not a configuration: the message says how to give a
+            pose), a ``velocity_scaling`` / ``acceleration_scaling`` so small that the
+            scaled limits underflow, a ``tcp_speed_limit`` so small that the stretch
+            overflows (each message gives the smallest value accepted).
         IKError: No IK solution for the start or goal pose; the message begins with
             ``"start pose: "`` or ``"goal pose: "``.
     """
@@ -222,6 +240,7 @@ def plan_ptp(
     a = robot.acceleration * (g * f**2)
     j = robot.jerk * (g**1.5 * f**3)
     s = robot.snap * (g**2 * f**4)
+    _check_scaled(robot, f, g, order)
 
     # -- start ------------------------------------------------------------------------------
     start_pose: pin.SE3 | None = None
@@ -247,6 +266,8 @@ def plan_ptp(
         # takes exactly λ T (time scaling): compare them after the stretch.
         T, traj = duration_to(q)
         lam = _stretch(robot, q_start, traj, tcp_speed_limit)
+        if lam != 1.0:
+            _check_stretch(lam, T, (v, a, j, s), order, tcp_speed_limit)
         return Candidate(q, T * lam, res, lam)
 
     # -- goal -------------------------------------------------------------------------------
@@ -266,6 +287,8 @@ def plan_ptp(
                                    tol=ik_tol, max_time=ik_max_time, seed=seed + 1000)
                 except IKError as exc:
                     first_error = exc
+                    if beyond_reach(robot, goal_pose, ik_tol):
+                        break  # no other seed can do better
                     continue
             else:
                 out = _solve(robot, goal_pose, q_seed, position_only, ik_tol, ik_max_time,
@@ -292,7 +315,7 @@ def plan_ptp(
     # -- TCP speed limit ----------------------------------------------------------------------
     lam = best.time_scale
     if lam != 1.0:
-        v, a, j, s = v / lam, a / lam**2, j / lam**3, s / lam**4
+        v, a, j, s = (_div_pow(x, lam, k) for k, x in enumerate((v, a, j, s), start=1))
         traj = _plan(np.asarray(traj.q1), v, a, j, s, order, sync)
 
     return PTPPlan(
@@ -314,24 +337,131 @@ def _stretch(robot: Robot, q_start: np.ndarray, traj: JointTrajectory,
     return peak / tcp_speed_limit if peak > tcp_speed_limit else 1.0
 
 
+_TINY = sys.float_info.min  # smallest positive normal float
+_LOG_TINY = math.log(_TINY)
+_LOG_HUGE = math.log(sys.float_info.max)
+
+
+def _check_scaled(robot: Robot, f: float, g: float, order: int) -> None:
+    """The scaled limits ``(f v, f² g a, f³ g^1.5 j, f⁴ g² s)`` are positive normal floats.
+
+    Raises:
+        InvalidInputError: Naming ``velocity_scaling`` (if ``f`` alone makes a limit
+            underflow) or ``acceleration_scaling``, with the smallest factor accepted.
+    """
+    kinds = ((robot.velocity, 1, 0.0), (robot.acceleration, 2, 1.0), (robot.jerk, 3, 1.5),
+             (robot.snap, 4, 2.0))[:4 if order == 4 else 3]
+    lf, lg = math.log(f), math.log(g)
+
+    def log_min(lim: np.ndarray) -> float:
+        return math.log(float(np.min(lim)))
+
+    # log of the smallest scaled limit of each kind: log L + k log f + e log g
+    if all(log_min(L) + k * lf + e * lg >= _LOG_TINY for L, k, e in kinds):
+        return
+    if any(log_min(L) + k * lf < _LOG_TINY for L, k, _ in kinds):
+        f_min = math.exp(max((_LOG_TINY - log_min(L) - e * min(lg, 0.0)) / k
+                             for L, k, e in kinds))
+        raise InvalidInputError(
+            "velocity_scaling", f, f"0 < factor <= 1, at least {f_min:.3g} here",
+            detail="a smaller factor makes the scaled limits (f v, f² a, f³ j, f⁴ s) "
+            "underflow to zero")
+    g_min = math.exp(max((_LOG_TINY - log_min(L) - k * lf) / e for L, k, e in kinds if e))
+    raise InvalidInputError(
+        "acceleration_scaling", g, f"0 < factor <= 1, at least {g_min:.3g} here",
+        detail="a smaller factor makes the scaled limits (g a, g^1.5 j, g² s) underflow to "
+        "zero")
+
+
+def _check_stretch(lam: float, T: float, limits: tuple[np.ndarray, ...], order: int,
+                   tcp_speed_limit: float | None) -> None:
+    """The TCP speed stretch λ keeps ``λ T`` finite and ``(v/λ, a/λ², j/λ³, s/λ⁴)`` normal.
+
+    Raises:
+        InvalidInputError: Naming ``tcp_speed_limit``, with the smallest limit accepted.
+    """
+    kinds = limits[:4 if order == 4 else 3]
+    # The largest λ allowed: L_k / λ^k >= tiny for every kind k, and λ T <= max float.
+    log_lam_max = min(min((math.log(float(np.min(L))) - _LOG_TINY) / k
+                          for k, L in enumerate(kinds, start=1)),
+                      _LOG_HUGE - math.log(T))
+    if math.isfinite(lam) and math.log(lam) <= log_lam_max:
+        return
+    assert tcp_speed_limit is not None
+    peak = lam * tcp_speed_limit if math.isfinite(lam) else math.inf
+    min_limit = tcp_speed_limit * math.exp(math.log(lam) - log_lam_max) \
+        if math.isfinite(lam) else math.inf
+    raise InvalidInputError(
+        "tcp_speed_limit", tcp_speed_limit,
+        f"> 0 [m/s], at least {min_limit:.3g} m/s for this move" if math.isfinite(min_limit)
+        else "> 0 [m/s], a limit the stretch can reach",
+        detail=f"the move's peak TCP speed {peak:.4g} m/s needs a stretch by λ = "
+        f"{lam:.3g}, which makes the duration or the limits (v/λ, a/λ², j/λ³, s/λ⁴) "
+        "overflow or underflow")
+
+
+def _div_pow(x: np.ndarray, lam: float, k: int) -> np.ndarray:
+    """``x / lam**k`` without overflowing ``lam**k`` (λ checked by :func:`_check_stretch`)."""
+    if lam < 1e50:
+        return x / lam**k
+    for _ in range(k):
+        x = x / lam
+    return x
+
+
 def _which(what: str, exc: IKError) -> IKError:
     """``exc`` with its message prefixed by which pose failed (start or goal)."""
     return IKError(f"{what} pose: {exc}", exc.q, exc.position_error, exc.rotation_error)
 
 
 def _configuration(robot: Robot, name: str, value: Any) -> np.ndarray:
-    """A start or goal configuration within the limits; a hint for 3 (or 7) numbers."""
+    """A start or goal configuration within the limits, from nq values or (when the robot
+    has continuous joints, nq != nv) nv joint angles; a hint for 3, 6 or 7 numbers."""
     try:
         shape = np.shape(value)
     except (TypeError, ValueError):
         shape = None
-    if shape in ((3,), (6,), (7,)) and shape != (robot.nq,):
-        hint = ("for a position use pose(xyz, rpy=...) or pose(xyz, quat=(x, y, z, w))"
-                if shape == (3,) else "for a pose use pose(xyz, rpy=...) or a 4x4 matrix")
+    nq, nv = robot.nq, robot.nv
+    if nq != nv and shape == (nv,):
+        return _from_angles(robot, name, value)
+    wrong_size = shape is not None and len(shape) == 1 and shape != (nq,)
+    if wrong_size and (shape in ((3,), (6,), (7,)) or nq != nv):
+        angles = f" or {nv} joint angles [rad or m], one per joint" if nq != nv else ""
+        what = "position" if shape == (3,) else "pose"
+        hint = (f"for a {what} give a pin.SE3 or a 4x4 matrix (Python: pose(xyz, rpy=...) "
+                "or pose(xyz, quat=(x, y, z, w)); CLI: --goal/--start xyz with --rpy or "
+                "--quat)")
         raise InvalidInputError(
-            name, value, f"a pose (pin.SE3 or 4x4 matrix) or a configuration of {robot.nq} "
-            f"values (model.nq for {robot.name})", detail=f"got {shape[0]} numbers; {hint}")
+            name, value, f"a pose (pin.SE3 or 4x4 matrix) or a configuration of {nq} "
+            f"values (model.nq for {robot.name}){angles}",
+            detail=f"got {shape[0]} numbers; {hint}")
     return robot.check_configuration(name, value, limits=True)
+
+
+def _from_angles(robot: Robot, name: str, value: Any) -> np.ndarray:
+    """The configuration (nq) of nv joint angles: (cos θ, sin θ) for a continuous joint."""
+    try:
+        ang = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(name, value, f"{robot.nv} joint angles") from None
+    q = np.zeros(robot.nq)
+    for jid in range(1, robot.model.njoints):
+        jm = robot.model.joints[jid]
+        jname = str(robot.model.names[jid])
+        x = float(ang[jm.idx_v])
+        if not math.isfinite(x):
+            raise InvalidInputError(name, x, "a finite angle [rad] or position [m]", jm.idx_v,
+                                    what=jname)
+        if jm.nq == 2:
+            q[jm.idx_q], q[jm.idx_q + 1] = math.cos(x), math.sin(x)
+            continue
+        lo, hi = float(robot.lower[jm.idx_q]), float(robot.upper[jm.idx_q])
+        if not (lo - 1e-9 <= x <= hi + 1e-9):
+            raise InvalidInputError(name, x, f"[{lo:.6g}, {hi:.6g}] (joint {jname!r})",
+                                    jm.idx_v, what=jname,
+                                    detail=f"given as {robot.nv} joint angles")
+        q[jm.idx_q] = x
+    return robot.check_configuration(name, q, limits=True)
 
 
 def _plan(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray, s: np.ndarray,
