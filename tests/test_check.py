@@ -175,3 +175,42 @@ def test_coarse_check_dt_still_samples_the_move_densely():
     assert dev > 1e-3  # the move is not a straight line: the check has something to find
     assert rep.max_line_deviation == pytest.approx(dev, abs=1e-5)
     assert rep.tcp_peak_angular_speed == pytest.approx(max(ang), rel=1e-3)
+
+
+def test_long_move_is_checked_at_a_coarser_period():
+    """Review 2, finding M1: a move of hours is checked, not refused for its sample count.
+
+    At velocity_scaling 1e-4 the UR5 move home -> home + 1 rad lasts 1e4 times its full-speed
+    duration (exact time scaling, test_ptp), ~1.4e4 s: 1.4e7 samples at the default 1 ms,
+    past JointTrajectory.sample's 2e7 joint-sample cap. The report samples at most
+    MAX_CHECK_INTERVALS intervals, says so in dt, and still finds the goal and the limits.
+    """
+    from scurve_ptp.check import MAX_CHECK_INTERVALS
+
+    r = bundled("ur5")
+    fast = plan_ptp(r, r.home + 1.0)
+    plan = plan_ptp(r, r.home + 1.0, velocity_scaling=1e-4)
+    assert plan.duration == pytest.approx(fast.duration * 1e4, rel=1e-12)
+    rep = plan.check
+    assert rep.ok, str(rep)
+    assert rep.dt == pytest.approx(plan.duration / MAX_CHECK_INTERVALS, rel=1e-12)
+    assert rep.samples == MAX_CHECK_INTERVALS + 1
+    assert MAX_CHECK_INTERVALS >= 10**5
+    # Time scaling by 1e4: every velocity peak is 1e-4 of the full-speed one; the TCP peak
+    # speed likewise (refined between samples, so not limited by the coarse period).
+    assert rep.tcp_peak_speed == pytest.approx(fast.check.tcp_peak_speed * 1e-4, rel=1e-6)
+    assert rep.max_line_deviation == pytest.approx(fast.check.max_line_deviation, rel=1e-4)
+    # A short move keeps >= 1001 samples and the requested 1 ms.
+    assert fast.check.samples >= 1001 and fast.check.dt <= 1e-3
+
+
+def test_tcp_speed_limit_on_a_long_move_is_planned():
+    """Review 2, finding M1 (CLI repro): a 1e-4 m/s TCP limit stretches the move to hours;
+    the stretch's peak search and the check sample it at a bounded count."""
+    r = bundled("ur5")
+    goal = pose([0.3, 0.35, 0.25], rpy=(3.14159, 0.0, 0.0))
+    plan = plan_ptp(r, goal, tcp_speed_limit=1e-4, candidates=2)
+    assert plan.duration > 1000.0
+    rep = plan.check
+    assert rep.ok, str(rep)
+    assert rep.tcp_peak_speed <= 1e-4 * (1 + 1e-9)

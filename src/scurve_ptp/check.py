@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from .ptp import PTPPlan
     from .robot import Robot
 
-__all__ = ["CheckReport", "check_plan", "peak_tcp_speed"]
+__all__ = ["MAX_CHECK_INTERVALS", "CheckReport", "check_plan", "peak_tcp_speed"]
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -43,8 +43,10 @@ class CheckReport:
     Attributes:
         robot: Robot name.
         duration: Plan duration [s].
-        dt: Sample period used [s]: the requested one, or ``duration / 1000`` if that is
-            finer (at least 1001 samples over a move).
+        dt: Sample period used [s]: the requested one, refined to ``duration / 1000`` if
+            that is finer (at least 1001 samples over a move), and coarsened to
+            ``duration / MAX_CHECK_INTERVALS`` (200 000) for a long move (over 200 s at
+            the default 1 ms), so that the check stays bounded in time and memory.
         samples: Number of samples.
         order: 4 (15-segment) or 3 (7-segment).
         goal_is_pose: Whether the goal was a pose (else a configuration).
@@ -197,21 +199,28 @@ def peak_tcp_speed(robot: Robot, q_start: np.ndarray, traj: JointTrajectory,
     if traj.duration <= 0.0:
         return 0.0
     if dt is None:
-        dt = min(1e-3, traj.duration / 1000.0)
+        dt = min(1e-3, traj.duration / MIN_INTERVALS)
+    dt = max(dt, traj.duration / MAX_CHECK_INTERVALS)
     t = sample_times(traj.duration, dt)
     return _refine_peak(robot, q_start, traj, t, _tcp_speeds(robot, q_start, traj, t))
 
 
 #: The check samples every move at least this many intervals (dt <= duration / MIN_INTERVALS).
 MIN_INTERVALS = 1000
+#: ... and at most this many (dt >= duration / MAX_CHECK_INTERVALS): ~1 s of FK and ~60 MB
+#: for a 6-joint arm, far below JointTrajectory.sample's cap on samples x joints.
+MAX_CHECK_INTERVALS = 200_000
 
 
 def check_plan(plan: PTPPlan, dt: float = 1e-3) -> CheckReport:
     """Check a plan by FK at period ``min(dt, duration / 1000)`` [s] (see :class:`CheckReport`).
 
     A ``dt`` coarser than a thousandth of the move is refined, so that the report never
-    rests on a handful of samples (at least 1001 for a move of non-zero duration); the
-    period used is :attr:`CheckReport.dt`.
+    rests on a handful of samples (at least 1001 for a move of non-zero duration). A ``dt``
+    finer than ``duration / MAX_CHECK_INTERVALS`` is coarsened to it (long moves: at most
+    200 001 samples). The period used is :attr:`CheckReport.dt`. The peak TCP speed is
+    refined between samples and the joint peaks are the core's analytic ones, so neither
+    depends on the period.
 
     Raises:
         InvalidInputError: ``dt`` not a positive finite number.
@@ -222,6 +231,7 @@ def check_plan(plan: PTPPlan, dt: float = 1e-3) -> CheckReport:
     traj = plan.trajectory
     if plan.duration > 0.0:
         dt = min(dt, plan.duration / MIN_INTERVALS)
+        dt = max(dt, plan.duration / MAX_CHECK_INTERVALS)
     t, q, v, a, j, s = plan.sample(dt)
     n = len(t)
     nv = robot.nv

@@ -87,7 +87,8 @@ class PTPPlan:
         tcp_speed_limit: The requested TCP speed limit [m/s], or ``None``.
         position_only: Whether the goal pose was solved for its position only.
         check_dt: Requested sample period of :attr:`check` [s] (the report uses at most
-            duration / 1000; :attr:`CheckReport.dt` is the period used).
+            duration / 1000 and at least duration / 200 000, for long moves;
+            :attr:`CheckReport.dt` is the period used).
     """
 
     robot: Robot
@@ -206,7 +207,8 @@ def plan_ptp(
         ik_tol: IK tolerance [m] and [rad].
         ik_max_time: Time budget of each IK solve [s].
         check_dt: Sample period of the check report [s] (refined to at most
-            duration / 1000, see :func:`scurve_ptp.check.check_plan`).
+            duration / 1000, coarsened to at least duration / 200 000 for long moves,
+            see :func:`scurve_ptp.check.check_plan`).
         seed: Seed of the IK restarts (reproducible plans), an integer >= 0.
 
     Returns:
