@@ -294,7 +294,9 @@ def test_robot_without_meshes_shows_joint_markers(plan: Any, tmp_path: Path) -> 
         assert f"/meshcat/{ROBOT_NODE}/joints/{model.names[i]}" in paths
 
 
-@pytest.mark.parametrize("fps", [0, -1.0, float("nan"), float("inf"), 1000, "fast", None])
+@pytest.mark.parametrize(
+    "fps", [0, -1.0, float("nan"), float("inf"), 1000, "fast", "30", None, True]
+)
 def test_bad_fps(plan: Any, tmp_path: Path, fps: Any) -> None:
     with pytest.raises(InvalidInputError, match=r"fps .*0 < fps <= 240"):
         save_html(plan, tmp_path / "x.html", fps=fps)

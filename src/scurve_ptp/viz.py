@@ -273,12 +273,15 @@ def _check_plan(plan: Any) -> None:
 
 
 def _check_fps(fps: Any) -> float:
+    valid = f"0 < fps <= {_MAX_FPS:g} [frames/s]"
+    if isinstance(fps, bool | np.bool_ | str | bytes):  # True is not 1 frame/s, "30" not 30
+        raise InvalidInputError("fps", fps, valid)
     try:
         x = float(fps)
     except (TypeError, ValueError):
-        raise InvalidInputError("fps", fps, f"0 < fps <= {_MAX_FPS:g} [frames/s]") from None
+        raise InvalidInputError("fps", fps, valid) from None
     if not (0.0 < x <= _MAX_FPS):
-        raise InvalidInputError("fps", fps, f"0 < fps <= {_MAX_FPS:g} [frames/s]")
+        raise InvalidInputError("fps", fps, valid)
     return x
 
 
