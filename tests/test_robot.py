@@ -320,6 +320,11 @@ def test_bad_argument_types_are_typed_errors(tmp_path):
     with pytest.raises(InvalidInputError) as exc:
         load_robot("ur5", jerk=[30.0, 30.0, True, 60.0, 60.0, 60.0])
     assert exc.value.argument == "jerk"
+    # numpy would read text as a number ("1" -> 1.0): a limit given as text is an error
+    for text in ("3", ["3"] * 6, np.array(["3"] * 6)):
+        with pytest.raises(InvalidInputError) as exc:
+            load_robot("ur5", acceleration=text)
+        assert exc.value.argument == "acceleration"
 
 
 def test_package_dirs_single_string_is_one_folder():

@@ -56,17 +56,6 @@ _PLURAL = {"a bool": "bools", "a string": "strings"}
 _PLAIN_TYPES = frozenset({float, int, np.float64, np.float32, np.int64, np.int32})
 
 
-def _has_bool(value: Any) -> bool:
-    """Whether a (nested) list/tuple or array holds a bool (numpy would read it as 0/1)."""
-    if isinstance(value, np.ndarray):
-        if value.dtype.kind == "b":
-            return True
-        return value.dtype.kind == "O" and any(map(_has_bool, value.reshape(-1).tolist()))
-    if isinstance(value, list | tuple):
-        return any(map(_has_bool, value))
-    return _is_bool(value)
-
-
 def as_float(name: str, value: Any) -> float:
     """Return ``value`` as a finite float or raise :class:`InvalidInputError`.
 

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ._validate import _has_bool
+from ._validate import _find_not_a_number
 from .errors import InvalidInputError, ScurvePtpError
 
 __all__ = ["Reach", "Robot", "bundled_robots", "load_robot", "pose", "robots_dir", "erd_share_dir"]
@@ -805,7 +805,7 @@ def _limit_array(name: str, value: Any, n: int,
                  joint_names: Sequence[str] = ()) -> np.ndarray:
     valid = f"a positive scalar or {n} positive values"
     try:
-        if _has_bool(value):
+        if _find_not_a_number(value):  # numpy reads True as 1.0 and "1" as 1.0
             raise TypeError
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
