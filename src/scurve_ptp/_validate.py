@@ -90,15 +90,20 @@ def positive_float(name: str, value: Any, index: int | None = None) -> float:
     return x
 
 
-def _as_array(name: str, value: Any) -> np.ndarray:
-    """``value`` as a float array; bools and strings (``True``, ``"1"`` read as 1) are rejected."""
+def _as_array(name: str, value: Any, valid: str = "an array of real numbers",
+              unreadable: str | None = None) -> np.ndarray:
+    """``value`` as a float array; bools and strings (``True``, ``"1"`` read as 1) are rejected.
+
+    ``valid`` describes what is accepted; ``unreadable`` (default ``valid``) is the message for
+    a value numpy cannot read as floats at all.
+    """
     what = _find_not_a_number(value)
     if what:
-        raise InvalidInputError(name, value, f"an array of real numbers (not {_PLURAL[what]})")
+        raise InvalidInputError(name, value, f"{valid} (not {_PLURAL[what]})")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidInputError(name, value, "an array of real numbers") from None
+        raise InvalidInputError(name, value, unreadable or valid) from None
     return arr
 
 
@@ -288,13 +293,7 @@ def times(name: str, value: Any) -> np.ndarray:
 
     Bools and strings (``True``, ``"1"`` read as 1) are rejected.
     """
-    what = _find_not_a_number(value)
-    if what:
-        raise InvalidInputError(name, value, f"real times [s] (not {_PLURAL[what]})")
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidInputError(name, value, "real times [s] (scalar or array)") from None
+    arr = _as_array(name, value, "real times [s]", "real times [s] (scalar or array)")
     if np.isnan(arr).any():
         i = int(np.flatnonzero(np.isnan(arr.reshape(-1)))[0])
         raise InvalidInputError(
