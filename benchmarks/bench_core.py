@@ -154,7 +154,7 @@ def main() -> None:
         rows.append((label, fmt_t(med), fmt_t(float(np.percentile(t, 95))),
                      f"{n_samples / med:12,.3g} joint-samples/s", ""))
     # a long sampling (1e6 samples x 6 joints, 240 MB of output): evaluated in chunks of
-    # scurve_ptp.axis.EVAL_CHUNK times, so the extra memory stays ~1.5 MB
+    # scurve_ptp.core.profile.EVAL_CHUNK times, so the extra memory stays ~1.5 MB
     big = trajs[0]
     dt_big = big.duration / 1e6
     t_big = per_call(lambda: big.sample(dt_big), [()], 3 if opts.quick else 5)

@@ -25,10 +25,10 @@ import numpy as np
 import pinocchio as pin
 
 from scurve_ptp import IKError
-from scurve_ptp.ik import solve_ik
-from scurve_ptp.joints import plan_joints
-from scurve_ptp.ptp import plan_ptp
+from scurve_ptp.core.joints import plan_joints
+from scurve_ptp.motion.ptp import plan_ptp
 from scurve_ptp.robot import Robot, load_robot
+from scurve_ptp.robot.ik import solve_ik
 
 # TRAC-IK paper (Beeson & Ames, Humanoids 2015), Table I, tolerance 1e-5, 5 ms timeout.
 TRAC_IK = {"ur5": (99.17, 0.37), "panda": (99.88, 0.37)}

@@ -118,8 +118,8 @@ UR5_Q_GOAL = np.array([1.2, -0.8, 1.0, -1.5, -1.57, 0.8])   # [rad]
 
 
 def ur5_plan() -> Any:
-    """A joint-space UR5 :class:`~scurve_ptp.ptp.PTPPlan`, UR5_Q_START -> UR5_Q_GOAL."""
-    from scurve_ptp.ptp import plan_ptp
+    """A joint-space UR5 :class:`~scurve_ptp.PTPPlan`, UR5_Q_START -> UR5_Q_GOAL."""
+    from scurve_ptp.motion.ptp import plan_ptp
     from scurve_ptp.robot import load_robot
 
     return plan_ptp(load_robot("ur5"), UR5_Q_GOAL, start=UR5_Q_START)

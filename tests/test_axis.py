@@ -38,7 +38,7 @@ def check_profile(p: AxisProfile, q0: float, q1: float, v: float, a: float, j: f
     if s is None:
         assert ph[0] == 0.0
     # peaks within the limits
-    pv, pa, pj, ps = p.peak
+    pv, pa, pj, ps = p.peaks
     assert pv <= v * (1 + LIMIT_RTOL) and pa <= a * (1 + LIMIT_RTOL)
     assert pj <= j * (1 + LIMIT_RTOL)
     assert ps == (math.inf if s is None else s)
@@ -115,7 +115,7 @@ def test_properties_over_twelve_decades(q0, d, sign, v, a, j, s, order):
 def test_negative_move_is_exact_mirror(d, v, a, j, s, order):
     smax = s if order == 4 else None
     pos, neg = plan_axis(0.0, d, v, a, j, smax), plan_axis(0.0, -d, v, a, j, smax)
-    assert pos.phases == neg.phases and pos.peak == neg.peak and pos.case == neg.case
+    assert pos.phases == neg.phases and pos.peaks == neg.peaks and pos.case == neg.case
     t = dense_times(pos, 301)
     for x, y in zip(pos.evaluate(t), neg.evaluate(t), strict=True):
         assert np.array_equal(x, -y)  # negation is exact in IEEE arithmetic
@@ -191,7 +191,7 @@ def test_time_scaled_is_the_profile_under_scaled_limits(smax):
                        None if smax is None else smax / lam**4)
     assert scaled.duration == pytest.approx(lam * p.duration, rel=1e-14)
     assert np.allclose(scaled.phases, direct.phases, rtol=0, atol=1e-13 * direct.duration)
-    assert np.allclose(scaled.peak[:3], direct.peak[:3], rtol=1e-13)
+    assert np.allclose(scaled.peaks[:3], direct.peaks[:3], rtol=1e-13)
     t = np.linspace(0.0, scaled.duration, 501)
     # q_l(t) = q(t/l): the k-th derivative scales by l^-k. (3rd order: the jerk steps at the
     # knots, where t and t/l may round to different sides, so compare q, v, a only.)

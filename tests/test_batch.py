@@ -106,7 +106,7 @@ def test_batch_single_move_and_single_joint():
 @pytest.mark.parametrize("sync", ["time", "phase", "none"])
 def test_blocks_are_seamless(monkeypatch, sync):
     """The batch runs in blocks of CHUNK moves: force tiny, uneven blocks and compare."""
-    import scurve_ptp.batch as batch_mod
+    import scurve_ptp.core.batch as batch_mod
 
     rng = np.random.default_rng(21)
     q0, q1 = random_moves(rng, 103, 4)

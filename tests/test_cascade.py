@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 from strategies import log_uniform
 
 from scurve_ptp import plan_axis
-from scurve_ptp._cascade import cascade_array, cascade_scalar
+from scurve_ptp.core.rest_to_rest import cascade_array, cascade_scalar
 
 INF = math.inf
 
@@ -93,13 +93,13 @@ def test_eight_constructed_cases(case, d, v, a, j, s, phases, T, peak):
     assert p.case == case
     assert p.duration == pytest.approx(T, rel=1e-12)
     assert np.allclose(p.phases, phases, rtol=0, atol=1e-12 * T)
-    assert np.allclose(p.peak[:3], peak, rtol=1e-12, atol=0)
-    assert p.peak.s == s
+    assert np.allclose(p.peaks[:3], peak, rtol=1e-12, atol=0)
+    assert p.peaks.s == s
     assert_twins(d, v, a, j, s)
 
 
 def test_all_eight_types_named():
-    from scurve_ptp.axis import CASES as NAMES
+    from scurve_ptp.core.profile import CASES as NAMES
 
     assert sorted(NAMES) == sorted(c[0] for c in CASES)
 
@@ -303,7 +303,7 @@ def test_fourth_order_tends_to_third_order(case):
 def test_rows_twin_agrees_with_scalar():
     """cascade_rows (the batch path: limits shared per joint, regimes by distance
     thresholds) equals cascade_scalar: times 1e-12 T, peaks 1e-12 relative, same flags."""
-    from scurve_ptp._cascade import cascade_rows
+    from scurve_ptp.core.rest_to_rest import cascade_rows
 
     rng = np.random.default_rng(11)
     for trial in range(12):

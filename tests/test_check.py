@@ -10,7 +10,7 @@ import pytest
 from robots_fixtures import TABLE3_GOAL, bundled, fk_direct, random_q, tcp_states
 
 from scurve_ptp.check import CheckReport, check_plan
-from scurve_ptp.ptp import plan_ptp
+from scurve_ptp.motion.ptp import plan_ptp
 from scurve_ptp.robot import pose
 
 

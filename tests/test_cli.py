@@ -189,7 +189,7 @@ def test_plan_urdf_reproduces_the_paper(tmp_path, capsys):
     # λ_k = T_sync / T_k (AxisProfile.time_scaled), so its peak speed becomes vm_k T_k / T_sync;
     # each joint planned alone with plan_axis gives T_k and vm_k. Sampling at dt = 0.01 s
     # misses the peak by at most ½ j (dt/2)² ≤ ½·40·0.005² = 5e-4 rad/s (a = 0 there, |j| ≤ 40)
-    from scurve_ptp.axis import plan_axis
+    from scurve_ptp.core.axis import plan_axis
 
     v_lim, a_lim, j_lim = (
         [float(x) for x in LIMITS[LIMITS.index(flag) + 1:LIMITS.index(flag) + 6]]
@@ -197,7 +197,7 @@ def test_plan_urdf_reproduces_the_paper(tmp_path, capsys):
     alone = [plan_axis(0.0, Q_GOAL[k], v_lim[k], a_lim[k], j_lim[k], 400.0) for k in range(5)]
     t_sync = max(ax.duration for ax in alone)
     assert abs(t_sync - T4) < 1e-9
-    expected_peaks = [ax.peak.v * ax.duration / t_sync for ax in alone]
+    expected_peaks = [ax.peaks.v * ax.duration / t_sync for ax in alone]
     v_max = np.abs(np.array(doc["v"])).max(axis=0)
     np.testing.assert_allclose(v_max, expected_peaks, rtol=0, atol=1e-3)
     assert np.all(v_max <= np.array(expected_peaks) + 1e-9)  # samples never exceed the peak
@@ -280,7 +280,7 @@ def test_plan_tcp_speed_limit(tmp_path, capsys):
 
 
 def test_plan_plot_html_and_show(tmp_path, capsys, monkeypatch):
-    import scurve_ptp.viz as viz
+    import scurve_ptp.viz.server as viz
 
     calls = []
     monkeypatch.setattr(viz, "show", lambda plan, **kw: calls.append((plan, kw)))
@@ -393,7 +393,7 @@ def test_help_documents_the_exit_codes(capsys):
 
 
 def test_internal_error_is_not_reported_as_bad_input(capsys, monkeypatch):
-    import scurve_ptp.ptp as ptp
+    import scurve_ptp.motion.ptp as ptp
 
     def broken(*args, **kwargs):
         raise ValueError("solve1: Input operand 1 does not have enough dimensions")
@@ -408,7 +408,7 @@ def test_internal_error_is_not_reported_as_bad_input(capsys, monkeypatch):
 
 
 def test_ik_error_is_exit_2(capsys, monkeypatch):
-    import scurve_ptp.ptp as ptp
+    import scurve_ptp.motion.ptp as ptp
     from scurve_ptp.errors import IKError
 
     def no_solution(*args, **kwargs):
@@ -482,7 +482,7 @@ def test_malformed_urdf_gives_one_line(tmp_path):
 
 def _no_planning(monkeypatch):
     import scurve_ptp.cli as cli
-    import scurve_ptp.ptp as ptp
+    import scurve_ptp.motion.ptp as ptp
 
     def fail(*args, **kwargs):
         raise AssertionError("planned before the output paths were checked")

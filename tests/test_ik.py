@@ -17,10 +17,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from robots_fixtures import bundled, fk_direct, pose_errors, random_q, within_model_limits
 
-import scurve_ptp.ik as ik_mod
+import scurve_ptp.robot.ik as ik_mod
 from scurve_ptp import IKError, InvalidInputError, ScurvePtpError
-from scurve_ptp.ik import IKResult, solve_ik
 from scurve_ptp.robot import load_robot, pose
+from scurve_ptp.robot.ik import IKResult, solve_ik
 
 TOL = 1e-6  # [m] and [rad], the default tolerance
 BUDGET = 0.5  # [s]: generous, so that a loaded CI machine does not make a test flaky

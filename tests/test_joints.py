@@ -10,10 +10,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from strategies import log_uniform
 
-import scurve_ptp.axis as axis_mod
-import scurve_ptp.joints as joints_mod
+import scurve_ptp.core.profile as axis_mod
+import scurve_ptp.core.profile as joints_mod
 from scurve_ptp import InvalidInputError, plan_axis, plan_joints
-from scurve_ptp.joints import MAX_JOINT_SAMPLES, sample_times
+from scurve_ptp.core.profile import MAX_JOINT_SAMPLES, sample_times
 
 EPS = np.finfo(float).eps
 LIMIT_RTOL = 1e-9
@@ -106,7 +106,7 @@ def test_time_sync(prob):
         assert np.allclose(ax.phases, np.array(p.phases) * lam, rtol=1e-14, atol=0)
         lim = (v[k], a[k], j[k], math.inf if s is None else s[k])
         for i in range(4):
-            assert ax.peak[i] <= lim[i] / lam ** (i + 1) * (1 + 1e-12)
+            assert ax.peaks[i] <= lim[i] / lam ** (i + 1) * (1 + 1e-12)
         assert ax.case == p.case
 
 
@@ -118,7 +118,7 @@ def test_none_sync(prob):
     axes = independent(q0, q1, v, a, j, s)
     check_common(tr, q0, q1, v, a, j, s, max(p.duration for p in axes))
     for ax, p in zip(tr.axes, axes, strict=True):
-        assert ax.phases == p.phases and ax.peak == p.peak
+        assert ax.phases == p.phases and ax.peaks == p.peaks
         # holds its goal once done
         t = np.array([p.duration, 0.5 * (p.duration + tr.duration), tr.duration])
         assert np.all(ax.evaluate(t)[0] == p.q1)
@@ -300,7 +300,7 @@ def test_cases_name_the_unstretched_profile():
         own = plan_axis(q0[k], q1[k], 1.0, 2.0, 10.0, 100.0)
         assert tr.cases[k] == own.case == tr.axes[k].case
         lam = tr.duration / own.duration
-        exp = [p / lam ** (i + 1) for i, p in enumerate(own.peak)]
+        exp = [p / lam ** (i + 1) for i, p in enumerate(own.peaks)]
         np.testing.assert_allclose(tr.peaks[k], exp, rtol=1e-12, atol=0)
     # joint 1 is stretched (lambda > 2): as executed it stays below every limit by lambda^k,
     # yet its case names the limits its own profile reaches

@@ -115,4 +115,4 @@ def test_table2_time_sync_leaves_the_line_by_about_42_mm():
     assert 0.03 <= dev_ref <= 0.06
     # Section 2.3: the synchronised y and z axes run below their original peaks
     for k in (1, 2):
-        assert all(x < y for x, y in zip(tr.axes[k].peak[:3], solo[k].peak[:3], strict=True))
+        assert all(x < y for x, y in zip(tr.axes[k].peaks[:3], solo[k].peaks[:3], strict=True))

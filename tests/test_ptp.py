@@ -21,9 +21,9 @@ from robots_fixtures import (
 )
 
 from scurve_ptp import IKError, InvalidInputError
-from scurve_ptp.axis import plan_axis
-from scurve_ptp.joints import plan_joints
-from scurve_ptp.ptp import PTPPlan, plan_ptp
+from scurve_ptp.core.axis import plan_axis
+from scurve_ptp.core.joints import plan_joints
+from scurve_ptp.motion.ptp import PTPPlan, plan_ptp
 from scurve_ptp.robot import pose
 
 GOAL_TOL = 1e-6  # [m] and [rad]

@@ -29,7 +29,7 @@ pin = pytest.importorskip("pinocchio")
 umsgpack = pytest.importorskip("umsgpack")
 
 from scurve_ptp import InvalidInputError  # noqa: E402
-from scurve_ptp.ptp import plan_ptp  # noqa: E402
+from scurve_ptp.motion.ptp import plan_ptp  # noqa: E402
 from scurve_ptp.robot import load_robot  # noqa: E402
 from scurve_ptp.viz import (  # noqa: E402
     GOAL_NODE,

@@ -1,26 +1,35 @@
 """scurve-ptp: time-optimal, jerk-continuous S-curve point-to-point motion for robots.
 
-The S-curve core (:func:`plan_axis`, :func:`plan_joints`, :func:`plan_joints_batch`) knows
-nothing of robots; the robot layer (``scurve_ptp.robot``, ``scurve_ptp.ik``,
-``scurve_ptp.ptp``) plans end-effector poses with Pinocchio; ``scurve_ptp.viz`` and
-``scurve_ptp.plot`` show the result.
+Layers (see ``docs/architecture.md``): the S-curve core (``scurve_ptp.core``: numpy only,
+knows nothing of robots); the robot layer (``scurve_ptp.robot``: Pinocchio model, poses,
+IK); motion types (``scurve_ptp.motion``: ``plan_ptp``), the check (``scurve_ptp.check``),
+export, the viewer (``scurve_ptp.viz``) and plots (``scurve_ptp.plot``).
 """
 
-from .axis import AxisProfile, Peaks, Phases, plan_axis
-from .batch import BatchPlan, plan_joints_batch
+from .core import (
+    AxisProfile,
+    BatchPlan,
+    JointTrajectory,
+    Peaks,
+    Phases,
+    Samples,
+    plan_axis,
+    plan_joints,
+    plan_joints_batch,
+)
 from .errors import IKError, InvalidInputError, ScurvePtpError
-from .joints import JointTrajectory, plan_joints
 
 __version__ = "0.1.0"
 
 # The robot and viewer layers import Pinocchio / Meshcat / matplotlib: load them on first use,
 # so that the core imports fast and without them.
 _LAZY = {
-    "Robot": "robot", "load_robot": "robot", "pose": "robot", "bundled_robots": "robot",
-    "IKResult": "ik", "solve_ik": "ik",
-    "PTPPlan": "ptp", "plan_ptp": "ptp",
-    "CheckReport": "check",
-    "show": "viz", "save_html": "viz",
+    "Robot": "robot.model", "Limits": "robot.model", "load_robot": "robot.loading",
+    "bundled_robots": "robot.loading", "pose": "robot.poses",
+    "IKResult": "robot.ik", "solve_ik": "robot.ik",
+    "MotionPlan": "motion.base", "PTPPlan": "motion.ptp", "plan_ptp": "motion.ptp",
+    "CheckReport": "check.report", "check_plan": "check.report",
+    "show": "viz.server", "save_html": "viz.page",
     "plot_profiles": "plot",
 }
 
@@ -39,9 +48,12 @@ __all__ = [
     "CheckReport",
     "IKError",
     "IKResult",
+    "Limits",
+    "MotionPlan",
     "PTPPlan",
     "Robot",
     "bundled_robots",
+    "check_plan",
     "load_robot",
     "plan_ptp",
     "plot_profiles",
@@ -54,6 +66,7 @@ __all__ = [
     "JointTrajectory",
     "Peaks",
     "Phases",
+    "Samples",
     "ScurvePtpError",
     "plan_axis",
     "plan_joints",

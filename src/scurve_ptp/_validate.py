@@ -31,7 +31,7 @@ def _not_a_number(value: Any) -> str | None:
     return None
 
 
-def _find_not_a_number(value: Any) -> str | None:
+def find_not_a_number(value: Any) -> str | None:
     """The first bool or string in a (nested) list/tuple or array (see :func:`_not_a_number`)."""
     if isinstance(value, np.ndarray):
         kind = value.dtype.kind
@@ -44,7 +44,7 @@ def _find_not_a_number(value: Any) -> str | None:
         value = value.reshape(-1).tolist()
     if isinstance(value, list | tuple):
         for x in value:
-            found = _find_not_a_number(x)
+            found = find_not_a_number(x)
             if found:
                 return found
         return None
@@ -97,7 +97,7 @@ def _as_array(name: str, value: Any, valid: str = "an array of real numbers",
     ``valid`` describes what is accepted; ``unreadable`` (default ``valid``) is the message for
     a value numpy cannot read as floats at all.
     """
-    what = _find_not_a_number(value)
+    what = find_not_a_number(value)
     if what:
         raise InvalidInputError(name, value, f"{valid} (not {_PLURAL[what]})")
     try:
@@ -300,3 +300,56 @@ def times(name: str, value: Any) -> np.ndarray:
             name, float("nan"), "real times [s], not NaN", detail=f"element {i} of the array"
         )
     return arr
+
+
+def finite_vector(name: str, value: Any, n: int) -> np.ndarray:
+    """``n`` finite real numbers as a float array (a pose's xyz, rpy or quaternion).
+
+    Raises:
+        InvalidInputError: Not ``n`` real numbers, or one of them NaN or infinite (named
+            by its index).
+    """
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(name, value, f"{n} real numbers") from None
+    if arr.shape != (n,):
+        raise InvalidInputError(name, value, f"{n} real numbers", detail=f"got shape {arr.shape}")
+    for i, x in enumerate(arr.tolist()):
+        if not math.isfinite(x):
+            raise InvalidInputError(name, x, "a finite real number", i, what="component")
+    return arr
+
+
+def check_seed(seed: Any) -> None:
+    """A random seed: ``None`` or an integer >= 0 (not a bool)."""
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)
+                             or seed < 0):
+        raise InvalidInputError("seed", seed, "None or an integer >= 0")
+
+
+def factor(name: str, value: Any) -> float:
+    """A scaling factor 0 < f <= 1 (a number, not a bool or text)."""
+    if isinstance(value, bool | np.bool_):
+        raise InvalidInputError(name, value, "0 < factor <= 1 (a number, not a bool)")
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(name, value, "0 < factor <= 1") from None
+    if not (0.0 < x <= 1.0):
+        raise InvalidInputError(name, value, "0 < factor <= 1")
+    return x
+
+
+def profile_order(value: Any) -> int:
+    """The profile order: 3 (7-segment, jerk-limited) or 4 (15-segment, snap-limited)."""
+    if value not in (3, 4):
+        raise InvalidInputError("order", value, "3 or 4")
+    return int(value)
+
+
+def count(name: str, value: Any, minimum: int = 1) -> int:
+    """An integer >= ``minimum`` (not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
+        raise InvalidInputError(name, value, f"an integer >= {minimum}")
+    return int(value)

@@ -20,8 +20,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import csv
-import json
 import math
 import os
 import pathlib
@@ -283,59 +281,16 @@ def _native_stderr_held() -> Iterator[None]:
                     os.write(2, data)
 
 
-def _coordinate_names(robot: Any) -> tuple[list[str], list[str]]:
-    """Names of the nq configuration and nv velocity coordinates of a robot."""
-    model = robot.model
-    qn: list[str] = []
-    vn: list[str] = []
-    for i in range(1, model.njoints):
-        name = str(model.names[i])
-        nq_i, nv_i = model.joints[i].nq, model.joints[i].nv
-        if nq_i == 2 and nv_i == 1:  # continuous joint: Pinocchio stores (cos, sin)
-            qn += [f"{name}_cos", f"{name}_sin"]
-        else:
-            qn += [name] if nq_i == 1 else [f"{name}_{k}" for k in range(nq_i)]
-        vn += [name] if nv_i == 1 else [f"{name}_{k}" for k in range(nv_i)]
-    return qn, vn
+def _write_samples(plan: Any, dt: float, paths: dict[str, pathlib.Path]) -> list[pathlib.Path]:
+    """Write the plan's samples (made once) to each path, in the format of its flag
+    (``--csv`` → ``.csv``)."""
+    from .export import write
 
-
-def _write_samples(plan: Any, dt: float, csv_path: pathlib.Path | None,
-                   json_path: pathlib.Path | None,
-                   npz_path: pathlib.Path | None) -> list[pathlib.Path]:
-    t, q, v, a, j, s = plan.sample(dt)
-    qn, vn = _coordinate_names(plan.robot)
-    written = []
-    if csv_path:
-        path = pathlib.Path(csv_path)
-        with path.open("w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["t"] + [f"q_{n}" for n in qn]
-                       + [f"{p}_{n}" for p in ("v", "a", "j", "s") for n in vn])
-            for i in range(t.size):
-                w.writerow([repr(float(t[i]))]
-                           + [repr(float(x)) for x in np.concatenate(
-                               [q[i], v[i], a[i], j[i], s[i]])])
-        written.append(path)
-    if json_path:
-        path = pathlib.Path(json_path)
-        doc = {
-            "robot": plan.robot.name, "ee_frame": plan.robot.ee_frame,
-            "duration": float(plan.duration), "dt": dt,
-            "q_names": qn, "v_names": vn,
-            "units": {"t": "s", "q": "rad | m", "v": "/s", "a": "/s^2", "j": "/s^3",
-                      "s": "/s^4"},
-            "t": t.tolist(), "q": q.tolist(), "v": v.tolist(), "a": a.tolist(),
-            "j": j.tolist(), "s": s.tolist(),
-        }
-        path.write_text(json.dumps(doc))
-        written.append(path)
-    if npz_path:
-        path = pathlib.Path(npz_path)
-        with path.open("wb") as fh:
-            np.savez(fh, t=t, q=q, v=v, a=a, j=j, s=s, q_names=np.array(qn),
-                     v_names=np.array(vn), duration=np.array(plan.duration))
-        written.append(path)
-    return written
+    if not paths:
+        return []
+    samples = plan.sample(dt)
+    return [write(plan, p, dt=dt, fmt="." + flag[2:], samples=samples)
+            for flag, p in paths.items()]
 
 
 def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
@@ -356,7 +311,9 @@ def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
     stretch = "" if plan.time_scale == 1.0 else \
         f", stretched x{plan.time_scale:.4f} for the TCP speed limit"
     print(f"duration  {plan.duration:.6f} s  (order {traj.order}, sync {traj.sync}{stretch})")
-    _, vn = _coordinate_names(robot)
+    from .export import coordinate_names
+
+    _, vn = coordinate_names(robot)
     w = max(len(n) for n in vn) + 2
     what = {"time": "the limits each joint's own optimal profile reaches, before the "
                     "stretch to the slowest",
@@ -371,10 +328,10 @@ def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
 
 # -- commands --------------------------------------------------------------------------------
 def _cmd_axis(args: argparse.Namespace) -> int:
-    from .axis import plan_axis
+    from .core.axis import plan_axis
 
     prof = plan_axis(args.q0, args.q1, args.vmax, args.amax, args.jmax, args.smax)
-    ph, pk = prof.phases, prof.peak
+    ph, pk = prof.phases, prof.peaks
     segs = 15 if prof.order == 4 else 7
     print(f"axis      {_fmt(prof.q0)} -> {_fmt(prof.q1)}  (order {prof.order}, {segs} segments)")
     print(f"duration  {prof.duration:.6f} s")
@@ -389,7 +346,7 @@ def _cmd_axis(args: argparse.Namespace) -> int:
 
 def _cmd_robots(args: argparse.Namespace) -> int:
     del args
-    from .robot import bundled_robots, load_robot
+    from .robot.loading import bundled_robots, load_robot
 
     for name, info in bundled_robots().items():
         sm = load_robot(name).summary()  # the limits in force (URDF velocity if not set)
@@ -407,7 +364,7 @@ def _cmd_robots(args: argparse.Namespace) -> int:
 
 def _oMgoal(robot: Any, xyz: Sequence[float], rpy: Sequence[float] | None,
             quat: Sequence[float] | None, q_start: np.ndarray) -> Any:
-    from .robot import pose
+    from .robot.poses import pose
 
     if rpy is None and quat is None:  # keep the start orientation
         oMdes = pose(xyz)
@@ -418,7 +375,7 @@ def _oMgoal(robot: Any, xyz: Sequence[float], rpy: Sequence[float] | None,
 
 def _cmd_plan(args: argparse.Namespace) -> int:
     from .errors import InvalidInputError
-    from .robot import load_robot
+    from .robot.loading import load_robot
 
     dt = float(args.dt)
     if not (dt > 0.0 and math.isfinite(dt)):
@@ -443,7 +400,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             velocity=_limit_arg(args.velocity), acceleration=_limit_arg(args.acceleration),
             jerk=_limit_arg(args.jerk), snap=_limit_arg(args.snap),
         )
-    from .ptp import plan_ptp
+    from .motion.ptp import plan_ptp
 
     if args.start_joints is None:
         start = None
@@ -477,8 +434,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                     acceleration_scaling=args.acceleration_scaling,
                     tcp_speed_limit=args.tcp_speed_limit, position_only=position_only)
     _print_summary(plan, start_text, goal_text)
-    written = _write_samples(plan, dt, outputs.get("--csv"), outputs.get("--json"),
-                             outputs.get("--npz"))
+    written = _write_samples(plan, dt, {f: outputs[f] for f in ("--csv", "--json", "--npz")
+                                        if f in outputs})
     if "--plot" in outputs:
         from .plot import plot_profiles
 
@@ -486,13 +443,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                       f"T = {plan.duration:.4f} s")
         written.append(outputs["--plot"])
     if "--html" in outputs:
-        from .viz import save_html
+        from .viz.page import save_html
 
         written.append(pathlib.Path(save_html(plan, outputs["--html"])))
     for path in written:
         print(f"wrote     {path}")
     if args.show:
-        from .viz import show
+        from .viz.server import show
 
         show(plan, wait=True)
     return _check_exit(plan)
@@ -508,8 +465,9 @@ def _check_exit(plan: Any) -> int:
 
 def demo_plan() -> Any:
     """The demo's plan: UR5 from ``DEMO_START_XYZ`` to ``DEMO_GOAL_XYZ``, tool down."""
-    from .ptp import plan_ptp
-    from .robot import load_robot, pose
+    from .motion.ptp import plan_ptp
+    from .robot.loading import load_robot
+    from .robot.poses import pose
 
     robot = load_robot(DEMO_ROBOT)
     oMstart = pose(DEMO_START_XYZ, rpy=DEMO_RPY)
@@ -528,7 +486,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     _print_summary(plan, f"pose xyz {_vec(DEMO_START_XYZ)} m, rpy {_vec(DEMO_RPY)} rad",
                    f"pose xyz {_vec(DEMO_GOAL_XYZ)} m, rpy {_vec(DEMO_RPY)} rad")
     from .plot import plot_profiles
-    from .viz import save_html
+    from .viz.page import save_html
 
     plot_profiles(plan, png, title=f"scurve-ptp demo: UR5 Cartesian PTP, "
                   f"T = {plan.duration:.4f} s")

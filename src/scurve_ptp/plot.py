@@ -12,15 +12,17 @@ from __future__ import annotations
 
 import os
 import pathlib
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import Any, NamedTuple
 
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.transforms import blended_transform_factory
 
+from .core.joints import JointTrajectory
 from .errors import InvalidInputError
+from .motion.base import MotionPlan
 
 _ROWS = ("position", "velocity", "acceleration", "jerk", "snap")
 _SYMBOLS = ("q", "v", "a", "j", "s")
@@ -54,51 +56,58 @@ def figure_path(path: str | os.PathLike[str]) -> tuple[pathlib.Path, str]:
     return p, fmt
 
 
-def _is_plan(obj: Any) -> bool:
-    return hasattr(obj, "trajectory") and hasattr(obj, "limits") and hasattr(obj, "robot")
+class _View(NamedTuple):
+    """What the plot needs of a motion plan or a core trajectory."""
+
+    n: int
+    duration: float
+    order: int
+    knots: np.ndarray
+    names: list[str]
+    unit: str
+    limits: tuple[Any, ...] | None
+    displacement: bool  # q row is Δq (continuous joints), not positions
+    label: str
+    evaluate: Callable[[np.ndarray], tuple[np.ndarray, ...]]
+    jerk_scale: np.ndarray  # per joint, the size of a jerk step worth drawing
 
 
-def _trajectory(obj: Any) -> Any:
-    traj = obj.trajectory if _is_plan(obj) else obj
-    if not (hasattr(traj, "evaluate") and hasattr(traj, "duration") and hasattr(traj, "axes")):
-        raise InvalidInputError(
-            "traj_or_plan", type(obj).__name__, "a JointTrajectory or a PTPPlan"
-        )
-    return traj
+def _view(obj: Any, arg: str) -> _View:
+    """A :class:`MotionPlan` or a core :class:`JointTrajectory`, seen by the plot."""
+    if isinstance(obj, JointTrajectory):
+        kn = [ax.knots for ax in obj.axes if ax.duration > 0.0]
+        return _View(obj.n, float(obj.duration), obj.order,
+                     np.unique(np.concatenate(kn)) if kn else np.zeros(1),
+                     [f"joint {k + 1}" for k in range(obj.n)], "u", None, False,
+                     _describe(obj.order, obj.sync), obj.evaluate,
+                     np.maximum(obj.peaks[:, 2], 1e-300))
+    if isinstance(obj, MotionPlan):
+        robot = obj.robot
+        displacement = robot.nq != robot.nv
+
+        def evaluate(t: np.ndarray) -> tuple[np.ndarray, ...]:
+            q, v, a, j, s = obj.evaluate(t)
+            if displacement:
+                q = robot.difference(obj.q_start, q)
+            return q, v, a, j, s
+
+        return _View(robot.nv, float(obj.duration), obj.order, np.asarray(obj.knots),
+                     list(robot.joint_names), _unit(robot), tuple(obj.limits), displacement,
+                     obj.label, evaluate, np.maximum(np.asarray(obj.limits.j), 1e-300))
+    raise InvalidInputError(arg, type(obj).__name__,
+                            "a motion plan (e.g. a PTPPlan) or a JointTrajectory")
 
 
-def _joint_names(obj: Any, n: int) -> list[str]:
-    if _is_plan(obj):
-        try:
-            model = obj.robot.model
-            names = [str(model.names[i]) for i in range(1, model.njoints)
-                     if model.joints[i].nv > 0]
-            if len(names) == n and all(model.joints[i].nv == 1
-                                       for i in range(1, model.njoints)
-                                       if model.joints[i].nv > 0):
-                return names
-        except AttributeError:
-            pass
-    return [f"joint {k + 1}" for k in range(n)]
-
-
-def _unit(obj: Any) -> str:
-    if not _is_plan(obj):
-        return "u"
-    try:
-        model = obj.robot.model
-        kinds = {model.joints[i].shortname() for i in range(1, model.njoints)}
-    except AttributeError:
-        return "rad"
+def _unit(robot: Any) -> str:
+    model = robot.model
+    kinds = {model.joints[i].shortname() for i in range(1, model.njoints)}
     if any("Prismatic" in k or k.startswith("JointModelP") for k in kinds):
         return "rad | m"
     return "rad"
 
 
-def _limit_rows(obj: Any, limits: Any, n: int) -> list[np.ndarray | None]:
+def _limit_rows(limits: Any, n: int) -> list[np.ndarray | None]:
     """Limits of v, a, j, s as (n,) arrays (None where there is none to draw)."""
-    if limits is None and _is_plan(obj):
-        limits = obj.limits
     if limits is None:
         return [None, None, None, None]
     if len(limits) not in (3, 4):
@@ -117,54 +126,31 @@ def _limit_rows(obj: Any, limits: Any, n: int) -> list[np.ndarray | None]:
     return out
 
 
-def _q_is_displacement(obj: Any) -> bool:
-    """A plan whose configuration is not its tangent vector (continuous joints): plot Δq."""
-    if not _is_plan(obj):
-        return False
-    return int(obj.robot.nq) != int(obj.robot.nv)
-
-
-def _evaluate(obj: Any, traj: Any, t: np.ndarray) -> tuple[np.ndarray, ...]:
-    """(q, v, a, j, s) at t; for a plan q is the joint position q_start + δ(t)."""
-    q, v, a, j, s = traj.evaluate(t)
-    if _is_plan(obj) and not _q_is_displacement(obj):
-        q = q + np.asarray(obj.q_start, dtype=float)[None, :]
-    return q, v, a, j, s
-
-
-def _times(traj: Any) -> np.ndarray:
+def _times(view: _View) -> np.ndarray:
     """Dense sample times plus each knot and its two near neighbours (crisp jerk steps)."""
-    T = float(traj.duration)
+    T = view.duration
     if T <= 0.0:
         return np.array([0.0, 1.0])
     t = np.linspace(0.0, T, _N_SAMPLES)
     eps = 1e-7 * T
-    extra = []
-    for ax in traj.axes:
-        if ax.duration <= 0.0:
-            continue
-        k = ax.knots
-        extra.extend([k, k - eps, k + eps])
-    if extra:
-        t = np.concatenate([t, *extra])
-    t = np.unique(np.clip(t, 0.0, T))
+    k = view.knots
+    t = np.unique(np.clip(np.concatenate([t, k, k - eps, k + eps]), 0.0, T))
     # frame the motion by a short rest before and after, so the steps at 0 and T show
     pad = 0.03 * T
     return np.concatenate([[-pad, -eps], t, [T + eps, T + pad]])
 
 
-def _jerk_steps(traj: Any) -> list[tuple[np.ndarray, np.ndarray]]:
+def _jerk_steps(view: _View) -> list[tuple[np.ndarray, np.ndarray]]:
     """Per joint, the times at which the jerk jumps and the jumps [u/s³]."""
+    if view.duration <= 0.0:
+        return [(np.empty(0), np.empty(0)) for _ in range(view.n)]
+    k = np.unique(view.knots)
+    eps = 1e-9 * max(view.duration, 1.0)
+    dj = view.evaluate(k + eps)[3] - view.evaluate(k - eps)[3]
     out = []
-    for ax in traj.axes:
-        if ax.duration <= 0.0:
-            out.append((np.empty(0), np.empty(0)))
-            continue
-        k = np.unique(ax.knots)
-        eps = 1e-9 * max(ax.duration, 1.0)
-        dj = ax.evaluate(k + eps)[3] - ax.evaluate(k - eps)[3]
-        keep = np.abs(dj) > 1e-6 * max(ax.peak.j, 1e-300)
-        out.append((k[keep], dj[keep]))
+    for m in range(view.n):
+        keep = np.abs(dj[:, m]) > 1e-6 * view.jerk_scale[m]
+        out.append((k[keep], dj[keep, m]))
     return out
 
 
@@ -176,19 +162,19 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
     """Plot position, velocity, acceleration, jerk and snap of every joint over time.
 
     Five rows of subplots sharing the time axis [s], one colour per joint. Limits are drawn
-    as dashed horizontal lines at ±limit in the joint's colour: for a
-    :class:`~scurve_ptp.ptp.PTPPlan` from ``plan.limits``, for a bare
-    :class:`~scurve_ptp.joints.JointTrajectory` from ``limits``. A 3rd-order profile's
+    as dashed horizontal lines at ±limit in the joint's colour: for a motion plan
+    (:class:`~scurve_ptp.motion.base.MotionPlan`, e.g. a ``PTPPlan``) from ``plan.limits``,
+    for a bare :class:`~scurve_ptp.JointTrajectory` from ``limits``. A 3rd-order profile's
     snap is a Dirac impulse at each jerk step: the snap row marks those instants with
     vertical ticks and says so, instead of plotting a made-up finite value.
 
     Args:
-        traj_or_plan: A ``JointTrajectory`` or a ``PTPPlan``.
+        traj_or_plan: A ``JointTrajectory`` or a motion plan (``PTPPlan``, ...).
         path: If given, the figure is also saved there (100 dpi for the raster formats),
             in the format its extension names: ``.png``, ``.pdf``, ``.svg``, ``.jpg`` or
             ``.jpeg``. Missing parent folders are created (as
             :func:`~scurve_ptp.viz.save_html` does).
-        overlay: Another ``JointTrajectory`` / ``PTPPlan`` with the same number of joints,
+        overlay: Another ``JointTrajectory`` / motion plan with the same number of joints,
             drawn dashed and thinner (e.g. the unsynchronised or the 3rd-order version).
         labels: Legend names of the main and the overlay trajectory; default from their
             order and synchronisation (e.g. ``"4th order, time sync"``).
@@ -211,95 +197,40 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
         OSError: ``path`` cannot be written.
     """
     target = figure_path(path) if path is not None else None
-    traj = _trajectory(traj_or_plan)
-    n = traj.n
+    main = _view(traj_or_plan, "traj_or_plan")
+    n = main.n
     over = None
     if overlay is not None:
-        over = _trajectory(overlay)
+        over = _view(overlay, "overlay")
         if over.n != n:
             raise InvalidInputError("overlay", f"{over.n} joints", f"a trajectory of {n} joints")
-    lim_rows = _limit_rows(traj_or_plan, limits, n)
-    if traj.order == 3:
+    lim_rows = _limit_rows(limits if limits is not None else main.limits, n)
+    if main.order == 3:
         lim_rows[3] = None  # a 7-segment profile has no snap limit (its snap is a Dirac)
-    names = list(joint_names) if joint_names is not None else _joint_names(traj_or_plan, n)
+    names = list(joint_names) if joint_names is not None else main.names
     if len(names) != n:
         raise InvalidInputError("joint_names", joint_names, f"{n} names")
-    u = unit if unit is not None else _unit(traj_or_plan)
+    u = unit if unit is not None else main.unit
     if labels is None:
-        labels = (_describe(traj), _describe(over) if over is not None else "")
+        labels = (main.label, over.label if over is not None else "")
     if len(labels) != 2:
         raise InvalidInputError("labels", labels, "two strings (main, overlay)")
 
     colours = [f"C{k % 10}" for k in range(n)]
     fig = Figure(figsize=(9.0, 11.0), layout="constrained")
     axs = fig.subplots(5, 1, sharex=True)
-
-    t = _times(traj)
-    curves = _evaluate(traj_or_plan, traj, t)
-    if over is not None:
-        t_o = _times(over)
-        curves_o = _evaluate(overlay, over, t_o)
-
+    _draw_curves(axs, main, over, names, colours)
+    _draw_limits(axs, lim_rows, colours)
     for r, ax in enumerate(axs):
-        for k in range(n):
-            if r == 4 and traj.order == 3:
-                continue
-            ax.plot(t, curves[r][:, k], color=colours[k], lw=1.6,
-                    label=names[k] if r == 0 else None)
-            if over is not None and not (r == 4 and over.order == 3):
-                ax.plot(t_o, curves_o[r][:, k], color=colours[k], lw=1.0, ls=(0, (4, 2)),
-                        alpha=0.85)
-        if r >= 1:
-            lim = lim_rows[r - 1]
-            if lim is not None:
-                for k in range(n):
-                    if np.isfinite(lim[k]):
-                        for sgn in (1.0, -1.0):
-                            ax.axhline(sgn * lim[k], color=colours[k], lw=0.8, ls="--",
-                                       alpha=0.45)
-        sym = "Δq" if r == 0 and _q_is_displacement(traj_or_plan) else _SYMBOLS[r]
+        sym = "Δq" if r == 0 and main.displacement else _SYMBOLS[r]
         ax.set_ylabel(f"{sym} [{u}{_POWERS[r]}]")
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.axhline(0.0, color="0.3", lw=0.5)
-
-    # snap row of 3rd-order trajectories: the jerk steps, so the snap is a Dirac impulse
-    # there; draw each as an arrow on the zero line (up for a positive jerk step) instead
-    # of a made-up finite value
-    notes = []
-    trans = blended_transform_factory(axs[4].transData, axs[4].transAxes)
-    for tr, lab, lw in ((traj, labels[0], 1.4), (over, labels[1], 0.9)):
-        if tr is None or tr.order != 3:
-            continue
-        steps = _jerk_steps(tr)
-        biggest = max((float(np.abs(dj).max()) for _, dj in steps if dj.size), default=1.0)
-        for k, (times, jumps) in enumerate(steps):
-            for tk, dj in zip(times, jumps, strict=True):
-                tip = 0.5 + 0.45 * dj / biggest  # arrow length ∝ the impulse's weight Δj
-                axs[4].plot([tk, tk], [0.5, tip], color=colours[k], lw=lw, transform=trans)
-                axs[4].plot([tk], [tip], color=colours[k], marker="^" if dj > 0 else "v",
-                            ms=4, transform=trans)
-        notes.append(f"{lab or '3rd order'}: jerk steps, snap = Dirac impulses "
-                     "(arrows, length ∝ jerk step)")
-    if notes:
-        axs[4].set_title("; ".join(notes), fontsize=8, loc="left")
-        if all(tr is None or tr.order == 3 for tr in (traj, over)):
-            axs[4].set_yticks([])
-
+    _draw_diracs(axs[4], main, over, labels, colours)
     axs[-1].set_xlabel("t [s]")
-    # legend: joints (colours) and line styles
-    handles, texts = axs[0].get_legend_handles_labels()
-    handles.append(Line2D([], [], color="0.2", lw=1.6))
-    texts.append(labels[0] or "trajectory")
-    if over is not None:
-        handles.append(Line2D([], [], color="0.2", lw=1.0, ls=(0, (4, 2))))
-        texts.append(labels[1] or "overlay")
-    if any(lim is not None for lim in lim_rows):
-        handles.append(Line2D([], [], color="0.2", lw=0.8, ls="--", alpha=0.45))
-        texts.append("±limit")
-    axs[0].legend(handles, texts, loc="center left", bbox_to_anchor=(1.01, 0.5),
-                  fontsize=8, frameon=False)
+    _legend(axs[0], labels, over is not None, any(lim is not None for lim in lim_rows))
     if title is None:
-        title = f"{labels[0]}: T = {traj.duration:.4f} s"
+        title = f"{labels[0]}: T = {main.duration:.4f} s"
         if over is not None:
             title += f"   (dashed — {labels[1]}: T = {over.duration:.4f} s)"
     fig.suptitle(title)
@@ -310,11 +241,82 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
     return fig
 
 
-def _describe(traj: Any) -> str:
-    order = "4th order" if traj.order == 4 else "3rd order"
-    sync = {"time": "time sync", "phase": "phase sync", "none": "unsynchronised"}.get(
-        traj.sync, str(traj.sync))
-    return f"{order}, {sync}"
+def _draw_curves(axs: Any, main: _View, over: _View | None, names: list[str],
+                 colours: list[str]) -> None:
+    """q, v, a, j, s of every joint (the overlay dashed and thinner)."""
+    t = _times(main)
+    curves = main.evaluate(t)
+    if over is not None:
+        t_o = _times(over)
+        curves_o = over.evaluate(t_o)
+    for r, ax in enumerate(axs):
+        for k in range(main.n):
+            if r == 4 and main.order == 3:
+                continue
+            ax.plot(t, curves[r][:, k], color=colours[k], lw=1.6,
+                    label=names[k] if r == 0 else None)
+            if over is not None and not (r == 4 and over.order == 3):
+                ax.plot(t_o, curves_o[r][:, k], color=colours[k], lw=1.0, ls=(0, (4, 2)),
+                        alpha=0.85)
+
+
+def _draw_limits(axs: Any, lim_rows: list[np.ndarray | None], colours: list[str]) -> None:
+    """Dashed lines at ±limit in each joint's colour (v, a, j, s rows)."""
+    for r in range(1, 5):
+        lim = lim_rows[r - 1]
+        if lim is None:
+            continue
+        for k, value in enumerate(lim):
+            if np.isfinite(value):
+                for sgn in (1.0, -1.0):
+                    axs[r].axhline(sgn * value, color=colours[k], lw=0.8, ls="--", alpha=0.45)
+
+
+def _draw_diracs(ax: Any, main: _View, over: _View | None, labels: Sequence[str],
+                 colours: list[str]) -> None:
+    """Snap row of 3rd-order trajectories: the jerk steps, so the snap is a Dirac impulse
+    there; each is an arrow on the zero line (up for a positive step, length ∝ the step)
+    instead of a made-up finite value."""
+    notes = []
+    trans = blended_transform_factory(ax.transData, ax.transAxes)
+    for view, lab, lw in ((main, labels[0], 1.4), (over, labels[1], 0.9)):
+        if view is None or view.order != 3:
+            continue
+        steps = _jerk_steps(view)
+        biggest = max((float(np.abs(dj).max()) for _, dj in steps if dj.size), default=1.0)
+        for k, (times, jumps) in enumerate(steps):
+            for tk, dj in zip(times, jumps, strict=True):
+                tip = 0.5 + 0.45 * dj / biggest
+                ax.plot([tk, tk], [0.5, tip], color=colours[k], lw=lw, transform=trans)
+                ax.plot([tk], [tip], color=colours[k], marker="^" if dj > 0 else "v",
+                        ms=4, transform=trans)
+        notes.append(f"{lab or '3rd order'}: jerk steps, snap = Dirac impulses "
+                     "(arrows, length ∝ jerk step)")
+    if notes:
+        ax.set_title("; ".join(notes), fontsize=8, loc="left")
+        if all(view is None or view.order == 3 for view in (main, over)):
+            ax.set_yticks([])
+
+
+def _legend(ax: Any, labels: Sequence[str], has_overlay: bool, has_limits: bool) -> None:
+    """Legend: joints (colours) and line styles."""
+    handles, texts = ax.get_legend_handles_labels()
+    handles.append(Line2D([], [], color="0.2", lw=1.6))
+    texts.append(labels[0] or "trajectory")
+    if has_overlay:
+        handles.append(Line2D([], [], color="0.2", lw=1.0, ls=(0, (4, 2))))
+        texts.append(labels[1] or "overlay")
+    if has_limits:
+        handles.append(Line2D([], [], color="0.2", lw=0.8, ls="--", alpha=0.45))
+        texts.append("±limit")
+    ax.legend(handles, texts, loc="center left", bbox_to_anchor=(1.01, 0.5),
+              fontsize=8, frameon=False)
+
+
+def _describe(order: int, sync: str) -> str:
+    name = "4th order" if order == 4 else "3rd order"
+    words = {"time": "time sync", "phase": "phase sync", "none": "unsynchronised"}
+    return f"{name}, {words.get(sync, str(sync))}"
 
 
 __all__ = ["FORMATS", "figure_path", "plot_profiles"]

@@ -23,9 +23,11 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ._validate import positive_float as _positive
-from .errors import IKError, InvalidInputError
-from .robot import _REACH_SAMPLES, Robot, as_se3
+from .._validate import check_seed, positive_float
+from ..errors import IKError, InvalidInputError
+from .model import Robot, check_robot
+from .poses import as_se3
+from .reach import REACH_SAMPLES
 
 __all__ = ["IKResult", "solve_ik"]
 
@@ -118,8 +120,8 @@ def solve_ik(
     t_start = time.perf_counter()
     check_robot(robot)
     oMdes = as_se3("oMdes", oMdes)
-    tol = _positive("tol", tol)
-    max_time = _positive("max_time", max_time)
+    tol = positive_float("tol", tol)
+    max_time = positive_float("max_time", max_time)
     if not isinstance(max_iterations, int) or max_iterations < 1:
         raise InvalidInputError("max_iterations", max_iterations, "an integer >= 1")
     if max_restarts is not None and (not isinstance(max_restarts, int) or max_restarts < 0):
@@ -146,7 +148,7 @@ def solve_ik(
                                         "deg") + _hints(robot, oMdes, position_only, 0.0),
             q0, pos, rot,
         )
-    res = _solve(robot, oMdes, q0, position_only, tol, max_time, max_iterations,
+    res = solve_attempts(robot, oMdes, q0, position_only, tol, max_time, max_iterations,
                  max_restarts, seed, t_start)
     if isinstance(res, IKResult):
         return res
@@ -171,20 +173,6 @@ def beyond_reach(robot: Robot, oMdes: pin.SE3, tol: float) -> bool:
     return float(np.linalg.norm(np.asarray(oMdes.translation) - origin)) > bound + tol
 
 
-def check_robot(robot: Any) -> Robot:
-    """``robot`` if it is a :class:`Robot`, else :class:`InvalidInputError`."""
-    if not isinstance(robot, Robot):
-        raise InvalidInputError("robot", robot, "a Robot (from load_robot(name_or_urdf))")
-    return robot
-
-
-def check_seed(seed: Any) -> None:
-    """A random seed: ``None`` or an integer >= 0 (not a bool)."""
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)
-                             or seed < 0):
-        raise InvalidInputError("seed", seed, "None or an integer >= 0")
-
-
 #: Budget left [s] below which a failed solve does not compute the sampled reach (~24 ms
 #: for a 6-joint arm) for its hint; an already computed :attr:`Robot.reach` is always used.
 _REACH_COST = 0.05
@@ -205,7 +193,7 @@ def _hints(robot: Robot, oMdes: pin.SE3, position_only: bool, time_left: float) 
         np.linalg.norm(np.asarray(oMdes.translation) - reach.origin))
     if reach is not None and reach.bound >= dist > 1.05 * reach.sampled:
         out += (f". The target is {dist:.4g} m from the first joint, farther than the "
-                f"end-effector gets in {_REACH_SAMPLES} random configurations "
+                f"end-effector gets in {REACH_SAMPLES} random configurations "
                 f"({reach.sampled:.4g} m): it is probably outside the workspace")
     if robot.nv < 6 and not position_only:
         out += (f". {robot.name} has {robot.nv} joints, so it cannot reach an arbitrary 6-D "
@@ -215,7 +203,7 @@ def _hints(robot: Robot, oMdes: pin.SE3, position_only: bool, time_left: float) 
 
 
 
-def _solve(robot: Robot, oMdes: pin.SE3, q0: np.ndarray, position_only: bool, tol: float,
+def solve_attempts(robot: Robot, oMdes: pin.SE3, q0: np.ndarray, position_only: bool, tol: float,
            max_time: float, max_iterations: int, max_restarts: int | None,
            seed: int | None, t_start: float
            ) -> IKResult | tuple[np.ndarray, float, float, int, int]:

@@ -3,7 +3,7 @@
 Pipeline: start and goal (configurations or end-effector poses) → IK (several solves, distinct
 solutions kept) → per-joint S-curves of the core in the tangent space, synchronised → the
 candidate with the shortest duration → optional stretch in time for a TCP speed limit →
-the FK check report (:class:`scurve_ptp.check.CheckReport`, computed on first access).
+the FK check report (:class:`scurve_ptp.CheckReport`, computed on first access).
 
 The core plans ``q0 = 0 → q1 = pin.difference(model, q_start, q_goal)`` (nv values); the
 configuration at time t is ``pin.integrate(model, q_start, δ(t))``, so continuous joints take
@@ -17,32 +17,29 @@ import sys
 import time
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from ._validate import positive_float as _positive
-from ._validate import sync_mode
-from .errors import IKError, InvalidInputError
-from .ik import (
-    MAX_ITERATIONS,
-    IKResult,
-    _solve,
-    beyond_reach,
-    check_robot,
-    check_seed,
-    solve_ik,
+from .. import _validate as val
+from ..check.report import CheckReport, check_plan
+from ..core.joints import JointTrajectory, plan_joints
+from ..core.profile import Samples, stretch
+from ..errors import IKError, InvalidInputError
+from ..kinematics import peak_tcp_speed
+from ..robot.ik import MAX_ITERATIONS, IKResult, beyond_reach, solve_attempts, solve_ik
+from ..robot.model import Limits, Robot, check_robot
+from ..robot.poses import as_se3
+from .endpoints import (
+    configuration,
+    is_pose,
+    same_configuration,
+    start_configuration,
+    which_pose,
 )
-from .joints import JointTrajectory, plan_joints
-from .robot import Robot, as_se3
-
-if TYPE_CHECKING:
-    from .check import CheckReport
 
 __all__ = ["Candidate", "PTPPlan", "plan_ptp"]
-
-_DISTINCT = 1e-4  # two IK solutions are the same if no joint differs by more [rad or m]
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,8 +74,8 @@ class PTPPlan:
         duration: Duration [s].
         trajectory: The core's :class:`~scurve_ptp.joints.JointTrajectory` in the tangent
             space: from 0 to ``pin.difference(model, q_start, q_goal)`` (nv joints).
-        limits: ``(v, a, j, s)`` limits the trajectory was planned with (after scaling and
-            any TCP-speed stretch), each (nv,).
+        limits: :class:`~scurve_ptp.robot.Limits` ``(v, a, j, s)`` the trajectory was
+            planned with (after scaling and any TCP-speed stretch), each (nv,).
         candidates: Every distinct goal configuration considered, shortest first (by
             :attr:`Candidate.duration`, after each one's TCP speed stretch).
         goal_pose: The requested goal placement, or ``None`` for a configuration goal.
@@ -96,7 +93,7 @@ class PTPPlan:
     q_goal: np.ndarray
     duration: float
     trajectory: JointTrajectory
-    limits: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    limits: Limits
     candidates: tuple[Candidate, ...]
     goal_pose: pin.SE3 | None = None
     start_pose: pin.SE3 | None = None
@@ -105,12 +102,36 @@ class PTPPlan:
     position_only: bool = False
     check_dt: float = 1e-3
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "limits", Limits(*self.limits))
+
     @cached_property
     def check(self) -> CheckReport:
         """The FK check report at ``check_dt`` (computed on first access, then cached)."""
-        from .check import check_plan
-
         return check_plan(self, self.check_dt)
+
+    @property
+    def order(self) -> int:
+        """4 (15-segment, snap-limited) or 3 (7-segment)."""
+        return self.trajectory.order
+
+    @cached_property
+    def knots(self) -> np.ndarray:
+        """Every joint's segment boundaries [s], sorted and unique."""
+        kn = [ax.knots for ax in self.trajectory.axes if ax.duration > 0.0]
+        return np.unique(np.concatenate(kn)) if kn else np.zeros(1)
+
+    @property
+    def peaks(self) -> np.ndarray:
+        """The core's analytic peaks per joint, (nv, 4) (snap ``inf`` for 3rd order)."""
+        return self.trajectory.peaks
+
+    @property
+    def label(self) -> str:
+        """E.g. ``"PTP, 4th order, time sync"``."""
+        order = "4th order" if self.order == 4 else "3rd order"
+        sync = {"time": "time sync", "phase": "phase sync", "none": "unsynchronised"}
+        return f"PTP, {order}, {sync.get(self.trajectory.sync, self.trajectory.sync)}"
 
     @property
     def delta(self) -> np.ndarray:
@@ -119,25 +140,25 @@ class PTPPlan:
 
     def configurations(self, delta: np.ndarray) -> np.ndarray:
         """Configurations ``integrate(q_start, δ)`` for tangent displacements δ (N, nv)."""
-        d = np.atleast_2d(np.asarray(delta, dtype=float))
-        model = self.robot.model
-        if self.robot.nq == self.robot.nv and self.robot._continuous_q.size == 0:
-            return self.q_start[None, :] + d
-        return np.array([pin.integrate(model, self.q_start, row) for row in d])
+        return self.robot.integrate(self.q_start, delta)
 
     def evaluate(self, t: Any) -> tuple[np.ndarray, ...]:
-        """``(q (N, nq), v, a, j, s (N, nv))`` at times ``t`` [s] (1-D)."""
-        t_arr = np.atleast_1d(np.asarray(t, dtype=float))
+        """``(q (N, nq), v, a, j, s (N, nv))`` at times ``t`` [s] (1-D).
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
+        """
+        t_arr = np.atleast_1d(val.times("t", t))
         d, v, a, j, s = self.trajectory.evaluate(t_arr)
         return self.configurations(d), v, a, j, s
 
-    def sample(self, dt: float) -> tuple[np.ndarray, ...]:
+    def sample(self, dt: float) -> Samples:
         """Sample every ``dt`` [s]: ``t`` (N,), ``q`` (N, nq), ``v``, ``a``, ``j``, ``s`` (N, nv).
 
         ``t[0] = 0`` and ``t[-1] = duration`` exactly; ``q[-1]`` is ``q_goal`` to rounding.
         """
         t, d, v, a, j, s = self.trajectory.sample(dt)
-        return t, self.configurations(d), v, a, j, s
+        return Samples(t, self.configurations(d), v, a, j, s)
 
     def tcp_poses(self, t: Any) -> list[pin.SE3]:
         """End-effector placements at times ``t`` [s]."""
@@ -225,118 +246,127 @@ def plan_ptp(
             ``"start pose: "`` or ``"goal pose: "``.
     """
     check_robot(robot)
-    check_seed(seed)
-    f = _factor("velocity_scaling", velocity_scaling)
-    g = _factor("acceleration_scaling", acceleration_scaling)
+    val.check_seed(seed)
+    f = val.factor("velocity_scaling", velocity_scaling)
+    g = val.factor("acceleration_scaling", acceleration_scaling)
     if tcp_speed_limit is not None:
-        tcp_speed_limit = _positive("tcp_speed_limit", tcp_speed_limit)
-    if isinstance(candidates, bool) or not isinstance(candidates, int | np.integer) \
-            or candidates < 1:
-        raise InvalidInputError("candidates", candidates, "an integer >= 1")
-    if order not in (3, 4):
-        raise InvalidInputError("order", order, "3 or 4")
-    check_dt = _positive("check_dt", check_dt)
-    sync = sync_mode(sync)
-
-    v = robot.velocity * f
-    a = robot.acceleration * (g * f**2)
-    j = robot.jerk * (g**1.5 * f**3)
-    s = robot.snap * (g**2 * f**4)
+        tcp_speed_limit = val.positive_float("tcp_speed_limit", tcp_speed_limit)
+    val.count("candidates", candidates)
+    order = val.profile_order(order)
+    check_dt = val.positive_float("check_dt", check_dt)
+    sync = val.sync_mode(sync)
     _check_scaled(robot, f, g, order)
+    limits = Limits(robot.velocity * f, robot.acceleration * (g * f**2),
+                    robot.jerk * (g**1.5 * f**3), robot.snap * (g**2 * f**4))
 
-    # -- start ------------------------------------------------------------------------------
-    start_pose: pin.SE3 | None = None
-    if start is None:
-        q_start = robot.home.copy()
-    elif _is_pose(start):
-        start_pose = as_se3("start", start)
-        try:
-            q_start = solve_ik(robot, start_pose, robot.home, position_only=position_only,
-                               tol=ik_tol, max_time=ik_max_time, seed=seed).q
-        except IKError as exc:
-            raise _which("start", exc) from None
-    else:
-        q_start = _configuration(robot, "start", start)
-
-    def duration_to(q: np.ndarray) -> tuple[float, JointTrajectory]:
-        d = pin.difference(robot.model, q_start, q)
-        traj = _plan(d, v, a, j, s, order, sync)
-        return traj.duration, traj
-
-    def candidate(q: np.ndarray, res: IKResult | None) -> Candidate:
-        # With a TCP limit each candidate is stretched by its own λ = peak / limit, which
-        # takes exactly λ T (time scaling): compare them after the stretch.
-        T, traj = duration_to(q)
-        lam = _stretch(robot, q_start, traj, tcp_speed_limit)
-        if lam != 1.0:
-            _check_stretch(lam, T, (v, a, j, s), order, tcp_speed_limit)
-        return Candidate(q, T * lam, res, lam)
-
-    # -- goal -------------------------------------------------------------------------------
+    q_start, start_pose = start_configuration(robot, start, position_only=position_only,
+                                              tol=ik_tol, max_time=ik_max_time, seed=seed)
+    planner = _Planner(robot, q_start, limits, order, sync, tcp_speed_limit)
     goal_pose: pin.SE3 | None = None
-    cands: list[Candidate] = []
-    if _is_pose(goal):
+    if is_pose(goal):
         goal_pose = as_se3("goal", goal)
-        rng = np.random.default_rng(seed)
-        first_error: IKError | None = None
-        for k in range(int(candidates)):
-            # The first solve seeded from the start, with restarts until its budget; the
-            # others one attempt each from a random in-limit seed (a miss costs ~0.3 ms).
-            q_seed = q_start if k == 0 else robot.random_configuration(rng)
-            if k == 0:
-                try:
-                    res = solve_ik(robot, goal_pose, q_seed, position_only=position_only,
-                                   tol=ik_tol, max_time=ik_max_time, seed=seed + 1000)
-                except IKError as exc:
-                    first_error = exc
-                    if beyond_reach(robot, goal_pose, ik_tol):
-                        break  # no other seed can do better
-                    continue
-            else:
-                out = _solve(robot, goal_pose, q_seed, position_only, ik_tol, ik_max_time,
-                             MAX_ITERATIONS, 0, None, time.perf_counter())
-                if not isinstance(out, IKResult):
-                    continue
-                res = out
-            q_c = robot.nearest_equivalent(res.q, q_start)
-            if any(_same(robot, q_c, c.q) for c in cands):
-                continue
-            cands.append(candidate(q_c, res))
-        if not cands:
-            if first_error is None:  # pragma: no cover - the first solve raised or succeeded
-                raise IKError("goal pose: IK failed", q_start, math.inf, math.inf)
-            raise _which("goal", first_error) from None
+        cands = _pose_candidates(planner, goal_pose, int(candidates), position_only, ik_tol,
+                                 ik_max_time, seed)
     else:
-        q_goal = _configuration(robot, "goal", goal)
-        cands.append(candidate(q_goal, None))
+        cands = [planner.candidate(configuration(robot, "goal", goal), None)]
     cands.sort(key=lambda c: c.duration)
     best = cands[0]
     q_goal = robot.clip(best.q)
-    _, traj = duration_to(q_goal)
-
-    # -- TCP speed limit ----------------------------------------------------------------------
-    lam = best.time_scale
-    if lam != 1.0:
-        v, a, j, s = (_div_pow(x, lam, k) for k, x in enumerate((v, a, j, s), start=1))
-        traj = _plan(np.asarray(traj.q1), v, a, j, s, order, sync)
-
+    limits, traj = planner.final(q_goal, best.time_scale)
     return PTPPlan(
         robot=robot, q_start=q_start, q_goal=q_goal, duration=traj.duration, trajectory=traj,
-        limits=(v, a, j, s), candidates=tuple(cands), goal_pose=goal_pose,
-        start_pose=start_pose, time_scale=lam, tcp_speed_limit=tcp_speed_limit,
+        limits=limits, candidates=tuple(cands), goal_pose=goal_pose,
+        start_pose=start_pose, time_scale=best.time_scale, tcp_speed_limit=tcp_speed_limit,
         position_only=position_only, check_dt=check_dt,
     )
 
 
-def _stretch(robot: Robot, q_start: np.ndarray, traj: JointTrajectory,
-             tcp_speed_limit: float | None) -> float:
-    """The time scale λ ≥ 1 that brings the peak TCP speed of ``traj`` to the limit."""
-    if tcp_speed_limit is None or traj.duration <= 0.0:
-        return 1.0
-    from .check import peak_tcp_speed
+class _Planner:
+    """The S-curve of a move from ``q_start`` to a goal configuration, under the limits."""
 
-    peak = peak_tcp_speed(robot, q_start, traj)
-    return peak / tcp_speed_limit if peak > tcp_speed_limit else 1.0
+    def __init__(self, robot: Robot, q_start: np.ndarray, limits: Limits, order: int,
+                 sync: str, tcp_speed_limit: float | None) -> None:
+        self.robot, self.q_start, self.limits = robot, q_start, limits
+        self.order, self.sync, self.tcp_speed_limit = order, sync, tcp_speed_limit
+
+    def plan(self, d: np.ndarray, limits: Limits) -> JointTrajectory:
+        v, a, j, s = limits
+        return plan_joints(np.zeros(len(d)), d, v, a, j, s if self.order == 4 else None,
+                           sync=self.sync)
+
+    def trajectory(self, q: np.ndarray) -> JointTrajectory:
+        return self.plan(pin.difference(self.robot.model, self.q_start, q), self.limits)
+
+    def candidate(self, q: np.ndarray, res: IKResult | None) -> Candidate:
+        """A goal candidate; with a TCP limit stretched by its own λ = peak / limit, which
+        takes exactly λ T (time scaling): candidates are compared after the stretch."""
+        traj = self.trajectory(q)
+        lam = self.tcp_stretch(traj)
+        if lam != 1.0:
+            _check_stretch(lam, traj.duration, self.limits, self.order, self.tcp_speed_limit)
+        return Candidate(q, traj.duration * lam, res, lam)
+
+    def tcp_stretch(self, traj: JointTrajectory) -> float:
+        """The time scale λ ≥ 1 that brings the peak TCP speed of ``traj`` to the limit."""
+        if self.tcp_speed_limit is None or traj.duration <= 0.0:
+            return 1.0
+
+        def evaluate(t: np.ndarray) -> tuple[np.ndarray, ...]:
+            d, v = traj.evaluate(t)[:2]
+            return self.robot.integrate(self.q_start, d), v
+
+        peak = peak_tcp_speed(self.robot, evaluate, traj.duration)
+        return peak / self.tcp_speed_limit if peak > self.tcp_speed_limit else 1.0
+
+    def final(self, q_goal: np.ndarray, lam: float) -> tuple[Limits, JointTrajectory]:
+        """The limits and trajectory of the chosen goal, stretched by ``lam``."""
+        traj = self.trajectory(q_goal)
+        if lam == 1.0:
+            return self.limits, traj
+        limits = Limits(*stretch(self.limits, lam))
+        return limits, self.plan(np.asarray(traj.q1), limits)
+
+
+def _pose_candidates(planner: _Planner, goal_pose: pin.SE3, n: int, position_only: bool,
+                     tol: float, max_time: float, seed: int) -> list[Candidate]:
+    """Distinct IK solutions of the goal pose, as candidates.
+
+    The first solve is seeded from the start, with restarts until its budget; the others
+    one attempt each from a random in-limit seed (a miss costs ~0.3 ms).
+
+    Raises:
+        IKError: No solution (message begins with ``"goal pose: "``).
+    """
+    robot, q_start = planner.robot, planner.q_start
+    rng = np.random.default_rng(seed)
+    first_error: IKError | None = None
+    cands: list[Candidate] = []
+    for k in range(n):
+        if k == 0:
+            try:
+                res = solve_ik(robot, goal_pose, q_start, position_only=position_only,
+                               tol=tol, max_time=max_time, seed=seed + 1000)
+            except IKError as exc:
+                first_error = exc
+                if beyond_reach(robot, goal_pose, tol):
+                    break  # no other seed can do better
+                continue
+        else:
+            out = solve_attempts(robot, goal_pose, robot.random_configuration(rng),
+                                 position_only, tol, max_time, MAX_ITERATIONS, 0, None,
+                                 time.perf_counter())
+            if not isinstance(out, IKResult):
+                continue
+            res = out
+        q_c = robot.nearest_equivalent(res.q, q_start)
+        if any(same_configuration(robot, q_c, c.q) for c in cands):
+            continue
+        cands.append(planner.candidate(q_c, res))
+    if not cands:
+        if first_error is None:  # pragma: no cover - the first solve raised or succeeded
+            raise IKError("goal pose: IK failed", q_start, math.inf, math.inf)
+        raise which_pose("goal", first_error) from None
+    return cands
 
 
 _TINY = sys.float_info.min  # smallest positive normal float
@@ -400,99 +430,3 @@ def _check_stretch(lam: float, T: float, limits: tuple[np.ndarray, ...], order: 
         detail=f"the move's peak TCP speed {peak:.4g} m/s needs a stretch by λ = "
         f"{lam:.3g}, which makes the duration or the limits (v/λ, a/λ², j/λ³, s/λ⁴) "
         "overflow or underflow")
-
-
-def _div_pow(x: np.ndarray, lam: float, k: int) -> np.ndarray:
-    """``x / lam**k`` without overflowing ``lam**k`` (λ checked by :func:`_check_stretch`)."""
-    if lam < 1e50:
-        return x / lam**k
-    for _ in range(k):
-        x = x / lam
-    return x
-
-
-def _which(what: str, exc: IKError) -> IKError:
-    """``exc`` with its message prefixed by which pose failed (start or goal)."""
-    return IKError(f"{what} pose: {exc}", exc.q, exc.position_error, exc.rotation_error)
-
-
-def _configuration(robot: Robot, name: str, value: Any) -> np.ndarray:
-    """A start or goal configuration within the limits, from nq values or (when the robot
-    has continuous joints, nq != nv) nv joint angles; a hint for 3, 6 or 7 numbers."""
-    try:
-        shape = np.shape(value)
-    except (TypeError, ValueError):
-        shape = None
-    nq, nv = robot.nq, robot.nv
-    if nq != nv and shape == (nv,):
-        return _from_angles(robot, name, value)
-    wrong_size = shape is not None and len(shape) == 1 and shape != (nq,)
-    if wrong_size and (shape in ((3,), (6,), (7,)) or nq != nv):
-        angles = f" or {nv} joint angles [rad or m], one per joint" if nq != nv else ""
-        what = "position" if shape == (3,) else "pose"
-        hint = (f"for a {what} give a pin.SE3 or a 4x4 matrix (Python: pose(xyz, rpy=...) "
-                "or pose(xyz, quat=(x, y, z, w)); CLI: --goal/--start xyz with --rpy or "
-                "--quat)")
-        raise InvalidInputError(
-            name, value, f"a pose (pin.SE3 or 4x4 matrix) or a configuration of {nq} "
-            f"values (model.nq for {robot.name}){angles}",
-            detail=f"got {shape[0]} numbers; {hint}")
-    return robot.check_configuration(name, value, limits=True)
-
-
-def _from_angles(robot: Robot, name: str, value: Any) -> np.ndarray:
-    """The configuration (nq) of nv joint angles: (cos θ, sin θ) for a continuous joint."""
-    try:
-        ang = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidInputError(name, value, f"{robot.nv} joint angles") from None
-    q = np.zeros(robot.nq)
-    for jid in range(1, robot.model.njoints):
-        jm = robot.model.joints[jid]
-        jname = str(robot.model.names[jid])
-        x = float(ang[jm.idx_v])
-        if not math.isfinite(x):
-            raise InvalidInputError(name, x, "a finite angle [rad] or position [m]", jm.idx_v,
-                                    what=jname)
-        if jm.nq == 2:
-            q[jm.idx_q], q[jm.idx_q + 1] = math.cos(x), math.sin(x)
-            continue
-        lo, hi = float(robot.lower[jm.idx_q]), float(robot.upper[jm.idx_q])
-        if not (lo - 1e-9 <= x <= hi + 1e-9):
-            raise InvalidInputError(name, x, f"[{lo:.6g}, {hi:.6g}] (joint {jname!r})",
-                                    jm.idx_v, what=jname,
-                                    detail=f"given as {robot.nv} joint angles")
-        q[jm.idx_q] = x
-    return robot.check_configuration(name, q, limits=True)
-
-
-def _plan(d: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray, s: np.ndarray,
-          order: int, sync: str) -> JointTrajectory:
-    return plan_joints(np.zeros(len(d)), d, v, a, j, s if order == 4 else None, sync=sync)
-
-
-def _same(robot: Robot, q1: np.ndarray, q2: np.ndarray) -> bool:
-    return float(np.max(np.abs(pin.difference(robot.model, q1, q2)))) <= _DISTINCT
-
-
-def _is_pose(x: Any) -> bool:
-    if isinstance(x, pin.SE3):
-        return True
-    try:
-        arr = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        return False
-    return arr.shape == (4, 4)
-
-
-def _factor(name: str, value: Any) -> float:
-    if isinstance(value, bool | np.bool_):
-        raise InvalidInputError(name, value, "0 < factor <= 1 (a number, not a bool)")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InvalidInputError(name, value, "0 < factor <= 1") from None
-    if not (0.0 < x <= 1.0):
-        raise InvalidInputError(name, value, "0 < factor <= 1")
-    return x
-

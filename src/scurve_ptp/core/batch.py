@@ -1,6 +1,6 @@
 """Batch planning: N moves of n joints, vectorised over the moves.
 
-numpy works on all moves at once, in blocks of :data:`scurve_ptp._cascade.CHUNK` moves (so
+numpy works on all moves at once, in blocks of :data:`scurve_ptp.core.rest_to_rest.CHUNK` moves (so
 that temporaries stay in cache); the Python loops run over joints and blocks, never over
 single moves.
 """
@@ -12,11 +12,12 @@ from typing import Any, overload
 
 import numpy as np
 
-from . import _validate as val
-from ._cascade import CHUNK, cascade_array, cascade_rows_into, regime_table
-from .axis import case_name
-from .errors import InvalidInputError
-from .joints import JointTrajectory, _phase_overflow
+from .. import _validate as val
+from ..errors import InvalidInputError
+from .joints import JointTrajectory
+from .profile import case_name, phase_duration, stretch
+from .rest_to_rest import CHUNK, cascade_array, cascade_rows_into, regime_table
+from .sync import phase_overflow
 
 
 @dataclass(frozen=True)
@@ -82,8 +83,7 @@ class BatchPlan:
         )
         return JointTrajectory(
             tuple(q0), tuple(q1), self.order, self.sync, float(self.duration[i]),
-            tuple(tuple(p) for p in self.phases[i].tolist()),
-            tuple(tuple(p) for p in self.peaks[i].tolist()), cases,
+            self.phases[i], self.peaks[i], cases,
         )
 
 
@@ -136,7 +136,7 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
             duration[sl] = _phase_block(dist, v, a, j, s, order, p1[sl], c0, ph_c, pk_c, fl_c)
             continue
         cascade_rows_into(dist, consts, ph_c, pk_c, fl_c)
-        dur_k = 8.0 * ph_c[0] + 4.0 * ph_c[1] + 2.0 * ph_c[2] + ph_c[3]
+        dur_k = phase_duration(*ph_c)
         _check_finite(dur_k, dist, (v, a, j, s), c0, phase=False)
         dur = dur_k.max(axis=0)
         duration[sl] = dur
@@ -144,13 +144,8 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
             # Algorithm 1: stretch joint k by lam = T_sync / T_k (peaks scale by lam^-1..-4)
             lam = np.divide(dur, dur_k, out=np.ones_like(dur_k), where=dur_k > 0.0)
             ph_c *= lam
-            inv = 1.0 / lam
-            pk_c[0] *= inv
-            inv2 = inv * inv
-            pk_c[1] *= inv2
-            pk_c[2] *= inv2 * inv
             with np.errstate(invalid="ignore"):  # inf snap (3rd order) stays inf
-                pk_c[3] *= inv2 * inv2
+                pk_c[...] = stretch(pk_c, lam)
     # (k, n, N) planes -> (N, n, k) arrays as documented (transposed views, no copy);
     # the plan is frozen: its arrays are read-only, the positions are our own copies
     arrays = (p0.copy(), p1.copy(), duration, ph.transpose(2, 1, 0), pk.transpose(2, 1, 0),
@@ -177,7 +172,7 @@ def _phase_block(dist: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
     lims = [np.where(any_moving | (k == 3), x, 1.0) for k, x in enumerate(lims)]
     res = cascade_array(safe_d, *lims)
     ts, tj, ta, tv, jm, am, vm = (np.asarray(x) for x in res[:7])
-    duration = np.where(any_moving, 8.0 * ts + 4.0 * tj + 2.0 * ta + tv, 0.0)
+    duration = np.where(any_moving, phase_duration(ts, tj, ta, tv), 0.0)
     _check_finite(duration[None, :], dist, (v, a, j, s), c0, phase=True)
     sm = lims[3] if order == 4 else np.full(big_d.shape, np.inf)
     frac = dist / safe_d  # joint k moves frac_k of the path
@@ -196,7 +191,7 @@ def _check_finite(dur: np.ndarray, dist: np.ndarray, lims: tuple[np.ndarray, ...
     if bad.any():
         k, i = (int(x) for x in np.argwhere(bad)[0])
         if phase:
-            raise _phase_overflow(dist[:, i].tolist(), tuple(x.tolist() for x in lims),
+            raise phase_overflow(dist[:, i].tolist(), tuple(x.tolist() for x in lims),
                                   move=c0 + i)
         raise val.overflow_error(float(dist[k, i]), [float(x[k]) for x in lims], k,
                                  move=c0 + i)

@@ -1,10 +1,16 @@
-"""One joint: the rest-to-rest S-curve profile and :func:`plan_axis`.
+"""A profile as knots and segments: the shared types, formulas and the evaluator of the core.
 
-A profile is stored as its segments — 15 of constant snap (4th order) or 7 of constant jerk
-(3rd order). The state (q, v, a, j) is integrated exactly from knot to knot over the first
-half, the second half is its point-mirror image, and inside a segment the state is evaluated
-by its Taylor polynomial, so the paper's Table 1 (which has typos) is not needed. A last
-"goal" segment (q1, 0, 0, 0, 0) makes the goal state exact from the end on.
+Every profile of the core is a sequence of segments of constant highest derivative (snap for
+the 15-segment 4th-order profile, jerk for the 7-segment 3rd-order one). Its knots carry the
+full state (t, q, v, a, j) and each segment its snap; inside a segment the state is the
+Taylor polynomial from the knot before, evaluated with the time *relative* to that knot.
+
+This module holds what every profile shares, written once: the phase-time and peak types
+(:class:`Phases`, :class:`Peaks`), the duration ``8 Ts + 4 Tj + 2 Ta + Tv``
+(:func:`phase_duration`), the exact time stretch of peaks and limits (:func:`stretch`), the
+sample grid (:func:`sample_times`, :func:`check_sample_count`), the knot table of a
+symmetric rest-to-rest profile (:func:`segment_table`) and the vectorised evaluator
+(:func:`piecewise_table`, :func:`evaluate_table`).
 """
 
 from __future__ import annotations
@@ -12,26 +18,23 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from functools import cached_property
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, TypeVar
 
 import numpy as np
 
-from . import _validate as val
-from ._cascade import cascade_scalar
+from ..errors import InvalidInputError
 
 # Snap signs of the 15 segments (4th order) and jerk signs of the 7 segments (3rd order).
-_SNAP_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1, 0, -1, 0, 1, 0, 1, 0, -1], dtype=float)
-_JERK_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1], dtype=float)
-_SNAP_SIGNS_L = _SNAP_SIGNS.tolist()
-_JERK_SIGNS_L = _JERK_SIGNS.tolist()
+SNAP_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1, 0, -1, 0, 1, 0, 1, 0, -1], dtype=float)
+JERK_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1], dtype=float)
+SNAP_SIGNS_L = SNAP_SIGNS.tolist()
+JERK_SIGNS_L = JERK_SIGNS.tolist()
 # 4th order: jerk entering each of the 15 segments, in units of the peak jerk j_m.
-_JERK_AT_KNOT_4 = [0.0, 1.0, 1.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0, 1.0, 1.0]
+JERK_AT_KNOT_4 = [0.0, 1.0, 1.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0, 1.0, 1.0]
 # Acceleration entering a segment where the structure fixes it (units of a_m), else None.
-_FIXED_A_4: list[float | None] = [0.0, None, None, 1.0, 1.0, None, None, 0.0, 0.0, None, None,
+FIXED_A_4: list[float | None] = [0.0, None, None, 1.0, 1.0, None, None, 0.0, 0.0, None, None,
                                   -1.0, -1.0, None, None]
-_FIXED_A_3: list[float | None] = [0.0, 1.0, 1.0, 0.0, 0.0, -1.0, -1.0]
+FIXED_A_3: list[float | None] = [0.0, 1.0, 1.0, 0.0, 0.0, -1.0, -1.0]
 
 
 class Phases(NamedTuple):
@@ -65,7 +68,7 @@ CASES = (
 )
 """The eight profile types of the paper's Figure 4 (plus ``"zero"`` for a zero move)."""
 
-_CASE_OF = {
+CASE_OF = {
     (jerk, acc, vel): "+".join(
         n for n, f in (("jerk", jerk), ("acceleration", acc), ("velocity", vel)) if f
     ) or "none"
@@ -83,94 +86,97 @@ def case_name(jerk: bool, acc: bool, vel: bool) -> str:
     profile always reaches its jerk limit, so its case is one of the four ``"jerk…"`` types.
     ``"zero"`` (not produced here) marks a move of zero length.
     """
-    return _CASE_OF[bool(jerk), bool(acc), bool(vel)]
+    return CASE_OF[bool(jerk), bool(acc), bool(vel)]
 
 
-@dataclass(frozen=True)
-class AxisProfile:
-    """A rest-to-rest S-curve of one joint (frozen; evaluate with :meth:`evaluate`).
+class Samples(NamedTuple):
+    """Samples of a trajectory or plan: ``t`` (N,) [s] and ``q``, ``v``, ``a``, ``j``, ``s``.
 
-    Attributes:
-        q0: Start position [u].
-        q1: Goal position [u].
-        order: 4 for the 15-segment snap-limited profile, 3 for the 7-segment one.
-        phases: ``(Ts, Tj, Ta, Tv)`` [s].
-        peak: Reached ``(|v|, |a|, |j|, |s|)``.
-        case: Profile type, see :func:`case_name`.
-        duration: ``8 Ts + 4 Tj + 2 Ta + Tv`` [s].
+    Unpacks as ``t, q, v, a, j, s = traj.sample(dt)``. For a core trajectory each of q … s
+    is (N, n); for a robot plan ``q`` is (N, nq) configurations and v … s are (N, nv).
     """
 
-    q0: float
-    q1: float
-    order: int
-    phases: Phases
-    peak: Peaks
-    case: str
-    duration: float = field(init=False)
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    j: np.ndarray
+    s: np.ndarray
 
-    def __post_init__(self) -> None:
-        ts, tj, ta, tv = self.phases
-        object.__setattr__(self, "duration", 8.0 * ts + 4.0 * tj + 2.0 * ta + tv)
 
-    # -- construction helpers -------------------------------------------------------------
-    def time_scaled(self, lam: float) -> AxisProfile:
-        """The same path stretched in time by ``lam`` ≥ 1 (peaks scale as 1/lam^k).
+F = TypeVar("F", float, np.ndarray)
 
-        It is exactly the time-optimal profile under the limits (v/λ, a/λ², j/λ³, s/λ⁴).
-        (``lam`` < 1 compresses it and then exceeds the original limits.) The ``case`` is
-        kept: it still names the limits the *unstretched* profile reaches (the phase
-        structure, which the stretch preserves); as executed, the stretched profile reaches
-        the original limits only for ``lam == 1``.
 
-        Raises:
-            InvalidInputError: ``lam`` is not in (0, inf).
-        """
-        lam = val.positive_float("lam", lam)
-        if lam == 1.0:
-            return self
-        ts, tj, ta, tv = self.phases
-        v, a, j, s = self.peak
-        return AxisProfile(
-            self.q0, self.q1, self.order,
-            Phases(ts * lam, tj * lam, ta * lam, tv * lam),
-            Peaks(v / lam, a / lam**2, j / lam**3, s / lam**4),
-            self.case,
-        )
+def phase_duration(ts: F, tj: F, ta: F, tv: F) -> F:
+    """Duration of the symmetric profile ``8 Ts + 4 Tj + 2 Ta + Tv`` [s] (arrays too)."""
+    return 8.0 * ts + 4.0 * tj + 2.0 * ta + tv
 
-    # -- segments -------------------------------------------------------------------------
-    @cached_property
-    def _table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(knots (m+1,), start states (m, 4) = q, v, a, j, snap (m,))``."""
-        knots, rows, snap = segment_table(self.q0, self.q1, self.order, self.phases, self.peak)
-        m = len(snap)
-        return np.array(knots), np.array(rows).reshape(m, 4), np.array(snap)
 
-    @property
-    def knots(self) -> np.ndarray:
-        """Segment boundary times (16 for 4th order, 8 for 3rd order) [s]."""
-        return self._table[0].copy()
+def stretch(values: Any, lam: Any) -> tuple[Any, ...]:
+    """``(v/λ, a/λ², j/λ³, s/λ⁴)``: peaks or limits of a profile stretched in time by ``lam``.
 
-    def evaluate(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Position, velocity, acceleration, jerk and snap at times ``t`` [s].
+    The time-optimal profile under these limits is the original one with every phase time
+    multiplied by ``lam``: the one formula of every time scaling in the package (λ-sync,
+    the speed override, the TCP speed stretch). ``values`` may be numbers or arrays and
+    ``lam`` a number or an array broadcasting with them. A scalar ``lam`` ≥ 1e50 divides k
+    times, so that ``lam**k`` cannot overflow (a limit ``L/λ^k`` that is still a normal
+    float comes out as such, not as 0).
+    """
+    if isinstance(lam, np.ndarray):
+        inv = 1.0 / lam
+        inv2 = inv * inv
+        powers = (inv, inv2, inv2 * inv, inv2 * inv2)
+        return tuple(x * p for x, p in zip(values, powers, strict=False))
+    if lam < 1e50:
+        return tuple(x / lam**k for k, x in enumerate(values, start=1))
+    out = []
+    for k, x in enumerate(values, start=1):
+        for _ in range(k):
+            x = x / lam
+        out.append(x)
+    return tuple(out)
 
-        Exact piecewise polynomials. For ``t ≤ 0`` the start state, for ``t ≥ duration``
-        exactly the goal state ``(q1, 0, 0, 0, 0)``. Each output has the shape of ``t``
-        (a scalar gives 0-d arrays).
 
-        Raises:
-            InvalidInputError: ``t`` is NaN or not real.
-        """
-        t_in = val.times("t", t)
-        starts, coef = self._pw
-        q, v, a, j, sn = evaluate_table(starts, coef, t_in.reshape(-1), self.duration)
-        shape = t_in.shape
-        return q.reshape(shape), v.reshape(shape), a.reshape(shape), j.reshape(shape), \
-            sn.reshape(shape)
+MAX_JOINT_SAMPLES = 2 * 10**7
+"""Most joint-samples (samples x joints) a ``sample(dt)`` makes; a larger request is an
+:class:`~scurve_ptp.InvalidInputError` naming ``dt``. Its output arrays (q, v, a, j, s) are
+5 x 8 bytes per joint-sample: at most 800 MB; the evaluation itself needs only a bounded
+~1.5 MB more (:data:`EVAL_CHUNK`)."""
 
-    @cached_property
-    def _pw(self) -> tuple[np.ndarray, np.ndarray]:
-        return piecewise_table((self.q0,), (self.q1,), self.order, (self.phases,),
-                               (self.peak,), self.duration)
+
+def check_sample_count(duration: float, n: int, dt: float) -> None:
+    """Refuse a ``dt`` that would give more than :data:`MAX_JOINT_SAMPLES` joint-samples.
+
+    Raises:
+        InvalidInputError: Naming ``dt`` and the smallest period accepted for this move.
+    """
+    n_samples = duration / dt + 2.0 if duration > 0.0 else 1.0  # may be inf
+    if n_samples * n <= MAX_JOINT_SAMPLES:
+        return
+    dt_min = duration / (MAX_JOINT_SAMPLES // n - 2)
+    e = 10.0 ** (math.floor(math.log10(dt_min)) - 2)
+    dt_min = math.ceil(dt_min / e) * e  # 3 digits, rounded up: that dt is accepted
+    raise InvalidInputError(
+        "dt", dt,
+        f"dt >= {dt_min:.3g} s for this {duration:.6g} s move of {n} joints",
+        detail=f"it would make {n_samples:.4g} samples x {n} joints = "
+        f"{n_samples * n:.4g} joint-samples ({n_samples * n * 40 / 1e9:.3g} "
+        f"GB of output); the cap is {MAX_JOINT_SAMPLES:.0e} joint-samples",
+    )
+
+
+def sample_times(duration: float, dt: float) -> np.ndarray:
+    """Times 0, dt, 2dt, … and exactly ``duration`` last (no near-duplicate at the end)."""
+    if duration <= 0.0:
+        return np.zeros(1)
+    m = int(math.floor(duration / dt))
+    t = np.arange(m + 1, dtype=float) * dt
+    if duration - t[-1] <= 1e-9 * dt:
+        t[-1] = duration
+        if m == 0:
+            t = np.array([0.0, duration])
+        return t
+    return np.append(t, duration)
 
 
 def segment_table(q0: float, q1: float, order: int, phases: tuple[float, float, float, float],
@@ -193,15 +199,15 @@ def segment_table(q0: float, q1: float, order: int, phases: tuple[float, float, 
     vm, am, jm = sign * peak[0], sign * peak[1], sign * peak[2]
     if order == 4:
         durs = [ts, tj, ts, ta, ts, tj, ts, tv, ts, tj, ts, ta, ts, tj, ts]
-        snap = [sign * peak[3] * x for x in _SNAP_SIGNS_L] if ts > 0.0 else [0.0] * 15
-        jerks = [jm * x for x in _JERK_AT_KNOT_4]
-        fixed_a = _FIXED_A_4
+        snap = [sign * peak[3] * x for x in SNAP_SIGNS_L] if ts > 0.0 else [0.0] * 15
+        jerks = [jm * x for x in JERK_AT_KNOT_4]
+        fixed_a = FIXED_A_4
         cruise = 7
     else:
         durs = [tj, ta, tj, tv, tj, ta, tj]
         snap = [0.0] * 7
-        jerks = [jm * x for x in _JERK_SIGNS_L]
-        fixed_a = _FIXED_A_3
+        jerks = [jm * x for x in JERK_SIGNS_L]
+        fixed_a = FIXED_A_3
         cruise = 3
     # First half (up to the cruise) by exact integration ...
     rows: list[float] = []
@@ -252,7 +258,7 @@ def piecewise_table(q0s: Sequence[float], q1s: Sequence[float], order: int,
         rows += (q1, 0.0, 0.0, 0.0)
         snaps += sn
         snaps.append(0.0)
-        ends.append(8.0 * ph[0] + 4.0 * ph[1] + 2.0 * ph[2] + ph[3])
+        ends.append(phase_duration(*ph))
     n = len(ends)
     m1 = len(snaps) // n
     kn_arr = np.array(knots).reshape(n, m1)
@@ -337,62 +343,3 @@ def _evaluate_chunk(starts: np.ndarray, coef: np.ndarray, offsets: np.ndarray, t
     if before.any():
         j[before] = 0.0
         s[before] = 0.0
-
-
-def zero_profile(q: float, order: int) -> AxisProfile:
-    """A profile that stays at ``q`` (a joint that does not move; at its goal from t = 0)."""
-    return AxisProfile(q, q, order, Phases(0.0, 0.0, 0.0, 0.0), Peaks(0.0, 0.0, 0.0, 0.0), "zero")
-
-
-def profile_from_cascade(q0: float, q1: float, order: int, res: tuple[Any, ...],
-                         s: float) -> AxisProfile:
-    """Build an :class:`AxisProfile` from one joint's :func:`cascade` result."""
-    ts, tj, ta, tv, jm, am, vm, jerk, acc, vel = res
-    if q0 == q1:
-        return zero_profile(q0, order)
-    peak_s = s if order == 4 else math.inf
-    return AxisProfile(
-        q0, q1, order, Phases(ts, tj, ta, tv), Peaks(vm, am, jm, peak_s),
-        case_name(bool(jerk), bool(acc), bool(vel)),
-    )
-
-
-def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
-              smax: float | None = None) -> AxisProfile:
-    """Time-optimal rest-to-rest S-curve of one joint.
-
-    With ``smax`` the jerk-continuous 15-segment (4th-order) profile of Wu & Zhang 2023 by the
-    four-step nested saturation T_s → T_j → T_a → T_v; with ``smax=None`` the classic
-    7-segment jerk-limited profile. Closed form throughout (no iteration).
-
-    Args:
-        q0: Start position [u] (rad or m).
-        q1: Goal position [u].
-        vmax: Velocity limit [u/s], > 0.
-        amax: Acceleration limit [u/s²], > 0.
-        jmax: Jerk limit [u/s³], > 0.
-        smax: Snap limit [u/s⁴], > 0, or ``None`` for the 3rd-order profile.
-
-    Returns:
-        The :class:`AxisProfile`. ``q0 == q1`` gives a zero-duration profile.
-
-    Raises:
-        InvalidInputError: A position is not finite, a limit is not in (0, inf), or the move
-            is too long for double precision at these limits (the duration would overflow,
-            ~1e308 s; the error names the limit that makes it so).
-    """
-    q0f = val.as_float("q0", q0)
-    q1f = val.as_float("q1", q1)
-    v = val.positive_float("vmax", vmax)
-    a = val.positive_float("amax", amax)
-    j = val.positive_float("jmax", jmax)
-    order = 3 if smax is None else 4
-    s = math.inf if smax is None else val.positive_float("smax", smax)
-    if q0f == q1f:
-        return zero_profile(q0f, order)
-    d = abs(q1f - q0f)
-    res = cascade_scalar(d, v, a, j, s)
-    prof = profile_from_cascade(q0f, q1f, order, res, s)
-    if not math.isfinite(prof.duration):
-        raise val.overflow_error(d, (v, a, j, s))
-    return prof

@@ -1,0 +1,171 @@
+"""The check report of a plan: :func:`check_plan` assembles :class:`CheckReport` from sections.
+
+Each section is a module of this package with a ``Section`` NamedTuple and a
+``measure(plan, samples) -> Section`` function; its fields (less ``problems``) become fields
+of the report, its ``problems`` are added to the report's. The sections, in order:
+:mod:`.goal` (final pose error), :mod:`.limits` (joint peaks and position margins),
+:mod:`.tcp` (TCP path and speeds by FK), :mod:`.continuity` (jerk at the knots). Every
+section takes any :class:`~scurve_ptp.motion.base.MotionPlan` and the samples the report
+made once (``plan.sample(dt)``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .._validate import positive_float
+from ..kinematics import MAX_CHECK_INTERVALS, MIN_INTERVALS, check_period
+from . import continuity, goal, limits, tcp
+from .goal import GOAL_TOL_M, GOAL_TOL_RAD
+
+if TYPE_CHECKING:
+    from ..motion.base import MotionPlan
+
+__all__ = ["MAX_CHECK_INTERVALS", "MIN_INTERVALS", "SECTIONS", "CheckReport", "check_plan"]
+
+SECTIONS = {"goal": goal, "limits": limits, "tcp": tcp, "continuity": continuity}
+"""The report's sections by name, in the order they are measured."""
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """What the plan does, measured by FK at the sample rate.
+
+    Attributes:
+        robot: Robot name.
+        duration: Plan duration [s].
+        dt: Sample period used [s]: the requested one, refined to ``duration / 1000`` if
+            that is finer (at least 1001 samples over a move), and coarsened to
+            ``duration / MAX_CHECK_INTERVALS`` (200 000) for a long move (over 200 s at
+            the default 1 ms), so that the check stays bounded in time and memory.
+        samples: Number of samples.
+        order: 4 (15-segment) or 3 (7-segment).
+        goal_is_pose: Whether the goal was a pose (else a configuration).
+        position_only: Whether only the goal position was required.
+        final_position_error: ‖p(q(T)) − p_goal‖ [m] (goal pose, else FK of the goal q).
+        final_rotation_error: ‖log3(R(q(T))ᵀ R_goal)‖ [rad].
+        final_joint_error: max |difference(q(T), q_goal)| [rad or m].
+        joint_names: Names of the nv joints.
+        peaks: Peak |v|, |a|, |j|, |s| per joint, shape (nv, 4).
+        limits: The plan's limits (after scaling), shape (nv, 4).
+        peak_fraction: ``peaks / limits`` (nv, 4); ≤ 1 when the plan is within its limits.
+        robot_peak_fraction: ``peaks`` as a fraction of the robot's own limits (nv, 4).
+        position_margin: Smallest distance to a position limit over the motion, per joint
+            (nv,) [rad or m]; ``inf`` for continuous joints; negative means violated.
+        tcp_path_length: Length of the sampled TCP path [m].
+        tcp_peak_speed: Peak TCP linear speed [m/s] (refined between samples).
+        tcp_peak_angular_speed: Peak TCP angular speed (sampled) [rad/s].
+        tcp_speed_limit: The requested TCP speed limit [m/s] or ``None``.
+        max_line_deviation: Largest distance of the TCP path from the straight start–goal
+            segment [m].
+        max_jerk_jump: Largest |j(t⁺) − j(t⁻)| at the profile knots, as a fraction of the
+            joint's jerk limit (≈ 1 for the 7-segment profile, whose jerk steps).
+        knots_checked: Number of knots checked.
+        jerk_continuous: ``max_jerk_jump`` ≤ 1e-6.
+        problems: Human-readable reasons why ``ok`` is False (empty when ok).
+        ok: Goal reached (1e-6 m, 1e-6 rad), every peak within its limit (1e-9 relative),
+            every joint within its position limits (1e-9), TCP speed within its limit,
+            jerk continuous (4th order), no NaN.
+    """
+
+    robot: str
+    duration: float
+    dt: float
+    samples: int
+    order: int
+    goal_is_pose: bool
+    position_only: bool
+    final_position_error: float
+    final_rotation_error: float
+    final_joint_error: float
+    joint_names: tuple[str, ...]
+    peaks: np.ndarray
+    limits: np.ndarray
+    peak_fraction: np.ndarray
+    robot_peak_fraction: np.ndarray
+    position_margin: np.ndarray
+    tcp_path_length: float
+    tcp_peak_speed: float
+    tcp_peak_angular_speed: float
+    tcp_speed_limit: float | None
+    max_line_deviation: float
+    max_jerk_jump: float
+    knots_checked: int
+    jerk_continuous: bool
+    problems: tuple[str, ...]
+    ok: bool
+
+    @property
+    def sections(self) -> dict[str, Any]:
+        """The report's fields grouped by the section that measured them."""
+        return {name: {f: getattr(self, f) for f in mod.Section._fields if f != "problems"}
+                for name, mod in SECTIONS.items()}
+
+    def __str__(self) -> str:
+        status = "OK" if self.ok else "NOT OK"
+        goal = ("goal position" if self.position_only else "goal pose") if self.goal_is_pose \
+            else "goal configuration"
+        lines = [
+            f"Check of the {self.robot} plan: {status} — duration {self.duration:.6g} s, "
+            f"{self.samples} samples at {self.dt * 1e3:.3g} ms, order {self.order}",
+            f"  final error vs {goal}: {self.final_position_error:.3g} m, "
+            f"{self.final_rotation_error:.3g} rad (tolerance {GOAL_TOL_M:g} m, "
+            f"{GOAL_TOL_RAD:g} rad); joints {self.final_joint_error:.3g}",
+        ]
+        w = max([5, *(len(n) for n in self.joint_names)])
+        head = f"  {'joint':<{w}}  {'v/vmax':>7} {'a/amax':>7} {'j/jmax':>7} {'s/smax':>7}" \
+               f"  {'margin':>9}"
+        lines.append(head)
+        for k, name in enumerate(self.joint_names):
+            fr = self.peak_fraction[k]
+            mg = self.position_margin[k]
+            mg_s = "      inf" if math.isinf(mg) else f"{mg:9.4f}"
+            fr_s = " ".join(f"{x:7.4f}" if math.isfinite(x) else f"{'step':>7}" for x in fr)
+            lines.append(f"  {name:<{w}}  {fr_s}  {mg_s}")
+        lim = "" if self.tcp_speed_limit is None else f" (limit {self.tcp_speed_limit:.4g})"
+        lines.append(
+            f"  TCP: path {self.tcp_path_length:.4f} m, peak speed {self.tcp_peak_speed:.4f} "
+            f"m/s{lim}, peak angular speed {self.tcp_peak_angular_speed:.4f} rad/s, "
+            f"max distance from the straight segment {self.max_line_deviation * 1e3:.2f} mm")
+        cont = "continuous" if self.jerk_continuous else "NOT continuous"
+        lines.append(f"  jerk at {self.knots_checked} knots: largest jump "
+                     f"{self.max_jerk_jump:.3g} of the jerk limit — {cont}")
+        for p in self.problems:
+            lines.append(f"  problem: {p}")
+        return "\n".join(lines)
+
+
+def check_plan(plan: MotionPlan, dt: float = 1e-3) -> CheckReport:
+    """Check a plan by FK at period ``min(dt, duration / 1000)`` [s] (see :class:`CheckReport`).
+
+    A ``dt`` coarser than a thousandth of the move is refined, so that the report never
+    rests on a handful of samples (at least 1001 for a move of non-zero duration). A ``dt``
+    finer than ``duration / MAX_CHECK_INTERVALS`` is coarsened to it (long moves: at most
+    200 001 samples). The period used is :attr:`CheckReport.dt`. The peak TCP speed is
+    refined between samples and the joint peaks include the plan's analytic ones, so
+    neither depends on the period.
+
+    Raises:
+        InvalidInputError: ``dt`` not a positive finite number.
+    """
+    dt = check_period(plan.duration, positive_float("dt", dt))
+    samples = plan.sample(dt)
+    fields: dict[str, Any] = {}
+    problems: list[str] = []
+    if not all(np.all(np.isfinite(x)) for x in samples[1:]):
+        problems.append("NaN or inf in the samples")
+    for module in SECTIONS.values():
+        section = module.measure(plan, samples)
+        fields.update(section._asdict())
+        problems.extend(fields.pop("problems"))
+    return CheckReport(
+        robot=plan.robot.name, duration=float(plan.duration), dt=float(dt),
+        samples=len(samples.t), order=plan.order, goal_is_pose=plan.goal_pose is not None,
+        position_only=plan.position_only, joint_names=tuple(plan.robot.joint_names),
+        tcp_speed_limit=plan.tcp_speed_limit, problems=tuple(problems), ok=not problems,
+        **fields,
+    )

@@ -1,0 +1,95 @@
+"""The contract every motion type fulfils: :class:`MotionPlan`.
+
+``check/``, ``viz/``, ``plot.py`` and ``export.py`` accept any object that satisfies this
+protocol (PTP today; LIN and others to come) and read nothing else from it. A new motion type
+is a new module in ``motion/`` whose plan class provides these members (see
+``docs/architecture.md``).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from ..core.profile import Samples
+
+if TYPE_CHECKING:
+    import pinocchio as pin
+
+    from ..check.report import CheckReport
+    from ..robot.model import Limits, Robot
+
+__all__ = ["MotionPlan", "Samples"]
+
+
+@runtime_checkable
+class MotionPlan(Protocol):
+    """A planned robot motion over ``[0, duration]``.
+
+    Members (read-only):
+
+    * ``robot`` — the :class:`~scurve_ptp.Robot`.
+    * ``duration`` — [s].
+    * ``limits`` — the joint limits the motion was planned under (after any scaling),
+      :class:`~scurve_ptp.robot.Limits` of (nv,) arrays; the check holds the motion to them.
+    * ``order`` — 4 (jerk continuous, snap bounded) or 3 (jerk steps at the knots).
+    * ``q_start``, ``q_goal`` — start and goal configurations (nq,).
+    * ``goal_pose`` — the requested goal placement (``pin.SE3``), or ``None`` for a
+      configuration goal; ``position_only`` — whether only its position was required.
+    * ``tcp_speed_limit`` — a TCP linear speed cap [m/s] the motion promises, or ``None``.
+    * ``knots`` — sorted times [s] at which the highest derivative may jump (segment
+      boundaries); the check tests jerk continuity there.
+    * ``peaks`` — (nv, 4) the motion's own peak |v|, |a|, |j|, |s| per joint (analytic
+      where known; the check takes the larger of these and the sampled ones).
+    * ``label`` — a short description for legends and titles, e.g. ``"PTP, 4th order,
+      time sync"``.
+    * ``evaluate(t)`` — ``(q (N, nq), v, a, j, s (N, nv))`` at times ``t`` [s] (1-D);
+      before 0 the start state, after ``duration`` the goal state.
+    * ``sample(dt)`` — :class:`~scurve_ptp.core.Samples` ``(t, q, v, a, j, s)`` every ``dt``
+      with ``t[0] = 0`` and ``t[-1] = duration``.
+    * ``check`` — the :class:`~scurve_ptp.CheckReport` (computed on first access).
+    """
+
+    @property
+    def robot(self) -> Robot: ...
+
+    @property
+    def duration(self) -> float: ...
+
+    @property
+    def limits(self) -> Limits: ...
+
+    @property
+    def order(self) -> int: ...
+
+    @property
+    def q_start(self) -> np.ndarray: ...
+
+    @property
+    def q_goal(self) -> np.ndarray: ...
+
+    @property
+    def goal_pose(self) -> pin.SE3 | None: ...
+
+    @property
+    def position_only(self) -> bool: ...
+
+    @property
+    def tcp_speed_limit(self) -> float | None: ...
+
+    @property
+    def knots(self) -> np.ndarray: ...
+
+    @property
+    def peaks(self) -> np.ndarray: ...
+
+    @property
+    def label(self) -> str: ...
+
+    @property
+    def check(self) -> CheckReport: ...
+
+    def evaluate(self, t: Any) -> tuple[np.ndarray, ...]: ...
+
+    def sample(self, dt: float) -> Samples: ...

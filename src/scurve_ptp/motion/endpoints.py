@@ -1,0 +1,117 @@
+"""Start and goal of a motion: a pose, a configuration, or joint angles.
+
+Shared by every motion type: :func:`is_pose` tells a placement from a configuration,
+:func:`configuration` validates a configuration (nq values, or nv joint angles on a robot
+with continuous joints), :func:`start_configuration` resolves a start given in any form,
+:func:`same_configuration` tells two IK solutions apart.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import IKError, InvalidInputError
+from ..robot.ik import solve_ik
+from ..robot.model import Robot
+from ..robot.poses import as_se3
+
+__all__ = ["DISTINCT", "configuration", "is_pose", "same_configuration",
+           "start_configuration", "which_pose"]
+
+DISTINCT = 1e-4  # two IK solutions are the same if no joint differs by more [rad or m]
+
+
+def which_pose(what: str, exc: IKError) -> IKError:
+    """``exc`` with its message prefixed by which pose failed (start or goal)."""
+    return IKError(f"{what} pose: {exc}", exc.q, exc.position_error, exc.rotation_error)
+
+
+def configuration(robot: Robot, name: str, value: Any) -> np.ndarray:
+    """A start or goal configuration within the limits, from nq values or (when the robot
+    has continuous joints, nq != nv) nv joint angles; a hint for 3, 6 or 7 numbers."""
+    try:
+        shape = np.shape(value)
+    except (TypeError, ValueError):
+        shape = None
+    nq, nv = robot.nq, robot.nv
+    if nq != nv and shape == (nv,):
+        return from_angles(robot, name, value)
+    wrong_size = shape is not None and len(shape) == 1 and shape != (nq,)
+    if wrong_size and (shape in ((3,), (6,), (7,)) or nq != nv):
+        angles = f" or {nv} joint angles [rad or m], one per joint" if nq != nv else ""
+        what = "position" if shape == (3,) else "pose"
+        hint = (f"for a {what} give a pin.SE3 or a 4x4 matrix (Python: pose(xyz, rpy=...) "
+                "or pose(xyz, quat=(x, y, z, w)); CLI: --goal/--start xyz with --rpy or "
+                "--quat)")
+        raise InvalidInputError(
+            name, value, f"a pose (pin.SE3 or 4x4 matrix) or a configuration of {nq} "
+            f"values (model.nq for {robot.name}){angles}",
+            detail=f"got {shape[0]} numbers; {hint}")
+    return robot.check_configuration(name, value, limits=True)
+
+
+def from_angles(robot: Robot, name: str, value: Any) -> np.ndarray:
+    """The configuration (nq) of nv joint angles: (cos θ, sin θ) for a continuous joint."""
+    try:
+        ang = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(name, value, f"{robot.nv} joint angles") from None
+    q = np.zeros(robot.nq)
+    for jid in range(1, robot.model.njoints):
+        jm = robot.model.joints[jid]
+        jname = str(robot.model.names[jid])
+        x = float(ang[jm.idx_v])
+        if not math.isfinite(x):
+            raise InvalidInputError(name, x, "a finite angle [rad] or position [m]", jm.idx_v,
+                                    what=jname)
+        if jm.nq == 2:
+            q[jm.idx_q], q[jm.idx_q + 1] = math.cos(x), math.sin(x)
+            continue
+        lo, hi = float(robot.lower[jm.idx_q]), float(robot.upper[jm.idx_q])
+        if not (lo - 1e-9 <= x <= hi + 1e-9):
+            raise InvalidInputError(name, x, f"[{lo:.6g}, {hi:.6g}] (joint {jname!r})",
+                                    jm.idx_v, what=jname,
+                                    detail=f"given as {robot.nv} joint angles")
+        q[jm.idx_q] = x
+    return robot.check_configuration(name, q, limits=True)
+
+
+def same_configuration(robot: Robot, q1: np.ndarray, q2: np.ndarray) -> bool:
+    return float(np.max(np.abs(pin.difference(robot.model, q1, q2)))) <= DISTINCT
+
+
+def is_pose(x: Any) -> bool:
+    if isinstance(x, pin.SE3):
+        return True
+    try:
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return arr.shape == (4, 4)
+
+
+def start_configuration(robot: Robot, start: Any, *, position_only: bool, tol: float,
+                        max_time: float, seed: int | None
+                        ) -> tuple[np.ndarray, pin.SE3 | None]:
+    """``(q_start, start_pose)`` of a start given as ``None`` (home), a pose (IK seeded from
+    ``robot.home``) or a configuration.
+
+    Raises:
+        IKError: No IK solution for a start pose (message begins with ``"start pose: "``).
+        InvalidInputError: An invalid configuration.
+    """
+    if start is None:
+        return robot.home.copy(), None
+    if not is_pose(start):
+        return configuration(robot, "start", start), None
+    start_pose = as_se3("start", start)
+    try:
+        q = solve_ik(robot, start_pose, robot.home, position_only=position_only, tol=tol,
+                     max_time=max_time, seed=seed).q
+    except IKError as exc:
+        raise which_pose("start", exc) from None
+    return q, start_pose

@@ -1,0 +1,76 @@
+"""How far a robot's end-effector frame can get: :class:`Reach` and its sure bound."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pinocchio as pin
+
+if TYPE_CHECKING:
+    from .model import Robot
+
+__all__ = ["REACH_SAMPLES", "Reach", "reach_bound", "sampled_reach"]
+
+
+@dataclass(frozen=True)
+class Reach:
+    """Reach of a robot's end-effector frame, measured from its first joint.
+
+    Attributes:
+        origin: World position of the first joint of the end-effector's chain [m] (fixed:
+            the point the joint's own motion does not move).
+        sampled: Largest distance of the end-effector frame from ``origin`` over 2000
+            random in-limit configurations [m] (a lower bound of the true reach).
+        bound: Sure upper bound of that distance [m]: the sum of the constant
+            joint-to-joint distances along the chain and of the prismatic travels. A
+            target farther than this is outside the workspace.
+    """
+
+    origin: np.ndarray
+    sampled: float
+    bound: float
+
+
+REACH_SAMPLES = 2000
+
+
+def reach_bound(robot: Robot) -> tuple[np.ndarray, float]:
+    """(origin, sure bound) of the end-effector's distance from its chain's first joint."""
+    model = robot.model
+    fr = model.frames[robot.ee_frame_id]
+    chain = []
+    jid = int(fr.parentJoint)
+    while jid > 0:
+        chain.append(jid)
+        jid = int(model.parents[jid])
+    chain.reverse()
+    if not chain:  # the frame is fixed to the world
+        return np.array(robot.fk(robot.home).translation), 0.0
+    first = chain[0]
+    origin = np.array(model.jointPlacements[first].translation, dtype=float)
+    bound = float(np.linalg.norm(fr.placement.translation))
+    for k in chain:
+        if k != first:
+            bound += float(np.linalg.norm(model.jointPlacements[k].translation))
+        jm = model.joints[k]
+        if jm.shortname().startswith("JointModelP") and jm.nq == 1:
+            i = jm.idx_q
+            bound += max(abs(float(robot.lower[i])), abs(float(robot.upper[i])))
+    return origin, bound
+
+
+def sampled_reach(robot: Robot) -> Reach:
+    model = robot.model
+    origin, bound = robot.reach_bound
+    if bound == 0.0:  # the frame is fixed to the world
+        return Reach(origin, 0.0, 0.0)
+    rng = np.random.default_rng(0)
+    data = model.createData()
+    best = 0.0
+    for _ in range(REACH_SAMPLES):
+        pin.forwardKinematics(model, data, robot.random_configuration(rng))
+        p = pin.updateFramePlacement(model, data, robot.ee_frame_id).translation
+        best = max(best, float(np.linalg.norm(p - origin)))
+    return Reach(origin, best, max(bound, best))

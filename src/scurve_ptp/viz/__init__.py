@@ -1,0 +1,13 @@
+"""Meshcat playback of a plan: :func:`save_html` (offline page) and :func:`show` (live).
+
+* :mod:`.scene` — the scene of a plan (meshes, TCP path, start and goal triads, camera).
+* :mod:`.page` — the standalone offline page.
+* :mod:`.server` — the live viewer on 127.0.0.1.
+"""
+
+from .page import html_string, save_html
+from .scene import GOAL_NODE, ROBOT_NODE, START_NODE, TCP_NODE, TCP_PATH_NODE
+from .server import LiveViewer, show
+
+__all__ = ["GOAL_NODE", "ROBOT_NODE", "START_NODE", "TCP_NODE", "TCP_PATH_NODE", "LiveViewer",
+           "html_string", "save_html", "show"]

@@ -1,0 +1,248 @@
+"""The offline page: :func:`save_html` writes one standalone page of a plan.
+
+Viewer JavaScript and scene embedded, nothing fetched from the network, with a play / pause
+button and a time slider. The page builder needs no server: the scene is recorded
+in-process by :class:`SceneRecorder` (a stand-in for meshcat's ``ViewerWindow``) and
+``Visualizer.static_html()`` returns the page.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import os
+import pathlib
+from typing import Any
+
+from ..errors import InvalidInputError, ScurvePtpError
+from .scene import ROBOT_NODE, build_scene, check_fps, check_plan, import_meshcat, title
+
+__all__ = ["SceneRecorder", "html_string", "save_html"]
+
+
+class SceneRecorder:
+    """Stand-in for ``meshcat.visualizer.ViewerWindow`` that keeps the scene in-process.
+
+    It stores every command exactly as meshcat's server does (one node per path: object,
+    properties, transform, animation) and renders the same tree as one standalone page.
+    """
+
+    def __init__(self, title: str = "scurve-ptp", caption: str = "") -> None:
+        from meshcat.servers.tree import SceneTree
+
+        self.tree = SceneTree()
+        self.title = title
+        self.caption = caption
+        self.duration = 0.0
+        self.server_proc = None
+        self.web_url = ""
+
+    def send(self, command: Any) -> None:
+        """Record one meshcat command (same bookkeeping as ``ZMQWebSocketBridge``)."""
+        import umsgpack
+        from meshcat.servers.tree import SceneTree, find_node
+
+        data = command.lower()
+        packed = umsgpack.packb(data)
+        kind = data["type"]
+        path = [p for p in data["path"].split("/") if p]
+        node = find_node(self.tree, path)
+        if kind == "set_transform":
+            node.transform = packed
+        elif kind == "set_object":
+            node.object = packed
+            node.properties = []
+        elif kind == "set_property":
+            node.properties.append(packed)
+        elif kind == "set_animation":
+            node.animation = packed
+        elif kind == "delete":
+            if path:
+                parent = find_node(self.tree, path[:-1])
+                parent.pop(path[-1], None)
+            else:
+                self.tree = SceneTree()
+        else:  # capture_image and friends need a browser
+            raise ScurvePtpError(f"meshcat command {kind!r} needs a live viewer")
+
+    def commands(self) -> list[bytes]:
+        """The scene as msgpack commands, in meshcat's replay order."""
+        from meshcat.servers.tree import walk
+
+        out: list[bytes] = []
+        for node in walk(self.tree):
+            if node.object is not None:
+                out.append(node.object)
+            out.extend(node.properties)
+            if node.transform is not None:
+                out.append(node.transform)
+            if node.animation is not None:
+                out.append(node.animation)
+        return out
+
+    def get_scene(self) -> str:
+        """The standalone page (what ``Visualizer.static_html()`` returns)."""
+        return page(self.commands(), self.title, self.caption, self.duration)
+
+    def get_image(self) -> Any:
+        raise ScurvePtpError("a recorded scene has no browser to capture an image from")
+
+    def open(self) -> SceneRecorder:
+        return self
+
+
+_PAGE = """<!DOCTYPE html>
+<html>
+<head>
+<meta charset="utf-8">
+<title>{title}</title>
+<style>
+body {{ margin: 0; font-family: sans-serif; }}
+#meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
+#scurve-ptp-bar {{ position: absolute; left: 0; right: 0; bottom: 0; padding: 6px 10px;
+  display: flex; gap: 10px; align-items: center; background: rgba(0, 0, 0, 0.55);
+  color: #fff; font-size: 13px; }}
+#scurve-ptp-time {{ flex: 1; }}
+#scurve-ptp-bar button {{ min-width: 4.5em; }}
+</style>
+</head>
+<body>
+<div id="meshcat-pane"></div>
+<div id="scurve-ptp-bar">
+  <button id="scurve-ptp-play" type="button">Play</button>
+  <input id="scurve-ptp-time" type="range" min="0" max="{duration}" step="any" value="0">
+  <span id="scurve-ptp-label">0.000 / {duration_label} s</span>
+  <span>{caption}</span>
+</div>
+<script>
+{mainminjs}
+</script>
+<script>
+var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+(function () {{
+  var commands = [
+{commands}
+  ];
+  for (var i = 0; i < commands.length; i++) {{
+    var bin = atob(commands[i]);
+    var bytes = new Uint8Array(bin.length);
+    for (var k = 0; k < bin.length; k++) {{ bytes[k] = bin.charCodeAt(k); }}
+    viewer.handle_command_bytearray(bytes);
+  }}
+}})();
+</script>
+<script>
+// Play / pause / scrub. Meshcat's animator only applies actions that were started, so the
+// actions are started paused: seeking (here or in meshcat's own "Animations" panel) works
+// before the first play.
+(function () {{
+  var anim = viewer.animator;
+  var duration = {duration};
+  var button = document.getElementById("scurve-ptp-play");
+  var slider = document.getElementById("scurve-ptp-time");
+  var label = document.getElementById("scurve-ptp-label");
+  function arm() {{
+    anim.actions.forEach(function (a) {{
+      if (!a.isScheduled()) {{ a.play(); a.paused = !anim.playing; }}
+    }});
+  }}
+  var meshcatPlay = anim.play.bind(anim);
+  anim.play = function () {{
+    if (anim.time >= anim.duration - 1e-9) {{ anim.reset(); }}
+    anim.actions.forEach(function (a) {{ a.paused = false; }});
+    meshcatPlay();
+  }};
+  var meshcatSeek = anim.seek.bind(anim);
+  anim.seek = function (t) {{
+    arm();
+    meshcatSeek(t);
+    anim.display_progress(Math.max(0, Math.min(anim.duration, t)));
+  }};
+  arm();
+  anim.mixer.update(0);
+  viewer.set_dirty();
+  button.addEventListener("click", function () {{
+    if (anim.playing) {{ anim.pause(); }} else {{ anim.play(); }}
+  }});
+  slider.addEventListener("input", function () {{
+    if (anim.playing) {{ anim.pause(); }}
+    anim.seek(parseFloat(slider.value));
+  }});
+  function tick() {{
+    button.textContent = anim.playing ? "Pause" : "Play";
+    if (document.activeElement !== slider || anim.playing) {{ slider.value = anim.time; }}
+    label.textContent = Number(anim.time).toFixed(3) + " / " + duration.toFixed(3) + " s";
+    requestAnimationFrame(tick);
+  }}
+  requestAnimationFrame(tick);
+  window.scurvePtp = {{ duration: duration, robot: {robot_node} }};
+}})();
+</script>
+</body>
+</html>
+"""
+
+
+def page(commands: list[bytes], title: str, caption: str, duration: float) -> str:
+    meshcat = import_meshcat()
+
+    viewer_js = pathlib.Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
+    mainminjs = viewer_js.read_text(encoding="utf-8")
+    encoded = ",\n".join('"' + base64.b64encode(c).decode("ascii") + '"' for c in commands)
+    return _PAGE.format(
+        title=html.escape(title),
+        caption=html.escape(caption),
+        duration=repr(float(duration)),
+        duration_label=f"{duration:.3f}",
+        mainminjs=mainminjs,
+        commands=encoded,
+        robot_node='"/meshcat/' + ROBOT_NODE + '"',
+    )
+
+
+def html_string(plan: Any, *, fps: float = 30, play: bool = False) -> str:
+    """The standalone animated page of ``plan`` as a string (see :func:`save_html`).
+
+    Handy in a notebook: ``IPython.display.IFrame`` of a saved file, or an ``<iframe
+    srcdoc=...>`` of this string (HTML-escape it first).
+    """
+    meshcat = import_meshcat()
+
+    check_plan(plan)
+    fps = check_fps(fps)
+    heading, caption = title(plan)
+    recorder = SceneRecorder(heading, caption)
+    recorder.duration = float(plan.duration)
+    vis = meshcat.Visualizer(window=recorder)
+    build_scene(vis, plan, fps, bool(play))
+    return str(vis.static_html())
+
+
+def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
+              play: bool = False) -> pathlib.Path:
+    """Write one standalone animated HTML page of ``plan``.
+
+    The page embeds meshcat's viewer and the scene (robot meshes animated along
+    ``plan.sample(1 / fps)``, the TCP path, start and goal triads) and fetches nothing from
+    the network. A bar at the bottom has Play / Pause and a time slider; meshcat's own
+    "Animations" panel (top right, "Open Controls") works too.
+
+    Args:
+        plan: A :class:`~scurve_ptp.ptp.PTPPlan`.
+        path: Output file; missing parent folders are created.
+        fps: Animation keyframes per second [1/s], 0 < fps <= 240.
+        play: Start playing when the page opens (``False``: show the start pose).
+
+    Returns:
+        The path written.
+
+    Raises:
+        InvalidInputError: ``plan`` is not a plan or ``fps`` is out of range.
+    """
+    text = html_string(plan, fps=fps, play=play)
+    out = pathlib.Path(path)
+    if out.is_dir():
+        raise InvalidInputError("path", str(path), "a file path, not an existing folder")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text, encoding="utf-8")
+    return out
