@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-#: Flags from the field notes (no GPU, no background traffic, software WebGL).
+#: Headless Chromium flags (no GPU, no background traffic, software WebGL).
 CHROMIUM_ARGS = (
     "--no-sandbox",
     "--disable-gpu",

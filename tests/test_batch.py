@@ -63,7 +63,7 @@ def test_batch_scalar_limits_and_indexing():
     for bad in (20, -21):
         with pytest.raises(IndexError, match="out of range for 20 moves"):
             b[bad]  # noqa: B018
-    # review 10: a non-integer index is a TypeError saying what an index must be (it used to
+    # a non-integer index is a TypeError saying what an index must be (it used to
     # be "move index slice(...) out of range"); a bool is not a move index
     for bad in (1.5, "0", True, np.bool_(False), None):
         with pytest.raises(TypeError, match="must be an int or a slice"):
@@ -71,7 +71,7 @@ def test_batch_scalar_limits_and_indexing():
 
 
 def test_batch_slices_give_lists_of_trajectories():
-    """review 10: plan[a:b:c] is the list [plan[i] for i in range(a, b, c)], each move as
+    """plan[a:b:c] is the list [plan[i] for i in range(a, b, c)], each move as
     plan_joints plans it (checked against plan_joints directly)."""
     rng = np.random.default_rng(4)
     q0, q1 = random_moves(rng, 9, 2, lo_d=-2, hi_d=1)

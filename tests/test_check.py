@@ -151,7 +151,7 @@ def test_finer_sampling_agrees():
 
 
 def test_coarse_check_dt_still_samples_the_move_densely():
-    """Review 1, finding 4: check_dt = 10 s on a 1.35 s move must not check 2 samples.
+    """check_dt = 10 s on a 1.35 s move must not check 2 samples.
 
     The report samples at min(dt, duration / 1000), so >= 1001 samples; its line deviation
     and peak angular speed match Pinocchio's FK run here on 4001 samples (the sampled
@@ -178,7 +178,7 @@ def test_coarse_check_dt_still_samples_the_move_densely():
 
 
 def test_long_move_is_checked_at_a_coarser_period():
-    """Review 2, finding M1: a move of hours is checked, not refused for its sample count.
+    """a move of hours is checked, not refused for its sample count.
 
     At velocity_scaling 1e-4 the UR5 move home -> home + 1 rad lasts 1e4 times its full-speed
     duration (exact time scaling, test_ptp), ~1.4e4 s: 1.4e7 samples at the default 1 ms,
@@ -205,7 +205,7 @@ def test_long_move_is_checked_at_a_coarser_period():
 
 
 def test_tcp_speed_limit_on_a_long_move_is_planned():
-    """Review 2, finding M1 (CLI repro): a 1e-4 m/s TCP limit stretches the move to hours;
+    """CLI: a 1e-4 m/s TCP limit stretches the move to hours;
     the stretch's peak search and the check sample it at a bounded count."""
     r = bundled("ur5")
     goal = pose([0.3, 0.35, 0.25], rpy=(3.14159, 0.0, 0.0))

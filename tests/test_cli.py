@@ -561,7 +561,7 @@ def test_demo_out_not_writable_fails_before_planning(tmp_path, capsys, monkeypat
     ("--npz", "--html", "p.html"), ("--plot", "--html", "x.svg")])
 def test_duplicate_output_paths_fail_before_planning(first, second, name, tmp_path, capsys,
                                                      monkeypatch):
-    """review2 7: --csv o/same --json o/same silently wrote one file over the other."""
+    """--csv o/same --json o/same silently wrote one file over the other."""
     _no_planning(monkeypatch)
     target = tmp_path / "o" / name
     # the same file spelled differently: through '..' of a folder that does not exist yet
@@ -600,7 +600,7 @@ def test_distinct_outputs_in_one_folder_are_all_written(tmp_path, capsys):
 
 
 def test_help_says_what_goal_joints_takes(capsys):
-    """review2 6: the help said only 'nq values'; a Kinova user (continuous joints, nq 9 for
+    """the help said only 'nq values'; a Kinova user (continuous joints, nq 9 for
     6 joints) could not tell that one angle per joint is the other accepted form."""
     _, out, _ = run(capsys, "plan", "--help")
     text = " ".join(out.split())

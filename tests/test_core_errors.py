@@ -123,7 +123,7 @@ def test_move_too_long_for_double_precision():
 
 @pytest.mark.parametrize("sync", ["time", "phase", "none"])
 def test_overflow_names_the_limit_not_the_goal(sync):
-    """review 11: plan_axis(0, 1, vmax=1, amax=1, jmax=1e-320) blamed q1 = 1.0. A move of 1
+    """plan_axis(0, 1, vmax=1, amax=1, jmax=1e-320) blamed q1 = 1.0. A move of 1
     at jerk 1e-320 needs Tj ~ a/j = 1e320 s > 1.8e308: jmax is the cause and is named."""
     err = raised(plan_axis, 0.0, 1.0, vmax=1.0, amax=1.0, jmax=1e-320)
     assert err.argument == "jmax" and err.value == 1e-320 and err.index is None
@@ -142,7 +142,7 @@ def test_overflow_names_the_limit_not_the_goal(sync):
 @pytest.mark.parametrize("bad", [True, False, np.True_, [1.0, True], (np.False_, 1.0),
                                  np.array([True, True])])
 def test_bools_are_not_limits(bad):
-    """review 10: True read as 1.0 was accepted as a limit; a bool is rejected."""
+    """True read as 1.0 was accepted as a limit; a bool is rejected."""
     for arg in ("vmax", "amax", "jmax", "smax"):
         kw = dict(q0=[0.0, 0.0], q1=[1.0, 2.0], **GOOD)
         kw[arg] = bad
@@ -171,7 +171,7 @@ STRINGS = ["1", b"1", np.str_("1"), np.bytes_(b"1"), " 1.0 "]  # float() reads e
 
 @pytest.mark.parametrize("text", STRINGS)
 def test_strings_are_not_numbers(text):
-    """review2 10: plan_axis("0", "1", 1, 1, 1, 1) returned a duration (float() reads "1" as
+    """plan_axis("0", "1", 1, 1, 1, 1) returned a duration (float() reads "1" as
     1.0); a string is rejected like a bool, naming the argument and the joint."""
     for arg in ("q0", "q1", "vmax", "amax", "jmax", "smax"):
         kw = dict(q0=0.0, q1=2.0, **GOOD)
@@ -230,7 +230,7 @@ def test_number_types_other_than_float_still_accepted():
 
 
 def test_batch_errors_show_the_value_and_the_move():
-    """review 11: batch shape errors printed Q1 = 'array'."""
+    """batch shape errors printed Q1 = 'array'."""
     q0 = [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]
     err = raised(plan_joints_batch, q0, [[1.0, 1.0], [1.0, 1.0], [1.0, "x"]], **GOOD)
     assert (err.argument, err.index, err.value) == ("Q1", 1, "x")
@@ -304,7 +304,7 @@ def test_time_scaled_rejects_bad_factor():
 
 
 def test_error_index_says_joint_only_for_joints():
-    """review 11: "(joint i)" was printed for xyz and quaternion components too."""
+    """"(joint i)" was printed for xyz and quaternion components too."""
     e = InvalidInputError("xyz", float("nan"), "a finite real number", 2, what="component")
     assert str(e) == "xyz[2] = nan is invalid; valid: a finite real number"
     assert e.what == "component" and e.index == 2
@@ -324,7 +324,7 @@ def test_error_shows_numpy_values_plainly():
     e = InvalidInputError("vmax", np.float64(-2.0), "0 < value < inf", 1)
     assert str(e) == "vmax[1] (joint 1) = -2.0 is invalid; valid: 0 < value < inf"
     assert isinstance(e.value, np.float64)  # the attribute keeps the original value
-    # review2 14: a continuous joint's (cos, sin) pair printed (np.float64(2.0), np.float64(0.0))
+    # a continuous joint's (cos, sin) pair printed (np.float64(2.0), np.float64(0.0))
     pair = (np.float64(2.0), np.float64(0.0))
     e = InvalidInputError("goal", pair, "(cos, sin) of unit norm", 0, what="joint_1")
     assert str(e) == ("goal[0] (joint 'joint_1') = (2.0, 0.0) is invalid; "

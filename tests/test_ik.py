@@ -183,7 +183,7 @@ def test_matrix_goal_same_as_se3():
     np.testing.assert_array_equal(a.q, b.q)  # deterministic (seeded restarts)
 
 
-# -- review 1 ---------------------------------------------------------------------------------
+# -- regressions -------------------------------------------------------------------------
 def test_one_dof_prismatic(tmp_path):
     from robots_fixtures import one_dof_robot
 
@@ -238,7 +238,7 @@ def test_bad_robot_and_seed_types():
     assert exc.value.argument == "seed"
 
 
-# -- review 2 -------------------------------------------------------------------------------
+# -- edge cases --------------------------------------------------------------------------
 def _shoulder(r):
     """World position of the UR5's first joint, by Pinocchio FK here (fresh Data)."""
     data = r.model.createData()
@@ -247,7 +247,7 @@ def _shoulder(r):
 
 
 def test_target_beyond_the_sure_bound_fails_fast():
-    """Review 2, finding 5: a target beyond Reach.bound raises at once, without iterating,
+    """a target beyond Reach.bound raises at once, without iterating,
     and without computing the sampled reach (2000 FKs, ~24 ms) on a fresh robot."""
     r = load_robot("ur5")  # fresh: nothing cached
     oMdes = pose([3.0, 0.0, 0.5])
@@ -275,7 +275,7 @@ def test_target_beyond_the_sure_bound_fails_fast():
 
 
 def test_failure_does_not_compute_the_sampled_reach_past_the_deadline():
-    """Review 2, finding 5: the 'probably outside' hint uses the sampled reach only when it
+    """the 'probably outside' hint uses the sampled reach only when it
     is already known; on a fresh robot a failure does not spend ~24 ms after the deadline."""
     r = load_robot("ur5")
     with pytest.raises(IKError) as exc:
@@ -288,7 +288,7 @@ def test_failure_does_not_compute_the_sampled_reach_past_the_deadline():
 
 
 def test_position_only_failure_reports_no_rotation():
-    """Review 2, finding 9: a position-only failure reports the position residual only."""
+    """a position-only failure reports the position residual only."""
     r = bundled("ur5")
     with pytest.raises(IKError) as exc:
         solve_ik(r, pose([1.15, 0.0, 0.089159]), position_only=True, max_time=0.01)

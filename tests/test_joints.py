@@ -229,7 +229,7 @@ def test_sample_rejects_too_many_samples():
 
 
 def test_sample_cap_counts_joint_samples():
-    """review 5: the cap is on samples x joints (the output memory, 5 x 8 B each), not on
+    """the cap is on samples x joints (the output memory, 5 x 8 B each), not on
     samples. 6 joints, the longest |d| = 3 under v 1, a 2, j 10, s 100 reaches every limit,
     so T = d/v + v/a + a/j + j/s = 3 + 0.5 + 0.2 + 0.1 = 3.8 s; dt = T / 4e6 would make
     4e6 (+1) samples x 6 = 2.4e7 joint-samples > the cap 2e7."""
@@ -257,7 +257,7 @@ def test_sample_cap_message_gives_an_accepted_dt(monkeypatch):
 
 
 def test_evaluate_memory_is_bounded():
-    """review 5: evaluating N times of n joints needs the outputs (5 N n floats) plus a
+    """evaluating N times of n joints needs the outputs (5 N n floats) plus a
     bounded extra. Before, it gathered 12 N n coefficients at once (2.4 x the outputs).
     Measured with tracemalloc (numpy reports its buffers to it); the extra must stay below
     16 MB for N = 2e5, n = 6, where the outputs are 48 MB and the old gather was 115 MB."""
@@ -291,7 +291,7 @@ def test_chunked_evaluation_is_seamless(monkeypatch, chunk):
 
 
 def test_cases_name_the_unstretched_profile():
-    """review 15: cases / axes[k].case are the type of joint k's own time-optimal profile
+    """cases / axes[k].case are the type of joint k's own time-optimal profile
     (plan_axis under its own limits), while its peaks as executed are those divided by
     lambda^k (lambda = T_sync / T_k)."""
     q0, q1 = [0.0, 0.0], [3.0, 0.5]

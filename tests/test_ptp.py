@@ -89,7 +89,7 @@ def test_candidates_distinct_sorted_and_valid():
             assert np.max(np.abs(cands[i].q - cands[k].q)) > 1e-4
     # The plan is the fastest candidate: every candidate's duration recomputed here with
     # plan_joints (independent of the sort), the plan's duration is their minimum and its
-    # goal is the argmin candidate's configuration (review 2, T2).
+    # goal is the argmin candidate's configuration.
     recomputed = [plan_joints(np.zeros(r.nv), pin.difference(r.model, plan.q_start, c.q),
                               r.velocity, r.acceleration, r.jerk, r.snap).duration
                   for c in cands]
@@ -328,7 +328,7 @@ def test_property_configuration_moves_are_checked_ok(seed, f, g, sync, name):
     assert np.all(rep.robot_peak_fraction <= scale * (1 + 1e-9))
 
 
-# -- review 1 ---------------------------------------------------------------------------------
+# -- regressions -------------------------------------------------------------------------
 def _tcp_peak_speed_direct(r, q_start, traj, n=4001):
     """Peak TCP linear speed by Pinocchio called here (fresh Data), on n samples."""
     t = np.linspace(0.0, traj.duration, n)
@@ -356,7 +356,7 @@ def test_tcp_speed_limit_picks_the_fastest_stretched_candidate():
     Stretching candidate c by λ_c = peak_c / limit takes λ_c T_c exactly (time scaling, see
     test_velocity_scaling...); the peak here is measured by Pinocchio directly on 4001
     samples (below the true peak by at most ~1e-6 relative at this density), so the check
-    tolerance is 1e-5 relative. Goal: review 1's /tmp/rev/tcp.py goal 6 (UR5, 0.1 m/s),
+    tolerance is 1e-5 relative. Goal: a UR5 move at 0.1 m/s,
     where the unstretched shortest candidate ends 58.9 s against 43.8 s for another.
     """
     r = bundled("ur5")
@@ -418,10 +418,10 @@ def test_one_dof_robot_pose_goal(tmp_path, kind):
     assert plan.check.ok, str(plan.check)
 
 
-# -- review 2 -------------------------------------------------------------------------------
+# -- edge cases --------------------------------------------------------------------------
 @pytest.mark.parametrize("limit", [1e-300, 1e-200, 5e-324])
 def test_tiny_tcp_speed_limit_is_a_typed_error(limit):
-    """Review 2, finding 2: λ = peak / limit overflows (λ⁴ = inf): name tcp_speed_limit."""
+    """λ = peak / limit overflows (λ⁴ = inf): name tcp_speed_limit."""
     r = bundled("ur5")
     with pytest.raises(InvalidInputError) as exc:
         plan_ptp(r, r.home + 0.5, tcp_speed_limit=limit)
@@ -434,7 +434,7 @@ def test_tiny_tcp_speed_limit_is_a_typed_error(limit):
     (dict(acceleration_scaling=1e-300), "acceleration_scaling"),  # g² underflows
 ])
 def test_extreme_scaling_names_the_scaling(kwargs, arg):
-    """Review 2, finding 3: scaled limits that underflow blame the scaling, not amax."""
+    """scaled limits that underflow blame the scaling, not amax."""
     r = bundled("ur5")
     with pytest.raises(InvalidInputError) as exc:
         plan_ptp(r, r.home + 0.5, **kwargs)
@@ -442,7 +442,7 @@ def test_extreme_scaling_names_the_scaling(kwargs, arg):
 
 
 def test_goal_as_joint_angles_for_continuous_joints():
-    """Review 2, finding 6: nv angles for a robot with continuous joints (nq != nv).
+    """nv angles for a robot with continuous joints (nq != nv).
 
     The Kinova has 3 continuous joints (nq = 9, nv = 6): 6 angles θ map to the Pinocchio
     configuration with (cos θ, sin θ) for each continuous joint, θ itself for the others.

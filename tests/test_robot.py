@@ -230,7 +230,7 @@ def test_pose_quaternion_is_xyzw_and_rpy():
     np.testing.assert_allclose(pose([0, 0, 0], rpy=(r_, p_, y_)).rotation, Rzz @ Ry @ Rx,
                                atol=1e-15)
     np.testing.assert_array_equal(pose([0, 0, 0]).rotation, np.eye(3))
-    # A quaternion of norm 2 is a mistake (review 1, finding 6), not silently normalised.
+    # A quaternion of norm 2 is a mistake, not silently normalised.
     with pytest.raises(InvalidInputError, match="unit quaternion"):
         pose([0, 0, 0], quat=(0, 0, 2 * math.sin(th / 2), 2 * math.cos(th / 2)))
 
@@ -279,7 +279,7 @@ def test_robot_is_frozen():
         r.velocity[0] = 1.0
 
 
-# -- review 1 ---------------------------------------------------------------------------------
+# -- regressions -------------------------------------------------------------------------
 @pytest.mark.parametrize("value,match", [
     (math.nan, "finite"), (10.0, r"\[-3\.14159, 3\.14159\]"), ("abc", "elbow_joint"),
     (True, "elbow_joint"),
@@ -390,21 +390,21 @@ def test_reach_bounds_the_workspace():
         assert d <= bound + 1e-12
 
 
-# -- review 2 -------------------------------------------------------------------------------
+# -- edge cases --------------------------------------------------------------------------
 @pytest.mark.parametrize("kwargs,where", [
     (dict(xyz=(math.nan, 0.0, 0.4)), "xyz[0] = nan"),
     (dict(xyz=(0.0, 0.0, 0.4), quat=(0.0, math.inf, 0.0, 1.0)), "quat[1] = inf"),
     (dict(xyz=(0.0, 0.0, 0.4), rpy=(0.0, 0.0, math.nan)), "rpy[2] = nan"),
 ])
 def test_pose_component_errors_do_not_say_joint(kwargs, where):
-    """Review 2, finding 1: xyz/quat/rpy entries are vector components, not joints."""
+    """xyz/quat/rpy entries are vector components, not joints."""
     with pytest.raises(InvalidInputError) as exc:
         pose(**kwargs)
     assert where in str(exc.value) and "joint" not in str(exc.value)
 
 
 def test_joint_vector_errors_name_the_joint():
-    """Review 2, finding 1: a limit or configuration entry names its joint, not 'joint 2'."""
+    """a limit or configuration entry names its joint, not 'joint 2'."""
     with pytest.raises(InvalidInputError) as exc:
         load_robot("ur5", acceleration=[3.0, 3.0, -1.0, 6.0, 6.0, 6.0])
     assert "acceleration[2] (joint 'elbow_joint') = -1.0" in str(exc.value)
@@ -423,7 +423,7 @@ def test_joint_vector_errors_name_the_joint():
 
 
 def test_locking_every_joint_is_a_typed_error():
-    """Review 2, finding 4: a model with no free joint is refused by name."""
+    """a model with no free joint is refused by name."""
     names = list(bundled("ur5").joint_names)
     with pytest.raises(InvalidInputError) as exc:
         load_robot("ur5", locked_joints=names)
@@ -432,7 +432,7 @@ def test_locking_every_joint_is_a_typed_error():
 
 
 def test_non_rotation_matrix_message_shows_det_and_rows():
-    """Review 2, finding 8: det R is printed (finite) with the rotation rows."""
+    """det R is printed (finite) with the rotation rows."""
     M = np.eye(4)
     M[:3, :3] = np.diag([2.0, 1.0, 1.0])  # det 2, R^T R - I = diag(3, 0, 0)
     with pytest.raises(InvalidInputError) as exc:
@@ -449,14 +449,14 @@ def test_non_rotation_matrix_message_shows_det_and_rows():
 
 
 def test_ur5_velocity_is_the_datasheet_180_deg_per_s():
-    """Review 2, finding 11: UR5 datasheet: every joint ±180 °/s = π rad/s (URDF: 3.15/3.2)."""
+    """UR5 datasheet: every joint ±180 °/s = π rad/s (URDF: 3.15/3.2)."""
     r = bundled("ur5")
     np.testing.assert_array_equal(r.velocity, [math.pi] * 6)
     assert bundled_robots()["ur5"]["velocity"] == [math.pi] * 6
 
 
 def test_continuous_joint_norm_error_prints_plain_floats():
-    """Review 2, finding 14: (2.0, 0.0), not (np.float64(2.0), np.float64(0.0))."""
+    """(2.0, 0.0), not (np.float64(2.0), np.float64(0.0))."""
     r = kinova()
     q = np.array(r.home)
     i = r.model.joints[1].idx_q

@@ -24,7 +24,7 @@ import numpy as np
 from . import _validate as val
 from .core.profile import Samples
 from .errors import InvalidInputError
-from .motion.base import MotionPlan
+from .motion.base import MotionPlan, as_motion_plan
 
 __all__ = ["FORMATS", "coordinate_names", "write"]
 
@@ -104,6 +104,7 @@ def write(plan: MotionPlan, path: str | os.PathLike[str], *, dt: float,
         InvalidInputError: Unknown suffix, ``dt`` not positive.
         OSError: The file cannot be written (the partial temporary file is removed).
     """
+    plan = as_motion_plan(plan)
     out = pathlib.Path(path)
     writer = FORMATS.get(fmt if fmt is not None else out.suffix.lower())
     if writer is None:

@@ -22,7 +22,7 @@ from matplotlib.transforms import blended_transform_factory
 
 from .core.joints import JointTrajectory
 from .errors import InvalidInputError
-from .motion.base import MotionPlan
+from .motion.base import is_motion_plan
 
 _ROWS = ("position", "velocity", "acceleration", "jerk", "snap")
 _SYMBOLS = ("q", "v", "a", "j", "s")
@@ -81,7 +81,7 @@ def _view(obj: Any, arg: str) -> _View:
                      [f"joint {k + 1}" for k in range(obj.n)], "u", None, False,
                      _describe(obj.order, obj.sync), obj.evaluate,
                      np.maximum(obj.peaks[:, 2], 1e-300))
-    if isinstance(obj, MotionPlan):
+    if is_motion_plan(obj):
         robot = obj.robot
         displacement = robot.nq != robot.nv
 

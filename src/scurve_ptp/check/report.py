@@ -19,6 +19,7 @@ import numpy as np
 
 from .._validate import positive_float
 from ..kinematics import MAX_CHECK_INTERVALS, MIN_INTERVALS, check_period
+from ..motion.base import as_motion_plan
 from . import continuity, goal, limits, tcp
 from .goal import GOAL_TOL_M, GOAL_TOL_RAD
 
@@ -150,8 +151,9 @@ def check_plan(plan: MotionPlan, dt: float = 1e-3) -> CheckReport:
     neither depends on the period.
 
     Raises:
-        InvalidInputError: ``dt`` not a positive finite number.
+        InvalidInputError: ``plan`` not a motion plan, ``dt`` not a positive finite number.
     """
+    plan = as_motion_plan(plan)
     dt = check_period(plan.duration, positive_float("dt", dt))
     samples = plan.sample(dt)
     fields: dict[str, Any] = {}

@@ -3,9 +3,22 @@
 * :mod:`.base` — the :class:`MotionPlan` protocol (the contract of check, viz, plot, export).
 * :mod:`.endpoints` — start and goal parsing (poses, configurations, joint angles).
 * :mod:`.ptp` — point to point in joint space: :func:`plan_ptp`, :class:`PTPPlan`.
+
+The motion types are loaded on first use: ``check/`` and the other consumers import
+:mod:`.base` alone, so that importing them never imports a motion type (no cycle).
 """
 
+import importlib
+
 from .base import MotionPlan, Samples
-from .ptp import Candidate, PTPPlan, plan_ptp
+
+_LAZY = {"Candidate": "ptp", "PTPPlan": "ptp", "plan_ptp": "ptp"}
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = ["Candidate", "MotionPlan", "PTPPlan", "Samples", "plan_ptp"]

@@ -8,11 +8,13 @@ is a new module in ``motion/`` whose plan class provides these members (see
 
 from __future__ import annotations
 
+import inspect
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
 from ..core.profile import Samples
+from ..errors import InvalidInputError
 
 if TYPE_CHECKING:
     import pinocchio as pin
@@ -20,7 +22,7 @@ if TYPE_CHECKING:
     from ..check.report import CheckReport
     from ..robot.model import Limits, Robot
 
-__all__ = ["MotionPlan", "Samples"]
+__all__ = ["MEMBERS", "MotionPlan", "Samples", "as_motion_plan", "is_motion_plan"]
 
 
 @runtime_checkable
@@ -93,3 +95,31 @@ class MotionPlan(Protocol):
     def evaluate(self, t: Any) -> tuple[np.ndarray, ...]: ...
 
     def sample(self, dt: float) -> Samples: ...
+
+
+MEMBERS = ("robot", "duration", "limits", "order", "q_start", "q_goal", "goal_pose",
+           "position_only", "tcp_speed_limit", "knots", "peaks", "label", "check", "evaluate",
+           "sample")
+"""The members of :class:`MotionPlan`."""
+
+
+def is_motion_plan(obj: Any) -> bool:
+    """Whether ``obj`` has every member of :class:`MotionPlan`.
+
+    Looked up statically (``inspect.getattr_static``): unlike ``isinstance`` with a runtime
+    protocol on Python 3.11 this computes no property (``check`` is lazy and costly).
+    """
+    for name in MEMBERS:
+        try:
+            inspect.getattr_static(obj, name)
+        except AttributeError:
+            return False
+    return True
+
+
+def as_motion_plan(plan: Any, name: str = "plan") -> MotionPlan:
+    """``plan`` if it satisfies :class:`MotionPlan`, else :class:`InvalidInputError`."""
+    if not is_motion_plan(plan):
+        raise InvalidInputError(name, type(plan).__name__,
+                                "a motion plan (e.g. a PTPPlan from scurve_ptp.plan_ptp)")
+    return plan  # type: ignore[no-any-return]

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..motion.base import MotionPlan
+from ..motion.base import MotionPlan, as_motion_plan
 
 __all__ = ["GOAL_NODE", "ROBOT_NODE", "START_NODE", "TCP_NODE", "TCP_PATH_NODE",
            "build_scene", "check_fps", "check_plan", "import_meshcat", "title"]
@@ -48,10 +48,7 @@ def import_meshcat() -> Any:
 
 def check_plan(plan: Any) -> MotionPlan:
     """``plan`` if it is a :class:`~scurve_ptp.motion.base.MotionPlan`, else a typed error."""
-    if not isinstance(plan, MotionPlan):
-        raise InvalidInputError("plan", type(plan).__name__,
-                                "a motion plan (e.g. a PTPPlan from scurve_ptp.plan_ptp)")
-    return plan
+    return as_motion_plan(plan)
 
 
 def check_fps(fps: Any) -> float:
