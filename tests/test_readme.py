@@ -75,7 +75,7 @@ def _ci_runs(cmd: str, ci_lines: list[str]) -> bool:
     return any(pat.match(line) for line in ci_lines)
 
 
-@pytest.mark.parametrize("heading", ["Install", "Run the tests"])
+@pytest.mark.parametrize("heading", ["Install and run the demo", "Run the tests"])
 def test_ci_runs_the_readme_commands(heading):
     block = _section_block(heading, "bash", exact=heading)
     assert block is not None, f"README has no ```bash block under '## {heading}'"
@@ -86,11 +86,11 @@ def test_ci_runs_the_readme_commands(heading):
         assert _ci_runs(cmd, ci_lines), f".ci/run does not run the README command: {cmd}"
 
 
-def test_ci_runs_the_readme_demo():
-    block = _section_block("Run the demo", "bash", exact="Run the demo")
-    if block is None:
-        pytest.skip("README has no '## Run the demo' bash block")
-    ci_lines = [ln.strip() for ln in CI.read_text().splitlines()]
-    for cmd in _commands(block):
-        # CI may add --out to keep the working tree clean, nothing else
-        assert any(line == cmd or line.startswith(cmd + " --out ") for line in ci_lines), cmd
+def test_readme_first_command_installs_and_runs_the_demo():
+    """The first command is one line: venv, install, and the demo on its embedded default."""
+    block = _section_block("Install and run the demo", "bash", exact="Install and run the demo")
+    assert block is not None
+    cmds = _commands(block)
+    assert len(cmds) == 1, cmds
+    assert cmds[0].startswith("python3 -m venv .venv && .venv/bin/pip install")
+    assert cmds[0].endswith("&& .venv/bin/scurve-ptp demo")

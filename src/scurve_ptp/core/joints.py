@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -53,15 +53,21 @@ class JointTrajectory:
     order: int
     sync: str
     duration: float
-    phases: Any  # (n, 4) array after __post_init__; built from any (n, 4) sequence
-    peaks: Any
+    # per joint (Ts, Tj, Ta, Tv) and (|v|, |a|, |j|, |s|) rows, any (n, 4) sequence; read
+    # them as the arrays :attr:`phases` and :attr:`peaks` (made on first use)
+    _phases: Any = field(repr=False)
+    _peaks: Any = field(repr=False)
     cases: tuple[str, ...]
 
-    def __post_init__(self) -> None:
-        for name in ("phases", "peaks"):
-            arr = np.array(getattr(self, name), dtype=float).reshape(len(self.q0), 4)
-            arr.flags.writeable = False
-            object.__setattr__(self, name, arr)
+    @cached_property
+    def phases(self) -> np.ndarray:
+        """Per joint ``(Ts, Tj, Ta, Tv)`` as executed, shape (n, 4) [s] (read-only)."""
+        return _frozen_rows(self._phases, self.n)
+
+    @cached_property
+    def peaks(self) -> np.ndarray:
+        """Per joint reached ``(|v|, |a|, |j|, |s|)`` as executed, shape (n, 4) (read-only)."""
+        return _frozen_rows(self._peaks, self.n)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, JointTrajectory):
@@ -89,7 +95,7 @@ class JointTrajectory:
         return tuple(
             AxisProfile(q0, q1, self.order, Phases(*ph), Peaks(*pk), c)
             for q0, q1, ph, pk, c in zip(
-                self.q0, self.q1, self.phases.tolist(), self.peaks.tolist(), self.cases,
+                self.q0, self.q1, _rows(self._phases), _rows(self._peaks), self.cases,
                 strict=True
             )
         )
@@ -97,8 +103,8 @@ class JointTrajectory:
     @cached_property
     def _pw(self) -> tuple[np.ndarray, np.ndarray]:
         """Evaluation table of all joints (see :func:`scurve_ptp.axis.piecewise_table`)."""
-        return piecewise_table(self.q0, self.q1, self.order, self.phases.tolist(),
-                               self.peaks.tolist(), self.duration)
+        return piecewise_table(self.q0, self.q1, self.order, _rows(self._phases),
+                               _rows(self._peaks), self.duration)
 
     def evaluate(self, t: Any) -> tuple[np.ndarray, ...]:
         """``(q, v, a, j, s)`` at times ``t`` [s], each shaped ``(len(t), n)``.
@@ -136,6 +142,16 @@ class JointTrajectory:
         check_sample_count(self.duration, self.n, dt)
         t = sample_times(self.duration, dt)
         return Samples(t, *self._evaluate(t))
+
+
+def _rows(rows: Any) -> list[Any]:
+    return rows.tolist() if isinstance(rows, np.ndarray) else list(rows)
+
+
+def _frozen_rows(rows: Any, n: int) -> np.ndarray:
+    arr = np.array(rows, dtype=float).reshape(n, 4)
+    arr.flags.writeable = False
+    return arr
 
 
 def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,

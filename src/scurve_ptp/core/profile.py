@@ -128,6 +128,10 @@ def stretch(values: Any, lam: Any) -> tuple[Any, ...]:
         powers = (inv, inv2, inv2 * inv, inv2 * inv2)
         return tuple(x * p for x, p in zip(values, powers, strict=False))
     if lam < 1e50:
+        if len(values) == 4:  # the common case, unrolled (plan_joints' hot path)
+            v, a, j, s = values
+            lam2 = lam * lam
+            return v / lam, a / lam2, j / (lam2 * lam), s / (lam2 * lam2)
         return tuple(x / lam**k for k, x in enumerate(values, start=1))
     out = []
     for k, x in enumerate(values, start=1):
