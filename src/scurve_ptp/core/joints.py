@@ -39,7 +39,7 @@ class JointTrajectory:
         duration: Time at which the last joint arrives [s].
         phases: Per joint ``(Ts, Tj, Ta, Tv)`` as executed, shape (n, 4) [s] (read-only).
         peaks: Per joint reached ``(|v|, |a|, |j|, |s|)`` as executed, shape (n, 4).
-        cases: Per joint profile type (see :func:`scurve_ptp.axis.case_name`) of that joint's
+        cases: Per joint profile type (see :func:`scurve_ptp.core.profile.case_name`) of that joint's
             own time-optimal profile under its own limits, *before* the synchronising
             stretch: which of its jerk, acceleration and velocity limits that profile reaches.
             With ``sync="time"`` a stretched joint (λ > 1) reaches none of its limits as
@@ -102,7 +102,7 @@ class JointTrajectory:
 
     @cached_property
     def _pw(self) -> tuple[np.ndarray, np.ndarray]:
-        """Evaluation table of all joints (see :func:`scurve_ptp.axis.piecewise_table`)."""
+        """Evaluation table of all joints (see :func:`scurve_ptp.core.profile.piecewise_table`)."""
         return piecewise_table(self.q0, self.q1, self.order, _rows(self._phases),
                                _rows(self._peaks), self.duration)
 

@@ -72,7 +72,7 @@ class PTPPlan:
         q_start: Start configuration, nq values.
         q_goal: Goal configuration, nq values.
         duration: Duration [s].
-        trajectory: The core's :class:`~scurve_ptp.joints.JointTrajectory` in the tangent
+        trajectory: The core's :class:`~scurve_ptp.JointTrajectory` in the tangent
             space: from 0 to ``pin.difference(model, q_start, q_goal)`` (nv joints).
         limits: :class:`~scurve_ptp.robot.Limits` ``(v, a, j, s)`` the trajectory was
             planned with (after scaling and any TCP-speed stretch), each (nv,).
@@ -205,7 +205,7 @@ def plan_ptp(
         robot: The robot.
         goal: Goal, one of: a pose (``pin.SE3`` or 4x4 homogeneous matrix of
             ``robot.ee_frame`` in the world; build one with
-            :func:`~scurve_ptp.robot.pose`); a Pinocchio configuration (``robot.nq``
+            :func:`~scurve_ptp.pose`); a Pinocchio configuration (``robot.nq``
             values, a continuous joint as its (cos θ, sin θ) pair); or, for a robot with
             continuous joints (``nq != nv``), ``robot.nv`` joint angles [rad or m] in
             joint order, a continuous joint's angle θ converted to (cos θ, sin θ). For

@@ -228,7 +228,7 @@ def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
     "Animations" panel (top right, "Open Controls") works too.
 
     Args:
-        plan: A :class:`~scurve_ptp.ptp.PTPPlan`.
+        plan: A motion plan (:class:`~scurve_ptp.motion.base.MotionPlan`, e.g. a ``PTPPlan``).
         path: Output file; missing parent folders are created.
         fps: Animation keyframes per second [1/s], 0 < fps <= 240.
         play: Start playing when the page opens (``False``: show the start pose).

@@ -205,7 +205,7 @@ def show(plan: Any, *, fps: float = 30, wait: bool = True,
     start and goal triads are drawn as in :func:`save_html`.
 
     Args:
-        plan: A :class:`~scurve_ptp.ptp.PTPPlan`.
+        plan: A motion plan (:class:`~scurve_ptp.motion.base.MotionPlan`, e.g. a ``PTPPlan``).
         fps: Animation keyframes per second [1/s], 0 < fps <= 240.
         wait: Block until Ctrl-C or SIGTERM, then stop the server and return ``None``.
             ``False`` returns the running :class:`LiveViewer` (for notebooks and tests);
