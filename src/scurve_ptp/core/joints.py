@@ -39,8 +39,8 @@ class JointTrajectory:
         duration: Time at which the last joint arrives [s].
         phases: Per joint ``(Ts, Tj, Ta, Tv)`` as executed, shape (n, 4) [s] (read-only).
         peaks: Per joint reached ``(|v|, |a|, |j|, |s|)`` as executed, shape (n, 4).
-        cases: Per joint profile type (see :func:`scurve_ptp.core.profile.case_name`) of that joint's
-            own time-optimal profile under its own limits, *before* the synchronising
+        cases: Per joint profile type (see :func:`~scurve_ptp.core.profile.case_name`) of
+            that joint's own time-optimal profile under its own limits, *before* the synchronising
             stretch: which of its jerk, acceleration and velocity limits that profile reaches.
             With ``sync="time"`` a stretched joint (λ > 1) reaches none of its limits as
             executed (its peaks are ``peak/λ^k``), but it keeps the same phase structure,
