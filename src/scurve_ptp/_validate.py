@@ -28,17 +28,26 @@ def _not_a_number(value: Any) -> str | None:
         return "a bool"
     if isinstance(value, str | bytes | bytearray):
         return "a string"
+    if isinstance(value, complex | np.complexfloating):
+        return "a complex number"
+    if isinstance(value, np.ndarray):  # a 0-d array: np.array("2.5"), np.array(True), ...
+        return find_not_a_number(value)
     return None
 
 
 def find_not_a_number(value: Any) -> str | None:
-    """The first bool or string in a (nested) list/tuple or array (see :func:`_not_a_number`)."""
+    """The first bool, string or complex number in a (nested) list/tuple or array, or a
+    masked array (see :func:`_not_a_number`)."""
+    if isinstance(value, np.ma.MaskedArray):
+        return "a masked array"
     if isinstance(value, np.ndarray):
         kind = value.dtype.kind
         if kind == "b":
             return "a bool"
         if kind in "US":
             return "a string"
+        if kind == "c":
+            return "a complex number"
         if kind != "O":
             return None
         value = value.reshape(-1).tolist()
@@ -51,9 +60,17 @@ def find_not_a_number(value: Any) -> str | None:
     return _not_a_number(value)
 
 
-_PLURAL = {"a bool": "bools", "a string": "strings"}
+_PLURAL = {"a bool": "bools", "a string": "strings", "a complex number": "complex numbers",
+           "a masked array": "a masked array"}
 # element types the fast path converts without a look at each value (no bool, no text)
 _PLAIN_TYPES = frozenset({float, int, np.float64, np.float32, np.int64, np.int32})
+
+
+def _big(value: Any) -> str:
+    """An integer too large for a float, shown short: ``1.000000e+400``."""
+    digits = str(abs(int(value)))
+    sign = "-" if int(value) < 0 else ""
+    return f"{sign}{digits[0]}.{digits[1:7]:0<6}e+{len(digits) - 1}"
 
 
 def as_float(name: str, value: Any) -> float:
@@ -68,6 +85,9 @@ def as_float(name: str, value: Any) -> float:
         x = float(value)
     except (TypeError, ValueError):
         raise InvalidInputError(name, value, "a finite real number") from None
+    except OverflowError:  # an int beyond the float range, e.g. 10**400
+        raise InvalidInputError(name, _big(value), "a finite real number",
+                                detail="it overflows a float") from None
     if not math.isfinite(x):
         raise InvalidInputError(name, value, "a finite real number")
     return x
@@ -85,6 +105,9 @@ def positive_float(name: str, value: Any, index: int | None = None) -> float:
         x = float(value)
     except (TypeError, ValueError):
         raise InvalidInputError(name, value, "0 < value < inf", index) from None
+    except OverflowError:  # an int beyond the float range, e.g. 10**400
+        raise InvalidInputError(name, _big(value), "0 < value < inf", index,
+                                detail="it overflows a float") from None
     if not (x > 0.0 and math.isfinite(x)):
         raise InvalidInputError(name, value, "0 < value < inf", index)
     return x
@@ -102,7 +125,7 @@ def _as_array(name: str, value: Any, valid: str = "an array of real numbers",
         raise InvalidInputError(name, value, f"{valid} (not {_PLURAL[what]})")
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(name, value, unreadable or valid) from None
     return arr
 
@@ -118,7 +141,8 @@ def _fast_floats(value: Any) -> list[float] | None:
         if not _PLAIN_TYPES.issuperset(map(type, value)):
             return None
         return list(map(float, value))
-    if isinstance(value, np.ndarray) and value.ndim == 1 and value.dtype.kind in "fiu":
+    if isinstance(value, np.ndarray) and value.ndim == 1 and value.dtype.kind in "fiu" \
+            and not isinstance(value, np.ma.MaskedArray):
         return value.astype(float).tolist()  # type: ignore[no-any-return]
     return None
 
@@ -156,7 +180,7 @@ def limit_vector(name: str, value: Any, n: int) -> list[float]:
         return [positive_float(name, value)] * n
     vals = _fast_floats(value)
     if vals is None:
-        if _not_a_number(value):
+        if not isinstance(value, np.ndarray) and _not_a_number(value):
             positive_float(name, value)  # raises
         for i, x in enumerate(value if isinstance(value, list | tuple) else ()):
             if _not_a_number(x):
@@ -309,10 +333,7 @@ def finite_vector(name: str, value: Any, n: int) -> np.ndarray:
         InvalidInputError: Not ``n`` real numbers, or one of them NaN or infinite (named
             by its index).
     """
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidInputError(name, value, f"{n} real numbers") from None
+    arr = _as_array(name, value, f"{n} real numbers")
     if arr.shape != (n,):
         raise InvalidInputError(name, value, f"{n} real numbers", detail=f"got shape {arr.shape}")
     for i, x in enumerate(arr.tolist()):
@@ -330,11 +351,12 @@ def check_seed(seed: Any) -> None:
 
 def factor(name: str, value: Any) -> float:
     """A scaling factor 0 < f <= 1 (a number, not a bool or text)."""
-    if isinstance(value, bool | np.bool_):
-        raise InvalidInputError(name, value, "0 < factor <= 1 (a number, not a bool)")
+    what = _not_a_number(value)
+    if what:
+        raise InvalidInputError(name, value, f"0 < factor <= 1 (a number, not {what})")
     try:
         x = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(name, value, "0 < factor <= 1") from None
     if not (0.0 < x <= 1.0):
         raise InvalidInputError(name, value, "0 < factor <= 1")
@@ -342,10 +364,25 @@ def factor(name: str, value: Any) -> float:
 
 
 def profile_order(value: Any) -> int:
-    """The profile order: 3 (7-segment, jerk-limited) or 4 (15-segment, snap-limited)."""
-    if value not in (3, 4):
-        raise InvalidInputError("order", value, "3 or 4")
+    """The profile order: the integer 3 (7-segment, jerk-limited) or 4 (15-segment,
+    snap-limited); not a bool, a float or text."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer) \
+            or value not in (3, 4):
+        raise InvalidInputError("order", value, "the integer 3 or 4")
     return int(value)
+
+
+def flag(name: str, value: Any) -> bool:
+    """A yes/no option: ``True`` or ``False`` (a numpy bool too), not text or a number."""
+    if not isinstance(value, bool | np.bool_):
+        raise InvalidInputError(name, value, "True or False")
+    return bool(value)
+
+
+def configuration_values(name: str, value: Any) -> np.ndarray:
+    """A configuration's numbers as a float array, with the core's rules: bools, text,
+    complex numbers and masked arrays are refused (numpy would read True as 1.0)."""
+    return _as_array(name, value, "a configuration of real numbers")
 
 
 def count(name: str, value: Any, minimum: int = 1) -> int:

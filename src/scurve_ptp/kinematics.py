@@ -19,14 +19,16 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from .core.profile import sample_times
 from .robot.model import Robot
 
 __all__ = [
     "MAX_CHECK_INTERVALS",
     "MIN_INTERVALS",
     "check_period",
+    "PEAK_SEARCH_SAMPLES",
+    "lever_arms",
     "peak_tcp_speed",
+    "tcp_speed_bound",
     "refine_peak_speed",
     "tcp_states",
 ]
@@ -108,16 +110,64 @@ def refine_peak_speed(robot: Robot, evaluate: Evaluate, duration: float, t: np.n
     return max(best, fc, fd)
 
 
+PEAK_SEARCH_SAMPLES = 500
+"""Samples of :func:`peak_tcp_speed` over a move, whatever its duration (the TCP speed of a
+joint-space S-curve is smooth between its few knots; the largest local maxima are then
+refined)."""
+
+
 def peak_tcp_speed(robot: Robot, evaluate: Evaluate, duration: float,
-                   dt: float | None = None) -> float:
+                   samples: int = PEAK_SEARCH_SAMPLES, humps: int = 3) -> float:
     """Peak TCP linear speed of a motion [m/s].
 
-    Sampled every ``dt`` (default ``min(1 ms, duration / 1000)``, never finer than
-    ``duration / MAX_CHECK_INTERVALS``), then refined by a golden-section search around the
-    largest sample.
+    ``samples`` evenly spaced samples over the move (bounded cost for any duration), then a
+    golden-section search around each of the ``humps`` largest local maxima; the largest
+    result.
     """
     if duration <= 0.0:
         return 0.0
-    dt = check_period(duration, 1e-3 if dt is None else dt)
-    t = sample_times(duration, dt)
-    return refine_peak_speed(robot, evaluate, duration, t, tcp_speeds(robot, evaluate, t))
+    t = np.linspace(0.0, duration, max(int(samples), 3))
+    speed = tcp_speeds(robot, evaluate, t)
+    inner = np.flatnonzero((speed[1:-1] >= speed[:-2]) & (speed[1:-1] >= speed[2:])) + 1
+    cands = np.concatenate([inner, [0, len(t) - 1]])
+    top = cands[np.argsort(speed[cands])[::-1][:humps]]
+    best = float(np.max(speed))
+    for i in top:
+        lo, hi = max(i - 1, 0), min(i + 1, len(t) - 1)
+        best = max(best, refine_peak_speed(robot, evaluate, duration, t[lo:hi + 1],
+                                           speed[lo:hi + 1]))
+    return best
+
+
+def lever_arms(robot: Robot) -> np.ndarray:
+    """Per tangent joint, a bound on the TCP's linear speed per unit joint speed [m/rad or 1].
+
+    For a revolute joint of the end-effector's chain, the largest distance the TCP can be
+    from its axis: the sum of the constant joint-to-joint distances from it to the TCP frame
+    plus the travel of the prismatic joints after it; 1 for a prismatic joint; 0 for a
+    joint off the chain. ``Σ_i |v_i| lever_i`` bounds the TCP speed at any configuration.
+    """
+    model = robot.model
+    fr = model.frames[robot.ee_frame_id]
+    chain = []
+    jid = int(fr.parentJoint)
+    while jid > 0:
+        chain.append(jid)
+        jid = int(model.parents[jid])
+    levers = np.zeros(robot.nv)
+    reach = float(np.linalg.norm(fr.placement.translation))
+    for k in chain:  # from the TCP's joint towards the base
+        jm = model.joints[k]
+        prismatic = jm.shortname().startswith("JointModelP")
+        levers[jm.idx_v] = 1.0 if prismatic else reach
+        if prismatic and jm.nq == 1:
+            i = jm.idx_q
+            reach += max(abs(float(robot.lower[i])), abs(float(robot.upper[i])))
+        reach += float(np.linalg.norm(model.jointPlacements[k].translation))
+    return levers
+
+
+def tcp_speed_bound(robot: Robot, joint_speeds: np.ndarray) -> float:
+    """A sure upper bound on the TCP linear speed [m/s] when each joint's speed is at most
+    ``joint_speeds`` (nv,): ``Σ_i |v_i| lever_i`` (:func:`lever_arms`)."""
+    return float(np.abs(np.asarray(joint_speeds, dtype=float)) @ lever_arms(robot))

@@ -9,6 +9,7 @@ order) or 7 of constant jerk (3rd order) — and their knot states come from
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -16,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as val
+from ..errors import InvalidInputError
 from .profile import (
     Peaks,
     Phases,
@@ -66,11 +68,17 @@ class AxisProfile:
         the original limits only for ``lam == 1``.
 
         Raises:
-            InvalidInputError: ``lam`` is not in (0, inf).
+            InvalidInputError: ``lam`` is not in (0, inf), or the stretched duration
+            overflows a float.
         """
         lam = val.positive_float("lam", lam)
         if lam == 1.0:
             return self
+        if not math.isfinite(self.duration * lam):
+            raise InvalidInputError(
+                "lam", lam, f"0 < lam <= {sys.float_info.max / self.duration:.6g} for this "
+                f"{self.duration:.6g} s profile", detail="the stretched duration would "
+                "overflow a float")
         return AxisProfile(
             self.q0, self.q1, self.order, Phases(*(x * lam for x in self.phases)),
             Peaks(*stretch(self.peaks, lam)), self.case,

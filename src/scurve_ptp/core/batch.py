@@ -108,6 +108,7 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
     """
     p0 = val.matrix("Q0", Q0)
     n_moves, n = p0.shape
+    check_batch_size(n_moves, n)
     p1 = val.matrix("Q1", Q1, p0.shape)
     v = val.limit_array("vmax", vmax, n)
     a = val.limit_array("amax", amax, n)
@@ -154,6 +155,28 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
         arr.flags.writeable = False
     q0c, q1c, dur, phases, peaks, flags = arrays
     return BatchPlan(q0c, q1c, order, mode, dur, phases, peaks, flags)
+
+
+MAX_BATCH_ELEMENTS = 5 * 10**7
+"""Most moves x joints :func:`plan_joints_batch` plans in one call: its outputs take about
+83 bytes per move and joint (phases, peaks, flags, positions), so at most ~4.2 GB."""
+
+_BYTES_PER_ELEMENT = 83
+
+
+def check_batch_size(n_moves: int, n: int) -> None:
+    """Refuse a batch whose outputs would exceed :data:`MAX_BATCH_ELEMENTS`, up front.
+
+    Raises:
+        InvalidInputError: Naming ``Q0``, with the estimate and the largest batch accepted.
+    """
+    if n_moves * n <= MAX_BATCH_ELEMENTS:
+        return
+    raise InvalidInputError(
+        "Q0", f"{n_moves} moves x {n} joints",
+        f"at most {MAX_BATCH_ELEMENTS // n} moves of {n} joints per call (split the batch)",
+        detail=f"the plan would take about {n_moves * n * _BYTES_PER_ELEMENT / 1e9:.3g} GB; "
+        f"the cap is {MAX_BATCH_ELEMENTS:.0e} moves x joints")
 
 
 def _phase_block(dist: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,

@@ -199,16 +199,15 @@ def segment_table(q0: float, q1: float, order: int, phases: tuple[float, float, 
     1e-3 u/s drifted the velocity by 4e-9 relative).
     """
     ts, tj, ta, tv = phases
+    durs = segment_durations(order, phases)
     sign = 1.0 if q1 >= q0 else -1.0
     vm, am, jm = sign * peak[0], sign * peak[1], sign * peak[2]
     if order == 4:
-        durs = [ts, tj, ts, ta, ts, tj, ts, tv, ts, tj, ts, ta, ts, tj, ts]
         snap = [sign * peak[3] * x for x in SNAP_SIGNS_L] if ts > 0.0 else [0.0] * 15
         jerks = [jm * x for x in JERK_AT_KNOT_4]
         fixed_a = FIXED_A_4
         cruise = 7
     else:
-        durs = [tj, ta, tj, tv, tj, ta, tj]
         snap = [0.0] * 7
         jerks = [jm * x for x in JERK_SIGNS_L]
         fixed_a = FIXED_A_3
@@ -237,6 +236,14 @@ def segment_table(q0: float, q1: float, order: int, phases: tuple[float, float, 
     return [0.0, *itertools.accumulate(durs)], rows, snap
 
 
+def segment_durations(order: int, phases: Sequence[float]) -> list[float]:
+    """Durations of the 15 (4th order) or 7 (3rd order) segments of a profile [s]."""
+    ts, tj, ta, tv = phases
+    if order == 4:
+        return [ts, tj, ts, ta, ts, tj, ts, tv, ts, tj, ts, ta, ts, tj, ts]
+    return [tj, ta, tj, tv, tj, ta, tj]
+
+
 def piecewise_table(q0s: Sequence[float], q1s: Sequence[float], order: int,
                     phases: Sequence[tuple[float, float, float, float]],
                     peaks: Sequence[tuple[float, float, float, float]],
@@ -248,15 +255,23 @@ def piecewise_table(q0s: Sequence[float], q1s: Sequence[float], order: int,
     comes out exactly (``q1 + τ·0``) from then on.
 
     Returns:
-        ``starts`` (n, m+1) [s], non-decreasing per row, and ``coef`` (12, n (m+1)) with rows
-        ``start, q, v, a, a/2, j, j/2, j/6, s, s/2, s/6, s/24`` per segment.
+        ``starts`` (n, m+1) [s], non-decreasing per row, and ``coef`` (13, n (m+1)) with rows
+        ``start, q, v, a, a/2, j, j/2, j/6, s, s/2, s/6, s/24, length`` per segment. The
+        length is the segment's own duration (``inf`` for the goal segment): the evaluator
+        never extrapolates a segment's polynomial past it, even where the knot times are
+        rounded to the duration's float resolution (a segment shorter than that resolution
+        would otherwise be evaluated up to ~1e-12 s past its end, its jerk far beyond the
+        limit).
     """
     knots: list[float] = []
     rows: list[float] = []
     snaps: list[float] = []
     ends: list[float] = []
+    lengths: list[float] = []
     for q0, q1, ph, pk in zip(q0s, q1s, phases, peaks, strict=True):
         kn, st, sn = segment_table(q0, q1, order, ph, pk)
+        lengths += segment_durations(order, ph)
+        lengths.append(math.inf)
         knots += kn
         rows += st
         rows += (q1, 0.0, 0.0, 0.0)
@@ -271,7 +286,7 @@ def piecewise_table(q0s: Sequence[float], q1s: Sequence[float], order: int,
     starts = np.minimum(kn_arr, goal[:, None])  # sorted even if round-off put a knot later
     st_arr = np.array(rows).reshape(n * m1, 4).T
     sn_arr = np.array(snaps)
-    coef = np.empty((12, n * m1))
+    coef = np.empty((13, n * m1))
     coef[0] = starts.reshape(-1)
     coef[1:4] = st_arr[:3]
     coef[4] = st_arr[2] * 0.5
@@ -282,6 +297,7 @@ def piecewise_table(q0s: Sequence[float], q1s: Sequence[float], order: int,
     coef[9] = sn_arr * 0.5
     coef[10] = sn_arr * (1.0 / 6.0)
     coef[11] = sn_arr * (1.0 / 24.0)
+    coef[12] = lengths
     return starts, coef
 
 
@@ -321,6 +337,7 @@ def _evaluate_chunk(starts: np.ndarray, coef: np.ndarray, offsets: np.ndarray, t
     idx += offsets
     g = coef[:, idx]
     tau = tt[:, None] - g[0]
+    np.minimum(tau, g[12], out=tau)  # never past the segment's own end (see piecewise_table)
     q, v, a, j, s = out
     np.multiply(g[11], tau, out=q)
     q += g[7]

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from .. import _validate as val
 from ..errors import IKError, InvalidInputError
 from ..robot.ik import solve_ik
 from ..robot.model import Robot
@@ -32,7 +33,9 @@ def which_pose(what: str, exc: IKError) -> IKError:
 
 def configuration(robot: Robot, name: str, value: Any) -> np.ndarray:
     """A start or goal configuration within the limits, from nq values or (when the robot
-    has continuous joints, nq != nv) nv joint angles; a hint for 3, 6 or 7 numbers."""
+    has continuous joints, nq != nv) nv joint angles; a hint for 3, 6 or 7 numbers.
+    Bools, text and complex numbers are refused (the core's rules), not read as 1.0."""
+    val.configuration_values(name, value)
     try:
         shape = np.shape(value)
     except (TypeError, ValueError):

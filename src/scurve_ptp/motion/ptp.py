@@ -27,7 +27,7 @@ from ..check.report import CheckReport, check_plan
 from ..core.joints import JointTrajectory, plan_joints
 from ..core.profile import Samples, stretch
 from ..errors import IKError, InvalidInputError
-from ..kinematics import peak_tcp_speed
+from ..kinematics import peak_tcp_speed, tcp_speed_bound
 from ..robot.ik import MAX_ITERATIONS, IKResult, beyond_reach, solve_attempts, solve_ik
 from ..robot.model import Limits, Robot, check_robot
 from ..robot.poses import as_se3
@@ -181,7 +181,7 @@ def plan_ptp(
     ik_tol: float = 1e-6,
     ik_max_time: float = 0.05,
     check_dt: float = 1e-3,
-    seed: int = 0,
+    seed: int | None = 0,
 ) -> PTPPlan:
     """Plan a synchronised S-curve point-to-point motion to a pose or configuration.
 
@@ -230,7 +230,8 @@ def plan_ptp(
         check_dt: Sample period of the check report [s] (refined to at most
             duration / 1000, coarsened to at least duration / 200 000 for long moves,
             see :func:`scurve_ptp.check.check_plan`).
-        seed: Seed of the IK restarts (reproducible plans), an integer >= 0.
+        seed: Seed of the IK restarts (reproducible plans), an integer >= 0, or ``None``
+            for fresh randomness (then plans may differ from call to call).
 
     Returns:
         The :class:`PTPPlan`; the one of ``candidates`` with the shortest duration.
@@ -253,6 +254,7 @@ def plan_ptp(
         tcp_speed_limit = val.positive_float("tcp_speed_limit", tcp_speed_limit)
     val.count("candidates", candidates)
     order = val.profile_order(order)
+    position_only = val.flag("position_only", position_only)
     check_dt = val.positive_float("check_dt", check_dt)
     sync = val.sync_mode(sync)
     _check_scaled(robot, f, g, order)
@@ -310,6 +312,8 @@ class _Planner:
         """The time scale λ ≥ 1 that brings the peak TCP speed of ``traj`` to the limit."""
         if self.tcp_speed_limit is None or traj.duration <= 0.0:
             return 1.0
+        if tcp_speed_bound(self.robot, traj.peaks[:, 0]) <= self.tcp_speed_limit:
+            return 1.0  # the limit cannot bind: no FK needed
 
         def evaluate(t: np.ndarray) -> tuple[np.ndarray, ...]:
             d, v = traj.evaluate(t)[:2]
@@ -328,7 +332,7 @@ class _Planner:
 
 
 def _pose_candidates(planner: _Planner, goal_pose: pin.SE3, n: int, position_only: bool,
-                     tol: float, max_time: float, seed: int) -> list[Candidate]:
+                     tol: float, max_time: float, seed: int | None) -> list[Candidate]:
     """Distinct IK solutions of the goal pose, as candidates.
 
     The first solve is seeded from the start, with restarts until its budget; the others
@@ -345,7 +349,8 @@ def _pose_candidates(planner: _Planner, goal_pose: pin.SE3, n: int, position_onl
         if k == 0:
             try:
                 res = solve_ik(robot, goal_pose, q_start, position_only=position_only,
-                               tol=tol, max_time=max_time, seed=seed + 1000)
+                               tol=tol, max_time=max_time,
+                               seed=None if seed is None else seed + 1000)
             except IKError as exc:
                 first_error = exc
                 if beyond_reach(robot, goal_pose, tol):

@@ -1,0 +1,152 @@
+"""Inputs that are wrong but used to be accepted, or right but crashed untyped (issue 8).
+
+One validation for both layers: bools, text, complex numbers and masked arrays are refused
+wherever a number is expected, with an InvalidInputError naming the argument.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+import scurve_ptp.core.batch as batch_mod
+from scurve_ptp import (
+    InvalidInputError,
+    load_robot,
+    plan_axis,
+    plan_joints,
+    plan_joints_batch,
+    plan_ptp,
+    pose,
+)
+
+LIM = (1.0, 2.0, 10.0, 100.0)
+
+
+@pytest.mark.parametrize("value, what", [
+    (np.complex128(1 + 2j), "complex"),
+    (np.array("2.5"), "string"),
+    (np.array(True), "bool"),
+    (10**400, "overflows"),
+])
+def test_plan_axis_refuses_what_is_not_a_real_number(value, what):
+    with pytest.raises(InvalidInputError, match=what) as exc:
+        plan_axis(value, 3.0, *LIM)
+    assert exc.value.argument == "q0"
+    assert len(str(exc.value)) < 200  # 10**400 is shown short, not as 401 digits
+
+
+def test_limits_refuse_complex_and_huge_ints():
+    with pytest.raises(InvalidInputError, match="complex") as exc:
+        plan_joints([0, 0], [1, 1], [1 + 1j, 1], 2, 10, 100)
+    assert exc.value.argument == "vmax"
+    with pytest.raises(InvalidInputError, match="overflows") as exc:
+        plan_axis(0, 1, 10**400, 2, 10, 100)
+    assert exc.value.argument == "vmax"
+
+
+@pytest.mark.parametrize("t", ["abc", 1j, np.ma.masked_array([0.1, 0.2], [0, 1]), True])
+def test_evaluate_refuses_what_is_not_a_time(t):
+    with pytest.raises(InvalidInputError) as exc:
+        plan_axis(0, 1, *LIM).evaluate(t)
+    assert exc.value.argument == "t"
+
+
+def test_masked_positions_are_refused():
+    with pytest.raises(InvalidInputError, match="masked") as exc:
+        plan_joints(np.ma.masked_array([0.0, 0.0], [0, 1]), [1, 1], *LIM)
+    assert exc.value.argument == "q0"
+
+
+def test_time_scaled_that_overflows_is_typed():
+    p = plan_axis(0, 1, *LIM)
+    with pytest.raises(InvalidInputError, match="overflow") as exc:
+        p.time_scaled(1e308)
+    assert exc.value.argument == "lam"
+    assert math.isfinite(p.time_scaled(1e300).duration)
+
+
+def test_batch_too_large_is_refused_up_front(monkeypatch):
+    """The estimate comes before any allocation (a 5e7-move batch would take ~25 GB)."""
+    monkeypatch.setattr(batch_mod, "MAX_BATCH_ELEMENTS", 12)
+    with pytest.raises(InvalidInputError, match="GB") as exc:
+        plan_joints_batch(np.zeros((3, 6)), np.ones((3, 6)), *LIM)
+    assert exc.value.argument == "Q0"
+    assert len(plan_joints_batch(np.zeros((2, 6)), np.ones((2, 6)), *LIM)) == 2
+
+
+def test_segment_shorter_than_the_time_resolution_keeps_its_limits():
+    """Ts = 1.8e-13 s inside an 11 083 s move (the duration's float spacing is 1.8e-12 s):
+    a time rounded past the tiny segment's end used to extrapolate its snap polynomial,
+    |j| = 9 jmax. Evaluated within each segment's own length, the jerk stays bounded."""
+    args = (0, 232.58897501674693, 0.02117927467848461, 160393.73913402727,
+            8.255848609426312e-06, 45402608.51461801)
+    p = plan_axis(*args)
+    jmax = args[4]
+    assert p.phases.Ts < np.spacing(p.duration)  # the case the test is about
+    t = np.concatenate([[11083.212978165537], p.knots,
+                        p.knots[-1] - np.arange(1, 50) * np.spacing(p.duration)])
+    _, v, a, j, _ = p.evaluate(t)
+    assert np.all(np.abs(j) <= jmax * (1 + 1e-9))
+    assert np.all(np.abs(v) <= args[2] * (1 + 1e-9))
+    assert np.all(np.abs(a) <= args[3] * (1 + 1e-9))
+
+
+@pytest.fixture(scope="module")
+def ur5():
+    return load_robot("ur5")
+
+
+DOWN = (math.pi, 0.0, 0.0)
+
+
+@pytest.mark.parametrize("kw", [
+    {"position_only": "yes"}, {"order": 3.0}, {"order": True}, {"velocity_scaling": "0.5"},
+    {"acceleration_scaling": np.array("0.5")}, {"velocity_scaling": 0.5 + 0j},
+])
+def test_plan_ptp_options_use_the_core_rules(ur5, kw):
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(ur5, pose((0.3, 0.35, 0.25), rpy=DOWN), **kw)
+    assert exc.value.argument == next(iter(kw))
+
+
+def test_goal_of_bools_is_not_a_configuration(ur5):
+    with pytest.raises(InvalidInputError, match="bools") as exc:
+        plan_ptp(ur5, [True] * 6)
+    assert exc.value.argument == "goal"
+
+
+def test_pose_of_bools_and_text_is_refused():
+    with pytest.raises(InvalidInputError) as exc:
+        pose([True, "1", 0])
+    assert exc.value.argument == "xyz"
+
+
+def test_seed_none_plans(ur5):
+    plan = plan_ptp(ur5, pose((0.3, 0.35, 0.25), rpy=DOWN), seed=None)
+    assert plan.check.ok
+
+
+def test_tcp_speed_limit_search_is_bounded_for_slow_moves(ur5):
+    """velocity_scaling 0.01 makes a 157 s move; the peak-speed search used to sample every
+    candidate at 1 ms (4 s). The joint-speed bound shows the limit cannot bind."""
+    goal, start = pose((0.3, 0.35, 0.25), rpy=DOWN), pose((0.4, -0.3, 0.4), rpy=DOWN)
+    plan_ptp(ur5, goal, start, velocity_scaling=0.01, tcp_speed_limit=0.25)  # warm caches
+    t0 = time.perf_counter()
+    plan = plan_ptp(ur5, goal, start, velocity_scaling=0.01, tcp_speed_limit=0.25)
+    elapsed = time.perf_counter() - t0
+    assert plan.time_scale == 1.0 and plan.check.tcp_peak_speed <= 0.25
+    assert elapsed < 0.5  # 50 ms target measured in benchmarks; generous on a shared machine
+
+
+def test_tcp_speed_limit_is_met_exactly_when_it_binds(ur5):
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        goal = ur5.fk(ur5.random_configuration(rng))
+        plan = plan_ptp(ur5, goal, tcp_speed_limit=0.1)
+        assert plan.check.ok, plan.check.problems
+        if plan.time_scale > 1.0:
+            assert plan.check.tcp_peak_speed == pytest.approx(0.1, rel=1e-9)
