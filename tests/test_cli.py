@@ -287,7 +287,7 @@ def test_plan_plot_html_and_show(tmp_path, capsys, monkeypatch):
     png, html = tmp_path / "p.png", tmp_path / "p.html"
     code, out, err = run(capsys, "plan", "--robot", "panda", "--goal", 0.5, 0.1, 0.4, "--rpy",
                          math.pi, 0, 0, "--plot", png, "--html", html, "--show")
-    assert code == 0, err
+    assert code == 130, err  # --show ends only by Ctrl-C / SIGTERM: "interrupted"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "<html" in html.read_text(encoding="utf-8")[:2000].lower()
     assert f"wrote     {png}" in out and f"wrote     {html}" in out

@@ -13,16 +13,23 @@ Sub-commands:
 Exit codes (also in ``scurve-ptp --help``): 0 success; 1 the plan's check failed (its table
 is printed); 2 bad input, an output path that cannot be written, or no IK solution — one line
 ``scurve-ptp: error: ...`` on stderr; 3 internal error (a bug: the traceback is printed, then
-one line ``scurve-ptp: internal error: ...``); 130 interrupted.
+one line ``scurve-ptp: internal error: ...``); 130 interrupted (Ctrl-C, SIGTERM, also the
+end of ``--show``); 141 the output pipe was closed (``| head``).
+
+Outputs are all or nothing: every path is checked before planning, every file is written to
+a temporary file beside its target, and only when all are complete are they renamed onto
+their paths; on any failure no new file or folder is left behind.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import difflib
 import math
 import os
 import pathlib
+import re
 import sys
 import tempfile
 import traceback
@@ -46,23 +53,52 @@ DEMO_DT = 0.002  # [s]
 DEFAULT_DT = 0.002  # [s] sample period of --csv/--json/--npz (500 Hz)
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+EXIT_INTERRUPTED, EXIT_BROKEN_PIPE = 130, 141  # 128 + SIGINT, 128 + SIGPIPE, as a shell says
 EXIT_CODES = ("exit codes:\n"
               "  0  success\n"
               "  1  the plan's check failed (its table is printed)\n"
               "  2  bad input, an output path that cannot be written, or no IK solution\n"
               "     (one line 'scurve-ptp: error: ...' on stderr)\n"
-              "  3  internal error, a bug: traceback, then 'scurve-ptp: internal error: ...'")
+              "  3  internal error, a bug: traceback, then 'scurve-ptp: internal error: ...'\n"
+              "  130  interrupted (Ctrl-C, SIGTERM; also how --show ends)\n"
+              "  141  the output pipe was closed")
 
 
 class CliError(ScurvePtpError):
     """A command-line usage error whose message is printed as it is (exit code 2)."""
 
 
+# A number, negative and in scientific notation too: -1e-1 is a value, not an option.
+_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)$", re.IGNORECASE)
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with a one-line error message (exit code 2, as argparse)."""
+    """argparse with one error prefix (``scurve-ptp: error:``, exit code 2), no prefix
+    matching of options (``--start`` is not ``--start-joints``), and negative numbers in
+    any notation read as values."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NUMBER  # argparse's own: plain decimals only
 
     def error(self, message: str) -> NoReturn:
-        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+        self.exit(EXIT_BAD_INPUT, f"{PROG}: error: {message} (see '{self.prog} --help')\n")
+
+    def parse_known_args(self, args: Any = None, namespace: Any = None) -> Any:
+        # an unknown option is the error to report, not the required one it was meant as
+        for token in list(args) if args is not None else []:
+            token = str(token)
+            if token == "--":
+                break
+            if token.startswith("-") and not _NUMBER.match(token) and token != "-":
+                name = token.split("=", 1)[0]
+                if name not in self._option_string_actions and self._subparsers is None:
+                    close = difflib.get_close_matches(name, list(self._option_string_actions),
+                                                      n=1)
+                    hint = f" (did you mean {close[0]}?)" if close else ""
+                    self.error(f"unknown option {name}{hint}")
+        return super().parse_known_args(args, namespace)
 
 
 def _build_parser() -> argparse.ArgumentParser:
@@ -171,38 +207,116 @@ def _limit_arg(values: Sequence[float] | None) -> float | list[float] | None:
 
 
 def _output_path(flag: str, value: str | os.PathLike[str]) -> pathlib.Path:
-    """Check before planning that an output file can be written; create its parent folders.
+    """Check before planning that an output file can be written; nothing is left behind.
 
-    Missing parent folders are created (as ``save_html`` does). The file itself is not left
-    behind: a probe file is created and removed again if it did not exist.
+    The nearest existing ancestor must be a folder in which the missing folders and a file
+    can be created: a probe creates them and removes them again (they are created for good
+    when the outputs are written, and removed if writing fails). A symlink is followed: the
+    file it points to is the one written.
 
     Raises:
-        CliError: The path is an existing folder, its parent cannot be created, or the file
-            cannot be opened for writing.
+        CliError: The path is an existing folder, an ancestor is a file, a symlink loop, or
+            the folder or file cannot be created.
     """
     path = pathlib.Path(value).expanduser()
     if path.is_dir():
         raise CliError(f"{flag}: {path} is a folder; give a file path")
-    for folder in path.parents:  # the nearest existing ancestor must be a folder
+    for folder in path.absolute().parents:  # the nearest existing ancestor must be a folder
         if folder.exists():
             if not folder.is_dir():
                 raise CliError(f"{flag}: cannot write {path}: {folder} is a file, not a folder")
             break
+    if path.is_symlink():
+        existed = path.exists()
+        try:
+            with path.open("ab"):  # follows the link; a loop fails here
+                pass
+        except OSError as exc:
+            raise CliError(f"{flag}: cannot write {path}: {exc.strerror or exc}") from None
+        if not existed:
+            with contextlib.suppress(OSError):
+                pathlib.Path(os.path.realpath(path)).unlink()
+        path = pathlib.Path(os.path.realpath(path))
+    _probe(flag, path)
+    return path
+
+
+def _probe(flag: str, path: pathlib.Path) -> None:
+    """Create the missing folders of ``path`` and a temporary file beside it, then remove
+    them again: a folder that cannot be created or written fails here, before planning."""
+    created: list[pathlib.Path] = []
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise CliError(f"{flag}: cannot create the folder {path.parent}: "
-                       f"{exc.strerror or exc}") from None
-    existed = path.exists()
-    try:
-        with path.open("ab"):
-            pass
+        for folder in reversed([f for f in path.absolute().parents if not f.exists()]):
+            folder.mkdir()
+            created.append(folder)
+        if path.exists() and not path.is_file():
+            return  # a device or FIFO is written directly
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".probe")
+        os.close(fd)
+        os.unlink(tmp)
+        if path.exists() and not os.access(path, os.W_OK):
+            raise PermissionError(13, "Permission denied")
     except OSError as exc:
         raise CliError(f"{flag}: cannot write {path}: {exc.strerror or exc}") from None
-    if not existed:
-        with contextlib.suppress(OSError):
-            path.unlink()
-    return path
+    finally:
+        for folder in reversed(created):
+            with contextlib.suppress(OSError):
+                folder.rmdir()
+
+
+class _Outputs:
+    """All-or-nothing output files: :meth:`temp` gives a temporary path beside each target
+    (its folders created and remembered); :meth:`commit` renames them all onto their
+    targets; :meth:`abort` removes the temporary files and the folders it created."""
+
+    def __init__(self) -> None:
+        self.pending: list[tuple[str, pathlib.Path, pathlib.Path]] = []
+        self.created: list[pathlib.Path] = []
+
+    def temp(self, flag: str, path: pathlib.Path) -> pathlib.Path:
+        if path.exists() and not path.is_file():  # /dev/null, a FIFO: written directly
+            return path
+        missing = [f for f in path.absolute().parents if not f.exists()]
+        try:
+            for folder in reversed(missing):
+                folder.mkdir()
+                self.created.append(folder)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.",
+                                       suffix=f".tmp{path.suffix}")
+            os.close(fd)
+        except OSError as exc:
+            raise CliError(f"{flag}: cannot write {path}: {exc.strerror or exc}") from None
+        self.pending.append((flag, path, pathlib.Path(tmp)))
+        return pathlib.Path(tmp)
+
+    def commit(self) -> list[pathlib.Path]:
+        for flag, path, tmp in self.pending:
+            try:
+                os.replace(tmp, path)
+            except OSError as exc:
+                raise CliError(f"{flag}: cannot write {path}: {exc.strerror or exc}") from None
+        done = [path for _, path, _ in self.pending]
+        self.pending, self.created = [], []
+        return done
+
+    def abort(self) -> None:
+        for _, _, tmp in self.pending:
+            with contextlib.suppress(OSError):
+                tmp.unlink()
+        for folder in reversed(self.created):
+            with contextlib.suppress(OSError):
+                folder.rmdir()
+        self.pending, self.created = [], []
+
+    def write(self, flag: str, path: pathlib.Path, fn: Any) -> None:
+        """``fn(tmp_path)`` writes the output; an OSError names the option and the path."""
+        tmp = self.temp(flag, path)
+        try:
+            fn(tmp)
+        except OSError as exc:
+            if exc.filename is not None and str(exc.filename) == str(tmp):
+                exc.filename = str(path)
+            raise CliError(f"{flag}: cannot write {path}: {exc.strerror or exc}") from None
 
 
 _OUTPUT_FLAGS = ("--csv", "--json", "--npz", "--plot", "--html")
@@ -281,16 +395,18 @@ def _native_stderr_held() -> Iterator[None]:
                     os.write(2, data)
 
 
-def _write_samples(plan: Any, dt: float, paths: dict[str, pathlib.Path]) -> list[pathlib.Path]:
+def _write_samples(plan: Any, dt: float, paths: dict[str, pathlib.Path],
+                   outs: _Outputs) -> None:
     """Write the plan's samples (made once) to each path, in the format of its flag
-    (``--csv`` → ``.csv``)."""
+    (``--csv`` → ``.csv``), through ``outs`` (temporary files, renamed at the end)."""
     from .export import write
 
     if not paths:
-        return []
+        return
     samples = plan.sample(dt)
-    return [write(plan, p, dt=dt, fmt="." + flag[2:], samples=samples)
-            for flag, p in paths.items()]
+    for flag, path in paths.items():
+        outs.write(flag, path, lambda tmp, f=flag: write(plan, tmp, dt=dt, fmt="." + f[2:],
+                                                         samples=samples))
 
 
 def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
@@ -434,24 +550,33 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                     acceleration_scaling=args.acceleration_scaling,
                     tcp_speed_limit=args.tcp_speed_limit, position_only=position_only)
     _print_summary(plan, start_text, goal_text)
-    written = _write_samples(plan, dt, {f: outputs[f] for f in ("--csv", "--json", "--npz")
-                                        if f in outputs})
-    if "--plot" in outputs:
-        from .plot import plot_profiles
+    outs = _Outputs()
+    try:
+        _write_samples(plan, dt, {f: outputs[f] for f in ("--csv", "--json", "--npz")
+                                  if f in outputs}, outs)
+        if "--plot" in outputs:
+            from .plot import plot_profiles
 
-        plot_profiles(plan, outputs["--plot"], title=f"{robot.name}: {goal_text}, "
-                      f"T = {plan.duration:.4f} s")
-        written.append(outputs["--plot"])
-    if "--html" in outputs:
-        from .viz.page import save_html
+            title = f"{robot.name}: {goal_text}, T = {plan.duration:.4f} s"
+            outs.write("--plot", outputs["--plot"],
+                       lambda tmp: plot_profiles(plan, tmp, title=title))
+        if "--html" in outputs:
+            from .viz.page import save_html
 
-        written.append(pathlib.Path(save_html(plan, outputs["--html"])))
+            outs.write("--html", outputs["--html"], lambda tmp: save_html(plan, tmp))
+        written = outs.commit()
+    except BaseException:
+        outs.abort()
+        raise
     for path in written:
         print(f"wrote     {path}")
     if args.show:
         from .viz.server import show
 
-        show(plan, wait=True)
+        code = _check_exit(plan)
+        show(plan, wait=True)  # returns only when interrupted (Ctrl-C or SIGTERM)
+        print(f"{PROG}: viewer stopped", file=sys.stderr)
+        return EXIT_INTERRUPTED if code == EXIT_OK else code
     return _check_exit(plan)
 
 
@@ -479,7 +604,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     out = pathlib.Path(args.out).expanduser()
     if out.exists() and not out.is_dir():
         raise CliError(f"--out: {out} exists as a file; give a folder")
-    # the folder is created and both files checked before planning or printing anything
+    # both files are checked before planning or printing anything, written all or nothing
     png = _plot_path("--out", out / "profiles.png")
     html_path = _output_path("--out", out / "ur5_ptp.html")
     plan = demo_plan()
@@ -488,11 +613,17 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from .plot import plot_profiles
     from .viz.page import save_html
 
-    plot_profiles(plan, png, title=f"scurve-ptp demo: UR5 Cartesian PTP, "
-                  f"T = {plan.duration:.4f} s")
-    html = pathlib.Path(save_html(plan, html_path))
+    title = f"scurve-ptp demo: UR5 Cartesian PTP, T = {plan.duration:.4f} s"
+    outs = _Outputs()
+    try:
+        outs.write("--out", png, lambda tmp: plot_profiles(plan, tmp, title=title))
+        outs.write("--out", html_path, lambda tmp: save_html(plan, tmp))
+        outs.commit()
+    except BaseException:
+        outs.abort()
+        raise
     print(f"wrote     {png}")
-    print(f"wrote     {html}  (open it in a browser, press Play; works offline)")
+    print(f"wrote     {html_path}  (open it in a browser, press Play; works offline)")
     return _check_exit(plan)
 
 
@@ -533,7 +664,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. `scurve-ptp plan ... | head`: stop quietly
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
-        return 1
+        return EXIT_BROKEN_PIPE
     except ScurvePtpError as exc:  # InvalidInputError, IKError, CliError: the user's input
         msg = " ".join(str(exc).split()) or type(exc).__name__
         flag = _FLAGS.get((args.command, str(getattr(exc, "argument", ""))))
@@ -549,7 +680,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     except Exception as exc:  # a bug: never disguised as bad input
         traceback.print_exc()
         msg = " ".join(str(exc).split())

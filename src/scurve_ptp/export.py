@@ -120,7 +120,15 @@ def write(plan: MotionPlan, path: str | os.PathLike[str], *, dt: float,
 @contextlib.contextmanager
 def atomic_file(path: pathlib.Path) -> Any:
     """A binary file handle on a temporary file in ``path``'s folder, renamed onto ``path``
-    when the block ends without error, removed otherwise."""
+    when the block ends without error, removed otherwise.
+
+    A ``path`` that exists and is not a regular file (a device such as ``/dev/null``, a
+    FIFO) cannot be replaced by a rename: it is opened and written directly.
+    """
+    if path.exists() and not path.is_file():
+        with path.open("wb") as fh:
+            yield fh
+        return
     fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
                                prefix=f".{path.name}.", suffix=".tmp")
     try:

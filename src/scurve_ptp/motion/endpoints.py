@@ -48,7 +48,7 @@ def configuration(robot: Robot, name: str, value: Any) -> np.ndarray:
         angles = f" or {nv} joint angles [rad or m], one per joint" if nq != nv else ""
         what = "position" if shape == (3,) else "pose"
         hint = (f"for a {what} give a pin.SE3 or a 4x4 matrix (Python: pose(xyz, rpy=...) "
-                "or pose(xyz, quat=(x, y, z, w)); CLI: --goal/--start xyz with --rpy or "
+                "or pose(xyz, quat=(x, y, z, w)); CLI: --goal X Y Z with --rpy or "
                 "--quat)")
         raise InvalidInputError(
             name, value, f"a pose (pin.SE3 or 4x4 matrix) or a configuration of {nq} "

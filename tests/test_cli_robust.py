@@ -1,0 +1,118 @@
+"""The command line under real use: negative numbers, typos, pipes, failing disks (issue 8).
+
+Outputs are all or nothing: a failure while writing any of them leaves no new file or folder.
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import resource
+import subprocess
+import sys
+
+import pytest
+
+from scurve_ptp.cli import main
+
+SCRIPT = pathlib.Path(sys.executable).parent / "scurve-ptp"
+UR5_POSE = ["--robot", "ur5", "--goal", 0.4, 0.2, 0.4, "--rpy", 3.14159, 0, 0]
+
+
+def run(capsys, *argv: object) -> tuple[int, str, str]:
+    code = main([str(a) for a in argv])
+    cap = capsys.readouterr()
+    return code, cap.out, cap.err
+
+
+def one_error_line(err: str) -> str:
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("scurve-ptp: error: ") and "Traceback" not in err
+    return lines[0]
+
+
+def test_negative_numbers_in_scientific_notation_are_values(capsys):
+    code, out, err = run(capsys, "plan", "--robot", "ur5", "--goal", "-1e-1", 0.4, 0.4,
+                         "--rpy", 3.14159, 0, 0)
+    assert code == 0, err
+    code, out, err = run(capsys, "axis", "-1e3", 1, "--vmax", 2, "--amax", 7, "--jmax", 40)
+    assert code == 0, err
+    assert "1001" in out or "1.001e+03" in out or "duration" in out
+
+
+def test_no_prefix_matching_of_options(capsys):
+    """--start is not --start-joints (it used to be taken as one, silently)."""
+    code, _, err = run(capsys, "plan", *UR5_POSE, "--start", 0.4, -0.3, 0.4)
+    assert code == 2
+    assert "unknown option --start" in one_error_line(err)
+
+
+def test_a_typo_is_an_unknown_option_not_a_missing_one(capsys):
+    code, _, err = run(capsys, "plan", "--robot", "ur5", "--gaol", 0.4, 0.2, 0.4)
+    assert code == 2
+    line = one_error_line(err)
+    assert "unknown option --gaol" in line and "--goal" in line and "required" not in line
+
+
+def test_argparse_errors_use_the_one_prefix(capsys):
+    code, _, err = run(capsys, "plan", "--robot", "ur5")
+    assert code == 2
+    assert one_error_line(err).startswith("scurve-ptp: error: ")
+
+
+def test_broken_pipe_exits_141():
+    proc = subprocess.Popen([str(SCRIPT), "robots"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    assert proc.stdout is not None
+    proc.stdout.close()  # the reader is gone before the first line
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 141, err.decode()
+    assert b"Traceback" not in err
+
+
+def test_ik_failure_leaves_no_output_folder(tmp_path, capsys):
+    out = tmp_path / "new" / "sub" / "a.csv"
+    code, _, err = run(capsys, "plan", "--robot", "ur5", "--goal", 5, 5, 5, "--csv", out)
+    assert code == 2, err
+    assert not (tmp_path / "new").exists()
+
+
+def test_one_failing_output_leaves_none(tmp_path, capsys):
+    """--csv a.csv --json /dev/full: the JSON cannot be written, so a.csv is not left."""
+    if not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full")
+    a = tmp_path / "d" / "a.csv"
+    code, _, err = run(capsys, "plan", *UR5_POSE, "--csv", a, "--json", "/dev/full")
+    assert code == 2
+    line = one_error_line(err)
+    assert "--json" in line and "/dev/full" in line
+    assert not a.exists() and not (tmp_path / "d").exists()
+    assert not any(p.name.endswith(".tmp.json") for p in pathlib.Path("/dev").iterdir()
+                   if p.name.startswith(".full"))
+
+
+def _limit_file_size(blocks: int) -> None:
+    resource.setrlimit(resource.RLIMIT_FSIZE, (blocks * 512, blocks * 512))
+
+
+def test_file_size_limit_leaves_no_truncated_file(tmp_path):
+    """(ulimit -f 200; scurve-ptp plan ... --csv big.csv --dt 0.0005) used to leave a
+    truncated big.csv."""
+    big = tmp_path / "big.csv"
+    argv = [str(SCRIPT), "plan", *map(str, UR5_POSE), "--csv", str(big), "--dt", "0.0005"]
+    res = subprocess.run(argv, capture_output=True, text=True, timeout=300,
+                         preexec_fn=lambda: _limit_file_size(200))
+    assert res.returncode == 2, res.stderr
+    line = one_error_line(res.stderr)
+    assert "--csv" in line and str(big) in line
+    assert list(tmp_path.iterdir()) == []  # neither big.csv nor a temporary file
+
+
+def test_all_outputs_written_when_nothing_fails(tmp_path, capsys):
+    paths = {f: tmp_path / "x" / f"o.{f[2:]}" for f in ("--csv", "--json", "--npz")}
+    args = [a for f, p in paths.items() for a in (f, p)]
+    code, out, err = run(capsys, "plan", *UR5_POSE, *args)
+    assert code == 0, err
+    assert all(p.is_file() and p.stat().st_size > 0 for p in paths.values())
+    assert sorted(p.name for p in (tmp_path / "x").iterdir()) == ["o.csv", "o.json", "o.npz"]
