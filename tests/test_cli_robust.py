@@ -116,3 +116,16 @@ def test_all_outputs_written_when_nothing_fails(tmp_path, capsys):
     assert code == 0, err
     assert all(p.is_file() and p.stat().st_size > 0 for p in paths.values())
     assert sorted(p.name for p in (tmp_path / "x").iterdir()) == ["o.csv", "o.json", "o.npz"]
+
+
+def test_ros2_outputs(tmp_path, capsys):
+    y, j = tmp_path / "t.yaml", tmp_path / "t.ros2.json"
+    code, out, err = run(capsys, "plan", *UR5_POSE, "--ros-yaml", y, "--ros-json", j,
+                         "--dt", 0.01)
+    assert code == 0, err
+    assert y.read_text().startswith("header:") and "time_from_start" in y.read_text()
+    import json
+
+    doc = json.loads(j.read_text())
+    assert len(doc["joint_names"]) == 6 and doc["points"][0]["time_from_start"] == {
+        "sec": 0, "nanosec": 0}

@@ -171,6 +171,10 @@ def _build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--csv", metavar="FILE", help="write samples t, q, v, a, j, s as CSV")
     pl.add_argument("--json", metavar="FILE", help="write samples as JSON")
     pl.add_argument("--npz", metavar="FILE", help="write samples as numpy .npz")
+    pl.add_argument("--ros-yaml", metavar="FILE", help="write a ROS 2 trajectory_msgs/"
+                    "JointTrajectory as YAML (dense, one point per --dt)")
+    pl.add_argument("--ros-json", metavar="FILE", help="write a ROS 2 trajectory_msgs/"
+                    "JointTrajectory as JSON (dense, one point per --dt)")
     pl.add_argument("--plot", metavar="FILE", help="write the profile plot; the extension "
                     "picks the format: .png, .pdf, .svg, .jpg")
     pl.add_argument("--html", metavar="FILE", help="write the offline Meshcat page")
@@ -319,7 +323,14 @@ class _Outputs:
             raise CliError(f"{flag}: cannot write {path}: {exc.strerror or exc}") from None
 
 
-_OUTPUT_FLAGS = ("--csv", "--json", "--npz", "--plot", "--html")
+_OUTPUT_FLAGS = ("--csv", "--json", "--npz", "--ros-yaml", "--ros-json", "--plot", "--html")
+_SAMPLE_FORMATS = {"--csv": ".csv", "--json": ".json", "--npz": ".npz",
+                   "--ros-yaml": ".yaml", "--ros-json": ".ros2.json"}
+
+
+def _dest(flag: str) -> str:
+    """The argparse attribute of an option: ``--ros-yaml`` -> ``ros_yaml``."""
+    return flag[2:].replace("-", "_")
 
 
 def _distinct_outputs(values: dict[str, str | os.PathLike[str] | None]) -> None:
@@ -398,14 +409,16 @@ def _native_stderr_held() -> Iterator[None]:
 def _write_samples(plan: Any, dt: float, paths: dict[str, pathlib.Path],
                    outs: _Outputs) -> None:
     """Write the plan's samples (made once) to each path, in the format of its flag
-    (``--csv`` → ``.csv``), through ``outs`` (temporary files, renamed at the end)."""
+    (``--csv`` → ``.csv``, ``--ros-yaml`` → ROS 2 YAML), through ``outs`` (temporary files,
+    renamed at the end)."""
     from .export import write
 
     if not paths:
         return
     samples = plan.sample(dt)
     for flag, path in paths.items():
-        outs.write(flag, path, lambda tmp, f=flag: write(plan, tmp, dt=dt, fmt="." + f[2:],
+        outs.write(flag, path, lambda tmp, f=flag: write(plan, tmp, dt=dt,
+                                                         fmt=_SAMPLE_FORMATS[f],
                                                          samples=samples))
 
 
@@ -504,9 +517,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         raise CliError("--position-only cannot be combined with --rpy/--quat "
                        "(it reaches the position in any orientation)")
     # every output path is checked (and its folder created) before any planning or printing
-    _distinct_outputs({flag: getattr(args, flag[2:]) for flag in _OUTPUT_FLAGS})
-    outputs = {flag: _output_path(flag, getattr(args, flag[2:]))
-               for flag in ("--csv", "--json", "--npz", "--html") if getattr(args, flag[2:])}
+    _distinct_outputs({flag: getattr(args, _dest(flag)) for flag in _OUTPUT_FLAGS})
+    outputs = {flag: _output_path(flag, getattr(args, _dest(flag)))
+               for flag in (*_SAMPLE_FORMATS, "--html") if getattr(args, _dest(flag))}
     if args.plot:
         outputs["--plot"] = _plot_path("--plot", args.plot)
     with _native_stderr_held():  # a malformed URDF: our one line, not urdfdom's two
@@ -552,8 +565,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     _print_summary(plan, start_text, goal_text)
     outs = _Outputs()
     try:
-        _write_samples(plan, dt, {f: outputs[f] for f in ("--csv", "--json", "--npz")
-                                  if f in outputs}, outs)
+        _write_samples(plan, dt, {f: outputs[f] for f in _SAMPLE_FORMATS if f in outputs},
+                       outs)
         if "--plot" in outputs:
             from .plot import plot_profiles
 

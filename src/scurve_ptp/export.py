@@ -1,6 +1,9 @@
 """Export a plan's samples to files: :data:`FORMATS` by suffix and :func:`write`.
 
-Each format is a function ``writer(plan, samples, fh)`` writing to a binary file handle;
+Formats: our CSV, JSON (samples, limits, check result) and NPZ, and ROS 2
+``trajectory_msgs/JointTrajectory`` as YAML (``.yaml``) and JSON (``.ros2.json``), dense at
+the given dt. Each format is a function ``writer(plan, samples, fh)`` writing to a binary
+file handle;
 :func:`write` samples the plan once at ``dt``, picks the writer by the path's suffix, and
 writes to a temporary file in the target folder that is renamed onto the path only when it
 is complete (a failing disk leaves no partial file). A new format is one function and one
@@ -13,6 +16,7 @@ import contextlib
 import csv
 import io
 import json
+import math
 import os
 import pathlib
 import tempfile
@@ -26,7 +30,7 @@ from .core.profile import Samples
 from .errors import InvalidInputError
 from .motion.base import MotionPlan, as_motion_plan
 
-__all__ = ["FORMATS", "coordinate_names", "write"]
+__all__ = ["FORMATS", "check_summary", "coordinate_names", "format_of", "ros2_points", "write"]
 
 
 def coordinate_names(robot: Any) -> tuple[list[str], list[str]]:
@@ -62,19 +66,105 @@ def write_csv(plan: MotionPlan, samples: Samples, fh: IO[bytes]) -> None:
 
 
 def write_json(plan: MotionPlan, samples: Samples, fh: IO[bytes]) -> None:
-    """One object: robot, frame, duration, dt, coordinate names, units and the arrays."""
+    """One object: robot, frame, duration, dt, coordinate names, units, the arrays, the
+    limits the plan was planned under (per joint) and its check result."""
     t, q, v, a, j, s = samples
     qn, vn = coordinate_names(plan.robot)
     dt = float(t[1] - t[0]) if t.size > 1 else 0.0
     doc = {
-        "robot": plan.robot.name, "ee_frame": plan.robot.ee_frame,
+        "robot": plan.robot.name, "ee_frame": plan.robot.ee_frame, "motion": plan.label,
         "duration": float(plan.duration), "dt": dt,
         "q_names": qn, "v_names": vn,
         "units": {"t": "s", "q": "rad | m", "v": "/s", "a": "/s^2", "j": "/s^3", "s": "/s^4"},
+        "limits": {k: _json_floats(x) for k, x in plan.limits._asdict().items()},
+        "check": check_summary(plan),
         "t": t.tolist(), "q": q.tolist(), "v": v.tolist(), "a": a.tolist(),
         "j": j.tolist(), "s": s.tolist(),
     }
-    fh.write(json.dumps(doc).encode("utf-8"))
+    fh.write(json.dumps(doc, allow_nan=False).encode("utf-8"))
+
+
+def _json_floats(x: Any) -> Any:
+    """Numbers and arrays for JSON: inf (a 3rd-order plan's snap) as null, never NaN text."""
+    arr = np.asarray(x, dtype=float)
+    out = np.where(np.isfinite(arr), arr, np.nan).tolist()
+    if isinstance(out, list):
+        return [None if (isinstance(y, float) and math.isnan(y)) else y for y in out]
+    return None if math.isnan(out) else out
+
+
+def check_summary(plan: MotionPlan) -> dict[str, Any]:
+    """The plan's check report as plain JSON values (arrays as lists, inf as null)."""
+    rep = plan.check
+    out: dict[str, Any] = {}
+    for name, value in vars(rep).items():
+        if isinstance(value, np.ndarray) or isinstance(value, float):
+            out[name] = _json_floats(value)
+        elif isinstance(value, tuple):
+            out[name] = list(value)
+        else:
+            out[name] = value
+    return out
+
+
+def ros2_points(plan: MotionPlan, samples: Samples) -> tuple[list[str], list[dict[str, Any]]]:
+    """``joint_names`` and ``points`` of a ROS 2 ``trajectory_msgs/JointTrajectory``.
+
+    One point per sample (dense: a controller re-interpolating sparse points with its own
+    spline would replace the S-curve). Positions are one value per joint (nv): a continuous
+    joint's angle, unwrapped from the start; velocities and accelerations per joint;
+    ``time_from_start`` as ``{sec, nanosec}``.
+    """
+    robot = plan.robot
+    t, q, v, a = samples[:4]
+    model = robot.model
+    start = np.zeros(robot.nv)
+    for jid in range(1, model.njoints):
+        jm = model.joints[jid]
+        qs = plan.q_start[jm.idx_q:jm.idx_q + jm.nq]
+        start[jm.idx_v] = math.atan2(qs[1], qs[0]) if jm.nq == 2 else qs[0]
+    positions = start[None, :] + robot.difference(plan.q_start, q) if robot.nq != robot.nv \
+        else q
+    points = []
+    for k in range(t.size):
+        ns = int(round(float(t[k]) * 1e9))
+        points.append({
+            "positions": [float(x) for x in positions[k]],
+            "velocities": [float(x) for x in v[k]],
+            "accelerations": [float(x) for x in a[k]],
+            "effort": [],
+            "time_from_start": {"sec": ns // 10**9, "nanosec": ns % 10**9},
+        })
+    return list(robot.joint_names), points
+
+
+def write_ros2_json(plan: MotionPlan, samples: Samples, fh: IO[bytes]) -> None:
+    """ROS 2 ``trajectory_msgs/JointTrajectory`` as JSON (rosbridge / ``ros2 topic pub``)."""
+    names, points = ros2_points(plan, samples)
+    doc = {"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""},
+           "joint_names": names, "points": points}
+    fh.write(json.dumps(doc, allow_nan=False).encode("utf-8"))
+
+
+def write_ros2_yaml(plan: MotionPlan, samples: Samples, fh: IO[bytes]) -> None:
+    """ROS 2 ``trajectory_msgs/JointTrajectory`` as YAML (``ros2 topic pub -f`` style);
+    written directly (flow-style lists), no YAML library needed."""
+    names, points = ros2_points(plan, samples)
+
+    def flow(xs: list[Any]) -> str:
+        return "[" + ", ".join(repr(x) if isinstance(x, float) else json.dumps(x)
+                               for x in xs) + "]"
+
+    lines = ["header:", "  stamp: {sec: 0, nanosec: 0}", "  frame_id: ''",
+             f"joint_names: {flow(names)}", "points:"]
+    for p in points:
+        tfs = p["time_from_start"]
+        lines += [f"- positions: {flow(p['positions'])}",
+                  f"  velocities: {flow(p['velocities'])}",
+                  f"  accelerations: {flow(p['accelerations'])}",
+                  "  effort: []",
+                  f"  time_from_start: {{sec: {tfs['sec']}, nanosec: {tfs['nanosec']}}}"]
+    fh.write(("\n".join(lines) + "\n").encode("utf-8"))
 
 
 def write_npz(plan: MotionPlan, samples: Samples, fh: IO[bytes]) -> None:
@@ -87,8 +177,19 @@ def write_npz(plan: MotionPlan, samples: Samples, fh: IO[bytes]) -> None:
 
 Writer = Callable[[MotionPlan, Samples, IO[bytes]], None]
 
-FORMATS: dict[str, Writer] = {".csv": write_csv, ".json": write_json, ".npz": write_npz}
-"""The export formats by file suffix (lower case)."""
+FORMATS: dict[str, Writer] = {
+    ".csv": write_csv, ".json": write_json, ".npz": write_npz,
+    ".ros2.json": write_ros2_json, ".yaml": write_ros2_yaml, ".yml": write_ros2_yaml,
+}
+"""The export formats by file-name ending (lower case; the longest ending that matches wins,
+so ``traj.ros2.json`` is ROS 2 JSON and ``traj.json`` our own)."""
+
+
+def format_of(path: pathlib.Path) -> str | None:
+    """The key of :data:`FORMATS` that ``path``'s name ends with (the longest), or None."""
+    name = path.name.lower()
+    matches = [k for k in FORMATS if name.endswith(k)]
+    return max(matches, key=len) if matches else None
 
 
 def write(plan: MotionPlan, path: str | os.PathLike[str], *, dt: float,
@@ -106,7 +207,7 @@ def write(plan: MotionPlan, path: str | os.PathLike[str], *, dt: float,
     """
     plan = as_motion_plan(plan)
     out = pathlib.Path(path)
-    writer = FORMATS.get(fmt if fmt is not None else out.suffix.lower())
+    writer = FORMATS.get(fmt if fmt is not None else (format_of(out) or ""))
     if writer is None:
         raise InvalidInputError("path", str(path), "a file name ending in " + ", ".join(FORMATS))
     dt = val.positive_float("dt", dt)
