@@ -129,3 +129,16 @@ def test_ros2_outputs(tmp_path, capsys):
     doc = json.loads(j.read_text())
     assert len(doc["joint_names"]) == 6 and doc["points"][0]["time_from_start"] == {
         "sec": 0, "nanosec": 0}
+
+
+def test_profile_type_is_said_in_words(capsys):
+    """The summary's per-joint profile type says which limits are reached, in words: a
+    4th-order joint whose only saturated limit is the snap reads "snap only", not "none"."""
+    code, out, err = run(capsys, "plan", "--robot", "paper5dof", "--start-joints", 0, 0, 0, 0,
+                         0, "--goal-joints", 0.001, 0, 0, 0, 1.5)
+    assert code == 0, err
+    assert "snap only" in out and " none" not in out
+    assert "snap, jerk, acceleration and velocity" in out or "snap, jerk and" in out
+    code, out, _ = run(capsys, "axis", 0, 1.5708, "--vmax", 2, "--amax", 7, "--jmax", 40,
+                       "--smax", 400)
+    assert "snap, jerk, acceleration and velocity" in out

@@ -444,13 +444,15 @@ def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
 
     _, vn = coordinate_names(robot)
     w = max(len(n) for n in vn) + 2
-    what = {"time": "the limits each joint's own optimal profile reaches, before the "
+    from .core.profile import case_text
+
+    what = {"time": "limits each joint's own optimal profile reaches, before the "
                     "stretch to the slowest",
-            "phase": "the limits the shared path profile reaches",
-            "none": "the limits each joint reaches"}.get(traj.sync, "")
-    print(f"profile   type per joint ({what}):")
+            "phase": "limits the shared path profile reaches",
+            "none": "limits each joint reaches"}.get(traj.sync, "")
+    print(f"profile   {what}:")
     print("          " + "\n          ".join(
-        f"{vn[k]:<{w}}{ax.case}" for k, ax in enumerate(traj.axes)))
+        f"{vn[k]:<{w}}{case_text(ax.case, traj.order)}" for k, ax in enumerate(traj.axes)))
     print()
     print(plan.check)
 
@@ -458,6 +460,7 @@ def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
 # -- commands --------------------------------------------------------------------------------
 def _cmd_axis(args: argparse.Namespace) -> int:
     from .core.axis import plan_axis
+    from .core.profile import case_text
 
     prof = plan_axis(args.q0, args.q1, args.vmax, args.amax, args.jmax, args.smax)
     ph, pk = prof.phases, prof.peaks
@@ -466,7 +469,7 @@ def _cmd_axis(args: argparse.Namespace) -> int:
     print(f"duration  {prof.duration:.6f} s")
     print(f"phases    Ts {ph.Ts:.6f}  Tj {ph.Tj:.6f}  Ta {ph.Ta:.6f}  Tv {ph.Tv:.6f} [s]"
           "  (T = 8Ts + 4Tj + 2Ta + Tv)")
-    print(f"case      {prof.case}")
+    print(f"case      {prof.case}  (limits reached: {case_text(prof.case, prof.order)})")
     snap = f"{_fmt(pk.s)} [u/s⁴]" if prof.order == 4 else "- (jerk steps: Dirac impulses)"
     print(f"peaks     |v| {_fmt(pk.v)} [u/s]  |a| {_fmt(pk.a)} [u/s²]  |j| {_fmt(pk.j)} [u/s³]"
           f"  |s| {snap}")

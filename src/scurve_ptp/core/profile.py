@@ -104,6 +104,23 @@ class Samples(NamedTuple):
     s: np.ndarray
 
 
+def case_text(case: str, order: int = 4) -> str:
+    """The profile type in words, for tables: which limits the profile reaches.
+
+    ``"jerk+acceleration"`` of a 4th-order profile reads ``"snap, jerk and acceleration"``;
+    ``"none"`` (only the snap limit saturates, a short move) reads ``"snap only"``;
+    ``"zero"`` reads ``"does not move"``. A 3rd-order profile has no snap limit.
+    """
+    if case == "zero":
+        return "does not move"
+    names = (["snap"] if order == 4 else []) + ([] if case == "none" else case.split("+"))
+    if not names:
+        return "no limit"
+    if len(names) == 1:
+        return f"{names[0]} only"
+    return ", ".join(names[:-1]) + " and " + names[-1]
+
+
 F = TypeVar("F", float, np.ndarray)
 
 
