@@ -10,6 +10,11 @@ frame's LOCAL coordinates), with
 * the joint position limits enforced at every step (the step is clipped into
   ``[lower, upper]``), so every iterate — and every returned ``q`` — is within the limits;
 * restarts from uniformly random in-limit configurations until the time budget runs out.
+
+Thread safety: a solve computes in the calling thread's own ``pin.Data``
+(:meth:`Robot.thread_data`), so solves (and :func:`scurve_ptp.plan_ptp`) may run
+concurrently on one robot; with the same seed and enough time budget they give the same
+result as run one after the other.
 """
 
 from __future__ import annotations
@@ -238,12 +243,15 @@ def solve_attempts(robot: Robot, oMdes: pin.SE3, q0: np.ndarray, position_only: 
 
 
 class _Solver:
-    """One robot and target; :meth:`run` is one LM attempt from a given configuration."""
+    """One robot and target; :meth:`run` is one LM attempt from a given configuration.
+
+    Computes in the constructing thread's ``robot.thread_data()``: use it in that thread.
+    """
 
     def __init__(self, robot: Robot, oMdes: pin.SE3, position_only: bool, tol: float) -> None:
         self.robot = robot
         self.model = robot.model
-        self.data = robot.data
+        self.data = robot.thread_data()
         self.fid = robot.ee_frame_id
         self.oMdes = oMdes
         self.p_des = np.array(oMdes.translation)

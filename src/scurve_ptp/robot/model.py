@@ -1,17 +1,27 @@
 """The frozen :class:`Robot`: Pinocchio model, end-effector frame, per-joint limits.
 
-Joints supported: 1-DoF joints with position limits (revolute, prismatic, helical) and
-continuous (unbounded revolute, ``nq = 2``, ``nv = 1``) joints. Configurations are
-Pinocchio configurations (``nq`` values); velocities and the S-curve core live in the
-tangent space (``nv`` values). Robots are made by :func:`scurve_ptp.load_robot`.
+Joints supported: 1-DoF joints with position limits (revolute, prismatic, helical),
+continuous (unbounded revolute, ``nq = 2``, ``nv = 1``) joints and Pinocchio's mimic joints
+(``JointModelMimic``, ``nq = nv = 0``: no entry of their own in a configuration, see
+:class:`MimicJoint`). Configurations are Pinocchio configurations (``nq`` values);
+velocities and the S-curve core live in the tangent space (``nv`` values). Robots are made
+by :func:`scurve_ptp.load_robot`.
+
+Thread safety: every public method of a :class:`Robot` may run concurrently on one robot
+from several threads. Pinocchio's scratch space (``pin.Data``) is never shared between
+threads: :meth:`Robot.thread_data` gives each thread its own (:meth:`Robot.fk` and the IK
+solver use it); :attr:`Robot.data` is kept for callers and not used by the package.
 """
 
 from __future__ import annotations
 
 import math
 import pathlib
+import threading
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
+from types import MappingProxyType
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -20,7 +30,7 @@ import pinocchio as pin
 from ..errors import InvalidInputError
 from .reach import Reach, reach_bound, sampled_reach
 
-__all__ = ["Limits", "Robot", "check_robot"]
+__all__ = ["Limits", "MimicJoint", "Robot", "check_robot", "find_frame"]
 
 
 class Limits(NamedTuple):
@@ -36,6 +46,74 @@ class Limits(NamedTuple):
     s: np.ndarray
 
 
+class MimicJoint(NamedTuple):
+    """A joint whose position follows another one: ``q_name = multiplier · q_mimicked + offset``.
+
+    Pinocchio models it as a ``JointModelMimic`` (``nq = nv = 0``): it has no entry in a
+    configuration or in the limits, and every FK, Jacobian and velocity Pinocchio computes
+    (hence every pose, plan sample and check) applies the relation exactly.
+    """
+
+    name: str
+    mimicked: str
+    multiplier: float
+    offset: float
+
+
+# Preferred frame types when several frames share a name: the link (BODY), then a frame the
+# user added (OP_FRAME); a joint's frame and a fixed joint's frame come after.
+_FRAME_PREFERENCE = (pin.FrameType.BODY, pin.FrameType.OP_FRAME)
+
+
+def find_frame(model: pin.Model, name: Any, argument: str = "frame",
+               frames_by_name: Mapping[str, list[int]] | None = None) -> int:
+    """Index of the frame called ``name``.
+
+    URDFs may give a joint and a link the same name (example-robot-data's Z1:
+    ``gripperStator`` is a fixed joint's frame and a body frame); Pinocchio's
+    ``getFrameId`` then refuses ("Several frames match"). The BODY frame is preferred,
+    then the OP_FRAME; only when that still leaves several (or none of those types) is the
+    name ambiguous.
+
+    Args:
+        model: The Pinocchio model.
+        name: The frame name.
+        argument: Argument name for the error message.
+        frames_by_name: ``name -> frame indices`` of ``model`` (computed when ``None``).
+
+    Raises:
+        InvalidInputError: Not a str, unknown (the message lists the frame names), or
+            ambiguous (the message lists the candidates with their types).
+    """
+    if frames_by_name is None:
+        frames_by_name = _frames_by_name(model)
+    ids = frames_by_name.get(name) if isinstance(name, str) else None
+    if not ids:
+        raise InvalidInputError(argument, name, "one of the model's frames: "
+                                + ", ".join(frames_by_name))
+    if len(ids) == 1:
+        return ids[0]
+    for kind in _FRAME_PREFERENCE:
+        of_kind = [i for i in ids if model.frames[i].type == kind]
+        if len(of_kind) == 1:
+            return of_kind[0]
+        if of_kind:
+            ids = of_kind
+            break
+    cands = ", ".join(f"{model.frames[i].name} ({model.frames[i].type.name}, frame {i})"
+                      for i in ids)
+    raise InvalidInputError(argument, name, "an unambiguous frame name",
+                            detail=f"{len(ids)} frames of that name and no single BODY or "
+                            f"OP_FRAME among them: {cands}")
+
+
+def _frames_by_name(model: pin.Model) -> dict[str, list[int]]:
+    out: dict[str, list[int]] = {}
+    for i, f in enumerate(model.frames):
+        out.setdefault(f.name, []).append(i)
+    return out
+
+
 @dataclass(frozen=True, eq=False)
 class Robot:
     """A robot arm: Pinocchio model, end-effector frame and per-joint limits.
@@ -43,7 +121,8 @@ class Robot:
     Attributes:
         name: Name (bundled name or the URDF's file stem).
         model: The Pinocchio model (locked joints already removed).
-        data: A ``pin.Data`` for ``model`` (scratch space, not thread-safe).
+        data: A ``pin.Data`` for ``model``, for the caller's own single-threaded use
+            (not used by the package, which takes :meth:`thread_data`; not thread-safe).
         visual_model: Visual geometry, or ``None`` when the URDF has none loadable.
         collision_model: Collision geometry, or ``None``.
         ee_frame: Name of the end-effector frame.
@@ -56,9 +135,17 @@ class Robot:
             of continuous joints (unbounded).
         upper: Upper position limits, (nq,); ``+inf`` for continuous joints.
         home: Home configuration, (nq,).
-        urdf_path: The URDF file.
+        urdf_path: The URDF file, or ``None`` for a robot made from a ``pin.Model`` or a
+            ``RobotWrapper``.
         package_dirs: Folders searched for ``package://`` paths.
-        joint_names: Names of the (non-locked) joints, in model order.
+        joint_names: Names of the nv planning joints (not locked, not mimic), in model
+            order.
+        srdf_path: The SRDF file read, or ``None``.
+        named_configurations: SRDF ``group_state`` name -> configuration (nq,) of this
+            (reduced) model, read-only (see :func:`~scurve_ptp.load_robot`'s ``srdf``).
+        disabled_pairs: The SRDF's ``<disable_collisions>`` as ``(link_a, link_b,
+            reason)`` (``reason`` ``""`` when the SRDF gives none), in file order.
+        mimic_joints: The mimic joints (:class:`MimicJoint`) of ``model``.
     """
 
     name: str
@@ -75,30 +162,78 @@ class Robot:
     lower: np.ndarray
     upper: np.ndarray
     home: np.ndarray
-    urdf_path: pathlib.Path
+    urdf_path: pathlib.Path | None
     package_dirs: tuple[str, ...]
     joint_names: tuple[str, ...] = ()
+    srdf_path: pathlib.Path | None = None
+    named_configurations: Mapping[str, np.ndarray] = field(
+        default_factory=lambda: MappingProxyType({}))
+    disabled_pairs: tuple[tuple[str, str, str], ...] = ()
+    mimic_joints: tuple[MimicJoint, ...] = ()
     # Index helpers (filled in __post_init__): bounded q entries, continuous joints' q index.
     _bounded_q: np.ndarray = field(default_factory=lambda: np.zeros(0, int), repr=False)
     _continuous_q: np.ndarray = field(default_factory=lambda: np.zeros(0, int), repr=False)
     _revolute_q: np.ndarray = field(default_factory=lambda: np.zeros(0, int), repr=False)
+    # Frame name -> frame indices, and the per-thread scratch of thread_data().
+    _frames: dict[str, list[int]] = field(init=False, repr=False, default_factory=dict)
+    _local: threading.local = field(init=False, repr=False, default_factory=threading.local)
 
     def __post_init__(self) -> None:
         bounded, continuous, revolute = [], [], []
-        for jm in self.model.joints[1:]:
+        mimicked = {m.mimicked for m in self.mimic_joints}
+        for jid, jm in enumerate(self.model.joints):
+            if jid == 0 or jm.nq == 0:  # the universe, a mimic joint
+                continue
             if jm.nq == 1 and jm.nv == 1:
                 bounded.append(jm.idx_q)
                 sn = jm.shortname()
-                if sn.startswith("JointModelR") and not sn.startswith("JointModelRUB"):
+                # A mimicked joint is not shifted by 2 pi: its mimic would move by m 2 pi.
+                if sn.startswith("JointModelR") and not sn.startswith("JointModelRUB") \
+                        and self.model.names[jid] not in mimicked:
                     revolute.append(jm.idx_q)
             else:  # validated in load_robot: nq = 2, nv = 1 (continuous)
                 continuous.append(jm.idx_q)
         object.__setattr__(self, "_bounded_q", np.asarray(bounded, dtype=int))
         object.__setattr__(self, "_continuous_q", np.asarray(continuous, dtype=int))
         object.__setattr__(self, "_revolute_q", np.asarray(revolute, dtype=int))
+        object.__setattr__(self, "_frames", _frames_by_name(self.model))
+        object.__setattr__(self, "_local", threading.local())
+        named = {}
+        for key, q in dict(self.named_configurations).items():
+            arr = np.array(q, dtype=float)
+            arr.setflags(write=False)
+            named[key] = arr
+        object.__setattr__(self, "named_configurations", MappingProxyType(named))
         for arr in (self.velocity, self.acceleration, self.jerk, self.snap, self.lower,
                     self.upper, self.home):
             arr.setflags(write=False)
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state.pop("_local", None)  # per-thread scratch: not pickled, made afresh
+        state["named_configurations"] = dict(self.named_configurations)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        state = dict(state)
+        state["named_configurations"] = MappingProxyType(state["named_configurations"])
+        self.__dict__.update(state)
+        object.__setattr__(self, "_local", threading.local())
+
+    def thread_data(self) -> pin.Data:
+        """A ``pin.Data`` of :attr:`model` owned by the calling thread.
+
+        Made on a thread's first call (``createData``, ~20 µs) and reused by its later
+        calls, so concurrent calls on one robot never share Pinocchio's scratch space.
+        :meth:`fk` and the IK solver compute in it; its content is overwritten by the next
+        call of the same thread (copy what you keep).
+        """
+        local = self._local
+        data = getattr(local, "data", None)
+        if data is None:
+            data = self.model.createData()
+            local.data = data
+        return data
 
     @property
     def nq(self) -> int:
@@ -134,30 +269,42 @@ class Robot:
 
     @property
     def frame_names(self) -> tuple[str, ...]:
-        """All frame names of the model."""
-        return tuple(f.name for f in self.model.frames)
+        """All frame names of the model (a name shared by several frames once)."""
+        return tuple(self._frames)
 
     def fk(self, q: Any, frame: str | None = None) -> pin.SE3:
         """Placement of the end-effector frame (or ``frame``) in the world.
 
+        Safe to call from several threads at once (each computes in its own
+        :meth:`thread_data`).
+
         Args:
             q: Configuration, nq values.
-            frame: Another frame name; default the end-effector frame.
+            frame: Another frame name; default the end-effector frame. A name shared by
+                several frames means the BODY frame, else the OP_FRAME (see
+                :meth:`frame_id`).
 
         Returns:
             A copy of ``oMf`` (``pin.SE3``).
         """
         qv = self.check_configuration("q", q)
         fid = self.ee_frame_id if frame is None else self.frame_id(frame)
-        pin.forwardKinematics(self.model, self.data, qv)
-        return pin.updateFramePlacement(self.model, self.data, fid).copy()
+        data = self.thread_data()
+        pin.forwardKinematics(self.model, data, qv)
+        return pin.updateFramePlacement(self.model, data, fid).copy()
 
     def frame_id(self, frame: str) -> int:
-        """Frame index of ``frame``; :class:`InvalidInputError` listing the frames if unknown."""
-        if not isinstance(frame, str) or not self.model.existFrame(frame):
-            raise InvalidInputError("frame", frame, "one of the model's frames: "
-                                    + ", ".join(self.frame_names))
-        return int(self.model.getFrameId(frame))
+        """Frame index of ``frame``.
+
+        A name shared by several frames (a joint and its link, as on example-robot-data's
+        Z1) means the BODY frame, else the single OP_FRAME of that name.
+
+        Raises:
+            InvalidInputError: Unknown (the message lists the frames) or ambiguous (several
+                frames of that name and no single BODY or OP_FRAME among them; the message
+                lists them with their types).
+        """
+        return find_frame(self.model, frame, "frame", self._frames)
 
     # -- configurations -----------------------------------------------------------------
     def check_configuration(self, name: str, q: Any, *, limits: bool = False,
@@ -289,7 +436,8 @@ class Robot:
         return f"joint {self._q_joint(iq)!r}"
 
     def summary(self) -> dict[str, Any]:
-        """A JSON-friendly summary: dof, ee_frame, joint names and limits."""
+        """A JSON-friendly summary: dof, ee_frame, joint names and limits; ``urdf`` and
+        ``srdf`` are the files' paths or ``None``."""
         return {
             "name": self.name,
             "dof": self.nv,
@@ -303,7 +451,11 @@ class Robot:
             "jerk": self.jerk.tolist(),
             "snap": self.snap.tolist(),
             "home": self.home.tolist(),
-            "urdf": str(self.urdf_path),
+            "urdf": None if self.urdf_path is None else str(self.urdf_path),
+            "srdf": None if self.srdf_path is None else str(self.srdf_path),
+            "named_configurations": {k: v.tolist()
+                                     for k, v in self.named_configurations.items()},
+            "mimic_joints": [m._asdict() for m in self.mimic_joints],
         }
 
     def __repr__(self) -> str:

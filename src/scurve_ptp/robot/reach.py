@@ -37,7 +37,12 @@ REACH_SAMPLES = 2000
 
 
 def reach_bound(robot: Robot) -> tuple[np.ndarray, float]:
-    """(origin, sure bound) of the end-effector's distance from its chain's first joint."""
+    """(origin, sure bound) of the end-effector's distance from its chain's first joint.
+
+    A mimic joint on the chain adds the travel ``|multiplier| · max(|lower|, |upper|) +
+    |offset|`` of the joint it mimics when that joint is prismatic (a mimic joint is taken
+    to be of its mimicked joint's kind, as in URDF grippers).
+    """
     model = robot.model
     fr = model.frames[robot.ee_frame_id]
     chain = []
@@ -49,6 +54,7 @@ def reach_bound(robot: Robot) -> tuple[np.ndarray, float]:
     if not chain:  # the frame is fixed to the world
         return np.array(robot.fk(robot.home).translation), 0.0
     first = chain[0]
+    mimics = {m.name: m for m in robot.mimic_joints}
     origin = np.array(model.jointPlacements[first].translation, dtype=float)
     bound = float(np.linalg.norm(fr.placement.translation))
     for k in chain:
@@ -58,6 +64,13 @@ def reach_bound(robot: Robot) -> tuple[np.ndarray, float]:
         if jm.shortname().startswith("JointModelP") and jm.nq == 1:
             i = jm.idx_q
             bound += max(abs(float(robot.lower[i])), abs(float(robot.upper[i])))
+        elif model.names[k] in mimics:  # a mimic of a prismatic joint travels m q + offset
+            mim = mimics[model.names[k]]
+            pj = model.joints[model.getJointId(mim.mimicked)]
+            if pj.shortname().startswith("JointModelP") and pj.nq == 1:
+                i = pj.idx_q
+                bound += abs(mim.multiplier) * max(abs(float(robot.lower[i])),
+                                                   abs(float(robot.upper[i]))) + abs(mim.offset)
     return origin, bound
 
 
