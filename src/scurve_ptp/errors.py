@@ -103,3 +103,25 @@ class IKError(ScurvePtpError):
         self.position_error = position_error
         self.rotation_error = rotation_error
         super().__init__(message)
+
+
+class PathError(ScurvePtpError):
+    """A Cartesian path (a LIN line) the robot cannot follow from its start configuration:
+    out of reach, through or near a singularity (the joint limits would need a time
+    stretch beyond the accepted one, or the IK walk flips branch), out of the joint position
+    limits.
+
+    Attributes:
+        u: The path parameter in [0, 1] where it fails.
+        xyz: The path position there [m], (3,), or ``None``.
+        joint: Name of the joint concerned, or ``None``.
+        time_scale: The time stretch λ the joint limits would need, or ``None``.
+    """
+
+    def __init__(self, message: str, *, u: float, xyz: Any = None, joint: str | None = None,
+                 time_scale: float | None = None) -> None:
+        self.u = u
+        self.xyz = xyz
+        self.joint = joint
+        self.time_scale = time_scale
+        super().__init__(message)

@@ -3,6 +3,7 @@
 * :mod:`.base` — the :class:`MotionPlan` protocol (the contract of check, viz, plot, export).
 * :mod:`.endpoints` — start and goal parsing (poses, configurations, joint angles).
 * :mod:`.ptp` — point to point in joint space: :func:`plan_ptp`, :class:`PTPPlan`.
+* :mod:`.lin` — the TCP on a straight line: :func:`plan_lin`, :class:`LinPlan`.
 
 The motion types are loaded on first use: ``check/`` and the other consumers import
 :mod:`.base` alone, so that importing them never imports a motion type (no cycle).
@@ -12,7 +13,8 @@ import importlib
 
 from .base import MotionPlan, Samples
 
-_LAZY = {"Candidate": "ptp", "PTPPlan": "ptp", "plan_ptp": "ptp"}
+_LAZY = {"Candidate": "ptp", "PTPPlan": "ptp", "plan_ptp": "ptp", "LinPlan": "lin",
+         "plan_lin": "lin"}
 
 
 def __getattr__(name: str) -> object:
@@ -21,4 +23,4 @@ def __getattr__(name: str) -> object:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-__all__ = ["Candidate", "MotionPlan", "PTPPlan", "Samples", "plan_ptp"]
+__all__ = ["Candidate", "LinPlan", "MotionPlan", "PTPPlan", "Samples", "plan_lin", "plan_ptp"]
