@@ -68,19 +68,81 @@ def test_five_rows_and_curves_match_the_trajectory(case_study):
             assert np.abs(np.asarray(ln.get_ydata(), float)).max() <= lim[k] * (1 + 1e-9)
 
 
-def test_limits_drawn_dashed_at_plus_minus(case_study):
+def _limit_lines(ax):
+    """The labelled (upper) limit line of each pair drawn in an axes."""
+    return [ln for ln in ax.get_lines() if not str(ln.get_label()).startswith("_")
+            and ln.get_linestyle() != "-" and len(ln.get_xdata()) == 2]
+
+
+def _legend_entries(ax):
+    """(text, colour, line style) of an axes' legend entries."""
+    legend = ax.get_legend()
+    if legend is None:
+        return []
+    return [(t.get_text(), h.get_color(), h.get_linestyle())
+            for t, h in zip(legend.get_texts(), legend.legend_handles, strict=True)]
+
+
+def test_limits_one_pair_of_lines_per_distinct_value(case_study):
     t4, _ = case_study
     fig = plot_profiles(t4, limits=(V, A, J, S))
-    for r, lim in ((1, V), (2, A), (3, J)):
+    for r, lim in ((1, V), (2, A), (3, J), (4, [S] * 5)):
+        distinct = sorted(set(lim))
         ys = sorted(_hlines(fig.axes[r]))
-        expected = sorted([0.0] + [x for x in lim for x in (x, -x)])
+        expected = sorted([0.0] + [x for x in distinct for x in (x, -x)])
         # the lines sit at the given values themselves (only a sign change): exact
         np.testing.assert_allclose(ys, expected, rtol=0, atol=0)
-    dashed = [ln for ln in fig.axes[1].get_lines() if ln.get_linestyle() == "--"]
-    assert len(dashed) == 10
-    # no limits given for a bare trajectory: only the zero line
+        lines = _limit_lines(fig.axes[r])
+        assert len(lines) == len(distinct)  # one labelled pair per distinct value
+        # the row's legend lists exactly the drawn limit lines, with their colour and style
+        entries = _legend_entries(fig.axes[r])
+        assert entries == [(ln.get_label(), ln.get_color(), ln.get_linestyle())
+                           for ln in lines]
+    texts = [e[0] for e in _legend_entries(fig.axes[1])]
+    # V = 1.0, 1.4, 1.4, 2.0, 3.0 rad/s: joints 2 and 3 share 1.4
+    assert texts == ["±3 u/s (joint 5)", "±2 u/s (joint 4)", "±1.4 u/s (joints 2–3)",
+                     "±1 u/s (joint 1)"]
+    # a value of one joint is drawn in that joint's colour, a shared one in grey
+    colours = [e[1] for e in _legend_entries(fig.axes[1])]
+    assert colours == ["C4", "C3", "0.35", "C0"]
+    # no grey "±limit" legend entry that matches no line
+    q_texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "±limit" not in q_texts
+    # no limits given for a bare trajectory: only the zero line, no limit legend
     fig = plot_profiles(t4)
     assert _hlines(fig.axes[1]) == [0.0]
+    assert _legend_entries(fig.axes[1]) == []
+
+
+def test_position_limits_in_the_q_row():
+    from scurve_ptp import load_robot, plan_ptp
+
+    robot = load_robot("ur5")
+    plan = plan_ptp(robot, robot.home + 0.2, robot.home)
+    fig = plot_profiles(plan)
+    pairs = sorted({(float(lo), float(hi)) for lo, hi in zip(robot.lower, robot.upper,
+                                                             strict=True)})
+    ys = sorted(_hlines(fig.axes[0]))
+    np.testing.assert_allclose(ys, sorted([0.0] + [y for p in pairs for y in p]), atol=0)
+    lines = _limit_lines(fig.axes[0])
+    assert len(lines) == len(pairs)
+    q_legend = _legend_entries(fig.axes[0])
+    for ln in lines:
+        assert (ln.get_label(), ln.get_color(), ln.get_linestyle()) in q_legend
+    texts = [ln.get_label() for ln in lines]
+    assert any(t.startswith("q ∈ [-6.283, 6.283] rad (joints") for t in texts), texts
+
+
+def test_no_position_limits_for_a_displacement_q_row():
+    from robots_fixtures import kinova
+
+    from scurve_ptp import plan_ptp
+
+    robot = kinova()  # continuous joints: the q row is Δq, positions have no bounds there
+    plan = plan_ptp(robot, robot.random_configuration(np.random.default_rng(0)), robot.home)
+    fig = plot_profiles(plan)
+    assert _hlines(fig.axes[0]) == [0.0]
+    assert _limit_lines(fig.axes[0]) == []
 
 
 def test_overlay_is_drawn_dashed_and_thinner(case_study):
@@ -209,7 +271,7 @@ def test_plan_uses_its_limits_joint_names_and_positions():
     plan = plan_ptp(robot, Q1, [0.0] * 5)
     fig = plot_profiles(plan)
     for r, lim in ((1, V), (2, A), (3, J), (4, [S] * 5)):
-        expected = sorted([0.0] + [x for x in lim for x in (x, -x)])
+        expected = sorted([0.0] + [x for x in set(lim) for x in (x, -x)])
         # plan.limits are Table 3's values times the scaling 1.0: equal to rounding
         np.testing.assert_allclose(sorted(_hlines(fig.axes[r])), expected, rtol=1e-12, atol=0)
     texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
@@ -218,3 +280,66 @@ def test_plan_uses_its_limits_joint_names_and_positions():
         t = np.asarray(ln.get_xdata(), float)
         np.testing.assert_allclose(ln.get_ydata(), plan.evaluate(t)[0][:, k], atol=1e-12)
     assert abs(plan.duration - 1.3461) < 5e-5  # the paper's Table 4
+
+
+# --------------------------------------------------------------------------------------
+# nothing half-written: a temporary file renamed at the end, typed errors
+# --------------------------------------------------------------------------------------
+
+ONE_AXIS = plan_joints([0.0], [1.0], 2.0, 7.0, 40.0, 400.0)
+
+
+def test_parent_that_is_a_file_is_invalid_input(tmp_path):
+    (tmp_path / "f").write_text("x")
+    target = tmp_path / "f" / "sub" / "fig.png"
+    with pytest.raises(InvalidInputError, match=r"^path = .*f/sub/fig\.png.* is a file"):
+        plot_profiles(ONE_AXIS, target)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
+    with pytest.raises(InvalidInputError, match="^path"):
+        plot_profiles(ONE_AXIS, tmp_path / "f" / "fig.png")  # parent itself a file
+
+
+def test_failed_write_leaves_no_file_nor_folder(tmp_path, monkeypatch):
+    import errno
+    import os
+    import re
+
+    def no_space(*args):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "replace", no_space)
+    target = tmp_path / "new" / "deeper" / "fig.png"
+    with pytest.raises(OSError, match=re.escape(str(target))) as exc:
+        plot_profiles(ONE_AXIS, target)
+    assert exc.value.errno == errno.ENOSPC and not isinstance(exc.value, InvalidInputError)
+    assert list(tmp_path.iterdir()) == []  # no temporary file, no folder made
+    # an existing file is left as it was
+    old = tmp_path / "old.png"
+    old.write_bytes(b"old")
+    with pytest.raises(OSError, match=re.escape(str(old))):
+        plot_profiles(ONE_AXIS, old)
+    assert old.read_bytes() == b"old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["old.png"]
+
+
+def test_file_size_limit_leaves_nothing(tmp_path):
+    """A real failing write: RLIMIT_FSIZE in a child process (EFBIG past 20 kB)."""
+    target = tmp_path / "sub" / "fig.png"
+    code = f"""
+import errno, resource, signal, sys
+signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))
+from scurve_ptp import plan_joints
+from scurve_ptp.plot import plot_profiles
+try:
+    plot_profiles(plan_joints([0.0], [1.0], 2.0, 7.0, 40.0, 400.0), {str(target)!r})
+except OSError as exc:
+    print(type(exc).__name__, exc.errno == errno.EFBIG, {str(target)!r} in str(exc))
+    sys.exit(0)
+sys.exit("no error")
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["OSError", "True", "True"]
+    assert list(tmp_path.iterdir()) == []

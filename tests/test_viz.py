@@ -312,6 +312,183 @@ def test_bad_plan_and_path(plan: Any, tmp_path: Path) -> None:
         save_html(plan, tmp_path)
 
 
+def test_meshes_keep_their_own_colours_and_have_normals(plan: Any, page: tuple[Path, str]
+                                                         ) -> None:
+    cmds = decode_page(page[1])
+    objects = by_type(cmds, "set_object")
+    colours = set()
+    for go in plan.robot.visual_model.geometryObjects:
+        obj = objects[f"/meshcat/{ROBOT_NODE}/visuals/{go.name}"]["object"]
+        (geometry,) = obj["geometries"]
+        (material,) = obj["materials"]
+        attrs = geometry["data"]["attributes"]
+        n = ext_array(attrs["position"]["array"]).size // 3
+        normals = ext_array(attrs["normal"]["array"]).reshape(-1, 3)
+        assert normals.shape == (n, 3)
+        np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-5)
+        rgb = ext_array(attrs["color"]["array"], np.uint8).reshape(-1, 3)
+        assert rgb.shape == (n, 3) and attrs["color"]["normalized"] is True
+        assert material["vertexColors"]
+        colours |= {tuple(c) for c in np.unique(rgb, axis=0)}
+    # UR5's Collada materials (diffuse colours of the .dae files, x 255): the blue caps
+    # 0.25088 0.34752 0.4096 and the dark grey joints 0.14272 — not one flat grey
+    assert (64, 89, 104) in colours and (36, 36, 36) in colours, sorted(colours)
+
+
+def test_collada_triangles_match_what_pinocchio_loaded(plan: Any) -> None:
+    from scurve_ptp.viz.meshes import view_mesh
+
+    for go in plan.robot.visual_model.geometryObjects:
+        mesh = view_mesh(go)
+        assert mesh is not None and mesh.source == "collada", go.name
+        bvh = np.asarray(go.geometry.vertices())
+        np.testing.assert_allclose(mesh.vertices.min(axis=0), bvh.min(axis=0), atol=1e-5)
+        np.testing.assert_allclose(mesh.vertices.max(axis=0), bvh.max(axis=0), atol=1e-5)
+        assert len(mesh.faces) >= go.geometry.num_tris
+
+
+def _uv_sphere(n: int) -> np.ndarray:
+    """Triangles (M, 3, 3) of a unit UV sphere with n bands and 2n sectors."""
+    th = np.linspace(0.0, np.pi, n + 1)
+    ph = np.linspace(0.0, 2.0 * np.pi, 2 * n + 1)
+    P = np.stack([np.sin(th)[:, None] * np.cos(ph), np.sin(th)[:, None] * np.sin(ph),
+                  np.cos(th)[:, None] * np.ones_like(ph)], axis=-1)
+    P[:, -1] = P[:, 0]  # close the seam exactly
+    tris = []
+    for i in range(n):
+        for j in range(2 * n):
+            a, b, c, d = P[i, j], P[i + 1, j], P[i + 1, j + 1], P[i, j + 1]
+            if i > 0:
+                tris.append([a, b, d])
+            if i < n - 1:
+                tris.append([b, c, d])
+    return np.array(tris)
+
+
+def test_smooth_normals_follow_the_surface_and_keep_creases() -> None:
+    from scurve_ptp.viz.meshes import smooth_normals
+
+    # sphere: the vertex normal is the radial direction (within 1.5 deg with 24 bands),
+    # where a flat face normal is off by up to ~7 deg
+    tris = _uv_sphere(24)
+    normals = smooth_normals(tris)
+    radial = tris / np.linalg.norm(tris, axis=2, keepdims=True)
+    err = np.degrees(np.arccos(np.clip(np.sum(normals * radial, axis=2), -1, 1)))
+    assert err.max() < 1.5, err.max()
+    flat = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    flat /= np.linalg.norm(flat, axis=1, keepdims=True)
+    assert np.degrees(np.arccos(np.clip(np.sum(flat[:, None] * radial, axis=2), -1, 1))
+                      ).max() > 5.0
+    # cube: 90 deg edges are creases, every corner keeps its face's normal
+    c = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
+    bottom = [[c[0], c[2], c[1]], [c[0], c[3], c[2]]]
+    cube = []
+    for R in (np.eye(3), np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]]),
+              np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])):
+        for tri in bottom:
+            t = np.array(tri) @ R.T
+            cube.append(t)
+    cube = np.array(cube)
+    n_cube = smooth_normals(cube)
+    face = np.cross(cube[:, 1] - cube[:, 0], cube[:, 2] - cube[:, 0])
+    face /= np.linalg.norm(face, axis=1, keepdims=True)
+    np.testing.assert_allclose(n_cube, np.repeat(face[:, None], 3, axis=1), atol=1e-12)
+
+
+def test_camera_looks_at_the_robot_and_tcp_path(plan: Any, page: tuple[Path, str]) -> None:
+    import json
+
+    text = page[1]
+    camera = json.loads(text.split("camera: ", 1)[1].split(" };", 1)[0])
+    # independent box: Pinocchio FK of the visual meshes' vertices at start and goal
+    robot = plan.robot
+    gm = robot.visual_model
+    pts = []
+    for qk in (plan.q_start, plan.q_goal):
+        for go, oMg in zip(gm.geometryObjects, geometry_poses(robot, gm, qk), strict=True):
+            v = np.asarray(go.geometry.vertices())
+            pts.append(v @ oMg.rotation.T + oMg.translation)
+    cloud = np.concatenate(pts)
+    lo, hi = cloud.min(axis=0), cloud.max(axis=0)
+    target = np.array(camera["target"])
+    # the target is the middle of the box of robot (all its poses) + path: inside this box
+    # grown by a 10 % margin, and not the world origin the viewer orbits by default
+    margin = 0.1 * (hi - lo)
+    assert np.all(target > lo - margin) and np.all(target < hi + margin), (target, lo, hi)
+    assert np.linalg.norm(target) > 0.1
+    assert camera["radius"] >= 0.5 * np.linalg.norm(hi - lo) * 0.99
+
+
+def test_long_move_caps_the_keyframes(plan: Any, tmp_path: Path) -> None:
+    from scurve_ptp.viz.scene import MAX_FRAMES
+
+    slow = plan_ptp(plan.robot, browser.UR5_Q_GOAL, start=browser.UR5_Q_START,
+                    velocity_scaling=1e-9)
+    assert slow.duration > 1e9  # [s]
+    text = save_html(slow, tmp_path / "slow.html").read_text(encoding="utf-8")
+    (anim,) = by_type(decode_page(text), "set_animation").values()
+    clip = anim["animations"][0]["clip"]
+    keys = clip["tracks"][0]["keys"]
+    assert len(keys) <= MAX_FRAMES
+    # the clip still spans the whole move
+    assert keys[-1]["time"] / clip["fps"] == pytest.approx(slow.duration, rel=1e-6)
+    assert "keyframes every" in text.split("<body>", 1)[1].split("<script>", 1)[0]
+    # a move that fits is not touched: one keyframe per 1/fps
+    (anim,) = by_type(decode_page(save_html(plan, tmp_path / "x.html").read_text("utf-8")),
+                      "set_animation").values()
+    assert anim["animations"][0]["clip"]["fps"] == 30
+
+
+def test_bad_output_paths_are_invalid_input(plan: Any, tmp_path: Path) -> None:
+    (tmp_path / "f").write_text("x")
+    for bad in (tmp_path / "f" / "x.html", tmp_path / "f" / "sub" / "x.html"):
+        with pytest.raises(InvalidInputError, match=r"^path = .* is a file"):
+            save_html(plan, bad)
+    with pytest.raises(InvalidInputError, match="^path"):
+        save_html(plan, "")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
+
+
+def test_failed_write_leaves_nothing(plan: Any, tmp_path: Path,
+                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    import errno
+
+    def no_space(*args: Any) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "replace", no_space)
+    target = tmp_path / "new" / "deeper" / "x.html"
+    with pytest.raises(OSError, match=re.escape(str(target))) as exc:
+        save_html(plan, target)
+    assert exc.value.errno == errno.ENOSPC and not isinstance(exc.value, InvalidInputError)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_file_size_limit_leaves_nothing(tmp_path: Path) -> None:
+    """A real failing write: RLIMIT_FSIZE in a child process (EFBIG past 100 kB)."""
+    target = tmp_path / "sub" / "x.html"
+    code = f"""
+import errno, resource, signal, sys
+sys.path.insert(0, {str(TESTS_DIR)!r})
+import browser
+plan = browser.ur5_plan()
+signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+resource.setrlimit(resource.RLIMIT_FSIZE, (100_000, 100_000))
+from scurve_ptp.viz import save_html
+try:
+    save_html(plan, {str(target)!r})
+except OSError as exc:
+    print(type(exc).__name__, exc.errno == errno.EFBIG, {str(target)!r} in str(exc))
+    sys.exit(0)
+sys.exit("no error")
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["OSError", "True", "True"]
+    assert list(tmp_path.iterdir()) == []
+
+
 # --------------------------------------------------------------------------------------
 # show
 # --------------------------------------------------------------------------------------

@@ -288,3 +288,115 @@ def test_autoplay_page_plays_to_the_goal(context: Any, plan: Any, tmp_path: Any)
         assert log.outside() == []
     finally:
         page.close()
+
+
+# --------------------------------------------------------------------------------------
+# what users see: the meshes' own colours, the robot framed in the middle of the view
+# --------------------------------------------------------------------------------------
+
+W, H = 1024, 768  # the viewport (browser.CHROMIUM_ARGS)
+
+
+def _full_screenshot(page: Any) -> np.ndarray:
+    from PIL import Image
+
+    next_frames(page)
+    png = page.screenshot(clip={"x": 0, "y": 0, "width": W, "height": H})
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=np.int16)
+
+
+def robot_pixels(page: Any) -> tuple[np.ndarray, np.ndarray]:
+    """(mask of the pixels the robot covers, the start-pose screenshot); the mask is what
+    changes when the robot node is hidden, the meshcat bar and panel are static."""
+    from scurve_ptp.viz import ROBOT_NODE
+
+    node = f"/meshcat/{ROBOT_NODE}"
+    page.evaluate("() => viewer.animator.seek(0)")
+    with_robot = _full_screenshot(page)
+    page.evaluate("p => window.__node(p).object.visible = false", node)
+    try:
+        without_robot = _full_screenshot(page)
+    finally:
+        page.evaluate("p => window.__node(p).object.visible = true", node)
+    changed = np.max(np.abs(with_robot - without_robot), axis=2) > 30
+    return changed, with_robot
+
+
+def interior(mask: np.ndarray, k: int = 2) -> np.ndarray:
+    """``mask`` eroded by ``k`` pixels (drops the edge pixels blended with the sky)."""
+    out = mask.copy()
+    for _ in range(k):
+        out[1:, :] &= out[:-1, :].copy()
+        out[:-1, :] &= out[1:, :].copy()
+        out[:, 1:] &= out[:, :-1].copy()
+        out[:, :-1] &= out[:, 1:].copy()
+    return out
+
+
+def hsv(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Hue [deg], saturation and value [0, 1] of (N, 3) 0..255 colours."""
+    x = rgb.astype(float) / 255.0
+    mx, mn = x.max(axis=1), x.min(axis=1)
+    d = np.where(mx - mn > 0, mx - mn, 1.0)
+    r, g, b = x.T
+    hue = np.where(mx == r, (g - b) / d % 6, np.where(mx == g, (b - r) / d + 2, (r - g) / d + 4))
+    return 60.0 * hue, np.where(mx > 0, (mx - mn) / np.maximum(mx, 1e-9), 0.0), mx
+
+
+def assert_centred(mask: np.ndarray, what: str) -> None:
+    ys, xs = np.nonzero(mask)
+    cx, cy = 0.5 * (xs.min() + xs.max()), 0.5 * (ys.min() + ys.max())
+    dx, dy = (cx - W / 2) / W, (cy - H / 2) / H
+    assert abs(dx) < 0.15 and abs(dy) < 0.15, f"{what}: box centre off by {dx:+.1%}, {dy:+.1%}"
+
+
+def open_page(context: Any, path: Any, plan: Any) -> Any:
+    page = context.new_page()
+    page.goto(path.resolve().as_uri(), wait_until="load", timeout=TIMEOUT_MS)
+    page.wait_for_function("() => window.scurvePtp !== undefined", timeout=TIMEOUT_MS)
+    page.evaluate(JS_NODE)
+    page.wait_for_function(
+        """paths => paths.every(p => { const n = window.__node(p);
+             return n !== null && n.children["<object>"] !== undefined
+                 && n.children["<object>"].object.isMesh; })""",
+        arg=visual_paths(plan), timeout=TIMEOUT_MS,
+    )
+    return page
+
+
+def test_ur5_is_drawn_in_its_colours_and_centred(loaded: Any) -> None:
+    page, _, _ = loaded
+    mask, shot = robot_pixels(page)
+    assert mask.mean() > 0.01, f"robot pixels: {mask.mean():.4%}"
+    assert_centred(mask, "UR5")
+    hue, sat, val = hsv(shot[interior(mask)])
+    blue = (sat > 0.2) & (hue > 180) & (hue < 250)   # the blue joint caps
+    grey = sat < 0.12                                  # black and grey links
+    assert blue.mean() > 0.02 and grey.mean() > 0.2, (blue.mean(), grey.mean())
+
+
+@pytest.fixture(scope="module")
+def panda_page(context: Any, tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    from scurve_ptp.motion.ptp import plan_ptp
+    from scurve_ptp.robot import load_robot
+    from scurve_ptp.viz import save_html
+
+    robot = load_robot("panda")
+    q0 = np.clip(robot.home, robot.lower, robot.upper)
+    plan = plan_ptp(robot, np.clip(robot.home + 0.3, robot.lower, robot.upper), start=q0)
+    path = save_html(plan, tmp_path_factory.mktemp("viz") / "panda.html", fps=FPS)
+    page = open_page(context, path, plan)
+    try:
+        yield page
+    finally:
+        page.close()
+
+
+def test_panda_is_drawn_white_and_black_and_centred(panda_page: Any) -> None:
+    mask, shot = robot_pixels(panda_page)
+    assert mask.mean() > 0.01
+    assert_centred(mask, "Panda")
+    _, sat, val = hsv(shot[interior(mask)])
+    white = (sat < 0.15) & (val > 0.7)
+    black = (sat < 0.15) & (val < 0.35)
+    assert white.mean() > 0.2 and black.mean() > 0.03, (white.mean(), black.mean())

@@ -4,6 +4,13 @@ The look of the paper's Figures 3, 6 and 8: five rows of subplots sharing the ti
 colour per joint, the limits as dashed horizontal lines, and an optional overlay (another
 trajectory drawn dashed and thinner, e.g. unsynchronised vs synchronised, 3rd vs 4th order).
 
+Limits: one pair of lines (±) per *distinct* limit value of a row, labelled with the value
+and the joints it belongs to (``"±3.14 rad/s (joints 1–6)"``) in that row's legend — never
+one line per joint, so a joint with limit 6 crossing another joint's 3 does not read as a
+violation. A value of a single joint is drawn in that joint's colour, a shared one in grey.
+For a plan whose q row is positions, the bounded joints' position limits (``robot.lower`` /
+``robot.upper``) are drawn the same way in the q row.
+
 The figure is built with :class:`matplotlib.figure.Figure` directly — pyplot is never
 imported, so the user's backend is left alone and the function works headless.
 """
@@ -23,6 +30,7 @@ from matplotlib.transforms import blended_transform_factory
 from .core.joints import JointTrajectory
 from .errors import InvalidInputError
 from .motion.base import is_motion_plan
+from .viz.files import check_output_path, output_file
 
 _ROWS = ("position", "velocity", "acceleration", "jerk", "snap")
 _SYMBOLS = ("q", "v", "a", "j", "s")
@@ -43,12 +51,11 @@ def figure_path(path: str | os.PathLike[str]) -> tuple[pathlib.Path, str]:
         ``(path, format)``, e.g. ``(PosixPath("fig.pdf"), "pdf")``.
 
     Raises:
-        InvalidInputError: ``path`` is an existing folder, or its extension is not one of
+        InvalidInputError: ``path`` is an existing folder or under a file (see
+            :func:`scurve_ptp.viz.files.check_output_path`), or its extension is not one of
             the supported ones.
     """
-    p = pathlib.Path(path).expanduser()
-    if p.is_dir():
-        raise InvalidInputError("path", str(path), "a file path (it is an existing folder)")
+    p = check_output_path(path)
     fmt = FORMATS.get(p.suffix.lower())
     if fmt is None:
         raise InvalidInputError("path", str(path), "a file name ending in "
@@ -67,6 +74,7 @@ class _View(NamedTuple):
     unit: str
     limits: tuple[Any, ...] | None
     displacement: bool  # q row is Δq (continuous joints), not positions
+    bounds: tuple[np.ndarray, np.ndarray] | None  # (lower, upper) per joint of the q row
     label: str
     evaluate: Callable[[np.ndarray], tuple[np.ndarray, ...]]
     jerk_scale: np.ndarray  # per joint, the size of a jerk step worth drawing
@@ -78,7 +86,7 @@ def _view(obj: Any, arg: str) -> _View:
         kn = [ax.knots for ax in obj.axes if ax.duration > 0.0]
         return _View(obj.n, float(obj.duration), obj.order,
                      np.unique(np.concatenate(kn)) if kn else np.zeros(1),
-                     [f"joint {k + 1}" for k in range(obj.n)], "u", None, False,
+                     [f"joint {k + 1}" for k in range(obj.n)], "u", None, False, None,
                      _describe(obj.order, obj.sync), obj.evaluate,
                      np.maximum(obj.peaks[:, 2], 1e-300))
     if is_motion_plan(obj):
@@ -91,9 +99,12 @@ def _view(obj: Any, arg: str) -> _View:
                 q = robot.difference(obj.q_start, q)
             return q, v, a, j, s
 
+        bounds = None
+        if not displacement:  # nq == nv: every joint is 1-DoF, q entries are its positions
+            bounds = (np.asarray(robot.lower, dtype=float), np.asarray(robot.upper, dtype=float))
         return _View(robot.nv, float(obj.duration), obj.order, np.asarray(obj.knots),
                      list(robot.joint_names), _unit(robot), tuple(obj.limits), displacement,
-                     obj.label, evaluate, np.maximum(np.asarray(obj.limits.j), 1e-300))
+                     bounds, obj.label, evaluate, np.maximum(np.asarray(obj.limits.j), 1e-300))
     raise InvalidInputError(arg, type(obj).__name__,
                             "a motion plan (e.g. a PTPPlan) or a JointTrajectory")
 
@@ -162,9 +173,11 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
     """Plot position, velocity, acceleration, jerk and snap of every joint over time.
 
     Five rows of subplots sharing the time axis [s], one colour per joint. Limits are drawn
-    as dashed horizontal lines at ±limit in the joint's colour: for a motion plan
-    (:class:`~scurve_ptp.motion.base.MotionPlan`, e.g. a ``PTPPlan``) from ``plan.limits``,
-    for a bare :class:`~scurve_ptp.JointTrajectory` from ``limits``. A 3rd-order profile's
+    as dashed horizontal lines, one pair at ±value per distinct value of a row, labelled
+    with the joints it applies to: for a motion plan
+    (:class:`~scurve_ptp.motion.base.MotionPlan`, e.g. a ``PTPPlan``) from ``plan.limits``
+    (and the position limits of its bounded joints in the q row), for a bare
+    :class:`~scurve_ptp.JointTrajectory` from ``limits``. A 3rd-order profile's
     snap is a Dirac impulse at each jerk step: the snap row marks those instants with
     vertical ticks and says so, instead of plotting a made-up finite value.
 
@@ -173,7 +186,9 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
         path: If given, the figure is also saved there (100 dpi for the raster formats),
             in the format its extension names: ``.png``, ``.pdf``, ``.svg``, ``.jpg`` or
             ``.jpeg``. Missing parent folders are created (as
-            :func:`~scurve_ptp.viz.save_html` does).
+            :func:`~scurve_ptp.viz.save_html` does). The file is written to a temporary file
+            beside it and renamed when complete: on any error no file, and no folder made
+            by this call, is left behind.
         overlay: Another ``JointTrajectory`` / motion plan with the same number of joints,
             drawn dashed and thinner (e.g. the unsynchronised or the 3rd-order version).
         labels: Legend names of the main and the overlay trajectory; default from their
@@ -192,9 +207,9 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
 
     Raises:
         InvalidInputError: Not a trajectory or plan, overlay with another number of joints,
-            limits of the wrong shape, ``path`` an existing folder or with an unsupported
-            extension (checked before anything is drawn).
-        OSError: ``path`` cannot be written.
+            limits of the wrong shape, ``path`` an existing folder, under a file, or with an
+            unsupported extension (checked before anything is drawn).
+        OSError: ``path`` cannot be written (disk full, read-only, …); the message names it.
     """
     target = figure_path(path) if path is not None else None
     main = _view(traj_or_plan, "traj_or_plan")
@@ -220,15 +235,18 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
     fig = Figure(figsize=(9.0, 11.0), layout="constrained")
     axs = fig.subplots(5, 1, sharex=True)
     _draw_curves(axs, main, over, names, colours)
-    _draw_limits(axs, lim_rows, colours)
+    limit_lines = _draw_limits(axs, lim_rows, main.bounds, colours, u)
     for r, ax in enumerate(axs):
         sym = "Δq" if r == 0 and main.displacement else _SYMBOLS[r]
         ax.set_ylabel(f"{sym} [{u}{_POWERS[r]}]")
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.axhline(0.0, color="0.3", lw=0.5)
+        if r > 0 and limit_lines[r]:
+            ax.legend(handles=limit_lines[r], loc="center left", bbox_to_anchor=(1.01, 0.5),
+                      fontsize=7, frameon=False, title="limits", title_fontsize=7)
     _draw_diracs(axs[4], main, over, labels, colours)
     axs[-1].set_xlabel("t [s]")
-    _legend(axs[0], labels, over is not None, any(lim is not None for lim in lim_rows))
+    _legend(axs[0], labels, over is not None, limit_lines[0])
     if title is None:
         title = f"{labels[0]}: T = {main.duration:.4f} s"
         if over is not None:
@@ -236,8 +254,8 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
     fig.suptitle(title)
     if target is not None:
         p, fmt = target
-        p.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(p, dpi=100, format=fmt)
+        with output_file(p) as fh:
+            fig.savefig(fh, dpi=100, format=fmt)
     return fig
 
 
@@ -260,16 +278,60 @@ def _draw_curves(axs: Any, main: _View, over: _View | None, names: list[str],
                         alpha=0.85)
 
 
-def _draw_limits(axs: Any, lim_rows: list[np.ndarray | None], colours: list[str]) -> None:
-    """Dashed lines at ±limit in each joint's colour (v, a, j, s rows)."""
+#: Line styles of the distinct limit values of one row, in order.
+_LIMIT_STYLES = ("--", "-.", ":", (0, (6, 2, 1, 2, 1, 2)), (0, (1, 1)), (0, (8, 3)))
+
+
+def _joint_list(idx: Sequence[int]) -> str:
+    """``"joint 4"``, ``"joints 1–6"``, ``"joints 1, 3–5"`` (1-based)."""
+    nums = sorted(int(i) + 1 for i in idx)
+    runs: list[list[int]] = []
+    for k in nums:
+        if runs and k == runs[-1][1] + 1:
+            runs[-1][1] = k
+        else:
+            runs.append([k, k])
+    text = ", ".join(f"{a}" if a == b else f"{a}–{b}" for a, b in runs)
+    return f"joint {text}" if len(nums) == 1 else f"joints {text}"
+
+
+def _distinct(keys: list[tuple[float, ...]]) -> list[tuple[tuple[float, ...], list[int]]]:
+    """Distinct keys (equal to 12 significant digits) with the joints having each."""
+    groups: dict[tuple[float, ...], list[int]] = {}
+    for k, key in enumerate(keys):
+        if all(np.isfinite(key)):
+            groups.setdefault(tuple(float(f"{x:.12g}") for x in key), []).append(k)
+    return sorted(groups.items(), key=lambda kv: kv[0])
+
+
+def _draw_limits(axs: Any, lim_rows: list[np.ndarray | None],
+                 bounds: tuple[np.ndarray, np.ndarray] | None, colours: list[str],
+                 unit: str) -> list[list[Line2D]]:
+    """One pair of dashed lines per distinct limit of each row (q: lower and upper; v, a,
+    j, s: ±limit); returns per row the labelled line of each pair (for the legends)."""
+    out: list[list[Line2D]] = [[] for _ in range(5)]
+    rows: list[tuple[int, list[tuple[float, ...]]]] = []
+    if bounds is not None:
+        lo, hi = bounds
+        rows.append((0, [(float(a), float(b)) for a, b in zip(lo, hi, strict=True)]))
     for r in range(1, 5):
         lim = lim_rows[r - 1]
-        if lim is None:
-            continue
-        for k, value in enumerate(lim):
-            if np.isfinite(value):
-                for sgn in (1.0, -1.0):
-                    axs[r].axhline(sgn * value, color=colours[k], lw=0.8, ls="--", alpha=0.45)
+        if lim is not None:
+            rows.append((r, [(-float(x), float(x)) for x in lim]))
+    for r, keys in rows:
+        for i, ((low, high), joints) in enumerate(_distinct(keys)):
+            colour = colours[joints[0]] if len(joints) == 1 else "0.35"
+            style = {"color": colour, "lw": 0.9, "ls": _LIMIT_STYLES[i % len(_LIMIT_STYLES)],
+                     "alpha": 0.8}
+            u = f"{unit}{_POWERS[r]}"
+            if r == 0:
+                label = f"q ∈ [{low:.4g}, {high:.4g}] {u} ({_joint_list(joints)})"
+            else:
+                label = f"±{high:.4g} {u} ({_joint_list(joints)})"
+            top = axs[r].axhline(high, label=label, **style)
+            axs[r].axhline(low, **style)
+            out[r].append(top)
+    return out
 
 
 def _draw_diracs(ax: Any, main: _View, over: _View | None, labels: Sequence[str],
@@ -298,17 +360,20 @@ def _draw_diracs(ax: Any, main: _View, over: _View | None, labels: Sequence[str]
             ax.set_yticks([])
 
 
-def _legend(ax: Any, labels: Sequence[str], has_overlay: bool, has_limits: bool) -> None:
-    """Legend: joints (colours) and line styles."""
+def _legend(ax: Any, labels: Sequence[str], has_overlay: bool,
+            limit_lines: list[Line2D]) -> None:
+    """Legend of the q row: joints (colours), line styles, and the q row's limit lines."""
     handles, texts = ax.get_legend_handles_labels()
+    keep = [(h, t) for h, t in zip(handles, texts, strict=True) if h not in limit_lines]
+    handles, texts = [h for h, _ in keep], [t for _, t in keep]
     handles.append(Line2D([], [], color="0.2", lw=1.6))
     texts.append(labels[0] or "trajectory")
     if has_overlay:
         handles.append(Line2D([], [], color="0.2", lw=1.0, ls=(0, (4, 2))))
         texts.append(labels[1] or "overlay")
-    if has_limits:
-        handles.append(Line2D([], [], color="0.2", lw=0.8, ls="--", alpha=0.45))
-        texts.append("±limit")
+    for line in limit_lines:
+        handles.append(line)
+        texts.append(str(line.get_label()))
     ax.legend(handles, texts, loc="center left", bbox_to_anchor=(1.01, 0.5),
               fontsize=8, frameon=False)
 

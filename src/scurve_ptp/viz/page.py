@@ -10,12 +10,24 @@ from __future__ import annotations
 
 import base64
 import html
+import json
 import os
 import pathlib
 from typing import Any
 
-from ..errors import InvalidInputError, ScurvePtpError
-from .scene import ROBOT_NODE, build_scene, check_fps, check_plan, import_meshcat, title
+from ..errors import ScurvePtpError
+from .files import check_output_path, output_file
+from .scene import (
+    CAMERA_MARGIN,
+    MAX_FRAMES,
+    ROBOT_NODE,
+    Scene,
+    build_scene,
+    check_fps,
+    check_plan,
+    import_meshcat,
+    title,
+)
 
 __all__ = ["SceneRecorder", "html_string", "save_html"]
 
@@ -34,6 +46,7 @@ class SceneRecorder:
         self.title = title
         self.caption = caption
         self.duration = 0.0
+        self.camera: dict[str, Any] | None = None  # target, radius, direction (world, m)
         self.server_proc = None
         self.web_url = ""
 
@@ -82,7 +95,7 @@ class SceneRecorder:
 
     def get_scene(self) -> str:
         """The standalone page (what ``Visualizer.static_html()`` returns)."""
-        return page(self.commands(), self.title, self.caption, self.duration)
+        return page(self.commands(), self.title, self.caption, self.duration, self.camera)
 
     def get_image(self) -> Any:
         raise ScurvePtpError("a recorded scene has no browser to capture an image from")
@@ -175,7 +188,39 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
     requestAnimationFrame(tick);
   }}
   requestAnimationFrame(tick);
-  window.scurvePtp = {{ duration: duration, robot: {robot_node} }};
+  window.scurvePtp = {{ duration: duration, robot: {robot_node}, camera: {camera} }};
+}})();
+</script>
+<script>
+// Frame the robot and the TCP path: meshcat orbits about the world origin, so the orbit
+// target and the camera are set here (world frame of the plan, Z up, converted through the
+// scene's own transforms). The distance fits a sphere of `radius` in the narrower field of
+// view of the window.
+(function () {{
+  var cam = window.scurvePtp.camera;
+  if (cam === null) {{ return; }}
+  function frame() {{
+    var camera = viewer.camera, controls = viewer.controls;
+    viewer.scene.updateMatrixWorld(true);
+    var world = viewer.scene_tree.children["meshcat"].object.matrixWorld;
+    var vfov = camera.fov * Math.PI / 180;
+    var aspect = window.innerWidth / Math.max(1, window.innerHeight);
+    var hfov = 2 * Math.atan(Math.tan(vfov / 2) * aspect);
+    var d = {distance_factor} * cam.radius / Math.sin(0.5 * Math.min(vfov, hfov));
+    var t = cam.target, u = cam.direction;
+    var target = camera.position.clone().set(t[0], t[1], t[2]).applyMatrix4(world);
+    var eye = camera.position.clone().set(t[0] + d * u[0], t[1] + d * u[1], t[2] + d * u[2])
+      .applyMatrix4(world);
+    camera.parent.updateMatrixWorld(true);
+    camera.parent.worldToLocal(target);
+    camera.parent.worldToLocal(eye);
+    camera.position.copy(eye);
+    controls.target.copy(target);
+    controls.update();
+    viewer.set_dirty();
+  }}
+  frame();
+  window.scurvePtp.frameCamera = frame;
 }})();
 </script>
 </body>
@@ -183,7 +228,8 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 """
 
 
-def page(commands: list[bytes], title: str, caption: str, duration: float) -> str:
+def page(commands: list[bytes], title: str, caption: str, duration: float,
+         camera: dict[str, Any] | None = None) -> str:
     meshcat = import_meshcat()
 
     viewer_js = pathlib.Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
@@ -197,6 +243,8 @@ def page(commands: list[bytes], title: str, caption: str, duration: float) -> st
         mainminjs=mainminjs,
         commands=encoded,
         robot_node='"/meshcat/' + ROBOT_NODE + '"',
+        camera=json.dumps(camera) if camera is not None else "null",
+        distance_factor=repr(CAMERA_MARGIN),
     )
 
 
@@ -214,8 +262,20 @@ def html_string(plan: Any, *, fps: float = 30, play: bool = False) -> str:
     recorder = SceneRecorder(heading, caption)
     recorder.duration = float(plan.duration)
     vis = meshcat.Visualizer(window=recorder)
-    build_scene(vis, plan, fps, bool(play))
+    scene = build_scene(vis, plan, fps, bool(play))
+    recorder.caption = caption + keyframe_note(scene, fps)
+    recorder.camera = {"target": [float(x) for x in scene.target],
+                       "radius": float(scene.radius),
+                       "direction": [float(x) for x in scene.direction]}
     return str(vis.static_html())
+
+
+def keyframe_note(scene: Scene, fps: float) -> str:
+    """The caption's note on a lowered keyframe rate ("" when ``fps`` was used)."""
+    if scene.fps >= fps:
+        return ""
+    return (f"; keyframes every {1.0 / scene.fps:.4g} s ({scene.frames} frames: {fps:g} fps "
+            f"would exceed {MAX_FRAMES} frames for this long move)")
 
 
 def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
@@ -227,6 +287,13 @@ def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
     the network. A bar at the bottom has Play / Pause and a time slider; meshcat's own
     "Animations" panel (top right, "Open Controls") works too.
 
+    The robot is drawn in its meshes' own colours (Collada materials) with smooth normals,
+    and the camera looks at the middle of the robot and the TCP path. A move longer than
+    ``20000 / fps`` seconds gets fewer keyframes (at most 20 000; the caption says so).
+
+    The page is written to a temporary file beside ``path`` and renamed onto it when
+    complete: on any error no file, and no folder made by this call, is left behind.
+
     Args:
         plan: A motion plan (:class:`~scurve_ptp.motion.base.MotionPlan`, e.g. a ``PTPPlan``).
         path: Output file; missing parent folders are created.
@@ -237,12 +304,12 @@ def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
         The path written.
 
     Raises:
-        InvalidInputError: ``plan`` is not a plan or ``fps`` is out of range.
+        InvalidInputError: ``plan`` is not a plan, ``fps`` is out of range, or ``path`` is
+            not a place for a file (an existing folder, a parent that is a file, …).
+        OSError: The file cannot be written (disk full, read-only, …); the message names it.
     """
+    check_output_path(path)
     text = html_string(plan, fps=fps, play=play)
-    out = pathlib.Path(path)
-    if out.is_dir():
-        raise InvalidInputError("path", str(path), "a file path, not an existing folder")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text, encoding="utf-8")
-    return out
+    with output_file(path) as fh:
+        fh.write(text.encode("utf-8"))
+    return pathlib.Path(path)

@@ -3,8 +3,13 @@ goal triads (x red, y green, z blue). Shared by the offline page (:mod:`.page`) 
 viewer (:mod:`.server`).
 
 Meshcat 0.3.2 quirk handled here: UR5's multi-material ``.dae`` visuals render with bodies
-missing, so every mesh is sent as the triangles Pinocchio already loaded (scale applied; flat
-colour from the URDF, Collada materials are not used).
+missing, so no mesh file is sent: every mesh is sent as triangles with its own colours per
+vertex and smooth normals (:mod:`.meshes`); primitives (boxes, cylinders) go through
+Pinocchio's meshcat visualizer in their URDF colour.
+
+Long moves: the animation has at most :data:`MAX_FRAMES` keyframes; a move longer than
+``MAX_FRAMES / fps`` gets a lower keyframe rate (:func:`keyframe_rate`), which the offline
+page's caption states.
 """
 
 from __future__ import annotations
@@ -12,15 +17,16 @@ from __future__ import annotations
 import contextlib
 import io
 import math
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from ..errors import InvalidInputError
 from ..motion.base import MotionPlan, as_motion_plan
 
-__all__ = ["GOAL_NODE", "ROBOT_NODE", "START_NODE", "TCP_NODE", "TCP_PATH_NODE",
-           "build_scene", "check_fps", "check_plan", "import_meshcat", "title"]
+__all__ = ["CAMERA_DIRECTION", "CAMERA_MARGIN", "GOAL_NODE", "MAX_FRAMES", "ROBOT_NODE",
+           "START_NODE", "TCP_NODE", "TCP_PATH_NODE", "Scene", "build_scene", "camera_distance",
+           "check_fps", "check_plan", "import_meshcat", "keyframe_rate", "title"]
 
 #: Scene paths (meshcat's root is ``/meshcat``).
 ROBOT_NODE = "scurve_ptp/robot"
@@ -30,6 +36,9 @@ GOAL_NODE = "scurve_ptp/goal"
 TCP_NODE = "scurve_ptp/tcp"
 
 MAX_FPS = 240.0
+#: Most keyframes of an animation (a longer move gets a lower keyframe rate).
+MAX_FRAMES = 20_000
+_BOX_POSES = 9             # robot poses in the camera's bounding box
 _PATH_POINTS = 400          # TCP polyline resolution (samples over the whole motion)
 _TRIAD_SCALE = 0.1          # [m]
 
@@ -64,85 +73,144 @@ def check_fps(fps: Any) -> float:
     return x
 
 
-def display_geometry(robot: Any) -> Any:
-    """A copy of the geometry model to draw (visual, else collision), or ``None``.
-
-    Every mesh Pinocchio loaded as triangles gets ``meshPath = ""`` so that Pinocchio's
-    meshcat visualizer sends those triangles instead of the file: meshcat 0.3.2 drops bodies
-    of multi-material Collada files (UR5's), and the loaded triangles already carry the
-    URDF's mesh scale, so the animated placements are pure rigid motions (``oMg``).
+def keyframe_rate(duration: float, fps: float) -> float:
+    """The animation's keyframe rate [1/s]: ``fps``, lowered for a move so long that it
+    would need more than :data:`MAX_FRAMES` keyframes (then ``(MAX_FRAMES - 1) / duration``).
     """
-    import coal
+    if duration > 0.0 and duration * fps + 1.0 > MAX_FRAMES:
+        return (MAX_FRAMES - 1) / duration
+    return fps
 
+
+def display_geometry(robot: Any) -> Any:
+    """The geometry model to draw (visual, else collision), or ``None``."""
     for attr in ("visual_model", "collision_model"):
         gm = getattr(robot, attr, None)
         if gm is not None and len(gm.geometryObjects) > 0:
-            gm = gm.copy()
-            for go in gm.geometryObjects:
-                if go.meshPath and isinstance(go.geometry, coal.BVHModelBase):
-                    go.meshPath = ""
             return gm
     return None
 
 
-def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool) -> list[str]:
+class Scene(NamedTuple):
+    """What :func:`build_scene` sent.
+
+    Attributes:
+        animated: Scene paths of the robot's animated nodes.
+        fps: The keyframe rate used [1/s] (:func:`keyframe_rate`).
+        frames: Number of keyframes.
+        target: Centre of the bounding box of the robot (at its sampled poses) and the TCP
+            path, world frame [m]: where the camera looks.
+        radius: Half the diagonal of that box [m].
+        direction: Unit vector from the target to the camera, world frame.
+    """
+
+    animated: list[str]
+    fps: float
+    frames: int
+    target: np.ndarray
+    radius: float
+    direction: np.ndarray
+
+
+#: Camera direction from the target (a three-quarter view from above), world frame.
+CAMERA_DIRECTION = np.array([1.3, 1.0, 0.75]) / np.linalg.norm([1.3, 1.0, 0.75])
+#: Camera distance over the distance at which the bounding sphere just fits the view.
+CAMERA_MARGIN = 0.95
+
+
+def _robot_nodes(vis: Any, robot: Any, geom: Any) -> tuple[list[str], list[np.ndarray | None]]:
+    """Send the robot's meshes and primitives; their scene names and (for meshes) their
+    vertices in the geometry frame."""
+    import meshcat.geometry as mg
+    import pinocchio as pin
+    from pinocchio.visualize import MeshcatVisualizer
+
+    from .meshes import BufferGeometry, view_mesh
+
+    names = [f"{ROBOT_NODE}/visuals/{go.name}" for go in geom.geometryObjects]
+    local: list[np.ndarray | None] = []
+    primitives = pin.GeometryModel()
+    for go, name in zip(geom.geometryObjects, names, strict=True):
+        mesh = view_mesh(go)
+        if mesh is None:
+            primitives.addGeometryObject(go)
+            local.append(None)
+            continue
+        alpha = float(np.asarray(go.meshColor)[3]) if go.overrideMaterial else 1.0
+        material = mg.MeshPhongMaterial(color=0xFFFFFF, vertexColors=True, opacity=alpha,
+                                        shininess=30)
+        vis[name].set_object(mg.Mesh(BufferGeometry(mesh), material))
+        local.append(mesh.vertices.astype(float))
+    if len(primitives.geometryObjects) > 0:
+        pviz = MeshcatVisualizer(robot.model, collision_model=None, visual_model=primitives)
+        pviz.initViewer(viewer=vis)
+        with contextlib.redirect_stderr(io.StringIO()):
+            pviz.loadViewerModel(rootNodeName=ROBOT_NODE)
+    return names, local
+
+
+def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool) -> Scene:
     """Send the plan's scene and animation to the meshcat visualizer ``vis``.
 
-    Returns:
-        The scene paths of the robot's animated meshes.
+    The keyframes are ``plan.sample(1 / rate)`` with ``rate = keyframe_rate(duration, fps)``.
     """
     import meshcat.geometry as mg
     import pinocchio as pin
     from meshcat.animation import Animation
-    from pinocchio.visualize import MeshcatVisualizer
 
     robot = plan.robot
     model = robot.model
     data = model.createData()
-    t, q = plan.sample(1.0 / fps)[:2]
+    duration = float(plan.duration)
+    rate = keyframe_rate(duration, fps)
+    t, q = plan.sample(1.0 / rate)[:2]
     t = np.asarray(t, dtype=float)
     q = np.atleast_2d(np.asarray(q, dtype=float))
 
-    anim = Animation(default_framerate=fps)
-    animated: list[str] = []
+    anim = Animation(default_framerate=rate)
     geom = display_geometry(robot)
     if geom is not None:
-        pviz = MeshcatVisualizer(model, collision_model=None, visual_model=geom)
-        pviz.initViewer(viewer=vis)
-        with contextlib.redirect_stderr(io.StringIO()):
-            pviz.loadViewerModel(rootNodeName=ROBOT_NODE)
+        names, local = _robot_nodes(vis, robot, geom)
         gdata = pin.GeometryData(geom)
-        names = [f"{ROBOT_NODE}/visuals/{go.name}" for go in geom.geometryObjects]
-        animated = [f"/meshcat/{n}" for n in names]
 
-        def place(qk: np.ndarray, frame_vis: Any) -> None:
+        def place(qk: np.ndarray, frame_vis: Any) -> list[np.ndarray]:
             pin.forwardKinematics(model, data, qk)
             pin.updateGeometryPlacements(model, data, geom, gdata)
+            out = []
             for k, name in enumerate(names):
-                frame_vis[name].set_transform(gdata.oMg[k].homogeneous)
+                M = gdata.oMg[k].homogeneous
+                if frame_vis is not None:
+                    frame_vis[name].set_transform(M)
+                pts = local[k]
+                out.append(M[:3, 3][None, :] if pts is None else pts @ M[:3, :3].T + M[:3, 3])
+            return out
     else:  # no meshes: a sphere at every joint origin
         names = [f"{ROBOT_NODE}/joints/{model.names[i]}" for i in range(1, model.njoints)]
         for name in names:
             vis[name].set_object(mg.Sphere(0.03), mg.MeshPhongMaterial(color=0xB0B0B0))
-        animated = [f"/meshcat/{n}" for n in names]
 
-        def place(qk: np.ndarray, frame_vis: Any) -> None:
+        def place(qk: np.ndarray, frame_vis: Any) -> list[np.ndarray]:
             pin.forwardKinematics(model, data, qk)
+            out = []
             for i, name in enumerate(names, start=1):
-                frame_vis[name].set_transform(data.oMi[i].homogeneous)
+                M = data.oMi[i].homogeneous
+                if frame_vis is not None:
+                    frame_vis[name].set_transform(M)
+                out.append(M[:3, 3][None, :])
+            return out
+    animated = [f"/meshcat/{n}" for n in names]
 
-    # Start pose as the static pose, then one keyframe per sample (frame = t * fps).
+    # Start pose as the static pose, then one keyframe per sample (frame = t * rate).
     place(q[0], vis)
     tcp = vis[TCP_NODE]
     tcp.set_object(mg.triad(0.6 * _TRIAD_SCALE))
     tcp.set_transform(robot.fk(q[0]).homogeneous)
     for tk, qk in zip(t, q, strict=True):
-        frame_vis = anim.at_frame(vis, float(tk) * fps)
+        frame_vis = anim.at_frame(vis, float(tk) * rate)
         place(qk, frame_vis)
         frame_vis[TCP_NODE].set_transform(robot.fk(qk).homogeneous)
 
     # TCP path as a polyline (finer than the animation), start and goal frames.
-    duration = float(plan.duration)
     n_path = max(2, min(_PATH_POINTS, int(math.ceil(duration * 200.0)) + 1))
     qs = plan.sample(duration / (n_path - 1))[1] if duration > 0.0 else q
     pts = np.array([robot.fk(qk).translation for qk in np.atleast_2d(qs)], dtype=np.float32)
@@ -158,26 +226,39 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool) -> list[str]
         vis[node].set_object(mg.triad(_TRIAD_SCALE))
         vis[node].set_transform(oM.homogeneous)
 
-    frame_camera(vis, model, data, q, pts)
+    # Bounding box of the robot at a few of its poses and of the TCP path and goal.
+    picks = np.unique(np.linspace(0, len(q) - 1, min(len(q), _BOX_POSES)).round().astype(int))
+    clouds = [np.asarray(pts, dtype=float), oMgoal.translation[None, :]]
+    for i in picks:
+        clouds.extend(place(q[i], None))
+    cloud = np.concatenate(clouds)
+    lo, hi = cloud.min(axis=0), cloud.max(axis=0)
+    target = 0.5 * (lo + hi)
+    radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.05)
+    frame_camera(vis, target, radius)
     vis.set_animation(anim, play=play, repetitions=1)
-    return animated
+    return Scene(animated, rate, len(t), target, radius, CAMERA_DIRECTION.copy())
 
 
-def frame_camera(vis: Any, model: Any, data: Any, q: np.ndarray, pts: np.ndarray) -> None:
-    """Put the default camera where the whole motion is in view.
+def camera_distance(radius: float, fov_deg: float = 75.0) -> float:
+    """Camera distance [m] for a sphere of ``radius`` [m] in a view whose narrower field of
+    view is ``fov_deg`` (meshcat's default camera: 75° vertical): :data:`CAMERA_MARGIN`
+    times the distance at which the sphere just fits."""
+    return CAMERA_MARGIN * radius / math.sin(math.radians(0.5 * fov_deg))
 
-    Meshcat orbits about the world origin; its camera node is Y-up, so a world point
-    (x, y, z) is set as (x, z, -y) on ``/Cameras/default/rotated/<object>``.
+
+def frame_camera(vis: Any, target: np.ndarray, radius: float) -> None:
+    """Put the default camera on :data:`CAMERA_DIRECTION` from the world origin, far enough
+    to see the sphere of ``radius`` about ``target``.
+
+    Meshcat 0.3.2 cannot move its orbit target from the world origin, so this camera (the
+    live viewer's) looks at the origin and sees a sphere about the origin holding the one
+    about ``target``; the offline page's script then turns it to ``target``. The camera
+    node is Y-up: a world point (x, y, z) is set as (x, z, -y) on
+    ``/Cameras/default/rotated/<object>``.
     """
-    import pinocchio as pin
-
-    reach = float(np.max(np.linalg.norm(pts, axis=1))) if len(pts) else 0.5
-    for qk in (q[0], q[-1]):
-        pin.forwardKinematics(model, data, qk)
-        for i in range(1, model.njoints):
-            reach = max(reach, float(np.linalg.norm(data.oMi[i].translation)))
-    r = max(0.3, 1.1 * reach)
-    eye = np.array([1.3 * r, 1.0 * r, 0.75 * r])
+    reach = float(np.linalg.norm(np.asarray(target, float))) + float(radius)
+    eye = camera_distance(reach) * CAMERA_DIRECTION
     vis["/Cameras/default/rotated/<object>"].set_property(
         "position", [float(eye[0]), float(eye[2]), float(-eye[1])]
     )
