@@ -45,9 +45,9 @@ Pipeline:
    A λ above ``max_stretch`` is a :class:`PathError` (a singular or nearly singular line:
    the plan would crawl).
 5. **Evaluation**: ``u(t)`` from the stretched profile; ``q`` from the series, then Newton
-   iterations (at most 3) on the exact path pose at ``u``, so the TCP is on the line to
-   1e-12 at every time evaluated, not only at stored samples; ``v … s`` from the formulas of
-   step 4 with the series' derivatives at ``u``.
+   iterations (at most 3) on the exact path pose at ``u`` until within ``ik_tol``, so the
+   TCP is on the line to that tolerance at every time evaluated, not only at stored
+   samples; ``v … s`` from the formulas of step 4 with the series' derivatives at ``u``.
 """
 
 from __future__ import annotations
@@ -83,7 +83,6 @@ MIN_NODES = 16  # first Chebyshev degree M of the fit (walk: 2M steps)
 MAX_NODES = 256  # finest degree tried before a PathError
 FIT_RTOL = 1e-10  # q' fit error at the odd (validation) points, relative to max |q'|
 NEWTON_TOL = 1e-13  # walk: pose error [m and rad] a node is solved to
-EVAL_TOL = 1e-12  # evaluate: pose error [m and rad] below which no Newton step is made
 JUMP_FACTOR = 3.0  # a step with |Δq| > JUMP_FACTOR h max|q'| (+ 1e-9) is a branch flip
 PEAK_SAMPLES = 1024  # uniform samples of the peak search (plus the knots and their sides)
 GOLDEN_ITERATIONS = 24  # golden-section refinement of each peak (bracket x 0.618^24)
@@ -119,6 +118,10 @@ class LinPlan:
         check_dt: Requested sample period of :attr:`check` [s].
         coefficients: Chebyshev coefficients (in ``x = 2u − 1``) of ``q'(u)`` per joint,
             shape (n, nv) [rad or m per unit u].
+        peaks: (nv, 4) peak |v|, |a|, |j|, |s| per joint, from dense samples of the plan
+            refined between them (snap ``inf`` for order 3).
+        ik_tol: Pose tolerance [m and rad] of every evaluated configuration: FK of each q
+            :meth:`evaluate` returns is within it of the path pose at u(t).
     """
 
     robot: Robot
@@ -139,6 +142,7 @@ class LinPlan:
     check_dt: float
     coefficients: np.ndarray
     peaks: np.ndarray
+    ik_tol: float = 1e-9
     position_only: bool = False
 
     def __post_init__(self) -> None:
@@ -179,8 +183,9 @@ class LinPlan:
     def evaluate(self, t: Any) -> tuple[np.ndarray, ...]:
         """``(q (N, nq), v, a, j, s (N, nv))`` at times ``t`` [s] (1-D).
 
-        ``q`` is the series' configuration at ``u(t)`` refined by Newton iterations on the
-        exact path pose, so FK of every returned q is on the line (1e-12 m / rad);
+        ``q`` is the series' configuration at ``u(t)``, checked by FK and refined by Newton
+        iterations on the exact path pose until within ``ik_tol`` of it, so FK of every
+        returned q is on the line;
         ``v … s`` are the chain-rule formulas with the series' derivatives at ``u(t)``.
 
         Raises:
@@ -205,7 +210,7 @@ class LinPlan:
         kin = _Kinematics(robot)
         path = self._path
         for i in range(len(u)):
-            q[i] = kin.refine(q[i], path, float(u[i]))
+            q[i] = kin.refine(q[i], path, float(u[i]), self.ik_tol)
         return q
 
     def sample(self, dt: float) -> Samples:
@@ -357,7 +362,7 @@ def plan_lin(
         limits=limits, start_placement=oM0.copy(), goal_placement=oM1.copy(),
         goal_pose=goal_pose, start_pose=start_pose, tcp_limits=tcp, rot_limits=rot,
         cartesian_duration=prof.duration, time_scale=lam, tcp_speed_limit=tcp[0],
-        check_dt=check_dt, coefficients=coef, peaks=peaks,
+        check_dt=check_dt, coefficients=coef, peaks=peaks, ik_tol=ik_tol,
     )
 
 
@@ -427,6 +432,18 @@ class _Kinematics:
         self.fid = robot.ee_frame_id
         self.square = robot.nv == 6
         self.flat = robot.nq == robot.nv
+        self.lower = np.asarray(robot.lower, dtype=float) - 1e-9  # -inf: continuous joints
+        self.upper = np.asarray(robot.upper, dtype=float) + 1e-9
+        self.v_of_q = np.zeros(robot.nq, dtype=int)  # tangent index of each q entry
+        for jm in robot.model.joints[1:]:
+            self.v_of_q[jm.idx_q:jm.idx_q + jm.nq] = jm.idx_v
+
+    def check_limits(self, q: np.ndarray, u: float) -> None:
+        """A :class:`_WalkFailure` (final) if a bounded joint of ``q`` is out of its limits."""
+        if np.any(q < self.lower) or np.any(q > self.upper):
+            iq = int(np.argmax(np.maximum(self.lower - q, q - self.upper)))
+            raise _WalkFailure(u, "a joint leaves its position limits",
+                               int(self.v_of_q[iq]), final=True)
 
     def jacobian(self, q: np.ndarray) -> tuple[np.ndarray, pin.SE3]:
         J = pin.computeFrameJacobian(self.model, self.data, q, self.fid, _LWA)
@@ -471,12 +488,21 @@ class _Kinematics:
             q = self.step(q, sol[:, 0])
         return q, sol[:, 1], err
 
-    def refine(self, q: np.ndarray, path: _Path, u: float) -> np.ndarray:
-        """``q`` after at most 3 Newton iterations on the path pose at ``u``."""
-        try:
-            return self.newton(q, path, u, EVAL_TOL, 3)[0]
-        except np.linalg.LinAlgError:  # pragma: no cover - the walk refused singular paths
-            return q
+    def refine(self, q: np.ndarray, path: _Path, u: float, tol: float) -> np.ndarray:
+        """``q`` moved onto the path pose at ``u``: FK first, and while the position or the
+        rotation error exceeds ``tol`` [m, rad] a Newton step (at most 3)."""
+        model, data, fid = self.model, self.data, self.fid
+        for _ in range(3):
+            pin.forwardKinematics(model, data, q)
+            e = self.error(pin.updateFramePlacement(model, data, fid), path, u)
+            if max(float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))) <= tol:
+                break
+            J = pin.computeFrameJacobian(model, data, q, fid, _LWA)
+            try:
+                q = self.step(q, self.solve(J, e))
+            except np.linalg.LinAlgError:  # pragma: no cover - the walk refused singular paths
+                break
+        return q
 
 
 class _Series:
@@ -543,7 +569,7 @@ def _values_to_coefficients(m: int) -> np.ndarray:
 
 
 class _WalkFailure(Exception):
-    """Where and why a walk failed; ``rates``: q' at the last node solved (or ``None``)."""
+    """Where and why a walk failed; ``rates``: q' at the nodes solved, (N, nv), or ``None``."""
 
     def __init__(self, u: float, reason: str, joint: int | None = None,
                  rates: np.ndarray | None = None, final: bool = False) -> None:
@@ -556,9 +582,15 @@ def _walk(robot: Robot, path: _Path, q_start: np.ndarray, tol: float, ud_max: fl
           velocity: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The Chebyshev coefficients of q'(u) (n, nv) and the configuration at u = 1.
 
+    The first grid is walked; when its fit is not accurate, the degree needed is estimated
+    from the decay of the coefficients and the grid refined: a 6-joint arm keeps the nodes
+    already solved (exact IK points whatever the steps) and solves only the new ones, each
+    by Newton from the cubic Hermite interpolation of its two neighbours; more joints walk
+    the finer grid again (their self-motion depends on the steps).
+
     ``ud_max`` [1/s], the peak u̇ of the unstretched profile, and the joint ``velocity``
-    limits give the stretch a failure's message reports: ``max_j |q'_j| u̇ / v_j`` at the
-    last node solved (a lower bound of the λ the line would need there).
+    limits give the stretch a failure's message reports: ``max |q'_j| u̇_max / v_j`` over the
+    nodes solved (an estimate of the λ the line would need, from its velocity alone).
 
     Raises:
         PathError: No accurate walk on the finest grid.
@@ -566,17 +598,24 @@ def _walk(robot: Robot, path: _Path, q_start: np.ndarray, tol: float, ud_max: fl
     kin = _Kinematics(robot)
     m = MIN_NODES
     failure: _WalkFailure | None = None
+    prev: tuple[np.ndarray, np.ndarray] | None = None
     while m <= MAX_NODES:
         try:
-            qs, dqs = _walk_grid(kin, path, q_start, 2 * m, tol)
+            if prev is not None and kin.square:
+                qs, dqs = _refine_grid(kin, path, prev, 2 * m, tol)
+            else:
+                qs, dqs = _walk_grid(kin, path, q_start, 2 * m, tol)
         except _WalkFailure as exc:
             failure = exc
             if exc.final:
                 break
+            if prev is not None:  # the refinement failed: walk this grid instead
+                prev = None
+                continue
             m *= 2
             continue
         coef = _values_to_coefficients(m) @ dqs[0::2]
-        u_odd = (1.0 - np.cos(np.pi * np.arange(1, 2 * m, 2) / (2 * m))) / 2.0
+        u_odd = _lobatto(2 * m)[1::2]
         fit = np.asarray(cheb.chebval(2.0 * u_odd - 1.0, coef)).T
         scale = max(float(np.max(np.abs(dqs))), 1e-300)
         err = np.abs(fit - dqs[1::2]) / scale
@@ -585,22 +624,79 @@ def _walk(robot: Robot, path: _Path, q_start: np.ndarray, tol: float, ud_max: fl
         i_odd, j_odd = (int(x) for x in np.unravel_index(int(np.argmax(err)), err.shape))
         failure = _WalkFailure(float(u_odd[i_odd]), f"the joint path is not smooth enough to "
                                f"follow (fit error {float(np.max(err)):.2g} of max |q'| with "
-                               f"{m + 1} nodes): a singularity near the line", j_odd,
-                               dqs[2 * i_odd + 1])
-        m *= 2
+                               f"{m + 1} nodes): a singularity near the line", j_odd, dqs)
+        prev = (qs, dqs)
+        m = _next_degree(coef, scale, m)
     assert failure is not None
     lam = None
     reason = failure.reason
     joint = failure.joint
-    if failure.rates is not None and np.all(np.isfinite(failure.rates)):
-        need = np.abs(failure.rates) * ud_max / velocity
+    rates = failure.rates
+    if rates is not None and rates.size and np.all(np.isfinite(rates)):
+        need = np.max(np.abs(rates), axis=0) * ud_max / velocity
         j_need = int(np.argmax(need))
         if need[j_need] > 1.0:
             lam = float(need[j_need])
-            reason += (f"; joint {robot.joint_names[j_need]!r} would need a time stretch "
-                       f"λ ≥ {lam:.3g} there")
+            reason += (f"; joint {robot.joint_names[j_need]!r} would already need a time "
+                       f"stretch λ ≥ {lam:.3g} at the nodes solved (unbounded at a "
+                       "singularity)")
             joint = j_need if failure.joint is None else failure.joint
     raise _path_error(robot, path, failure.u, reason, joint, lam)
+
+
+def _lobatto(n: int) -> np.ndarray:
+    """The Chebyshev–Lobatto grid of ``n`` intervals of [0, 1]: ``(1 − cos(πk/n)) / 2``."""
+    return (1.0 - np.cos(np.pi * np.arange(n + 1) / n)) / 2.0
+
+
+def _next_degree(coef: np.ndarray, scale: float, m: int) -> int:
+    """The next degree to try: the power of two (at least 2m) beyond 1.25 × the degree at
+    which the coefficients' envelope, extrapolated log-linearly from its second half,
+    falls to FIT_RTOL / 10 (just 2m when it does not decay)."""
+    env = np.log10(np.maximum(np.max(np.abs(coef), axis=1) / scale, 1e-300))
+    n = np.arange(len(env), dtype=float)
+    half = n >= len(env) // 2
+    slope, icpt = np.polyfit(n[half], env[half], 1)
+    m_new = 2 * m
+    if slope < -1e-3:
+        need = (math.log10(FIT_RTOL) - 1.0 - icpt) / slope
+        while m_new < 1.25 * need and m_new < MAX_NODES:
+            m_new *= 2
+    return m_new
+
+
+def _refine_grid(kin: _Kinematics, path: _Path, prev: tuple[np.ndarray, np.ndarray], n: int,
+                 tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """A 6-joint arm's nodes on the Lobatto grid of ``n`` intervals from those of a coarser
+    one (``prev``, nested in it): kept, and the new ones by Newton from the cubic Hermite
+    interpolation of their neighbours (a correction larger than a tenth of the joints'
+    change between the neighbours is a failure: walk instead)."""
+    qs_old, dqs_old = prev
+    n_old = len(qs_old) - 1
+    r = n // n_old
+    u_old, u = _lobatto(n_old), _lobatto(n)
+    qs = np.empty((n + 1, qs_old.shape[1]))
+    dqs = np.empty((n + 1, dqs_old.shape[1]))
+    qs[::r], dqs[::r] = qs_old, dqs_old
+    for i in range(n + 1):
+        if i % r == 0:
+            continue
+        k = i // r
+        h = float(u_old[k + 1] - u_old[k])
+        s = float(u[i] - u_old[k]) / h
+        delta = kin.diff(qs_old[k], qs_old[k + 1])
+        p = ((s**3 - 2 * s**2 + s) * h * dqs_old[k] + (-2 * s**3 + 3 * s**2) * delta
+             + (s**3 - s**2) * h * dqs_old[k + 1])
+        seed = kin.step(qs_old[k], p)
+        try:
+            q, dq, err = kin.newton(seed, path, float(u[i]), NEWTON_TOL, 8)
+        except np.linalg.LinAlgError:
+            raise _WalkFailure(float(u[i]), "the Jacobian is singular") from None
+        if err > tol or np.max(np.abs(kin.diff(seed, q))) > 0.1 * np.max(np.abs(delta)) + 1e-9:
+            raise _WalkFailure(float(u[i]), "refinement off its neighbours")
+        kin.check_limits(q, float(u[i]))
+        qs[i], dqs[i] = q, dq
+    return qs, dqs
 
 
 def _chop(coef: np.ndarray, scale: float) -> np.ndarray:
@@ -621,7 +717,7 @@ def _walk_grid(kin: _Kinematics, path: _Path, q_start: np.ndarray, n: int, tol: 
     whatever the predictor). Corrector: Newton on the exact path pose.
     """
     robot = kin.robot
-    u = (1.0 - np.cos(np.pi * np.arange(n + 1) / n)) / 2.0
+    u = _lobatto(n)
     qs = np.empty((n + 1, robot.nq))
     dqs = np.empty((n + 1, robot.nv))
     xi = path.xi
@@ -649,37 +745,23 @@ def _walk_grid(kin: _Kinematics, path: _Path, q_start: np.ndarray, n: int, tol: 
             if err > tol:
                 raise _WalkFailure(float(u[k]), f"Newton does not reach the line's pose "
                                    f"(residual {err:.3g}): a singularity or out of reach",
-                                   rates=k1)
+                                   rates=dqs[:k])
             jump = np.abs(kin.diff(q, q_new))
             bound = JUMP_FACTOR * h * np.maximum(np.abs(k1), np.abs(dq_new)) + 1e-9
             if np.any(jump > bound):
                 jnt = int(np.argmax(jump - bound))
                 raise _WalkFailure(float(u[k]), f"the joints jump by {float(jump[jnt]):.3g} "
                                    "in one path step (a branch flip at a singularity)", jnt,
-                                   k1)
-            if not robot.within_limits(q_new, 1e-9):
-                raise _WalkFailure(float(u[k]), "a joint leaves its position limits",
-                                   _limit_joint(robot, q_new), final=True)
+                                   dqs[:k])
+            kin.check_limits(q_new, float(u[k]))
             q = q_new
             qs[k], dqs[k] = q, dq_new
     except np.linalg.LinAlgError:
         raise _WalkFailure(float(u[k]), "the Jacobian is singular",
-                           rates=dqs[k - 1] if k > 0 else None) from None
+                           rates=dqs[:k] if k > 0 else None) from None
     if not np.all(np.isfinite(dqs)):
         raise _WalkFailure(1.0, "the Jacobian is singular (non-finite joint rates)")
     return qs, dqs
-
-
-def _limit_joint(robot: Robot, q: np.ndarray) -> int | None:
-    """Tangent index of a bounded joint of ``q`` outside its limits."""
-    model = robot.model
-    for jid in range(1, model.njoints):
-        jm = model.joints[jid]
-        if jm.nq == 1:
-            i = jm.idx_q
-            if not (robot.lower[i] - 1e-9 <= q[i] <= robot.upper[i] + 1e-9):
-                return int(jm.idx_v)
-    return None
 
 
 def _path_error(robot: Robot, path: _Path, u: float, reason: str, joint: int | None = None,
