@@ -289,7 +289,8 @@ def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
 
     The robot is drawn in its meshes' own colours (Collada materials) with smooth normals,
     and the camera looks at the middle of the robot and the TCP path. A move longer than
-    ``20000 / fps`` seconds gets fewer keyframes (at most 20 000; the caption says so).
+    ``MAX_FRAMES / fps`` seconds (10 000 keyframes) gets a lower keyframe rate, which the
+    caption states.
 
     The page is written to a temporary file beside ``path`` and renamed onto it when
     complete: on any error no file, and no folder made by this call, is left behind.

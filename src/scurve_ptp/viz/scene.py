@@ -37,7 +37,7 @@ TCP_NODE = "scurve_ptp/tcp"
 
 MAX_FPS = 240.0
 #: Most keyframes of an animation (a longer move gets a lower keyframe rate).
-MAX_FRAMES = 20_000
+MAX_FRAMES = 10_000
 _BOX_POSES = 9             # robot poses in the camera's bounding box
 _PATH_POINTS = 400          # TCP polyline resolution (samples over the whole motion)
 _TRIAD_SCALE = 0.1          # [m]
