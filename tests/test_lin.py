@@ -7,8 +7,8 @@ differences of evaluated configurations, ``plan_axis`` for the Cartesian duratio
 Tolerances:
 
 * FK position on the segment: 1e-6 m; orientation vs the slerp at the projected u: 1e-6 rad.
-* TCP linear / angular speed from FK velocities (``getFrameVelocity``, LOCAL_WORLD_ALIGNED):
-  ≤ limit × (1 + 1e-9).
+* TCP linear / angular speed from FK velocities (``getFrameVelocity``, LOCAL_WORLD_ALIGNED)
+  and acceleration (``getFrameClassicalAcceleration``): ≤ limit × (1 + 1e-9).
 * Joint velocity and acceleration by central differences of evaluated configurations with
   step δ = 1e-4 s: ≤ limit × (1 + 1e-6) + the difference's own error, bounded as
   ``δ²/6 · peak|jerk| + 2 ε_q/δ`` (velocity) and ``δ²/12 · peak|snap| + 4 ε_q/δ²``
@@ -116,6 +116,17 @@ def _check_line(plan: LinPlan, rng: np.random.Generator, n_samples: int = 400) -
     v_tcp, v_rot = plan.tcp_limits[0], plan.rot_limits[0]
     assert np.max(np.linalg.norm(lin, axis=1)) <= v_tcp * (1 + 1e-9)
     assert np.max(np.linalg.norm(ang, axis=1)) <= v_rot * (1 + 1e-9)
+    # TCP linear and angular acceleration by FK (classical, LOCAL_WORLD_ALIGNED)
+    model, data = robot.model, robot.model.createData()
+    fid = model.getFrameId(robot.ee_frame)
+    lin_acc, ang_acc = [], []
+    for k in range(len(t)):
+        pin.forwardKinematics(model, data, q[k], v[k], a[k])
+        acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+        lin_acc.append(np.linalg.norm(acc.linear))
+        ang_acc.append(np.linalg.norm(acc.angular))
+    assert max(lin_acc) <= plan.tcp_limits[1] * (1 + 1e-9)
+    assert max(ang_acc) <= plan.rot_limits[1] * (1 + 1e-9)
     # joint velocity and acceleration by central differences of configurations
     vl, al = np.asarray(plan.limits.v), np.asarray(plan.limits.a)
     i_v = np.argmax(np.abs(v[:n_samples]), axis=0)
@@ -257,9 +268,11 @@ def test_joint_position_limit_is_a_path_error():
     q_s = np.array([0.0, 0.2, 0.0, -0.2, 0.0, 1.5, 0.8])  # joint 4 near its upper limit
     q_g = q_s.copy()
     q_g[3] = 0.1  # beyond panda_joint4's upper limit (-0.0698 rad): pose only
+    t0 = time.perf_counter()
     with pytest.raises(PathError) as info:
         plan_lin(robot, fk_direct(robot, q_g), q_s, **LIMITS)
-    assert info.value.joint is not None and "limits" in str(info.value)
+    assert time.perf_counter() - t0 <= 0.5
+    assert info.value.joint == "panda_joint4" and "limits" in str(info.value)
 
 
 def test_max_stretch_refuses_a_crawling_plan():

@@ -18,20 +18,27 @@ Pipeline:
    ``Θ = |ω|``; a zero length or angle imposes nothing). So the TCP's linear and angular
    velocity, acceleration, jerk (and snap) are held exactly: ``|ṗ| = L |u̇|``, ``|ω| = Θ |u̇|``…
 2. **The joint path by a dense IK walk** from the start configuration (which fixes the IK
-   branch): on the Chebyshev–Lobatto grid of 2M intervals of ``[0, 1]`` (M = 16, doubled up
-   to :data:`MAX_NODES` until the fit below is accurate), each step a 4th-order Runge–Kutta
-   predictor on ``q' = J⁺ ξ`` then damped-free Newton iterations on the exact path pose at
-   the step's ``u`` (error ``(p(u) − p, R log3(Rᵀ R(u)))`` in world axes, step ``J⁺ e``)
-   to 1e-13 m / rad. ``J⁺`` is ``J⁻¹`` for 6 joints and the minimum-norm pseudo-inverse
+   branch) on the Chebyshev–Lobatto grid ``u_k = (1 − cos(πk/2M)) / 2`` of 2M intervals
+   (M = :data:`MIN_NODES` first): each step a predictor — 4th-order Runge–Kutta on
+   ``q' = J⁺ ξ``, or for a 6-joint arm after its first step the cubic Hermite extrapolation
+   of the last two nodes — then undamped Newton iterations on the exact path pose at the
+   step's ``u`` (error ``(p(u) − p, R log3(Rᵀ R(u)))`` in world axes, step ``J⁺ e``) to
+   1e-13 m / rad. ``J⁺`` is ``J⁻¹`` for 6 joints and the minimum-norm pseudo-inverse
    ``Jᵀ (J Jᵀ)⁻¹`` for more (the self-motion then follows the minimum-norm flow, which RK4
-   integrates). A step whose joint change exceeds :data:`JUMP_FACTOR` × ``h max|q'|`` is
-   a branch flip; Newton not converging, a singular ``J`` or a joint leaving its position
-   limits is a :class:`~scurve_ptp.errors.PathError` (after the finest grid).
-3. **q'(u) and its derivatives**: ``q'`` at the even grid points (exact, ``J⁺ ξ`` at the
+   integrates). A step whose joint change exceeds :data:`JUMP_FACTOR` × ``h max|q'|`` is a
+   branch flip. If the fit of step 3 is not accurate, the degree M is raised (to the power
+   of two the coefficients' decay asks for, at most :data:`MAX_NODES`): a 6-joint arm keeps
+   its nodes (exact IK points) and solves only the new ones, by Newton from the Hermite
+   interpolation of their neighbours; more joints walk the finer grid again. Newton not
+   converging, a singular ``J``, a flip or a fit still inaccurate on the finest grid is a
+   :class:`~scurve_ptp.errors.PathError` (a singularity or the edge of the workspace); a
+   joint out of its position limits at a node is one at once.
+3. **q'(u) and its derivatives**: ``q'`` at the even grid points (exact: ``J⁺ ξ`` at the
    walk's configurations) is interpolated by a Chebyshev series per joint; the odd points
-   validate it (relative error ≤ :data:`FIT_RTOL`, else the grid is doubled).
-   ``q'', q''', q''''`` are the series' exact derivatives (spectral differentiation: smooth
-   and continuous everywhere), ``q(u)`` is ``integrate(q_start, ∫₀ᵘ q')``.
+   validate it (error ≤ :data:`FIT_RTOL` × max |q'|). ``q'', q''', q''''`` are the series'
+   exact derivatives (spectral differentiation: smooth and continuous everywhere, so the
+   joint jerk is continuous; their accuracy is the fit's, amplified by differentiation),
+   and ``q(u)`` is ``integrate(q_start, ∫₀ᵘ q')``.
 4. **Joint limits by the smallest exact time stretch λ ≥ 1 of u(t)**: with
    ``q̇ = q' u̇``, ``q̈ = q'' u̇² + q' ü``,
    ``q⃛ = q''' u̇³ + 3 q'' u̇ ü + q' u⃛``,
@@ -40,8 +47,10 @@ Pipeline:
    divides every term of the k-th derivative by λᵏ, so ``λ = max(1, max_k,joint
    (peak_k / limit_k)^(1/k))`` with the peaks of the unstretched plan (sampled densely,
    then each joint's largest sample refined by golden-section search). The stretched plan
-   is then sampled and refined again; a peak still above its limit by more than 1e-9
-   relative multiplies λ by ``(peak / limit)^(1/k)`` (at most :data:`VERIFY_ROUNDS` rounds).
+   is then evaluated densely, at its knots and at the refined peak times; a peak still
+   above its limit by more than :data:`VERIFY_RTOL` (the bound from discrete samples can
+   miss peaks between them) multiplies λ by ``(peak / limit)^(1/k)`` (at most
+   :data:`VERIFY_ROUNDS` rounds).
    A λ above ``max_stretch`` is a :class:`PathError` (a singular or nearly singular line:
    the plan would crawl).
 5. **Evaluation**: ``u(t)`` from the stretched profile; ``q`` from the series, then Newton
@@ -263,7 +272,10 @@ def plan_lin(
     Args:
         robot: The robot (6 joints or more).
         goal: Goal: a pose (``pin.SE3`` or 4x4 matrix of ``robot.ee_frame``) or a
-            configuration (as :func:`~scurve_ptp.plan_ptp`; the line ends at its FK).
+            configuration (as :func:`~scurve_ptp.plan_ptp`; the line ends at its FK). A
+            6-joint arm must arrive in that configuration (else :class:`PathError`: it is
+            on another IK branch); an arm with more joints arrives where the line's
+            minimum-norm self-motion takes it (:attr:`LinPlan.q_goal`), which may differ.
         start: Start, a pose or a configuration; default ``robot.home``. A configuration
             fixes the IK branch; a pose is solved by IK seeded from ``robot.home`` (the
             branch nearest home, as :func:`~scurve_ptp.plan_ptp`).
