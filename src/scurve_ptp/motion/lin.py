@@ -90,6 +90,7 @@ TCP moves, by the rotation alone, no faster than the TCP limits allow."""
 ZERO_MOVE = 1e-12  # a line shorter [m] or a turn smaller [rad] is none (rounding of FK)
 MIN_NODES = 16  # first Chebyshev degree M of the fit (walk: 2M steps)
 MAX_NODES = 256  # finest degree tried before a PathError
+VALIDATION_STRIDE = 4  # refined 6-joint grids: every 4th odd node validates the fit
 FIT_RTOL = 1e-10  # q' fit error at the odd (validation) points, relative to max |q'|
 NEWTON_TOL = 1e-13  # walk: pose error [m and rad] a node is solved to
 JUMP_FACTOR = 3.0  # a step with |Δq| > JUMP_FACTOR h max|q'| (+ 1e-9) is a branch flip
@@ -629,15 +630,17 @@ def _walk(robot: Robot, path: _Path, q_start: np.ndarray, tol: float, ud_max: fl
         coef = _values_to_coefficients(m) @ dqs[0::2]
         u_odd = _lobatto(2 * m)[1::2]
         fit = np.asarray(cheb.chebval(2.0 * u_odd - 1.0, coef)).T
-        scale = max(float(np.max(np.abs(dqs))), 1e-300)
-        err = np.abs(fit - dqs[1::2]) / scale
+        scale = max(float(np.nanmax(np.abs(dqs))), 1e-300)
+        err = np.nan_to_num(np.abs(fit - dqs[1::2]) / scale, nan=0.0)
         if float(np.max(err)) <= FIT_RTOL:
             return _chop(coef, scale), qs[-1]
         i_odd, j_odd = (int(x) for x in np.unravel_index(int(np.argmax(err)), err.shape))
         failure = _WalkFailure(float(u_odd[i_odd]), f"the joint path is not smooth enough to "
                                f"follow (fit error {float(np.max(err)):.2g} of max |q'| with "
-                               f"{m + 1} nodes): a singularity near the line", j_odd, dqs)
-        prev = (qs, dqs)
+                               f"{m + 1} nodes): a singularity near the line", j_odd,
+                               dqs[0::2])
+        # the nodes to keep: all of a walked grid, the fit nodes of a refined one
+        prev = (qs, dqs) if np.all(np.isfinite(dqs)) else (qs[0::2], dqs[0::2])
         m = _next_degree(coef, scale, m)
     assert failure is not None
     lam = None
@@ -682,7 +685,8 @@ def _refine_grid(kin: _Kinematics, path: _Path, prev: tuple[np.ndarray, np.ndarr
     """A 6-joint arm's nodes on the Lobatto grid of ``n`` intervals from those of a coarser
     one (``prev``, nested in it): kept, and the new ones by Newton from the cubic Hermite
     interpolation of their neighbours (a correction larger than a tenth of the joints'
-    change between the neighbours is a failure: walk instead)."""
+    change between the neighbours is a failure: walk instead). Of the odd (validation)
+    nodes only every :data:`VALIDATION_STRIDE`-th is solved; the others are NaN."""
     qs_old, dqs_old = prev
     n_old = len(qs_old) - 1
     r = n // n_old
@@ -690,8 +694,10 @@ def _refine_grid(kin: _Kinematics, path: _Path, prev: tuple[np.ndarray, np.ndarr
     qs = np.empty((n + 1, qs_old.shape[1]))
     dqs = np.empty((n + 1, dqs_old.shape[1]))
     qs[::r], dqs[::r] = qs_old, dqs_old
+    qs[1::2] = np.nan  # validation nodes: only every VALIDATION_STRIDE-th one is solved
+    dqs[1::2] = np.nan
     for i in range(n + 1):
-        if i % r == 0:
+        if i % r == 0 or (i % 2 == 1 and (i // 2) % VALIDATION_STRIDE != 0):
             continue
         k = i // r
         h = float(u_old[k + 1] - u_old[k])
