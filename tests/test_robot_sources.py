@@ -375,3 +375,18 @@ def test_bad_joint_limits_file_is_a_typed_error(tmp_path, text, match):
     with pytest.raises(InvalidInputError) as exc:
         load_robot("ur5", joint_limits=tmp_path / "missing.yaml")
     assert exc.value.argument == "joint_limits"
+
+
+def test_mimicked_joint_is_not_moved_by_two_pi(tmp_path):
+    # j1 ranges over more than 2 pi: a pose goal's solution would be moved by 2 pi towards
+    # the start (same pose for j1 alone), but its mimic j2 = 0.5 q1 would turn by pi.
+    path = tmp_path / "wide.urdf"
+    path.write_text(MIMIC_URDF.replace('lower="-2" upper="2" velocity="1.5"',
+                                       'lower="-7" upper="7" velocity="1.5"')
+                    .replace('lower="-0.5" upper="0.6"', 'lower="-4" upper="4"'))
+    r = load_robot(path, ee_frame="tcp", **LIMITS)
+    assert r.upper[0] == 7.0
+    goal = r.fk([3.0, 0.4])
+    plan = plan_ptp(r, goal, start=[-3.0, 0.0], position_only=True)
+    np.testing.assert_allclose(r.fk(plan.q_goal).translation, goal.translation, atol=1e-6)
+    assert plan.check.ok

@@ -186,9 +186,10 @@ def load_robot(
             its angle), the others their neutral value (0, or the middle of the limits);
             values of locked and mimic joints are ignored, and a state naming only such
             joints is left out. Its ``<disable_collisions>`` become
-            :attr:`Robot.disabled_pairs`. Parsed with the standard library's XML parser
-            (Pinocchio's ``loadReferenceConfigurations`` has no error we could report
-            by joint).
+            :attr:`Robot.disabled_pairs`. Read with the standard library's XML parser
+            (not ``pin.loadReferenceConfigurations``), so that every error names the
+            state and the joint or link; a joint or link the URDF does not have is an
+            error.
         joint_limits: A MoveIt ``joint_limits.yaml`` (path or ``package://...``): its
             ``joint_limits:`` mapping, per joint ``has_velocity_limits`` /
             ``max_velocity``, ``has_acceleration_limits`` / ``max_acceleration``,
