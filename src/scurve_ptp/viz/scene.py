@@ -149,10 +149,15 @@ def _robot_nodes(vis: Any, robot: Any, geom: Any) -> tuple[list[str], list[np.nd
     return names, local
 
 
-def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool) -> Scene:
+def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
+                static_pose: bool = True) -> Scene:
     """Send the plan's scene and animation to the meshcat visualizer ``vis``.
 
     The keyframes are ``plan.sample(1 / rate)`` with ``rate = keyframe_rate(duration, fps)``.
+    ``static_pose``: also set the animated nodes' transforms to the start pose. The live
+    viewer passes ``False``: meshcat's server replays the animation (kept at the scene's
+    root) *before* the nodes' transforms, so a browser that is still loading the meshes
+    when the motion ends would jump back to the start pose.
     """
     import meshcat.geometry as mg
     import pinocchio as pin
@@ -201,10 +206,11 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool) -> Scene:
     animated = [f"/meshcat/{n}" for n in names]
 
     # Start pose as the static pose, then one keyframe per sample (frame = t * rate).
-    place(q[0], vis)
     tcp = vis[TCP_NODE]
     tcp.set_object(mg.triad(0.6 * _TRIAD_SCALE))
-    tcp.set_transform(robot.fk(q[0]).homogeneous)
+    if static_pose:
+        place(q[0], vis)
+        tcp.set_transform(robot.fk(q[0]).homogeneous)
     for tk, qk in zip(t, q, strict=True):
         frame_vis = anim.at_frame(vis, float(tk) * rate)
         place(qk, frame_vis)

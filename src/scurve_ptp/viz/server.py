@@ -257,7 +257,7 @@ def _show(meshcat: Any, zmq: Any, plan: Any, fps: float, wait: bool,
         vis.window.zmq_socket.setsockopt(zmq.RCVTIMEO, 30000)
         vis.window.zmq_socket.setsockopt(zmq.SNDTIMEO, 30000)
         viewer = LiveViewer(proc, zmq_url, web_url, vis)
-        build_scene(vis, plan, fps, play=True)
+        build_scene(vis, plan, fps, play=True, static_pose=False)
     except BaseException:
         if viewer is not None:
             viewer.close()
