@@ -95,7 +95,7 @@ FIT_RTOL = 1e-10  # q' fit error at the odd (validation) points, relative to max
 NEWTON_TOL = 1e-13  # walk: pose error [m and rad] a node is solved to
 JUMP_FACTOR = 3.0  # a step with |Δq| > JUMP_FACTOR h max|q'| (+ 1e-9) is a branch flip
 PEAK_SAMPLES = 1024  # uniform samples of the peak search (plus the knots and their sides)
-GOLDEN_ITERATIONS = 24  # golden-section refinement of each peak (bracket x 0.618^24)
+GOLDEN_ITERATIONS = 20  # golden-section refinement of each peak (bracket x 0.618^20)
 VERIFY_ROUNDS = 4
 VERIFY_RTOL = 1e-9
 _BLAS_CHUNK = 150_000  # rows x terms x columns of one matrix product (single-threaded BLAS)
@@ -475,11 +475,13 @@ class _Kinematics:
         return q1 - q0 if self.flat else pin.difference(self.model, q0, q1)
 
     @staticmethod
-    def error(oMf: pin.SE3, path: _Path, u: float) -> np.ndarray:
-        """``(p(u) − p, R log3(Rᵀ R(u)))``: the pose error in world axes [m, rad]."""
+    def error(oMf: pin.SE3, p_des: np.ndarray, R_des: np.ndarray, out: np.ndarray) -> float:
+        """``out ← (p_des − p, R log3(Rᵀ R_des))``, the pose error in world axes [m, rad];
+        returns its largest component."""
         R = oMf.rotation
-        e_rot = R @ pin.log3(R.T @ path.rotation(u))
-        return np.concatenate([path.position(u) - oMf.translation, e_rot])
+        out[:3] = p_des - oMf.translation
+        out[3:] = R @ pin.log3(R.T @ R_des)
+        return float(np.max(np.abs(out)))
 
     def newton(self, q: np.ndarray, path: _Path, u: float, tol: float, iterations: int
                ) -> tuple[np.ndarray, np.ndarray, float]:
@@ -488,13 +490,15 @@ class _Kinematics:
         Each iteration is one Jacobian and one solve with two right-hand sides (the error
         and ξ), so the last one also gives q' at the returned q.
         """
+        p_des, R_des = path.position(u), path.rotation(u)
         rhs = np.empty((6, 2))
         rhs[:, 1] = path.xi
+        e = np.empty(6)
         err = math.inf
         for _ in range(iterations + 1):
             J, oMf = self.jacobian(q)
-            rhs[:, 0] = self.error(oMf, path, u)
-            err = float(np.max(np.abs(rhs[:, 0])))
+            err = self.error(oMf, p_des, R_des, e)
+            rhs[:, 0] = e
             sol = self.solve(J, rhs)
             if err <= tol:
                 break
@@ -505,10 +509,12 @@ class _Kinematics:
         """``q`` moved onto the path pose at ``u``: FK first, and while the position or the
         rotation error exceeds ``tol`` [m, rad] a Newton step (at most 3)."""
         model, data, fid = self.model, self.data, self.fid
+        p_des, R_des = path.position(u), path.rotation(u)
+        e = np.empty(6)
         for _ in range(3):
             pin.forwardKinematics(model, data, q)
-            e = self.error(pin.updateFramePlacement(model, data, fid), path, u)
-            if max(float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))) <= tol:
+            if self.error(pin.updateFramePlacement(model, data, fid), p_des, R_des, e) \
+                    <= tol / math.sqrt(3.0):  # each norm within tol
                 break
             J = pin.computeFrameJacobian(model, data, q, fid, _LWA)
             try:
