@@ -105,6 +105,20 @@ class IKError(ScurvePtpError):
         super().__init__(message)
 
 
+class CollisionError(ScurvePtpError):
+    """No candidate motion is proven collision-free (``collisions="avoid"``).
+
+    Attributes:
+        contacts: Per candidate, in the order tried: its first contact ``(time [s],
+            (name_a, name_b), q (nq,))``, or ``None`` when the candidate was not proven free
+            without a contact found (query budget, grazing pass).
+    """
+
+    def __init__(self, message: str, contacts: Any) -> None:
+        self.contacts = tuple(contacts)
+        super().__init__(message)
+
+
 class PathError(ScurvePtpError):
     """A Cartesian path (a LIN line) the robot cannot follow from its start configuration:
     out of reach, through or near a singularity (the joint limits would need a time

@@ -1,0 +1,174 @@
+"""Benchmark of the swept (continuous) collision check against fixed-step sampling with the
+same guarantee, measured in the same run; prints two markdown tables.
+
+Run:  .venv/bin/python benchmarks/bench_collision.py                 (100 plans per robot)
+      .venv/bin/python benchmarks/bench_collision.py --plans 200     (the README's numbers)
+      .venv/bin/python benchmarks/bench_collision.py --static-only   (query costs only)
+
+UR5 and Panda, random ``plan_ptp`` moves (10 per scene) among 5 random boxes of 4-25 cm and a
+table plane; start and goal-pose configurations collision-free, IK picks the fastest of 4
+candidates (which may collide). Per plan: the swept check (exact monotone travel, clearance
+0) — wall time and geometry queries. Peer: for the plans the swept check proves free, the
+fixed-step sampling that gives the same certificate (all pairs at every sample, the fewest
+uniform intervals for which the largest pair travel between samples is below the smallest
+sampled distance, found by doubling and bisection; only the final run is counted, as if the
+right step were known in advance — flattering to sampling). Also the static query costs per
+configuration (best of 5 blocks). The machine is shared: the load average is printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import pathlib
+import statistics
+import sys
+import time
+
+import numpy as np
+import pinocchio as pin
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
+
+from collision_harness import (  # noqa: E402
+    fixed_step_needed,
+    random_plan,
+    random_scene,
+    robot,
+    swept,
+)
+
+from scurve_ptp.robot.collision import (  # noqa: E402
+    collision_world,
+    distance,
+    in_collision,
+    robot_geometry,
+)
+
+
+def _pct(xs: list[float], p: float) -> float:
+    return float(np.percentile(np.asarray(xs, dtype=float), p)) if xs else float("nan")
+
+
+def _med(xs: list[float]) -> float:
+    return statistics.median(xs) if xs else float("nan")
+
+
+def run(name: str, n_plans: int, per_scene: int, seed: int) -> dict:
+    r = robot(name)
+    rng = np.random.default_rng(seed)
+    rows, n_pairs = [], 0
+    while len(rows) < n_plans:
+        scene = random_scene(rng, r)
+        w = collision_world(r, scene)
+        n_pairs = w.n_pairs
+        for _ in range(min(per_scene, n_plans - len(rows))):
+            plan = random_plan(r, scene, rng)
+            res = swept(r, scene, plan)
+            row = {"free": res.free, "ms": res.elapsed * 1e3, "queries": res.queries}
+            if res.free:
+                fs = fixed_step_needed(w, plan)
+                if fs is not None:
+                    row["fs_queries"], row["fs_ms"] = fs[1], fs[2] * 1e3
+            rows.append(row)
+    return {"rows": rows, "pairs": n_pairs}
+
+
+def swept_table(robots: list[str], n_plans: int, per_scene: int, seed: int) -> None:
+    print(f"swept check vs fixed-step sampling with the same guarantee: {n_plans} plans per "
+          f"robot, {per_scene} per scene, 5 boxes + table, seed {seed}\n")
+    hdr = ("robot", "pairs", "free/contact/not proven", "swept ms median", "p90",
+           "free ms median", "contact ms median", "queries median", "free: swept queries",
+           "free: fixed-step queries", "query ratio median (min)", "free: fixed-step ms")
+    print("| " + " | ".join(hdr) + " |")
+    print("|" + "---|" * len(hdr))
+    for name in robots:
+        out = run(name, n_plans, per_scene, seed)
+        rows = out["rows"]
+        free = [x for x in rows if x["free"] is True]
+        cont = [x for x in rows if x["free"] is False]
+        none = [x for x in rows if x["free"] is None]
+        cmp_rows = [x for x in free if "fs_queries" in x]
+        ratio = [x["fs_queries"] / x["queries"] for x in cmp_rows]
+        cells = (
+            name, str(out["pairs"]), f"{len(free)}/{len(cont)}/{len(none)}",
+            f"{_med([x['ms'] for x in rows]):.2f}", f"{_pct([x['ms'] for x in rows], 90):.2f}",
+            f"{_med([x['ms'] for x in free]):.2f}", f"{_med([x['ms'] for x in cont]):.2f}",
+            f"{_med([x['queries'] for x in rows]):.0f}",
+            f"{_med([x['queries'] for x in cmp_rows]):.0f}",
+            f"{_med([x['fs_queries'] for x in cmp_rows]):.0f}",
+            f"{_med(ratio):.1f}x ({min(ratio):.1f}x)" if ratio else "-",
+            f"{_med([x['fs_ms'] for x in cmp_rows]):.2f}",
+        )
+        print("| " + " | ".join(cells) + " |")
+    print()
+
+
+def _best_us(fn, qs: list[np.ndarray], n: int, blocks: int = 5) -> float:
+    """Best of ``blocks`` block averages [µs] (robust to other load on the machine)."""
+    best = float("inf")
+    for _ in range(blocks):
+        t = time.perf_counter()
+        for k in range(n):
+            fn(qs[k % len(qs)])
+        best = min(best, (time.perf_counter() - t) / n * 1e6)
+    return best
+
+
+def static_row(name: str, reps: int) -> list[str]:
+    """One row of the static table: query costs for robot ``name`` [µs]."""
+    r = robot(name)
+    rng = np.random.default_rng(0)
+    scene = random_scene(rng, r)
+    w = collision_world(r, scene)
+    qs = [r.random_configuration(rng) for _ in range(50)]
+    hull = robot_geometry(r).geom_model
+    mesh = r.collision_model.copy()  # the URDF meshes with the same pairs
+    mesh.removeAllCollisionPairs()
+    for p in hull.collisionPairs:
+        mesh.addCollisionPair(pin.CollisionPair(p.first, p.second))
+    md, mg = r.model.createData(), mesh.createData()
+    hd, hg = r.model.createData(), hull.createData()
+    costs = [
+        _best_us(lambda q: in_collision(r, q, scene), qs, reps),
+        _best_us(lambda q: in_collision(r, q, scene, 0.01), qs, reps // 4),
+        _best_us(lambda q: distance(r, q, scene), qs, reps // 4),
+        _best_us(lambda q: pin.computeCollisions(r.model, md, mesh, mg, q, False), qs,
+                 reps // 4),
+        _best_us(lambda q: pin.computeCollisions(r.model, hd, hull, hg, q, False), qs, reps),
+        _best_us(lambda q: pin.computeDistances(r.model, md, mesh, mg, q), qs, 20),
+        _best_us(lambda q: pin.computeDistances(r.model, hd, hull, hg, q), qs, reps),
+    ]
+    return [name, str(w.n_pairs), str(len(hull.collisionPairs)), *(f"{c:.1f}" for c in costs)]
+
+
+def static_table(robots: list[str], reps: int) -> None:
+    print("static query costs per configuration [µs] (best of 5 blocks), 5 boxes + table\n")
+    hdr = ("robot", "pairs", "self pairs", "in_collision", "in_collision, clearance 1 cm",
+           "distance", "self collision, meshes", "self collision, hulls",
+           "self distance, meshes", "self distance, hulls")
+    print("| " + " | ".join(hdr) + " |")
+    print("|" + "---|" * len(hdr))
+    for name in robots:
+        print("| " + " | ".join(static_row(name, reps)) + " |")
+    print()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--plans", type=int, default=100, help="plans per robot (default 100)")
+    ap.add_argument("--per-scene", type=int, default=10)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--robots", default="ur5,panda")
+    ap.add_argument("--reps", type=int, default=2000, help="static queries per block")
+    ap.add_argument("--static-only", action="store_true")
+    args = ap.parse_args()
+    robots = args.robots.split(",")
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores\n")
+    if not args.static_only:
+        swept_table(robots, args.plans, args.per_scene, args.seed)
+    static_table(robots, args.reps)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,146 @@
+"""Helpers of the collision tests and benchmark: random scenes and plan_ptp moves, the dense
+ground truth (Pinocchio's own collision check on a fine grid, independent of the swept check)
+and fixed-step sampling with the swept check's guarantee."""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+
+import numpy as np
+import pinocchio as pin
+
+from scurve_ptp import load_robot, plan_ptp
+from scurve_ptp.check.collision import check_swept, monotone_travel
+from scurve_ptp.motion.ptp import PTPPlan
+from scurve_ptp.robot import Robot
+from scurve_ptp.robot.collision import (
+    DIST_TOL_ABS,
+    DIST_TOL_REL,
+    CollisionWorld,
+    collision_world,
+    in_collision,
+)
+from scurve_ptp.scene import Scene
+
+DENSE_STEP = 1e-4  # [rad] the largest joint step of the dense ground truth
+
+
+@functools.cache
+def robot(name: str) -> Robot:
+    """A bundled robot, loaded once per session."""
+    return load_robot(name)
+
+
+def random_scene(rng: np.random.Generator, r: Robot, n_boxes: int = 5) -> Scene:
+    """A table plane (solid z <= 0) and boxes of edges 4-25 cm, 0.3-0.75 m from the base
+    axis and 0-0.8 m high, none touching the robot at home."""
+    sc = Scene()
+    sc.add_plane("table", (0.0, 0.0, 1.0), 0.0)
+    k = 0
+    while k < n_boxes:
+        radius = rng.uniform(0.3, 0.75)
+        ang = rng.uniform(-math.pi, math.pi)
+        xyz = (radius * math.cos(ang), radius * math.sin(ang), rng.uniform(0.0, 0.8))
+        name = f"box{k}"
+        sc.add_box(name, rng.uniform(0.04, 0.25, 3), (xyz, (0.0, 0.0, rng.uniform(-3.1, 3.1))))
+        if in_collision(r, r.home, sc):
+            sc.remove(name)
+            continue
+        k += 1
+    return sc
+
+
+def random_free_q(r: Robot, scene: Scene, rng: np.random.Generator) -> np.ndarray:
+    """A random in-limit configuration free of collisions."""
+    for _ in range(5000):
+        q = r.random_configuration(rng)
+        if not in_collision(r, q, scene):
+            return q
+    raise RuntimeError("no free configuration found")
+
+
+def random_plan(r: Robot, scene: Scene, rng: np.random.Generator) -> PTPPlan:
+    """A plan_ptp move from a free configuration to the pose of another free one (IK picks
+    the fastest of 4 candidates, which need not be free)."""
+    qa = random_free_q(r, scene, rng)
+    qb = random_free_q(r, scene, rng)
+    return plan_ptp(r, r.fk(qb), start=qa, candidates=4, seed=int(rng.integers(0, 2**31)))
+
+
+def swept(r: Robot, scene: Scene | None, plan: PTPPlan, **kw):
+    """The swept check of a PTP plan with the exact (monotone) travel."""
+    return check_swept(r, lambda t: plan.evaluate(t)[0], plan.duration, monotone_travel(plan),
+                       scene, **kw)
+
+
+def dense_collision(r: Robot, scene: Scene | None, plan: PTPPlan, step: float = DENSE_STEP
+                    ) -> float | None:
+    """Ground truth: the first time in contact on a grid where every joint moves by at most
+    ``step`` between samples, by ``pinocchio.computeCollisionsInParallel`` on the same convex
+    geometry and pairs; None if none."""
+    w = collision_world(r, scene)
+    vmax = float(np.max(plan.limits.v))
+    n = math.ceil(plan.duration * vmax / step) + 1
+    ts = np.linspace(0.0, plan.duration, n + 1)
+    pool = pin.GeometryPool(w.model, w.geom_model, 1)
+    prev = None
+    for s in range(0, len(ts), 20000):
+        tt = ts[s:s + 20000]
+        q = plan.evaluate(tt)[0]
+        qq = q if prev is None else np.vstack([prev[None, :], q])
+        assert np.max(np.abs(np.diff(qq, axis=0))) <= step * (1 + 1e-9)
+        prev = q[-1]
+        hit = np.asarray(pin.computeCollisionsInParallel(1, pool, np.asfortranarray(q.T),
+                                                         True, False))
+        if hit.any():
+            return float(tt[int(np.argmax(hit))])
+    return None
+
+
+def fixed_step_certificate(world: CollisionWorld, plan: PTPPlan, n: int
+                           ) -> tuple[bool, int, float, float]:
+    """Fixed-step sampling with the swept check's guarantee: n uniform intervals, all pairs
+    at every sample; certified free when the largest pair travel over one interval is below
+    the smallest (tolerance-reduced) sampled distance. Returns (certified, queries, seconds,
+    min distance)."""
+    t0 = time.perf_counter()
+    qs = plan.evaluate(np.linspace(0.0, plan.duration, n + 1))[0]
+    data, gdata = world.new_data()
+    allp = np.arange(world.n_pairs)
+    dmin = math.inf
+    for q in qs:
+        world.place(q, data, gdata)
+        dmin = min(dmin, float(np.min(world.pair_distances(gdata, allp))))
+    dq = np.abs(np.diff(qs, axis=0))  # monotone joints: the exact travel per interval
+    dmax = float(np.max(world.pair_lever @ dq.T))
+    safe = dmin - (DIST_TOL_ABS + DIST_TOL_REL * abs(dmin))
+    return dmax < safe, world.n_pairs * (n + 1), time.perf_counter() - t0, dmin
+
+
+def fixed_step_needed(world: CollisionWorld, plan: PTPPlan, n0: int = 4, n_max: int = 1 << 16
+                      ) -> tuple[int, int, float] | None:
+    """The fewest uniform intervals n for which :func:`fixed_step_certificate` certifies the
+    plan (doubling from n0, then bisection); (n, queries, seconds) of that run, or None."""
+    n, lo = n0, 0
+    found = None
+    while n <= n_max:
+        ok, queries, secs, dmin = fixed_step_certificate(world, plan, n)
+        if ok:
+            found = (n, queries, secs)
+            break
+        if dmin <= 0:
+            return None
+        lo, n = n, n * 2
+    if found is None:
+        return None
+    hi = n
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        ok, queries, secs, _ = fixed_step_certificate(world, plan, mid)
+        if ok:
+            hi, found = mid, (mid, queries, secs)
+        else:
+            lo = mid
+    return found
