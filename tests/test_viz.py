@@ -347,6 +347,27 @@ def test_collada_triangles_match_what_pinocchio_loaded(plan: Any) -> None:
         assert len(mesh.faces) >= go.geometry.num_tris
 
 
+def test_urdf_colour_when_the_file_gives_none_or_the_urdf_overrides(plan: Any,
+                                                                    tmp_path: Path) -> None:
+    from scurve_ptp.viz.meshes import view_mesh
+
+    go = plan.robot.visual_model.geometryObjects[1].copy()
+    go.meshColor = np.array([0.8, 0.1, 0.2, 1.0])
+    bad = tmp_path / "broken.dae"
+    bad.write_text("<COLLADA><not closed")
+    go.meshPath = str(bad)  # unreadable Collada: Pinocchio's triangles in the URDF colour
+    mesh = view_mesh(go)
+    assert mesh is not None and mesh.source == "pinocchio"
+    np.testing.assert_allclose(np.unique(mesh.colors, axis=0), [[0.8, 0.1, 0.2]], atol=1e-6)
+    assert len(mesh.faces) == go.geometry.num_tris
+    go = plan.robot.visual_model.geometryObjects[1].copy()
+    go.meshColor = np.array([0.8, 0.1, 0.2, 1.0])
+    go.overrideMaterial = True  # a URDF <material> wins over the file's colours
+    mesh = view_mesh(go)
+    assert mesh is not None and mesh.source == "pinocchio"
+    np.testing.assert_allclose(np.unique(mesh.colors, axis=0), [[0.8, 0.1, 0.2]], atol=1e-6)
+
+
 def _uv_sphere(n: int) -> np.ndarray:
     """Triangles (M, 3, 3) of a unit UV sphere with n bands and 2n sectors."""
     th = np.linspace(0.0, np.pi, n + 1)

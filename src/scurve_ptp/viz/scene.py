@@ -179,6 +179,8 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
         gdata = pin.GeometryData(geom)
 
         def place(qk: np.ndarray, frame_vis: Any) -> list[np.ndarray]:
+            """Send the pose ``qk`` to ``frame_vis``; with ``None``, return the robot's
+            points at ``qk`` instead (mesh vertices, else origins) [m]."""
             pin.forwardKinematics(model, data, qk)
             pin.updateGeometryPlacements(model, data, geom, gdata)
             out = []
@@ -186,6 +188,7 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
                 M = gdata.oMg[k].homogeneous
                 if frame_vis is not None:
                     frame_vis[name].set_transform(M)
+                    continue
                 pts = local[k]
                 out.append(M[:3, 3][None, :] if pts is None else pts @ M[:3, :3].T + M[:3, 3])
             return out
@@ -201,7 +204,8 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
                 M = data.oMi[i].homogeneous
                 if frame_vis is not None:
                     frame_vis[name].set_transform(M)
-                out.append(M[:3, 3][None, :])
+                else:
+                    out.append(M[:3, 3][None, :])
             return out
     animated = [f"/meshcat/{n}" for n in names]
 
