@@ -181,6 +181,11 @@ def page(plan: Any, tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str
 def test_save_html_writes_one_standalone_file(page: tuple[Path, str]) -> None:
     path, text = page
     assert path.is_file() and path.suffix == ".html"
+    umask = os.umask(0o022)
+    os.umask(umask)
+    # the usual permissions of a new file, not those of the temporary file (0o600)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~umask
+    assert [p.name for p in path.parent.iterdir()] == [path.name]  # no temporary file left
     assert 0.5e6 < path.stat().st_size < 20e6
     head = text.split("<script>", 1)[0]
     assert "<title>scurve-ptp: ur5</title>" in head

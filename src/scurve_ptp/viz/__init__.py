@@ -1,8 +1,10 @@
 """Meshcat playback of a plan: :func:`save_html` (offline page) and :func:`show` (live).
 
 * :mod:`.scene` — the scene of a plan (meshes, TCP path, start and goal triads, camera).
+* :mod:`.meshes` — robot meshes in their files' own colours with smooth normals.
 * :mod:`.page` — the standalone offline page.
 * :mod:`.server` — the live viewer on 127.0.0.1.
+* :mod:`.files` — output files written whole or not at all (also used by the plots).
 """
 
 from .page import html_string, save_html

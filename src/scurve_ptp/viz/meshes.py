@@ -115,7 +115,11 @@ def view_mesh(go: Any) -> ViewMesh | None:
     path = str(getattr(go, "meshPath", "") or "")
     if not go.overrideMaterial and path.lower().endswith(".dae"):
         scale = np.asarray(go.meshScale, dtype=float)
-        groups = _collada_cached(path)
+        try:
+            stamp = pathlib.Path(path).stat().st_mtime_ns
+        except OSError:
+            stamp = -1
+        groups = _collada_cached(path, stamp)
         if groups:
             tris = np.concatenate([g for g, _ in groups]) * scale
             lo, hi = verts.min(axis=0), verts.max(axis=0)
@@ -191,7 +195,10 @@ def smooth_normals(tris: np.ndarray, crease_deg: float = CREASE_DEG) -> np.ndarr
 
 
 @functools.lru_cache(maxsize=64)
-def _collada_cached(path: str) -> tuple[tuple[np.ndarray, tuple[float, float, float]], ...]:
+def _collada_cached(path: str, stamp: int
+                    ) -> tuple[tuple[np.ndarray, tuple[float, float, float]], ...]:
+    """:func:`collada_groups` of a file, cached by path and modification time ``stamp``;
+    ``()`` for a file that cannot be read or parsed."""
     try:
         return tuple(collada_groups(pathlib.Path(path)))
     except (OSError, ET.ParseError, ValueError, KeyError, IndexError):
