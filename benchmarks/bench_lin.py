@@ -3,7 +3,8 @@
 Both planners move the UR5 from the same start configuration to the same goal pose, in the
 same run: ``plan_lin`` (the TCP on the straight line, the joint limits by a time stretch) and
 ``plan_ptp`` (joint-space S-curves, 8 IK candidates). Times are medians of ``--n`` runs
-(``time.perf_counter``); the 1 kHz row is ``plan.sample(1e-3)`` (every configuration refined
+(wall: ``time.perf_counter``; CPU: ``time.process_time``, which a shared, loaded machine
+inflates less); the 1 kHz row is ``plan.sample(1e-3)`` (every configuration refined
 onto the line by Newton). Targets (issue 11): plan_lin ≤ 20 ms.
 
 Run:  .venv/bin/python benchmarks/bench_lin.py [--n 30]
@@ -26,13 +27,19 @@ from scurve_ptp import load_robot, plan_lin, plan_ptp
 LIMITS = {"tcp_velocity": 0.5, "tcp_acceleration": 2.0, "tcp_jerk": 20.0, "tcp_snap": 400.0}
 
 
+_CPU: dict[int, float] = {}  # id(result) -> median CPU time [ms] of the row
+
+
 def _median_ms(fn: Callable[[], Any], n: int) -> tuple[float, Any]:
+    """Median wall time [ms] of ``fn`` over ``n`` runs (its median CPU time into _CPU)."""
     out = fn()  # warm-up (caches, first-use imports)
-    times = []
+    times, cpu = [], []
     for _ in range(n):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out = fn()
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    _CPU[id(out)] = statistics.median(cpu) * 1e3
     return statistics.median(times) * 1e3, out
 
 
@@ -57,19 +64,23 @@ def main() -> None:
 
     print(f"UR5, 0.3 m line with a 0.22 rad turn; {platform.processor() or platform.machine()},"
           f" Python {platform.python_version()}; medians of {args.n} runs\n")
-    print("| what | time [ms] | motion duration [s] | off the line [mm] | notes |")
-    print("|---|---|---|---|---|")
-    print(f"| plan_lin | {t_lin:.2f} | {lin.duration:.4f} | "
+    print("| what | wall [ms] | CPU [ms] | motion duration [s] | off the line [mm] | notes |")
+    print("|---|---|---|---|---|---|")
+    print(f"| plan_lin | {t_lin:.2f} | {_CPU[id(lin)]:.2f} | {lin.duration:.4f} | "
           f"{report.max_line_deviation * 1e3:.2g} | λ = {lin.time_scale:.3f}, "
           f"{lin.coefficients.shape[0]} Chebyshev terms, target ≤ 20 ms |")
-    print(f"| LinPlan.sample(1e-3) | {t_eval:.2f} | | | {len(samples.t)} samples "
+    print(f"| LinPlan.sample(1e-3) | {t_eval:.2f} | {_CPU[id(samples)]:.2f} | | | "
+          f"{len(samples.t)} samples "
           f"({t_eval * 1e3 / len(samples.t):.1f} µs each) |")
-    print(f"| LinPlan.check (FK report) | {t_check:.2f} | | | ok = {report.ok} |")
-    print(f"| plan_ptp (peer) | {t_ptp:.2f} | {ptp.duration:.4f} | "
+    print(f"| LinPlan.check (FK report) | {t_check:.2f} | {_CPU[id(report)]:.2f} | | | "
+          f"ok = {report.ok} |")
+    print(f"| plan_ptp (peer) | {t_ptp:.2f} | {_CPU[id(ptp)]:.2f} | {ptp.duration:.4f} | "
           f"{ptp.check.max_line_deviation * 1e3:.1f} | 8 IK candidates |")
-    print(f"| plan_ptp, tcp_speed_limit=0.5 (peer) | {t_ptp_lim:.2f} | {ptp_lim.duration:.4f} | "
+    print(f"| plan_ptp, tcp_speed_limit=0.5 (peer) | {t_ptp_lim:.2f} | "
+          f"{_CPU[id(ptp_lim)]:.2f} | {ptp_lim.duration:.4f} | "
           f"{ptp_lim.check.max_line_deviation * 1e3:.1f} | |")
-    print(f"\nratio plan_lin / plan_ptp: {t_lin / t_ptp:.2f}")
+    print(f"\nratio plan_lin / plan_ptp: {t_lin / t_ptp:.2f} (wall), "
+          f"{_CPU[id(lin)] / _CPU[id(ptp)]:.2f} (CPU)")
 
 
 if __name__ == "__main__":

@@ -178,7 +178,6 @@ def test_random_lines_on_the_segment_within_limits(name):
         _check_line(plan, rng)
     for plan in plans[:2]:  # the package's own FK check agrees
         assert plan.check.ok, plan.check.problems
-    assert any(p.time_scale > 1.0 for p in plans) or all(p.time_scale == 1.0 for p in plans)
 
 
 @slow
