@@ -108,8 +108,10 @@ class LinPlan:
 
     Attributes:
         robot: The robot.
-        q_start: Start configuration, nq values.
-        q_goal: Goal configuration (where the line's IK arrives), nq values.
+        q_start: Start configuration, nq values (refined by Newton onto the line's start
+            pose to 1e-13 m / rad).
+        q_goal: Goal configuration: where the line's IK walk arrives, nq values (a goal
+            configuration of a 6-joint arm to rounding; see :func:`plan_lin`).
         duration: Duration [s] (``time_scale`` × ``cartesian_duration``).
         profile: The S-curve ``u(t)`` of the path parameter, 0 → 1, stretched by
             ``time_scale``.
@@ -358,15 +360,13 @@ def plan_lin(
         coef = np.zeros((1, robot.nv))
         q_end = q_start.copy()
     else:
-        coef, q_end = _walk(robot, path, q_start, ik_tol, prof.peaks.v,
-                            np.asarray(limits.v, dtype=float))
+        coef, q_start, q_end = _walk(robot, path, q_start, ik_tol, prof.peaks.v,
+                                     np.asarray(limits.v, dtype=float))
     if q_goal_req is not None and path.moves:
         if robot.nv == 6 and not same_configuration(robot, q_end, q_goal_req):
             raise _path_error(robot, path, 1.0, "the line from the start's IK branch arrives "
                               "in another configuration than the goal configuration (another "
                               f"branch): it arrives at {np.array2string(q_end, precision=4)}")
-        if robot.nv == 6:
-            q_end = q_goal_req
     series = _Series(coef)
     lam, peaks = _stretch(robot, series, prof, limits, order, max_stretch, path)
     prof_s = prof.time_scaled(lam) if lam != 1.0 else prof
@@ -598,8 +598,9 @@ class _WalkFailure(Exception):
 
 
 def _walk(robot: Robot, path: _Path, q_start: np.ndarray, tol: float, ud_max: float,
-          velocity: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The Chebyshev coefficients of q'(u) (n, nv) and the configuration at u = 1.
+          velocity: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The Chebyshev coefficients of q'(u) (n, nv) and the configurations at u = 0 (the
+    start refined onto the line's start pose to 1e-13) and u = 1.
 
     The first grid is walked; when its fit is not accurate, the degree needed is estimated
     from the decay of the coefficients and the grid refined: a 6-joint arm keeps the nodes
@@ -639,7 +640,7 @@ def _walk(robot: Robot, path: _Path, q_start: np.ndarray, tol: float, ud_max: fl
         scale = max(float(np.nanmax(np.abs(dqs))), 1e-300)
         err = np.nan_to_num(np.abs(fit - dqs[1::2]) / scale, nan=0.0)
         if float(np.max(err)) <= FIT_RTOL:
-            return _chop(coef, scale), qs[-1]
+            return _chop(coef, scale), qs[0], qs[-1]
         i_odd, j_odd = (int(x) for x in np.unravel_index(int(np.argmax(err)), err.shape))
         failure = _WalkFailure(float(u_odd[i_odd]), f"the joint path is not smooth enough to "
                                f"follow (fit error {float(np.max(err)):.2g} of max |q'| with "
