@@ -66,7 +66,8 @@ def random_plan(r: Robot, scene: Scene, rng: np.random.Generator) -> PTPPlan:
     the fastest of 4 candidates, which need not be free)."""
     qa = random_free_q(r, scene, rng)
     qb = random_free_q(r, scene, rng)
-    return plan_ptp(r, r.fk(qb), start=qa, candidates=4, seed=int(rng.integers(0, 2**31)))
+    return plan_ptp(r, r.fk(qb), start=qa, candidates=4, seed=int(rng.integers(0, 2**31)),
+                    collisions="ignore")  # the swept check under test is run by the test
 
 
 def swept(r: Robot, scene: Scene | None, plan: PTPPlan, **kw):

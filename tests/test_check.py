@@ -126,10 +126,11 @@ def test_str_table_is_readable():
     r = bundled("ur5")
     plan = plan_ptp(r, fk_direct(r, random_q(r, np.random.default_rng(1), margin=0.1)))
     text = str(plan.check)
-    assert "OK" in text and "TCP" in text and "jerk" in text
+    assert "OK" in text and "TCP" in text and "jerk" in text and "collisions:" in text
     for name in r.joint_names:
         assert name in text
-    assert len(text.splitlines()) == 2 + 1 + r.nv + 2
+    # status + goal, table head, one row per joint, TCP, jerk, collisions
+    assert len(text.splitlines()) == 2 + 1 + r.nv + 3
 
 
 def test_report_is_frozen_and_cached():

@@ -142,3 +142,25 @@ def test_profile_type_is_said_in_words(capsys):
     code, out, _ = run(capsys, "axis", 0, 1.5708, "--vmax", 2, "--amax", 7, "--jmax", 40,
                        "--smax", 400)
     assert "snap, jerk, acceleration and velocity" in out
+
+
+def test_scene_options(tmp_path, capsys):
+    """--scene/--clearance/--collisions: the check table has its collision line; under
+    'report' a colliding plan exits 1, under 'avoid' a free candidate is planned."""
+    scene = tmp_path / "cell.toml"
+    scene.write_text('[[object]]\nname = "wall"\ntype = "box"\nsize = [0.05, 1.2, 1.2]\n'
+                     'xyz = [1.5, 0.0, 0.6]\n')
+    goal = ["--robot", "ur5", "--goal-joints", 1.5, -1.2, 1.4, -1.7, -1.5, 0.2]
+    code, out, err = run(capsys, "plan", *goal, "--scene", scene, "--collisions", "report")
+    line = out.split("collisions:")[1].splitlines()[0]
+    assert code == 0 and "proven free" in line, (line, err)
+    # the wall moved onto the arm at home: the start is in collision, named, exit 2
+    scene.write_text(scene.read_text().replace("1.5, 0.0, 0.6", "0.42, 0.0, 0.6"))
+    code, out, err = run(capsys, "plan", *goal, "--scene", scene)
+    assert code == 2 and "wall" in one_error_line(err) and "start" in err
+    code, out, err = run(capsys, "plan", *goal, "--collisions", "ignore")
+    assert code == 0 and "not checked" in out
+    code, _, err = run(capsys, "plan", *goal, "--scene", tmp_path / "missing.toml")
+    assert code == 2 and "--scene" in one_error_line(err)
+    code, _, err = run(capsys, "plan", *goal, "--clearance", -1)
+    assert code == 2 and "--clearance" in one_error_line(err)

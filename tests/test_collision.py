@@ -9,6 +9,7 @@ the swept check. The many-plan ground truth runs with ``SCURVE_PTP_SLOW=1``.
 
 from __future__ import annotations
 
+import dataclasses
 import gc
 import math
 import os
@@ -207,7 +208,7 @@ def test_travel_bound_with_a_mimic_joint(tmp_path):
             frame = [shared[-1] if shared else 0] * n
             lengths = _path_lengths(model, gm, qs, frame)
             assert lengths[a] + lengths[b] <= plev[k] @ dq + 1e-9, (k, a, b)
-    plan = plan_ptp(r, r.upper - 0.05, start=r.lower + 0.05)
+    plan = plan_ptp(r, r.upper - 0.05, start=r.lower + 0.05, collisions="ignore")
     res = swept(r, None, plan)
     assert res.free is not None and res.queries > 0
 
@@ -221,7 +222,7 @@ def test_ptp_joints_are_monotone(name):
     for _ in range(3):
         qa, qb = r.random_configuration(rng), r.random_configuration(rng)
         for sync in ("time", "phase", "none"):
-            plan = plan_ptp(r, qb, start=qa, sync=sync)
+            plan = plan_ptp(r, qb, start=qa, sync=sync, collisions="ignore")
             _, _, v, *_ = plan.sample(plan.duration / 4000)
             assert np.all(v * np.sign(plan.delta)[None, :] >= -1e-9)
             tr = cc.monotone_travel(plan)
@@ -341,10 +342,10 @@ def test_find_srdf_and_geometry_errors(tmp_path):
 def test_geometry_is_cached_per_robot_and_released_with_it():
     from scurve_ptp import load_robot
 
-    r = load_robot("paper5dof")
+    r = load_robot("ur5")
     geo = rc.robot_geometry(r)
     assert rc.robot_geometry(r) is geo and rc.collision_world(r) is rc.collision_world(r)
-    other = load_robot("paper5dof")
+    other = load_robot("ur5")
     assert rc.robot_geometry(other) is not geo  # keyed by the Robot, not by equality
     refs = [weakref.ref(r), weakref.ref(other)]
     del r, other
@@ -690,7 +691,7 @@ PAN = {"ur5": (1.2, 8), "panda": (2.5, 3)}  # pan angle [rad], coarse intervals
 def _pan_move(r):
     qb = np.array(r.home, dtype=float)
     qb[0] += PAN[r.name][0]
-    return plan_ptp(r, qb, start=r.home)
+    return plan_ptp(r, qb, start=r.home, collisions="ignore")
 
 
 def _thin_plate_scene(r, plan, n_coarse):
@@ -811,11 +812,22 @@ def test_peak_velocity_travel_and_scalar_q():
     res2 = cc.check_swept(r, lambda t: plan.evaluate(t)[0], plan.duration,
                           lambda t0, t1: vmax * (t1 - t0), scene)  # a plain callable
     assert res2.free is True and res2.queries == res.queries
-    bound = cc.travel_bound(plan)  # PTPPlan does not declare joints_monotone (yet)
+    assert isinstance(cc.travel_bound(plan), cc.MonotoneTravel)  # PTPPlan declares it
+
+    class NotMonotone:  # the same plan, not declaring joints_monotone
+        def __init__(self, plan):
+            self._plan = plan
+
+        def __getattr__(self, name):
+            if name == "joints_monotone":
+                raise AttributeError(name)
+            return getattr(self._plan, name)
+
+    bound = cc.travel_bound(NotMonotone(plan))
     assert isinstance(bound, cc.PeakVelocityTravel)
     assert np.all(bound.v_max >= np.asarray(plan.peaks)[:, 0])
     dense_peak = np.max(np.abs(plan.evaluate(np.linspace(0, plan.duration, 20001))[1]), axis=0)
-    coarse = cc.travel_bound(plan, plan.sample(plan.duration / 7))  # 8 samples
+    coarse = cc.travel_bound(NotMonotone(plan), plan.sample(plan.duration / 7))  # 8 samples
     assert np.all(coarse.v_max >= dense_peak)
 
 
@@ -904,7 +916,9 @@ def test_section_fields_and_problems():
     assert tight.collision_free is False and "clearance" in tight.problems[0]
     ignored = cc.measure(_WithScene(plan, scene, collisions="ignore"), samples)
     assert ignored.collision_free is None and ignored.problems == []
-    assert cc.measure(plan, samples).collision_free is True  # a plain PTPPlan: no scene
+    # a plain PTPPlan (no scene) checks its self-collisions unless told to ignore them
+    assert cc.measure(dataclasses.replace(plan, collisions="avoid"),
+                      samples).collision_free is True
 
 
 def test_section_without_collision_geometry(tmp_path):

@@ -146,7 +146,7 @@ def test_tcp_speed_limit_is_met_exactly_when_it_binds(ur5):
     rng = np.random.default_rng(3)
     for _ in range(10):
         goal = ur5.fk(ur5.random_configuration(rng))
-        plan = plan_ptp(ur5, goal, tcp_speed_limit=0.1)
+        plan = plan_ptp(ur5, goal, tcp_speed_limit=0.1, collisions="ignore")
         assert plan.check.ok, plan.check.problems
         if plan.time_scale > 1.0:
             assert plan.check.tcp_peak_speed == pytest.approx(0.1, rel=1e-9)

@@ -319,7 +319,9 @@ def test_property_configuration_moves_are_checked_ok(seed, f, g, sync, name):
     r = bundled(name)
     rng = np.random.default_rng(seed)
     q0, q1 = random_q(r, rng), random_q(r, rng)
-    plan = plan_ptp(r, q1, start=q0, sync=sync, velocity_scaling=f, acceleration_scaling=g)
+    # random configurations fold the arm into itself often: collisions are not the subject
+    plan = plan_ptp(r, q1, start=q0, sync=sync, velocity_scaling=f, acceleration_scaling=g,
+                    collisions="ignore")
     rep = plan.check
     assert rep.ok, str(rep)
     np.testing.assert_allclose(plan.sample(0.01)[1][-1], q1, atol=1e-12)

@@ -241,12 +241,12 @@ def test_bundled_panda_and_ur5_read_their_srdf():
     assert list(panda.named_configurations) == ["default"]
     np.testing.assert_array_equal(panda.named_configurations["default"],
                                   [0.0, -0.785398, 0.0, -2.35619, 0.0, 1.5707, 0.785398])
-    assert len(panda.disabled_pairs) == 35
-    assert panda.disabled_pairs[0] == ("panda_hand", "panda_leftfinger", "Adjacent")
+    assert len(panda.srdf_disabled_pairs) == 35
+    assert panda.srdf_disabled_pairs[0] == ("panda_hand", "panda_leftfinger", "Adjacent")
     assert panda.srdf_path is not None and panda.srdf_path.name == "panda.srdf"
     ur5 = bundled("ur5")
-    assert ur5.named_configurations == {} and len(ur5.disabled_pairs) == 10
-    assert ur5.disabled_pairs[0] == ("base_link", "shoulder_link", "")
+    assert ur5.named_configurations == {} and len(ur5.srdf_disabled_pairs) == 10
+    assert ur5.srdf_disabled_pairs[0] == ("base_link", "shoulder_link", "")
     with pytest.raises(TypeError):
         panda.named_configurations["x"] = panda.home  # type: ignore[index]
     assert not panda.named_configurations["default"].flags.writeable
@@ -272,7 +272,7 @@ def test_srdf_keyword_named_configurations_and_home(tmp_path):
     np.testing.assert_array_equal(r.named_configurations["ready"], [0, -1.2, 1.1, 0, 0, 0])
     np.testing.assert_array_equal(r.named_configurations["up"], [0, 0, 0, 0.5, 0, 0])
     np.testing.assert_array_equal(r.home, r.named_configurations["ready"])  # no home given
-    assert r.disabled_pairs == (("base_link", "shoulder_link", "Adjacent"),)
+    assert r.srdf_disabled_pairs == (("base_link", "shoulder_link", "Adjacent"),)
     explicit = load_robot(UR5_URDF, ee_frame="tool0", srdf=str(path), home=np.zeros(6),
                           **LIMITS)
     np.testing.assert_array_equal(explicit.home, np.zeros(6))

@@ -75,7 +75,7 @@ def test_public_calls_leave_robot_data_alone():
     snapshot = [M.homogeneous.copy() for M in robot.data.oMi]
     rng = np.random.default_rng(2)
     robot.fk(robot.random_configuration(rng))
-    plan_ptp(robot, robot.fk(robot.random_configuration(rng)))
+    plan_ptp(robot, robot.fk(robot.random_configuration(rng)), collisions="report")
     assert all(np.array_equal(M.homogeneous, s) for M, s in zip(robot.data.oMi, snapshot,
                                                                  strict=True))
     mine = robot.thread_data()
@@ -90,7 +90,8 @@ def test_plan_ptp_from_eight_threads_equals_sequential(fast_switching):
     goals = [robot.fk(robot.random_configuration(rng)) for _ in range(48)]
     # A generous IK budget: the plans must not depend on the wall clock (8 threads on a
     # shared machine run each solve several times slower than alone).
-    kw = dict(ik_max_time=30.0)
+    # collisions="report": a random goal may self-collide; the plans are compared, not refused
+    kw = dict(ik_max_time=30.0, collisions="report")
     sequential = [plan_ptp(robot, g, **kw) for g in goals]
     n = 8
 

@@ -17,7 +17,7 @@ from .core import (
     plan_joints,
     plan_joints_batch,
 )
-from .errors import IKError, InvalidInputError, ScurvePtpError
+from .errors import CollisionError, IKError, InvalidInputError, PathError, ScurvePtpError
 
 __version__ = "0.1.0"
 
@@ -28,7 +28,7 @@ _LAZY = {
     "bundled_robots": "robot.loading", "pose": "robot.poses",
     "IKResult": "robot.ik", "solve_ik": "robot.ik",
     "MotionPlan": "motion.base", "PTPPlan": "motion.ptp", "plan_ptp": "motion.ptp",
-    "LinPlan": "motion.lin", "plan_lin": "motion.lin", "PathError": "errors",
+    "LinPlan": "motion.lin", "plan_lin": "motion.lin", "Scene": "scene",
     "CheckReport": "check.report", "check_plan": "check.report",
     "show": "viz.server", "save_html": "viz.page",
     "plot_profiles": "plot",
@@ -47,6 +47,7 @@ def __getattr__(name: str) -> object:
 __all__ = [
     "AxisProfile",
     "CheckReport",
+    "CollisionError",
     "IKError",
     "IKResult",
     "Limits",
@@ -71,6 +72,7 @@ __all__ = [
     "Peaks",
     "Phases",
     "Samples",
+    "Scene",
     "ScurvePtpError",
     "plan_axis",
     "plan_joints",

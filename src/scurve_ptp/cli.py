@@ -168,6 +168,15 @@ def _build_parser() -> argparse.ArgumentParser:
                     help="speed override, 0 < K <= 1: the same motion, exactly 1/K times longer")
     pl.add_argument("--acceleration-scaling", type=float, default=1.0, metavar="K",
                     help="scale of the acceleration limits (jerk K^1.5, snap K^2), 0 < K <= 1")
+    pl.add_argument("--scene", metavar="FILE.toml", help="obstacles to avoid (boxes, spheres, "
+                    "cylinders, capsules, meshes, planes; see examples/scene.toml)")
+    pl.add_argument("--clearance", type=float, default=0.0, metavar="M",
+                    help="smallest distance between the robot's links and the scene [m] "
+                    "(default 0)")
+    pl.add_argument("--collisions", choices=("avoid", "report", "ignore"), default="avoid",
+                    help="avoid (default): plan the fastest IK candidate whose motion is "
+                    "proven collision-free (continuous check, self-collisions and the scene); "
+                    "report: plan the fastest and report (exit 1 if it collides); ignore")
     pl.add_argument("--csv", metavar="FILE", help="write samples t, q, v, a, j, s as CSV")
     pl.add_argument("--json", metavar="FILE", help="write samples as JSON")
     pl.add_argument("--npz", metavar="FILE", help="write samples as numpy .npz")
@@ -560,11 +569,21 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     else:
         goal = [float(x) for x in args.goal_joints]
         goal_text = f"joints {_vec(goal)}"
+    scene = None
+    if args.scene is not None:
+        from .errors import InvalidInputError
+        from .scene import load_scene
+
+        try:
+            scene = load_scene(args.scene)
+        except InvalidInputError as exc:
+            raise CliError(f"--scene: {exc}") from None
     # an IKError for a full pose on < 6 joints already suggests --position-only (ik._hints)
     plan = plan_ptp(robot, goal, start, sync=args.sync, order=args.order,
                     velocity_scaling=args.velocity_scaling,
                     acceleration_scaling=args.acceleration_scaling,
-                    tcp_speed_limit=args.tcp_speed_limit, position_only=position_only)
+                    tcp_speed_limit=args.tcp_speed_limit, position_only=position_only,
+                    scene=scene, clearance=args.clearance, collisions=args.collisions)
     _print_summary(plan, start_text, goal_text)
     outs = _Outputs()
     try:
@@ -653,7 +672,8 @@ _FLAGS = {
         ("quat", "--quat"), ("rpy", "--rpy"), ("velocity_scaling", "--velocity-scaling"),
         ("acceleration_scaling", "--acceleration-scaling"),
         ("tcp_speed_limit", "--tcp-speed-limit"), ("vmax", "--velocity"),
-        ("amax", "--acceleration"), ("jmax", "--jerk"), ("smax", "--snap"))},
+        ("amax", "--acceleration"), ("jmax", "--jerk"), ("smax", "--snap"),
+        ("scene", "--scene"), ("clearance", "--clearance"), ("collisions", "--collisions"))},
 }
 
 _COMMANDS = {"demo": _cmd_demo, "plan": _cmd_plan, "axis": _cmd_axis, "robots": _cmd_robots}
@@ -686,6 +706,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         flag = _FLAGS.get((args.command, str(getattr(exc, "argument", ""))))
         if flag == "--goal/--goal-joints":  # the one of the two that was given
             flag = "--goal" if getattr(args, "goal_joints", None) is None else "--goal-joints"
+        if flag == "--start-joints" and getattr(args, "start_joints", None) is None:
+            flag = None  # the start was the robot's home, not an option
         if flag:
             msg = f"{flag}: {msg}"
         print(f"{PROG}: error: {msg}", file=sys.stderr)

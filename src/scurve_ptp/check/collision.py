@@ -33,8 +33,9 @@ displacement); :func:`monotone_travel` builds it for a plan. :class:`PeakVelocit
 ``v_max (t1 − t0)``, for any motion. Any callable ``travel(t0, t1) -> (nv,)`` works too.
 
 **As a section** of the check report (:func:`measure`): the scene, clearance and mode are
-read from the plan (``plan.scene``, ``plan.clearance``, ``plan.collisions``; absent: no
-scene, 0 m, ``"report"``). A plan that declares ``joints_monotone = True`` is checked with
+read from the plan (``plan.scene``, ``plan.clearance``, ``plan.collisions``: optional
+members of the MotionPlan contract; absent: no scene, 0 m, ``"ignore"``). A plan that
+declares ``joints_monotone = True`` is checked with
 :class:`MonotoneTravel`, any other with :class:`PeakVelocityTravel` from its peak joint
 speeds. Without a scene and without robot collision geometry the section reports "not
 checked" (``collision_free = None``, no problem).
@@ -54,12 +55,14 @@ import pinocchio as pin
 from .._validate import as_float
 from ..core.profile import Samples
 from ..errors import CollisionError, InvalidInputError
+from ..motion.base import plan_option
 from ..robot.collision import (
     DIST_TOL_ABS,
     DIST_TOL_REL,
     CollisionWorld,
     Obstacles,
     collision_world,
+    distance,
     has_collision_geometry,
 )
 
@@ -153,7 +156,7 @@ def travel_bound(plan: MotionPlan, samples: Samples | None = None
     sampled peak plus ``plan.limits.a · dt / 2`` (how far the speed can rise between two
     samples ``dt`` apart within the acceleration limits, which the limits section checks),
     ×(1 + 1e-9)."""
-    if getattr(plan, "joints_monotone", False) is True:
+    if plan_option(plan, "joints_monotone") is True:
         return monotone_travel(plan)
     v = np.asarray(plan.peaks, dtype=float)[:, 0].copy()
     if samples is not None and len(samples.t) > 1:
@@ -468,17 +471,18 @@ def _not_checked(note: str, problems: list[str] | None = None) -> Section:
 
 
 def measure(plan: MotionPlan, samples: Samples) -> Section:
-    """The swept check of the plan against ``plan.scene`` with ``plan.clearance`` (read with
-    ``getattr``: no scene, 0 m when absent), or "not checked" (module docstring).
+    """The swept check of the plan against ``plan.scene`` with ``plan.clearance`` (optional
+    members of the plan, :func:`~scurve_ptp.motion.base.plan_option`), or "not checked"
+    (module docstring).
 
     ``collision_free`` True: proven free; False: contact (``first_contact`` is ``(time [s],
     pair, q)``); None: not checked or not proven (``collision_note`` says which).
     ``min_distance`` [m] is the smallest pair distance at the instants the check sampled.
     A contact, a clearance violation and a motion not proven free are problems.
     """
-    scene = getattr(plan, "scene", None)
-    clearance = getattr(plan, "clearance", 0.0)
-    mode = getattr(plan, "collisions", "report")
+    scene = plan_option(plan, "scene")
+    clearance = plan_option(plan, "clearance")
+    mode = plan_option(plan, "collisions")
     robot = plan.robot
     if mode == "ignore":
         return _not_checked("not checked (collisions='ignore')")
@@ -487,8 +491,15 @@ def measure(plan: MotionPlan, samples: Samples) -> Section:
             return _not_checked("not checked (no collision geometry, no scene)")
         return _not_checked("not checked", [f"a scene is given but robot {robot.name!r} has no "
                                             "collision geometry: collisions not checked"])
-    res = check_plan_collisions(plan, scene, clearance, DEFAULT_BUDGET, samples)
     what = "self-collision" if scene is None else "collision"
+    if plan.duration <= 0.0:  # no motion: the configuration alone
+        d, pair = distance(plan.robot, plan.q_start, scene)
+        if pair is not None and d <= clearance:
+            return Section(False, d, pair, 0.0, (0.0, pair, np.array(plan.q_start)), 1,
+                           f"{what}: contact at the start (no motion)",
+                           [f"{what}: {pair[0]} / {pair[1]} at distance {d:.3g} m (no motion)"])
+        return Section(True, d, pair, 0.0, None, 1, f"{what} free (no motion, one query)", [])
+    res = check_plan_collisions(plan, scene, clearance, DEFAULT_BUDGET, samples)
     problems = []
     if res.free is False and res.contact is not None:
         kind = "contact" if res.contact.distance <= 0.0 else \

@@ -20,7 +20,7 @@ import numpy as np
 from .._validate import positive_float
 from ..kinematics import MAX_CHECK_INTERVALS, MIN_INTERVALS, check_period
 from ..motion.base import as_motion_plan
-from . import continuity, goal, limits, tcp
+from . import collision, continuity, goal, limits, tcp
 from .goal import GOAL_TOL_M, GOAL_TOL_RAD
 
 if TYPE_CHECKING:
@@ -28,7 +28,8 @@ if TYPE_CHECKING:
 
 __all__ = ["MAX_CHECK_INTERVALS", "MIN_INTERVALS", "SECTIONS", "CheckReport", "check_plan"]
 
-SECTIONS = {"goal": goal, "limits": limits, "tcp": tcp, "continuity": continuity}
+SECTIONS = {"goal": goal, "limits": limits, "tcp": tcp, "continuity": continuity,
+            "collision": collision}
 """The report's sections by name, in the order they are measured."""
 
 
@@ -67,9 +68,20 @@ class CheckReport:
             joint's jerk limit (≈ 1 for the 7-segment profile, whose jerk steps).
         knots_checked: Number of knots checked.
         jerk_continuous: ``max_jerk_jump`` ≤ 1e-6.
+        collision_free: The swept collision check (:mod:`scurve_ptp.check.collision`): True
+            proven free (continuous, not sampled), False a contact, None not checked or not
+            proven (``collision_note`` says which).
+        min_distance: Smallest distance between the robot's links and the scene (and between
+            links) at the instants the collision check sampled [m]; ``inf`` if not checked.
+        min_distance_pair: Its pair of geometry names, or ``None``.
+        min_distance_time: Its time [s].
+        first_contact: ``(time [s], (name_a, name_b), q)`` of the first contact, or ``None``.
+        collision_queries: Geometry (pair distance) queries the collision check made.
+        collision_note: What the collision check concluded, in words.
         problems: Human-readable reasons why ``ok`` is False (empty when ok).
         ok: Goal reached (1e-6 m, 1e-6 rad), every peak within its limit (1e-9 relative),
             every joint within its position limits (1e-9), TCP speed within its limit,
+            no collision found and, where checked, the motion proven free,
             jerk continuous (4th order), no NaN.
     """
 
@@ -97,6 +109,13 @@ class CheckReport:
     max_jerk_jump: float
     knots_checked: int
     jerk_continuous: bool
+    collision_free: bool | None
+    min_distance: float
+    min_distance_pair: tuple[str, str] | None
+    min_distance_time: float
+    first_contact: tuple[float, tuple[str, str], np.ndarray] | None
+    collision_queries: int
+    collision_note: str
     problems: tuple[str, ...]
     ok: bool
 
@@ -135,6 +154,10 @@ class CheckReport:
         cont = "continuous" if self.jerk_continuous else "NOT continuous"
         lines.append(f"  jerk at {self.knots_checked} knots: largest jump "
                      f"{self.max_jerk_jump:.3g} of the jerk limit — {cont}")
+        lines.append(collision.describe(collision.Section(
+            self.collision_free, self.min_distance, self.min_distance_pair,
+            self.min_distance_time, self.first_contact, self.collision_queries,
+            self.collision_note, [])))
         for p in self.problems:
             lines.append(f"  problem: {p}")
         return "\n".join(lines)

@@ -22,7 +22,8 @@ if TYPE_CHECKING:
     from ..check.report import CheckReport
     from ..robot.model import Limits, Robot
 
-__all__ = ["MEMBERS", "MotionPlan", "Samples", "as_motion_plan", "is_motion_plan"]
+__all__ = ["MEMBERS", "OPTIONAL", "MotionPlan", "Samples", "as_motion_plan", "is_motion_plan",
+           "plan_option"]
 
 
 @runtime_checkable
@@ -51,6 +52,14 @@ class MotionPlan(Protocol):
     * ``sample(dt)`` — :class:`~scurve_ptp.core.Samples` ``(t, q, v, a, j, s)`` every ``dt``
       with ``t[0] = 0`` and ``t[-1] = duration``.
     * ``check`` — the :class:`~scurve_ptp.CheckReport` (computed on first access).
+
+    Optional members (:data:`OPTIONAL`: a plan that does not declare one has its default):
+    ``scene`` (the :class:`~scurve_ptp.Scene` the motion must avoid, default ``None``),
+    ``clearance`` [m] (default 0), ``collisions`` (``"avoid"``, ``"report"`` or
+    ``"ignore"``: whether the check's collision section runs; default ``"ignore"``) and
+    ``joints_monotone`` (True when no joint reverses, as in rest-to-rest PTP: the swept
+    collision check then bounds each joint's travel by ``|Δq|``; default False). Read them
+    with :func:`plan_option`.
     """
 
     @property
@@ -95,6 +104,16 @@ class MotionPlan(Protocol):
     def evaluate(self, t: Any) -> tuple[np.ndarray, ...]: ...
 
     def sample(self, dt: float) -> Samples: ...
+
+
+OPTIONAL: dict[str, Any] = {"scene": None, "clearance": 0.0, "collisions": "ignore",
+                            "joints_monotone": False}
+"""The optional members of :class:`MotionPlan` and their defaults."""
+
+
+def plan_option(plan: Any, name: str) -> Any:
+    """An optional member of a plan (:data:`OPTIONAL`), or its default."""
+    return getattr(plan, name, OPTIONAL[name])
 
 
 MEMBERS = ("robot", "duration", "limits", "order", "q_start", "q_goal", "goal_pose",

@@ -23,14 +23,23 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _validate as val
+from ..check.collision import (
+    COLLISION_MODES,
+    MonotoneTravel,
+    SweptResult,
+    check_swept,
+    collision_error,
+)
 from ..check.report import CheckReport, check_plan
 from ..core.joints import JointTrajectory, plan_joints
 from ..core.profile import Samples, stretch
 from ..errors import IKError, InvalidInputError
 from ..kinematics import peak_tcp_speed, tcp_speed_bound
+from ..robot import collision as robot_collision
 from ..robot.ik import MAX_ITERATIONS, IKResult, beyond_reach, solve_attempts, solve_ik
 from ..robot.model import Limits, Robot, check_robot
 from ..robot.poses import as_se3
+from ..scene import Scene
 from .endpoints import (
     configuration,
     is_pose,
@@ -86,6 +95,12 @@ class PTPPlan:
         check_dt: Requested sample period of :attr:`check` [s] (the report uses at most
             duration / 1000 and at least duration / 200 000, for long moves;
             :attr:`CheckReport.dt` is the period used).
+        scene: The obstacles the motion was planned to avoid, or ``None``.
+        clearance: The distance links and obstacles were kept apart [m].
+        collisions: ``"avoid"``, ``"report"`` or ``"ignore"`` (as given to plan_ptp; the
+            check's collision section runs unless ``"ignore"``).
+        collision_results: With ``"avoid"``, the swept check of every candidate tried,
+            fastest first (the last one is the plan's, proven free).
     """
 
     robot: Robot
@@ -101,6 +116,14 @@ class PTPPlan:
     tcp_speed_limit: float | None = None
     position_only: bool = False
     check_dt: float = 1e-3
+    scene: Scene | None = None
+    clearance: float = 0.0
+    collisions: str = "ignore"
+    collision_results: tuple[SweptResult, ...] = ()
+
+    #: The joints of a rest-to-rest S-curve never reverse: the swept collision check bounds
+    #: each joint's travel by |Δq| (a MotionPlan option).
+    joints_monotone = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "limits", Limits(*self.limits))
@@ -182,6 +205,9 @@ def plan_ptp(
     ik_max_time: float = 0.05,
     check_dt: float = 1e-3,
     seed: int | None = 0,
+    scene: Scene | None = None,
+    clearance: float = 0.0,
+    collisions: str = "avoid",
 ) -> PTPPlan:
     """Plan a synchronised S-curve point-to-point motion to a pose or configuration.
 
@@ -232,6 +258,16 @@ def plan_ptp(
             see :func:`scurve_ptp.check.check_plan`).
         seed: Seed of the IK restarts (reproducible plans), an integer >= 0, or ``None``
             for fresh randomness (then plans may differ from call to call).
+        scene: Obstacles (:class:`~scurve_ptp.Scene`) the motion must keep ``clearance``
+            from; ``None``: the robot's self-collisions only.
+        clearance: Smallest distance allowed between the robot's links and the scene (and
+            between links) [m], >= 0.
+        collisions: ``"avoid"`` (default): each candidate's motion, fastest first, goes
+            through the swept check (:func:`scurve_ptp.check.collision.check_swept`:
+            continuous, it cannot miss a contact between two instants) and the first one
+            proven free is planned; ``"report"``: the fastest is planned and the check
+            reports its collisions; ``"ignore"``: no collision check. A robot without
+            collision geometry and no scene is not checked.
 
     Returns:
         The :class:`PTPPlan`; the one of ``candidates`` with the shortest duration.
@@ -245,6 +281,8 @@ def plan_ptp(
             overflows (each message gives the smallest value accepted).
         IKError: No IK solution for the start or goal pose; the message begins with
             ``"start pose: "`` or ``"goal pose: "``.
+        CollisionError: ``collisions="avoid"`` and no candidate's motion is proven free;
+            ``.contacts`` has each candidate's first contact ``(time, pair, q)``.
     """
     check_robot(robot)
     val.check_seed(seed)
@@ -257,12 +295,16 @@ def plan_ptp(
     position_only = val.flag("position_only", position_only)
     check_dt = val.positive_float("check_dt", check_dt)
     sync = val.sync_mode(sync)
+    world = _collision_setup(robot, scene, clearance, collisions)
+    clearance = val.as_float("clearance", clearance)
     _check_scaled(robot, f, g, order)
     limits = Limits(robot.velocity * f, robot.acceleration * (g * f**2),
                     robot.jerk * (g**1.5 * f**3), robot.snap * (g**2 * f**4))
 
     q_start, start_pose = start_configuration(robot, start, position_only=position_only,
                                               tol=ik_tol, max_time=ik_max_time, seed=seed)
+    if world:
+        _free_configuration(robot, "start", q_start, scene, clearance)
     planner = _Planner(robot, q_start, limits, order, sync, tcp_speed_limit)
     goal_pose: pin.SE3 | None = None
     if is_pose(goal):
@@ -270,17 +312,85 @@ def plan_ptp(
         cands = _pose_candidates(planner, goal_pose, int(candidates), position_only, ik_tol,
                                  ik_max_time, seed)
     else:
-        cands = [planner.candidate(configuration(robot, "goal", goal), None)]
+        q = configuration(robot, "goal", goal)
+        if world:
+            _free_configuration(robot, "goal", q, scene, clearance)
+        cands = [planner.candidate(q, None)]
     cands.sort(key=lambda c: c.duration)
-    best = cands[0]
-    q_goal = robot.clip(best.q)
-    limits, traj = planner.final(q_goal, best.time_scale)
+    results: tuple[SweptResult, ...] = ()
+    if world and collisions == "avoid":
+        best, limits, traj, results = _first_free(planner, cands, scene, clearance)
+        q_goal = robot.clip(best.q)
+    else:
+        best = cands[0]
+        q_goal = robot.clip(best.q)
+        limits, traj = planner.final(q_goal, best.time_scale)
     return PTPPlan(
         robot=robot, q_start=q_start, q_goal=q_goal, duration=traj.duration, trajectory=traj,
         limits=limits, candidates=tuple(cands), goal_pose=goal_pose,
         start_pose=start_pose, time_scale=best.time_scale, tcp_speed_limit=tcp_speed_limit,
-        position_only=position_only, check_dt=check_dt,
+        position_only=position_only, check_dt=check_dt, scene=scene, clearance=clearance,
+        collisions=collisions, collision_results=results,
     )
+
+
+def _collision_setup(robot: Robot, scene: Any, clearance: Any, collisions: Any) -> bool:
+    """Validate the collision options; whether the motion is to be collision-checked."""
+    if collisions not in COLLISION_MODES:
+        raise InvalidInputError("collisions", collisions, " or ".join(map(repr, COLLISION_MODES)))
+    if scene is not None and not isinstance(scene, Scene):
+        raise InvalidInputError("scene", type(scene).__name__, "a Scene (scurve_ptp.Scene) or "
+                                "None")
+    c = val.as_float("clearance", clearance)
+    if c < 0.0:
+        raise InvalidInputError("clearance", clearance, "a distance >= 0 [m]")
+    if collisions == "ignore":
+        return False
+    if robot_collision.has_collision_geometry(robot):
+        return True
+    if scene is not None:
+        raise InvalidInputError("scene", "Scene", f"no scene for robot {robot.name!r}: it has no "
+                                "collision geometry", detail="load a URDF with <collision> "
+                                "elements, or pass collisions='ignore'")
+    return False
+
+
+def _free_configuration(robot: Robot, name: str, q: np.ndarray, scene: Scene | None,
+                        clearance: float) -> None:
+    """A start or goal configuration already in collision is bad input, naming the pair."""
+    d, pair = robot_collision.distance(robot, q, scene)
+    if pair is not None and d <= clearance:
+        what = "in contact" if d <= 0.0 else f"closer than the clearance {clearance:g} m"
+        raise InvalidInputError(
+            name, [round(float(x), 6) for x in q], "a configuration free of collisions",
+            detail=f"{pair[0]} and {pair[1]} are {what} there (distance {d:.4g} m); "
+            "pass collisions='ignore' to plan anyway")
+
+
+def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
+                clearance: float
+                ) -> tuple[Candidate, Limits, JointTrajectory, tuple[SweptResult, ...]]:
+    """The fastest candidate whose motion the swept check proves free.
+
+    Raises:
+        CollisionError: None is proven free (each candidate's first contact).
+    """
+    robot, q_start = planner.robot, planner.q_start
+    results: list[SweptResult] = []
+    travel = MonotoneTravel(robot.model)
+    for cand in cands:
+        limits, traj = planner.final(robot.clip(cand.q), cand.time_scale)
+        if traj.duration <= 0.0:
+            return cand, limits, traj, tuple(results)  # no motion: the start is free
+
+        def evaluate_q(t: np.ndarray, traj: JointTrajectory = traj) -> np.ndarray:
+            return robot.integrate(q_start, traj.evaluate(t)[0])
+
+        res = check_swept(robot, evaluate_q, traj.duration, travel, scene, clearance)
+        results.append(res)
+        if res.free is True:
+            return cand, limits, traj, tuple(results)
+    raise collision_error(results)
 
 
 class _Planner:

@@ -186,7 +186,7 @@ def load_robot(
             its angle), the others their neutral value (0, or the middle of the limits);
             values of locked and mimic joints are ignored, and a state naming only such
             joints is left out. Its ``<disable_collisions>`` become
-            :attr:`Robot.disabled_pairs`. Read with the standard library's XML parser
+            :attr:`Robot.srdf_disabled_pairs`. Read with the standard library's XML parser
             (not ``pin.loadReferenceConfigurations``), so that every error names the
             state and the joint or link; a joint or link the URDF does not have is an
             error.

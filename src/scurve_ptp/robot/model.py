@@ -28,6 +28,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InvalidInputError
+from . import collision
 from .reach import Reach, reach_bound, sampled_reach
 
 __all__ = ["Limits", "MimicJoint", "Robot", "check_robot", "find_frame"]
@@ -143,8 +144,10 @@ class Robot:
         srdf_path: The SRDF file read, or ``None``.
         named_configurations: SRDF ``group_state`` name -> configuration (nq,) of this
             (reduced) model, read-only (see :func:`~scurve_ptp.load_robot`'s ``srdf``).
-        disabled_pairs: The SRDF's ``<disable_collisions>`` as ``(link_a, link_b,
-            reason)`` (``reason`` ``""`` when the SRDF gives none), in file order.
+        srdf_disabled_pairs: The SRDF's ``<disable_collisions>`` as ``(link_a, link_b,
+            reason)`` (``reason`` ``""`` when the SRDF gives none), in file order. The pairs
+            the collision check actually leaves out (SRDF, adjacent links, links rigidly
+            attached, pairs in contact at home) are :attr:`disabled_pairs`.
         mimic_joints: The mimic joints (:class:`MimicJoint`) of ``model``.
     """
 
@@ -168,7 +171,7 @@ class Robot:
     srdf_path: pathlib.Path | None = None
     named_configurations: Mapping[str, np.ndarray] = field(
         default_factory=lambda: MappingProxyType({}))
-    disabled_pairs: tuple[tuple[str, str, str], ...] = ()
+    srdf_disabled_pairs: tuple[tuple[str, str, str], ...] = ()
     mimic_joints: tuple[MimicJoint, ...] = ()
     # Index helpers (filled in __post_init__): bounded q entries, continuous joints' q index.
     _bounded_q: np.ndarray = field(default_factory=lambda: np.zeros(0, int), repr=False)
@@ -405,6 +408,32 @@ class Robot:
         qv = np.asarray(q, dtype=float)
         return np.array([pin.difference(self.model, qv, row)
                          for row in np.atleast_2d(np.asarray(qs, dtype=float))])
+
+    # -- collisions (robot/collision.py) ---------------------------------------------------
+    @property
+    def has_collision_geometry(self) -> bool:
+        """Whether the robot has collision geometry (URDF ``<collision>`` elements)."""
+        return collision.has_collision_geometry(self)
+
+    @property
+    def disabled_pairs(self) -> tuple[collision.DisabledPair, ...]:
+        """The link pairs the collision check leaves out, each with its reason: the SRDF's
+        ``<disable_collisions>``, adjacent links, links rigidly attached to each other, and
+        (without an SRDF) pairs already in contact at :attr:`home`. Computed once (convex
+        hulls of the collision meshes); ``()`` for a robot without collision geometry."""
+        if not self.has_collision_geometry:
+            return ()
+        return collision.disabled_pairs(self)
+
+    def in_collision(self, q: Any, scene: Any = None, clearance: float = 0.0) -> bool:
+        """Whether configuration ``q`` has two links, or a link and a scene object, closer
+        than ``clearance`` [m] (convex hulls of the collision meshes: conservative)."""
+        return collision.in_collision(self, q, scene, clearance)
+
+    def distance(self, q: Any, scene: Any = None) -> tuple[float, tuple[str, str] | None]:
+        """``(metres, (name_a, name_b))``: the smallest distance over the active pairs at
+        ``q`` (links and, with a scene, link–obstacle; negative: penetration)."""
+        return collision.distance(self, q, scene)
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         """A configuration drawn uniformly within the limits (continuous: angle in [-π, π))."""

@@ -1,0 +1,102 @@
+"""plan_ptp with a scene: the fastest IK candidate whose motion the swept check proves free.
+
+The oracle of "free" is held in tests/test_collision.py (dense ground truth); here the
+planner's use of it: which candidate is returned, what is raised, what the check reports.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from scurve_ptp import CollisionError, InvalidInputError, load_robot, plan_ptp, pose
+from scurve_ptp.scene import Scene
+
+DOWN = (math.pi, 0.0, 0.0)
+GOAL = pose((0.30, 0.35, 0.25), rpy=DOWN)
+START = pose((0.40, -0.30, 0.40), rpy=DOWN)
+
+
+@pytest.fixture(scope="module")
+def ur5():
+    return load_robot("ur5")
+
+
+@pytest.fixture(scope="module")
+def cell():
+    """A table under the base and a post between start and goal: the faster candidates
+    sweep a link through the post or the table at 1 cm clearance, a later one does not."""
+    scene = Scene()
+    scene.add_plane("table", (0, 0, 1), 0.0)
+    scene.add_box("post", (0.1, 0.1, 0.3), ((0.45, 0.05, 0.15), (0, 0, 0)))
+    return scene
+
+
+def test_avoid_returns_the_fastest_free_candidate(ur5, cell):
+    plan = plan_ptp(ur5, GOAL, START, scene=cell, clearance=0.01)
+    res = plan.collision_results
+    assert res and res[-1].free is True and all(r.free is False for r in res[:-1])
+    assert len(res) >= 2  # the fastest candidate collides: the case under test
+    fastest = min(c.duration for c in plan.candidates)
+    assert plan.duration >= fastest and plan.duration == pytest.approx(
+        sorted(c.duration for c in plan.candidates)[len(res) - 1], rel=1e-12)
+    assert plan.check.ok and plan.check.collision_free is True
+    assert plan.check.min_distance > 0.01 * (1 - 1e-6) - 1e-5
+
+
+def test_report_plans_the_fastest_and_reports_its_contact(ur5, cell):
+    plan = plan_ptp(ur5, GOAL, START, scene=cell, clearance=0.01, collisions="report")
+    assert plan.duration == pytest.approx(min(c.duration for c in plan.candidates), rel=1e-12)
+    rep = plan.check
+    assert rep.collision_free is False and not rep.ok
+    t, pair, q = rep.first_contact
+    assert 0.0 < t < plan.duration and q.shape == (ur5.nq,) and len(pair) == 2
+    assert any("collision" in p for p in rep.problems)
+    assert "collisions:" in str(rep)
+
+
+def test_no_free_candidate_raises_with_each_first_contact(ur5, cell):
+    with pytest.raises(CollisionError) as exc:
+        plan_ptp(ur5, GOAL, START, scene=cell, clearance=0.01, candidates=1)
+    assert len(exc.value.contacts) == 1
+    t, pair, q = exc.value.contacts[0]
+    assert t > 0 and len(pair) == 2 and np.asarray(q).shape == (ur5.nq,)
+
+
+def test_start_in_collision_names_the_pair(ur5):
+    scene = Scene()
+    q = ur5.home
+    tcp = ur5.fk(q).translation
+    scene.add_sphere("ball", 0.05, (tuple(tcp), (0, 0, 0)))
+    with pytest.raises(InvalidInputError, match="ball") as exc:
+        plan_ptp(ur5, GOAL, q, scene=scene)
+    assert exc.value.argument == "start"
+    plan = plan_ptp(ur5, GOAL, q, scene=scene, collisions="ignore")  # planned anyway
+    assert plan.check.collision_free is None and "not checked" in plan.check.collision_note
+
+
+@pytest.mark.parametrize("kw, arg", [
+    ({"collisions": "maybe"}, "collisions"), ({"clearance": -0.1}, "clearance"),
+    ({"scene": "cell.toml"}, "scene"), ({"clearance": "0.1"}, "clearance"),
+])
+def test_bad_collision_options(ur5, kw, arg):
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(ur5, GOAL, START, **kw)
+    assert exc.value.argument == arg
+
+
+def test_robot_methods(ur5, cell):
+    assert ur5.has_collision_geometry
+    assert not ur5.in_collision(ur5.home, cell)
+    d, pair = ur5.distance(ur5.home, cell)
+    assert d > 0 and len(pair) == 2
+    reasons = {p.reason for p in ur5.disabled_pairs}
+    assert "srdf" in reasons  # the bundled UR5 reads example-robot-data's SRDF
+    paper = load_robot("paper5dof")  # no collision geometry: not checked, never an error
+    assert not paper.has_collision_geometry and paper.disabled_pairs == ()
+    plan = plan_ptp(paper, [0.1, 0.2, 0.3, 0.4, 0.5])
+    assert plan.check.collision_free is None and plan.check.ok
+    with pytest.raises(InvalidInputError, match="collision geometry"):
+        plan_ptp(paper, [0.1, 0.2, 0.3, 0.4, 0.5], scene=cell)
