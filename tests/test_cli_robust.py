@@ -164,3 +164,23 @@ def test_scene_options(tmp_path, capsys):
     assert code == 2 and "--scene" in one_error_line(err)
     code, _, err = run(capsys, "plan", *goal, "--clearance", -1)
     assert code == 2 and "--clearance" in one_error_line(err)
+
+
+def test_motion_lin(tmp_path, capsys):
+    """--motion lin plans the TCP on the line; the check table gives its distance from it
+    (Pinocchio FK in the check, not the LIN path code); PTP-only options are refused."""
+    out_csv = tmp_path / "lin.csv"
+    code, out, err = run(capsys, "plan", "--robot", "ur5", "--motion", "lin", "--goal", 0.4,
+                         0.2, 0.3, "--rpy", 3.14159, 0, 0, "--tcp-velocity", 0.2, "--csv",
+                         out_csv)
+    assert code == 0, err
+    assert "LIN, 4th order" in out and out_csv.is_file()
+    dev_mm = float(out.split("max distance from the straight segment")[1].split("mm")[0])
+    assert dev_mm < 1e-3  # 1e-6 m
+    assert "peak speed" in out and "(limit 0.2)" in out
+    code, _, err = run(capsys, "plan", "--robot", "ur5", "--motion", "lin", "--goal", 0.4, 0.2,
+                       0.3, "--sync", "phase")
+    assert code == 2 and "--sync" in one_error_line(err)
+    code, _, err = run(capsys, "plan", "--robot", "ur5", "--goal", 0.4, 0.2, 0.3,
+                       "--tcp-jerk", 5)
+    assert code == 2 and "--tcp-jerk" in one_error_line(err)

@@ -156,8 +156,19 @@ def _build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--position-only", action="store_true",
                     help="with --goal: reach the position in any orientation (the default "
                     "for robots with fewer than 6 joints when no --rpy/--quat is given)")
-    pl.add_argument("--sync", choices=("time", "phase", "none"), default="time",
-                    help="joint synchronisation (default: time)")
+    pl.add_argument("--motion", choices=("ptp", "lin"), default="ptp",
+                    help="ptp (default): point to point in joint space; lin: the TCP on the "
+                    "straight line (orientation by slerp), joint limits held by a time stretch")
+    pl.add_argument("--tcp-velocity", type=float, default=0.25, metavar="V",
+                    help="lin: TCP speed limit [m/s] (default 0.25)")
+    pl.add_argument("--tcp-acceleration", type=float, default=1.0, metavar="A",
+                    help="lin: TCP acceleration limit [m/s^2] (default 1)")
+    pl.add_argument("--tcp-jerk", type=float, default=10.0, metavar="J",
+                    help="lin: TCP jerk limit [m/s^3] (default 10)")
+    pl.add_argument("--tcp-snap", type=float, default=None, metavar="S",
+                    help="lin: TCP snap limit [m/s^4] (default jerk^2 / acceleration)")
+    pl.add_argument("--sync", choices=("time", "phase", "none"), default=None,
+                    help="ptp: joint synchronisation (default: time)")
     pl.add_argument("--order", type=int, choices=(3, 4), default=4,
                     help="4: 15-segment snap-limited (default); 3: 7-segment jerk-limited")
     pl.add_argument("--dt", type=float, default=DEFAULT_DT, metavar="S",
@@ -466,6 +477,24 @@ def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
     print(plan.check)
 
 
+def _print_lin_summary(plan: Any, start_text: str, goal_text: str) -> None:
+    from .core.profile import case_text
+
+    robot = plan.robot
+    print(f"robot     {robot.name} (frame {robot.ee_frame}, nq {robot.nq}, nv {robot.nv})")
+    print(f"start     {start_text}")
+    print(f"          q_start {_vec(plan.q_start)}")
+    print(f"goal      {goal_text}")
+    print(f"          q_goal  {_vec(plan.q_goal)}")
+    stretch = "" if plan.time_scale == 1.0 else \
+        f", stretched x{plan.time_scale:.4f} for the joint limits (Cartesian " \
+        f"{plan.cartesian_duration:.6f} s)"
+    print(f"duration  {plan.duration:.6f} s  ({plan.label}{stretch})")
+    print(f"path      limits reached: {case_text(plan.profile.case, plan.order)}")
+    print()
+    print(plan.check)
+
+
 # -- commands --------------------------------------------------------------------------------
 def _cmd_axis(args: argparse.Namespace) -> int:
     from .core.axis import plan_axis
@@ -514,6 +543,29 @@ def _oMgoal(robot: Any, xyz: Sequence[float], rpy: Sequence[float] | None,
     return pose(xyz, quat=quat, rpy=rpy)
 
 
+_PTP_ONLY = {"--sync": lambda a: a.sync is not None,
+             "--acceleration-scaling": lambda a: a.acceleration_scaling != 1.0,
+             "--tcp-speed-limit": lambda a: a.tcp_speed_limit is not None,
+             "--position-only": lambda a: a.position_only,
+             "--scene": lambda a: a.scene is not None,
+             "--clearance": lambda a: a.clearance != 0.0,
+             "--collisions": lambda a: a.collisions != "avoid"}
+_LIN_ONLY = {"--tcp-velocity": lambda a: a.tcp_velocity != 0.25,
+             "--tcp-acceleration": lambda a: a.tcp_acceleration != 1.0,
+             "--tcp-jerk": lambda a: a.tcp_jerk != 10.0,
+             "--tcp-snap": lambda a: a.tcp_snap is not None}
+
+
+def _check_motion_options(args: argparse.Namespace) -> None:
+    """Options of the other motion type are refused, not silently ignored."""
+    other = _PTP_ONLY if args.motion == "lin" else _LIN_ONLY
+    given = [flag for flag, used in other.items() if used(args)]
+    if given:
+        raise CliError(f"{given[0]} does not apply to --motion {args.motion}"
+                       + (" (LIN plans the TCP on its line: use --tcp-velocity etc.)"
+                          if args.motion == "lin" else " (it is a --motion lin option)"))
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     from .errors import InvalidInputError
     from .robot.loading import load_robot
@@ -528,6 +580,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if args.position_only and (args.rpy is not None or args.quat is not None):
         raise CliError("--position-only cannot be combined with --rpy/--quat "
                        "(it reaches the position in any orientation)")
+    _check_motion_options(args)
     # every output path is checked (and its folder created) before any planning or printing
     _distinct_outputs({flag: getattr(args, _dest(flag)) for flag in _OUTPUT_FLAGS})
     outputs = {flag: _output_path(flag, getattr(args, _dest(flag)))
@@ -569,22 +622,30 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     else:
         goal = [float(x) for x in args.goal_joints]
         goal_text = f"joints {_vec(goal)}"
-    scene = None
-    if args.scene is not None:
-        from .errors import InvalidInputError
-        from .scene import load_scene
+    if args.motion == "lin":
+        from .motion.lin import plan_lin
 
-        try:
-            scene = load_scene(args.scene)
-        except InvalidInputError as exc:
-            raise CliError(f"--scene: {exc}") from None
-    # an IKError for a full pose on < 6 joints already suggests --position-only (ik._hints)
-    plan = plan_ptp(robot, goal, start, sync=args.sync, order=args.order,
-                    velocity_scaling=args.velocity_scaling,
-                    acceleration_scaling=args.acceleration_scaling,
-                    tcp_speed_limit=args.tcp_speed_limit, position_only=position_only,
-                    scene=scene, clearance=args.clearance, collisions=args.collisions)
-    _print_summary(plan, start_text, goal_text)
+        plan: Any = plan_lin(robot, goal, start, tcp_velocity=args.tcp_velocity,
+                             tcp_acceleration=args.tcp_acceleration, tcp_jerk=args.tcp_jerk,
+                             tcp_snap=args.tcp_snap, order=args.order,
+                             velocity_scaling=args.velocity_scaling)
+        _print_lin_summary(plan, start_text, goal_text)
+    else:
+        scene = None
+        if args.scene is not None:
+            from .scene import load_scene
+
+            try:
+                scene = load_scene(args.scene)
+            except InvalidInputError as exc:
+                raise CliError(f"--scene: {exc}") from None
+        # an IKError for a full pose on < 6 joints already suggests --position-only
+        plan = plan_ptp(robot, goal, start, sync=args.sync or "time", order=args.order,
+                        velocity_scaling=args.velocity_scaling,
+                        acceleration_scaling=args.acceleration_scaling,
+                        tcp_speed_limit=args.tcp_speed_limit, position_only=position_only,
+                        scene=scene, clearance=args.clearance, collisions=args.collisions)
+        _print_summary(plan, start_text, goal_text)
     outs = _Outputs()
     try:
         _write_samples(plan, dt, {f: outputs[f] for f in _SAMPLE_FORMATS if f in outputs},
