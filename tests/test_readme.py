@@ -94,3 +94,17 @@ def test_readme_first_command_installs_and_runs_the_demo():
     assert len(cmds) == 1, cmds
     assert cmds[0].startswith("python3 -m venv .venv && .venv/bin/pip install")
     assert cmds[0].endswith("&& .venv/bin/scurve-ptp demo")
+
+
+@pytest.mark.parametrize("heading", ["Straight lines (LIN)", "Collisions"])
+def test_section_snippets_run(tmp_path, heading):
+    """The python blocks of the LIN and collision sections run as they are."""
+    blocks = [re.findall(r"^```python[^\n]*\n(.*?)^```", body, re.S | re.M)
+              for h, body in _sections(README.read_text()) if h == heading]
+    assert blocks and blocks[0], f"README has no python block under '## {heading}'"
+    for k, code in enumerate(blocks[0]):
+        script = tmp_path / f"snippet_{k}.py"
+        script.write_text(code)
+        res = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
+                             text=True, timeout=600, env=dict(os.environ, MPLBACKEND="Agg"))
+        assert res.returncode == 0, f"README snippet failed:\n{res.stdout}\n{res.stderr}"
