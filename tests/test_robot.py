@@ -44,7 +44,8 @@ def test_bundled_robots_listed_and_loadable():
         assert r.lower.shape == r.upper.shape == r.home.shape == (r.nq,)
         assert r.within_limits(r.home)
         assert r.visual_model is not None and r.visual_model.ngeoms > 0
-        assert r.collision_model is not None and r.collision_model.ngeoms > 0
+        # paper5dof's shapes are a guess at the paper's robot: visual only, no collision
+        assert r.has_collision_geometry == (name != "paper5dof")
         assert r.model.getFrameId(frame) == r.ee_frame_id
 
 
