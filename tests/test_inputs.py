@@ -150,3 +150,10 @@ def test_tcp_speed_limit_is_met_exactly_when_it_binds(ur5):
         assert plan.check.ok, plan.check.problems
         if plan.time_scale > 1.0:
             assert plan.check.tcp_peak_speed == pytest.approx(0.1, rel=1e-9)
+
+
+def test_subnormal_robot_limit_is_refused_at_load():
+    """acceleration=1e-320 used to load and then be blamed on velocity_scaling."""
+    with pytest.raises(InvalidInputError, match="normal float") as exc:
+        load_robot("ur5", acceleration=1e-320)
+    assert exc.value.argument == "acceleration"

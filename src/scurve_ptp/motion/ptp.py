@@ -248,7 +248,9 @@ def plan_ptp(
             in-limit seed. Each solution's revolute joints with a range over 2π are moved by
             multiples of 2π towards the start (same pose, shorter move); the distinct
             solutions are compared and the one with the shortest duration (after its TCP
-            speed stretch, if any) is planned.
+            speed stretch, if any) is planned. Cost: about 0.3 ms per extra candidate
+            (``candidates=1000`` takes ~0.3 s on a 6-joint arm), plus the swept collision
+            check of each candidate tried with ``collisions="avoid"`` (a few ms each).
         order: 4 (15-segment, snap-limited; default) or 3 (7-segment baseline, no snap).
         position_only: Solve a goal (and start) pose for its position only.
         ik_tol: IK tolerance [m] and [rad].

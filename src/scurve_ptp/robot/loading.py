@@ -14,6 +14,7 @@ import importlib.resources
 import math
 import os
 import pathlib
+import sys
 import tomllib
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
@@ -712,6 +713,10 @@ def _limit_array(name: str, value: Any, n: int,
     for i, x in enumerate(arr.tolist()):
         if not (x > 0.0 and math.isfinite(x)):
             raise InvalidInputError(name, x, "0 < value < inf", i,
+                                    what=joint_names[i] if i < len(joint_names) else "joint")
+        if x < sys.float_info.min:  # subnormal: no precision left, and its powers underflow
+            raise InvalidInputError(name, x, f"{sys.float_info.min:.3g} <= value < inf (a "
+                                    "normal float; subnormal limits lose their precision)", i,
                                     what=joint_names[i] if i < len(joint_names) else "joint")
     return arr.copy()
 
