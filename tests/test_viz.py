@@ -605,3 +605,119 @@ def test_missing_browser_skips_or_fails_in_ci(monkeypatch: pytest.MonkeyPatch) -
     monkeypatch.setenv("SCURVE_PTP_REQUIRE_BROWSER", "1")
     with pytest.raises(pytest.fail.Exception, match="SCURVE_PTP_REQUIRE_BROWSER=1"):
         browser.require_chromium()
+
+
+# --------------------------------------------------------------------------------------
+# obstacles, closest pair, first contact
+# --------------------------------------------------------------------------------------
+
+#: A UR5 pose goal whose fastest IK candidate sweeps the forearm through BOX (t ~ 0.36 s);
+#: plan_ptp(collisions="avoid") returns the next candidate (examples/05_collisions.ipynb).
+COLLIDE_START = ((0.40, -0.30, 0.40), (np.pi, 0.0, 0.0))
+COLLIDE_GOAL = ((-0.27, 0.32, 0.46), (np.pi, 0.0, 0.0))
+BOX = ((0.1, 0.1, 0.1), ((-0.1, 0.11, 0.56), (0.0, 0.0, 0.0)))
+
+
+def collision_scene(extra: bool = False) -> Any:
+    from scurve_ptp.scene import Scene
+
+    scene = Scene()
+    scene.add_plane("table")
+    scene.add_box("box", *BOX)
+    if extra:
+        scene.add_sphere("ball", 0.05, ((0.5, 0.3, 0.1), (0.0, 0.0, 0.0)))
+        scene.add_cylinder("post", 0.03, 0.5, ((-0.4, -0.4, 0.25), (0.0, 0.0, 0.0)))
+        scene.add_capsule("rod", 0.03, 0.3, ((0.4, -0.5, 0.3), (0.3, 0.0, 0.0)))
+        mesh_file = load_robot("ur5").visual_model.geometryObjects[3].meshPath  # a .dae
+        scene.add_mesh("part", mesh_file, ((0.6, 0.6, 0.0), (0.0, 0.0, 0.0)))
+    return scene
+
+
+def caption(text: str) -> str:
+    spans = re.findall(r"<span>(.*?)</span>", text.split("<script>", 1)[0], re.S)
+    return spans[-1]
+
+
+def test_obstacles_are_drawn_semi_transparent(plan: Any, tmp_path: Path) -> None:
+    from scurve_ptp import pose
+    from scurve_ptp.viz import CLOSEST_NODE, HIGHLIGHT_NODE, SCENE_NODE
+
+    scene = collision_scene(extra=True)
+    p = plan_ptp(plan.robot, pose(COLLIDE_GOAL[0], rpy=COLLIDE_GOAL[1]),
+                 pose(COLLIDE_START[0], rpy=COLLIDE_START[1]), scene=scene)
+    text = save_html(p, tmp_path / "scene.html").read_text("utf-8")
+    cmds = decode_page(text)
+    objects = by_type(cmds, "set_object")
+    transforms = by_type(cmds, "set_transform")
+    kinds = {"table": "BoxGeometry", "box": "BoxGeometry", "ball": "SphereGeometry",
+             "post": "CylinderGeometry", "rod": "BufferGeometry", "part": "BufferGeometry"}
+    for name, kind in kinds.items():
+        obj = objects[f"/meshcat/{SCENE_NODE}/{name}"]["object"]
+        assert obj["geometries"][0]["type"] == kind, name
+        (material,) = obj["materials"]
+        assert 0.0 < material["opacity"] < 1.0 and material["transparent"] is True, name
+    # the box where the scene puts it; the table a 3 m patch under the base, top at z = 0
+    M = np.array(transforms[f"/meshcat/{SCENE_NODE}/box"]["matrix"]).reshape(4, 4).T
+    np.testing.assert_allclose(M[:3, 3], BOX[1][0], atol=1e-12)
+    table = objects[f"/meshcat/{SCENE_NODE}/table"]["object"]["geometries"][0]
+    assert table["width"] == table["height"] == pytest.approx(3.0)
+    T = np.array(transforms[f"/meshcat/{SCENE_NODE}/table"]["matrix"]).reshape(4, 4).T
+    assert T[2, 3] + 0.5 * table["depth"] == pytest.approx(0.0, abs=1e-12)
+    assert np.linalg.norm(T[:2, 3]) < 1e-9  # the UR5 base is at the origin
+    # the cylinder's axis (meshcat's y) along the scene's z
+    C = np.array(transforms[f"/meshcat/{SCENE_NODE}/post"]["matrix"]).reshape(4, 4).T
+    np.testing.assert_allclose(C[:3, 1], [0.0, 0.0, 1.0], atol=1e-12)
+    # the plan avoided the box: the closest pair marked, a segment between its points
+    check = p.check
+    assert p.collision_results[0].free is False and check.collision_free is True
+    a, b = check.min_distance_pair
+    assert f"/meshcat/{CLOSEST_NODE}/segment" in objects
+    seg = ext_array(objects[f"/meshcat/{CLOSEST_NODE}/segment"]["object"]["geometries"][0]
+                    ["data"]["attributes"]["position"]["array"]).reshape(-1, 3)
+    assert np.linalg.norm(seg[1] - seg[0]) == pytest.approx(check.min_distance, abs=1e-4)
+    (anim,) = by_type(cmds, "set_animation").values()
+    animated = {x["path"] for x in anim["animations"]}
+    for name in (a, b):
+        if name in scene:
+            continue
+        assert f"/meshcat/{HIGHLIGHT_NODE}/{name}" in objects
+        assert f"/meshcat/{HIGHLIGHT_NODE}/{name}" in animated
+    assert (f"closest {check.min_distance * 1e3:.1f} mm ({a} / {b}) at "
+            f"t = {check.min_distance_time:.3f} s") in caption(text)
+
+
+def test_first_contact_is_marked_red_at_the_tcp(plan: Any, tmp_path: Path) -> None:
+    from scurve_ptp import pose
+    from scurve_ptp.viz import CONTACT_NODE
+
+    p = plan_ptp(plan.robot, pose(COLLIDE_GOAL[0], rpy=COLLIDE_GOAL[1]),
+                 pose(COLLIDE_START[0], rpy=COLLIDE_START[1]),
+                 scene=collision_scene(), collisions="report")
+    check = p.check
+    assert check.ok is False and check.first_contact is not None
+    t_c, pair, q_c = check.first_contact
+    assert "box" in pair
+    text = save_html(p, tmp_path / "contact.html").read_text("utf-8")
+    cmds = decode_page(text)
+    objects = by_type(cmds, "set_object")
+    transforms = by_type(cmds, "set_transform")
+    marker = objects[f"/meshcat/{CONTACT_NODE}/tcp"]["object"]
+    assert marker["geometries"][0]["type"] == "SphereGeometry"
+    assert marker["materials"][0]["color"] == 0xFF0000
+    M = np.array(transforms[f"/meshcat/{CONTACT_NODE}/tcp"]["matrix"]).reshape(4, 4).T
+    tcp = ee_placement(plan.robot, p.evaluate([t_c])[0][0]).translation
+    np.testing.assert_allclose(M[:3, 3], tcp, atol=1e-9)
+    assert f"contact {pair[0]} / {pair[1]} at t = {t_c:.3f} s" in caption(text)
+
+
+def test_no_collision_marks_when_ignored(plan: Any, tmp_path: Path) -> None:
+    from scurve_ptp.viz import CLOSEST_NODE, CONTACT_NODE, SCENE_NODE
+
+    p = plan_ptp(plan.robot, browser.UR5_Q_GOAL, start=browser.UR5_Q_START,
+                 collisions="ignore")
+    text = save_html(p, tmp_path / "ignored.html").read_text("utf-8")
+    assert "check" not in p.__dict__  # the lazy check was not computed
+    paths = set(by_type(decode_page(text), "set_object"))
+    assert not any(x.startswith(f"/meshcat/{n}") for x in paths
+                   for n in (SCENE_NODE, CLOSEST_NODE, CONTACT_NODE))
+    assert "closest" not in caption(text) and "contact" not in caption(text)

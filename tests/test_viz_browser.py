@@ -400,3 +400,50 @@ def test_panda_is_drawn_white_and_black_and_centred(panda_page: Any) -> None:
     white = (sat < 0.15) & (val > 0.7)
     black = (sat < 0.15) & (val < 0.35)
     assert white.mean() > 0.2 and black.mean() > 0.03, (white.mean(), black.mean())
+
+
+# --------------------------------------------------------------------------------------
+# obstacles: a red box in front of the robot shows through
+# --------------------------------------------------------------------------------------
+
+
+def test_obstacle_box_is_visible(context: Any, plan: Any, tmp_path: Any) -> None:
+    import dataclasses
+
+    from PIL import Image
+
+    from scurve_ptp.scene import Scene
+    from scurve_ptp.viz import SCENE_NODE, save_html
+
+    scene = Scene()
+    scene.add_plane("table")
+    # in front of the robot, between it and the camera (a three-quarter view from +x +y)
+    scene.add_box("crate", (0.25, 0.25, 0.25), ((0.55, 0.45, 0.125), (0.0, 0.0, 0.0)))
+    with_scene = dataclasses.replace(plan, scene=scene, collisions="report")
+    path = save_html(with_scene, tmp_path / "obstacles.html", fps=FPS)
+    page = open_page(context, path, with_scene)
+    try:
+        node = f"/meshcat/{SCENE_NODE}/crate"
+        page.wait_for_function(
+            "p => { const n = window.__node(p);"
+            " return n !== null && n.children['<object>'] !== undefined; }",
+            arg=node, timeout=TIMEOUT_MS)
+        page.evaluate("() => viewer.animator.seek(0)")
+        shown = _full_screenshot(page)
+        page.evaluate("p => window.__node(p).object.visible = false", node)
+        try:
+            hidden = _full_screenshot(page)
+        finally:
+            page.evaluate("p => window.__node(p).object.visible = true", node)
+        changed = np.max(np.abs(shown - hidden), axis=2) > 12
+        assert changed.mean() > 0.01, f"obstacle pixels: {changed.mean():.4%}"
+        Image.fromarray(shown.astype(np.uint8)).save(tmp_path / "obstacles.png")
+        # the box's pixels are reddish: semi-transparent red over the scene behind it
+        hue, sat, _ = hsv(shown[interior(changed)])
+        red = (sat > 0.12) & ((hue < 30) | (hue > 330))
+        assert red.mean() > 0.3, f"red share of the obstacle pixels: {red.mean():.2%}"
+        # the caption reports the collision check
+        bar = page.inner_text("#scurve-ptp-bar")
+        assert "closest" in bar or "contact" in bar, bar
+    finally:
+        page.close()

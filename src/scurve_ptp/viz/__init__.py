@@ -1,6 +1,7 @@
 """Meshcat playback of a plan: :func:`save_html` (offline page) and :func:`show` (live).
 
 * :mod:`.scene` — the scene of a plan (meshes, TCP path, start and goal triads, camera).
+* :mod:`.collisions` — the plan's obstacles, its closest pair and first contact.
 * :mod:`.meshes` — robot meshes in their files' own colours with smooth normals.
 * :mod:`.page` — the standalone offline page.
 * :mod:`.server` — the live viewer on 127.0.0.1.
@@ -8,8 +9,19 @@
 """
 
 from .page import html_string, save_html
-from .scene import GOAL_NODE, ROBOT_NODE, START_NODE, TCP_NODE, TCP_PATH_NODE
+from .scene import (
+    CLOSEST_NODE,
+    CONTACT_NODE,
+    GOAL_NODE,
+    HIGHLIGHT_NODE,
+    ROBOT_NODE,
+    SCENE_NODE,
+    START_NODE,
+    TCP_NODE,
+    TCP_PATH_NODE,
+)
 from .server import LiveViewer, show
 
-__all__ = ["GOAL_NODE", "ROBOT_NODE", "START_NODE", "TCP_NODE", "TCP_PATH_NODE", "LiveViewer",
-           "html_string", "save_html", "show"]
+__all__ = ["CLOSEST_NODE", "CONTACT_NODE", "GOAL_NODE", "HIGHLIGHT_NODE", "ROBOT_NODE",
+           "SCENE_NODE", "START_NODE", "TCP_NODE", "TCP_PATH_NODE", "LiveViewer", "html_string",
+           "save_html", "show"]

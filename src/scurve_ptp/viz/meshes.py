@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["CREASE_DEG", "BufferGeometry", "ViewMesh", "collada_groups", "smooth_normals",
-           "view_mesh"]
+           "triangle_mesh", "view_mesh"]
 
 #: Faces meeting at a sharper angle than this keep separate normals (a crease) [deg].
 CREASE_DEG = 40.0
@@ -131,6 +131,12 @@ def view_mesh(go: Any) -> ViewMesh | None:
                 return _compact(tris, cols, "collada")
     tris = verts[tri]
     return _compact(tris, np.broadcast_to(colour, (len(tris), 3)), "pinocchio")
+
+
+def triangle_mesh(tris: np.ndarray, rgb: np.ndarray) -> ViewMesh:
+    """A :class:`ViewMesh` of a triangle soup (M, 3, 3) [m] in one colour ``rgb`` (0..1)."""
+    tris = np.asarray(tris, dtype=float).reshape(-1, 3, 3)
+    return _compact(tris, np.broadcast_to(np.asarray(rgb, float), (len(tris), 3)), "pinocchio")
 
 
 def _compact(tris: np.ndarray, face_colors: np.ndarray, source: str) -> ViewMesh:

@@ -263,7 +263,8 @@ def html_string(plan: Any, *, fps: float = 30, play: bool = False) -> str:
     recorder.duration = float(plan.duration)
     vis = meshcat.Visualizer(window=recorder)
     scene = build_scene(vis, plan, fps, bool(play))
-    recorder.caption = caption + keyframe_note(scene, fps)
+    note = f"; {scene.collision_note}" if scene.collision_note else ""
+    recorder.caption = caption + note + keyframe_note(scene, fps)
     recorder.camera = {"target": [float(x) for x in scene.target],
                        "radius": float(scene.radius),
                        "direction": [float(x) for x in scene.direction]}
@@ -286,6 +287,12 @@ def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
     ``plan.sample(1 / fps)``, the TCP path, start and goal triads) and fetches nothing from
     the network. A bar at the bottom has Play / Pause and a time slider; meshcat's own
     "Animations" panel (top right, "Open Controls") works too.
+
+    The plan's obstacles (``plan.scene``) are drawn semi-transparent; the closest pair of
+    its collision check is marked (the two nearest points joined by a segment, the links'
+    checked hulls highlighted) and so is a first contact (a red sphere at the TCP there);
+    the caption says ``"closest … mm (link / object) at t = … s"`` or ``"contact … at t =
+    … s"``.
 
     The robot is drawn in its meshes' own colours (Collada materials) with smooth normals,
     and the camera looks at the middle of the robot and the TCP path. A move longer than

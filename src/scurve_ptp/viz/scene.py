@@ -1,5 +1,6 @@
 """The Meshcat scene of a plan: robot meshes animated along the motion, TCP path, start and
-goal triads (x red, y green, z blue). Shared by the offline page (:mod:`.page`) and the live
+goal triads (x red, y green, z blue), and the plan's obstacles with its closest pair and first
+contact (:mod:`.collisions`). Shared by the offline page (:mod:`.page`) and the live
 viewer (:mod:`.server`).
 
 Meshcat 0.3.2 quirk handled here: UR5's multi-material ``.dae`` visuals render with bodies
@@ -23,10 +24,12 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..motion.base import MotionPlan, as_motion_plan
+from .collisions import CLOSEST_NODE, CONTACT_NODE, HIGHLIGHT_NODE, SCENE_NODE, draw_collisions
 
-__all__ = ["CAMERA_DIRECTION", "CAMERA_MARGIN", "GOAL_NODE", "MAX_FRAMES", "ROBOT_NODE",
-           "START_NODE", "TCP_NODE", "TCP_PATH_NODE", "Scene", "build_scene", "camera_distance",
-           "check_fps", "check_plan", "import_meshcat", "keyframe_rate", "title"]
+__all__ = ["CAMERA_DIRECTION", "CAMERA_MARGIN", "CLOSEST_NODE", "CONTACT_NODE", "GOAL_NODE",
+           "HIGHLIGHT_NODE", "MAX_FRAMES", "ROBOT_NODE", "SCENE_NODE", "START_NODE", "TCP_NODE",
+           "TCP_PATH_NODE", "Scene", "build_scene", "camera_distance", "check_fps", "check_plan",
+           "import_meshcat", "keyframe_rate", "title"]
 
 #: Scene paths (meshcat's root is ``/meshcat``).
 ROBOT_NODE = "scurve_ptp/robot"
@@ -102,6 +105,10 @@ class Scene(NamedTuple):
             path, world frame [m]: where the camera looks.
         radius: Half the diagonal of that box [m].
         direction: Unit vector from the target to the camera, world frame.
+        collision_note: The collision check in words for the caption ("" when the plan
+            has no scene and ``collisions="ignore"``), e.g. ``"contact forearm_link_0 / box
+            at t = 0.420 s"`` (:func:`scurve_ptp.viz.collisions.draw_collisions`).
+        obstacles: Scene paths of the obstacles drawn (``plan.scene``).
     """
 
     animated: list[str]
@@ -110,6 +117,8 @@ class Scene(NamedTuple):
     target: np.ndarray
     radius: float
     direction: np.ndarray
+    collision_note: str = ""
+    obstacles: tuple[str, ...] = ()
 
 
 #: Camera direction from the target (a three-quarter view from above), world frame.
@@ -207,17 +216,28 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
                 else:
                     out.append(M[:3, 3][None, :])
             return out
-    animated = [f"/meshcat/{n}" for n in names]
+    # Obstacles, closest pair and first contact (a plane's patch about the robot's base).
+    pin.forwardKinematics(model, data, q[0])
+    base = np.asarray(data.oMi[1].translation if model.njoints > 1 else np.zeros(3), float)
+    marks = draw_collisions(vis, plan, base)
+    animated = [f"/meshcat/{n}" for n in names] + [f"/meshcat/{h[0]}" for h in marks.highlights]
+
+    def place_highlights(frame_vis: Any) -> None:
+        """The highlighted links at the pose ``place`` last computed (``data``)."""
+        for path, joint, local in marks.highlights:
+            frame_vis[path].set_transform((data.oMi[joint] * local).homogeneous)
 
     # Start pose as the static pose, then one keyframe per sample (frame = t * rate).
     tcp = vis[TCP_NODE]
     tcp.set_object(mg.triad(0.6 * _TRIAD_SCALE))
     if static_pose:
         place(q[0], vis)
+        place_highlights(vis)
         tcp.set_transform(robot.fk(q[0]).homogeneous)
     for tk, qk in zip(t, q, strict=True):
         frame_vis = anim.at_frame(vis, float(tk) * rate)
         place(qk, frame_vis)
+        place_highlights(frame_vis)
         frame_vis[TCP_NODE].set_transform(robot.fk(qk).homogeneous)
 
     # TCP path as a polyline (finer than the animation), start and goal frames.
@@ -238,7 +258,7 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
 
     # Bounding box of the robot at a few of its poses and of the TCP path and goal.
     picks = np.unique(np.linspace(0, len(q) - 1, min(len(q), _BOX_POSES)).round().astype(int))
-    clouds = [np.asarray(pts, dtype=float), oMgoal.translation[None, :]]
+    clouds = [np.asarray(pts, dtype=float), oMgoal.translation[None, :], marks.points]
     for i in picks:
         clouds.extend(place(q[i], None))
     cloud = np.concatenate(clouds)
@@ -247,7 +267,8 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
     radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.05)
     frame_camera(vis, target, radius)
     vis.set_animation(anim, play=play, repetitions=1)
-    return Scene(animated, rate, len(t), target, radius, CAMERA_DIRECTION.copy())
+    return Scene(animated, rate, len(t), target, radius, CAMERA_DIRECTION.copy(),
+                 marks.note, tuple(marks.obstacles))
 
 
 def camera_distance(radius: float, fov_deg: float = 75.0) -> float:
