@@ -7,7 +7,8 @@
 * The closest pair of the check (``plan.check.min_distance_pair`` at
   ``min_distance_time``): a segment between the two nearest points with a sphere at each end
   (:data:`CLOSEST_NODE`), and the pair's robot links as their checked convex hulls,
-  highlighted and animated with the robot (:data:`HIGHLIGHT_NODE`).
+  highlighted and animated with the robot (:data:`HIGHLIGHT_NODE`; a primitive link is drawn
+  as itself, a cylinder as the capsule around it).
 * The first contact (``plan.check.first_contact``): a red sphere at the TCP position at that
   time and one at the contact point (:data:`CONTACT_NODE`).
 
