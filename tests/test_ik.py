@@ -178,8 +178,10 @@ def test_invalid_pose_and_seed():
 def test_matrix_goal_same_as_se3():
     r = bundled("ur5")
     M = fk_direct(r, random_q(r, np.random.default_rng(11)))
-    a = solve_ik(r, M)
-    b = solve_ik(r, M.homogeneous)
+    # a generous budget: this target needs restarts, and how many fit in 50 ms depends on
+    # the machine's load; given time, the seeded restarts are the same for both forms
+    a = solve_ik(r, M, max_time=30.0)
+    b = solve_ik(r, M.homogeneous, max_time=30.0)
     np.testing.assert_array_equal(a.q, b.q)  # deterministic (seeded restarts)
 
 
