@@ -184,3 +184,26 @@ def test_motion_lin(tmp_path, capsys):
     code, _, err = run(capsys, "plan", "--robot", "ur5", "--goal", 0.4, 0.2, 0.3,
                        "--tcp-jerk", 5)
     assert code == 2 and "--tcp-jerk" in one_error_line(err)
+
+
+def test_report_mode_exits_1_when_the_plan_collides(tmp_path, capsys):
+    scene = tmp_path / "post.toml"
+    scene.write_text('[[object]]\nname = "table"\ntype = "plane"\nnormal = [0.0, 0.0, 1.0]\n'
+                     'offset = 0.0\n\n[[object]]\nname = "post"\ntype = "box"\n'
+                     'size = [0.1, 0.1, 0.3]\nxyz = [0.45, 0.05, 0.15]\n')
+    argv = ["plan", "--robot", "ur5", "--goal", 0.30, 0.35, 0.25, "--rpy", 3.141592653589793,
+            0, 0, "--scene", scene, "--clearance", 0.01]
+    start = ["--start-joints", *[f"{x:.12g}" for x in _ur5_start()]]
+    code, out, err = run(capsys, *argv, *start, "--collisions", "report")
+    assert code == 1, err
+    assert "contact" in out.split("collisions:")[1].splitlines()[0]
+    code, out, err = run(capsys, *argv, *start)  # avoid: a later candidate, proven free
+    assert code == 0 and "proven free" in out.split("collisions:")[1].splitlines()[0], err
+
+
+def _ur5_start():
+    from scurve_ptp import load_robot, plan_ptp, pose
+
+    r = load_robot("ur5")
+    return plan_ptp(r, pose((0.40, -0.30, 0.40), rpy=(3.141592653589793, 0, 0)),
+                    collisions="ignore").q_goal
