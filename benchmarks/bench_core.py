@@ -12,7 +12,9 @@ OPENBLAS_* variables of this machine do not matter. The machine is shared: the l
 is printed with the table.
 
 Moves: 6 joints, start and goal uniform in [-pi, pi] rad, limits of a UR5-class arm
-(v 3.15 rad/s, a 15-25 rad/s^2, j 150-250 rad/s^3, s 3000-5000 rad/s^4; fixed seed).
+(v 3.15 rad/s, a 15-25 rad/s^2, j 150-250 rad/s^3, s 3000-5000 rad/s^4; fixed seed). The
+state-to-state rows add start velocities / accelerations uniform in +-0.5 of the limits and
+target ones in +-0.3 (200 moves; Ruckig gets the same boundary states).
 """
 
 from __future__ import annotations
@@ -128,6 +130,40 @@ def main() -> None:
     rows.append(("paper: 5-DoF plan, MATLAB, i5-9400F (reported)", fmt_t(1.5e-3), "", "",
                  "reference"))
 
+    # -- state to state (3rd order, time sync) vs Ruckig with the same boundary states ----
+    n_s2s = 200
+    reps_s2s = 200 if opts.quick else 1000
+    bv = [(rng.uniform(-0.5, 0.5, 6) * V).tolist() for _ in range(n_s2s)]
+    ba = [(rng.uniform(-0.5, 0.5, 6) * A).tolist() for _ in range(n_s2s)]
+    tv = [(rng.uniform(-0.3, 0.3, 6) * V).tolist() for _ in range(n_s2s)]
+    ta = [(rng.uniform(-0.3, 0.3, 6) * A).tolist() for _ in range(n_s2s)]
+    s2s_cases = [(pairs[i][0], pairs[i][1], bv[i], ba[i], tv[i], ta[i]) for i in range(n_s2s)]
+    rk_inp = ruckig.InputParameter(6)
+    rk_otg, rk_traj = ruckig.Ruckig(6), ruckig.Trajectory(6)
+    rk_inp.max_velocity, rk_inp.max_acceleration, rk_inp.max_jerk = V, A, J
+
+    def rk_state(q0, q1, v0, a0, v1, a1):
+        rk_inp.current_position, rk_inp.target_position = q0, q1
+        rk_inp.current_velocity, rk_inp.current_acceleration = v0, a0
+        rk_inp.target_velocity, rk_inp.target_acceleration = v1, a1
+        rk_otg.calculate(rk_inp, rk_traj)
+        return rk_traj.duration
+
+    def ours_state(q0, q1, v0, a0, v1, a1):
+        return plan_joints(q0, q1, V, A, J, v0=v0, a0=a0, v1=v1, a1=a1).duration
+
+    s2s_agree = max(abs(ours_state(*c) / rk_state(*c) - 1.0) for c in s2s_cases)
+    t_rks = per_call(rk_state, s2s_cases, reps_s2s)
+    t_ours = per_call(ours_state, s2s_cases, reps_s2s)
+    rks_med = float(np.median(t_rks))
+    rows.append(("Ruckig, 6-DoF state to state, time sync (peer)", fmt_t(rks_med),
+                 fmt_t(float(np.percentile(t_rks, 95))), f"{1 / rks_med:12,.0f} plans/s",
+                 " 1.00x"))
+    med = float(np.median(t_ours))
+    rows.append(("plan_joints 6-DoF state to state, 3rd order, time sync", fmt_t(med),
+                 fmt_t(float(np.percentile(t_ours, 95))), f"{1 / med:12,.0f} plans/s",
+                 f"{rks_med / med:5.3f}x"))
+
     # -- batch ------------------------------------------------------------------------
     rows.append((f"Ruckig in a Python loop over {n_moves:,} moves (peer)", fmt_t(rk_loop), "",
                  f"{rk_tput:12,.0f} moves/s", " 1.00x"))
@@ -173,7 +209,8 @@ def main() -> None:
     print(f"CPU: {cpu}, {os.cpu_count()} cores; load average {load[0]:.2f} {load[1]:.2f} "
           f"{load[2]:.2f} (shared machine)")
     print(f"mean samples per trajectory: {n_samples / 6:.0f} (x 6 joints); batch 3rd-order "
-          f"durations vs Ruckig: max rel. diff {agree:.1e}")
+          f"durations vs Ruckig: max rel. diff {agree:.1e}; state-to-state durations vs "
+          f"Ruckig: max rel. diff {s2s_agree:.1e}")
     print()
     hdr = ("case", "median", "p95", "throughput", "vs peer")
     widths = [max(len(r[i]) for r in [*rows, hdr]) for i in range(5)]

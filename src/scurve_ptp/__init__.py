@@ -13,11 +13,20 @@ from .core import (
     Peaks,
     Phases,
     Samples,
+    StateProfile,
+    StateTrajectory,
     plan_axis,
     plan_joints,
     plan_joints_batch,
 )
-from .errors import CollisionError, IKError, InvalidInputError, PathError, ScurvePtpError
+from .errors import (
+    BlockedDurationError,
+    CollisionError,
+    IKError,
+    InvalidInputError,
+    PathError,
+    ScurvePtpError,
+)
 
 __version__ = "0.1.0"
 
@@ -46,6 +55,7 @@ def __getattr__(name: str) -> object:
 
 __all__ = [
     "AxisProfile",
+    "BlockedDurationError",
     "CheckReport",
     "CollisionError",
     "IKError",
@@ -73,6 +83,8 @@ __all__ = [
     "Phases",
     "Samples",
     "Scene",
+    "StateProfile",
+    "StateTrajectory",
     "ScurvePtpError",
     "plan_axis",
     "plan_joints",

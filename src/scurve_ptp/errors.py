@@ -139,3 +139,34 @@ class PathError(ScurvePtpError):
         self.joint = joint
         self.time_scale = time_scale
         super().__init__(message)
+
+
+class BlockedDurationError(InvalidInputError):
+    """A requested duration of a state-to-state move cannot be reached: it is below the
+    minimum duration or inside a blocked interval (an open interval of durations above the
+    minimum that no profile under the limits reaches; only moves that do not start and end
+    at rest have them).
+
+    Attributes (besides those of :class:`InvalidInputError`, whose ``argument`` is
+    ``"duration"``):
+        duration: The requested duration [s].
+        t_min: The minimum duration [s].
+        blocked: Every blocked interval ``(left, right)`` [s] of that joint, a tuple.
+        interval: The one containing ``duration``, or ``(0.0, t_min)`` below the minimum.
+    """
+
+    def __init__(self, duration: float, t_min: float, blocked: Any, interval: Any,
+                 index: int | None = None) -> None:
+        self.duration = duration
+        self.t_min = t_min
+        self.blocked = tuple((float(lo), float(hi)) for lo, hi in blocked)
+        self.interval = (float(interval[0]), float(interval[1]))
+        free = f"duration >= {t_min!r} s"
+        if self.blocked:
+            free += " outside " + ", ".join(f"({lo!r}, {hi!r})" for lo, hi in self.blocked)
+        if self.interval[0] <= 0.0 and self.interval[1] == t_min:
+            detail = f"below the minimum duration {t_min!r} s"
+        else:
+            detail = (f"inside the blocked interval ({self.interval[0]!r}, "
+                      f"{self.interval[1]!r}) s; the minimum duration is {t_min!r} s")
+        super().__init__("duration", duration, free, index, detail)

@@ -6,6 +6,9 @@
 * :mod:`.axis` — one joint (:func:`plan_axis`, :class:`AxisProfile`).
 * :mod:`.sync` — λ time synchronisation and phase synchronisation of n joints.
 * :mod:`.joints` — n joints (:func:`plan_joints`, :class:`JointTrajectory`).
+* :mod:`.state_to_state` — any state to any state (:class:`StateProfile`,
+  :class:`StateTrajectory`; reached through :func:`plan_axis` / :func:`plan_joints` with the
+  boundary keywords).
 * :mod:`.batch` — N moves of n joints at once (:func:`plan_joints_batch`, :class:`BatchPlan`).
 """
 
@@ -13,6 +16,7 @@ from .axis import AxisProfile, plan_axis
 from .batch import BatchPlan, plan_joints_batch
 from .joints import JointTrajectory, plan_joints
 from .profile import CASES, Peaks, Phases, Samples, case_name
+from .state_to_state import StateProfile, StateTrajectory
 
 __all__ = [
     "CASES",
@@ -22,6 +26,8 @@ __all__ = [
     "Peaks",
     "Phases",
     "Samples",
+    "StateProfile",
+    "StateTrajectory",
     "case_name",
     "plan_axis",
     "plan_joints",

@@ -12,12 +12,13 @@ import math
 import sys
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 
 from .. import _validate as val
 from ..errors import InvalidInputError
+from . import state_to_state
 from .profile import (
     Peaks,
     Phases,
@@ -29,6 +30,7 @@ from .profile import (
     stretch,
 )
 from .rest_to_rest import cascade_scalar
+from .state_to_state import StateProfile
 
 
 @dataclass(frozen=True)
@@ -119,6 +121,18 @@ class AxisProfile:
         return piecewise_table((self.q0,), (self.q1,), self.order, (self.phases,),
                                (self.peaks,), self.duration)
 
+    def state(self, t: Any) -> tuple[Any, Any, Any, Any]:
+        """``(q, v, a, j)`` at ``t`` [s] — a state to re-plan from (``plan_axis(q, q1, ...,
+        v0=v, a0=a, j0=j)``). Floats for a scalar ``t``, else arrays shaped like ``t``.
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
+        """
+        q, v, a, j, _ = self.evaluate(t)
+        if q.ndim == 0:
+            return float(q), float(v), float(a), float(j)
+        return q, v, a, j
+
 
 def zero_profile(q: float, order: int) -> AxisProfile:
     """A profile that stays at ``q`` (a joint that does not move; at its goal from t = 0)."""
@@ -138,9 +152,28 @@ def profile_from_cascade(q0: float, q1: float, order: int, res: tuple[Any, ...],
     )
 
 
+_Z = 0  # the default of the boundary keywords: ``x is _Z`` is the fast rest-to-rest test
+
+
+@overload
 def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
-              smax: float | None = None) -> AxisProfile:
-    """Time-optimal rest-to-rest S-curve of one joint.
+              smax: float | None = None, *, v0: Literal[0] = 0, a0: Literal[0] = 0,
+              j0: Literal[0] = 0, v1: Literal[0] = 0, a1: Literal[0] = 0,
+              duration: None = None) -> AxisProfile: ...
+
+
+@overload
+def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
+              smax: float | None = None, *, v0: float = 0, a0: float = 0, j0: float = 0,
+              v1: float = 0, a1: float = 0,
+              duration: float | None = None) -> AxisProfile | StateProfile: ...
+
+
+def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
+              smax: float | None = None, *, v0: float = _Z, a0: float = _Z, j0: float = _Z,
+              v1: float = _Z, a1: float = _Z,
+              duration: float | None = None) -> AxisProfile | StateProfile:
+    """Time-optimal S-curve of one joint: rest to rest, or any state to any state.
 
     With ``smax`` the jerk-continuous 15-segment (4th-order) profile of Wu & Zhang 2023 by the
     four-step nested saturation T_s → T_j → T_a → T_v; with ``smax=None`` the classic
@@ -153,15 +186,32 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
         amax: Acceleration limit [u/s²], > 0.
         jmax: Jerk limit [u/s³], > 0.
         smax: Snap limit [u/s⁴], > 0, or ``None`` for the 3rd-order profile.
+        v0, a0, j0: Start velocity, acceleration, jerk (keywords; default rest). ``j0`` is
+            ignored for 3rd order (the jerk may step there).
+        v1, a1: Target velocity and acceleration (the target jerk is 0); ``|v1| <= vmax``,
+            ``|a1| <= amax`` and no forced velocity overshoot.
+        duration: A given duration [s] instead of the minimum (3rd order only); it must be
+            reachable: at least the minimum and outside the blocked intervals.
 
     Returns:
-        The :class:`AxisProfile`. ``q0 == q1`` gives a zero-duration profile.
+        With every boundary value zero and no ``duration``: the rest-to-rest
+        :class:`AxisProfile` (``q0 == q1`` gives a zero-duration profile). Otherwise a
+        :class:`~scurve_ptp.core.state_to_state.StateProfile`: for 3rd order the
+        time-optimal one (Ruckig's minimum duration, a brake pre-phase first when the start
+        state is outside the limits); for 4th order the near-optimal ``plan4`` construction
+        (start jerk ``j0``).
 
     Raises:
         InvalidInputError: A position is not finite, a limit is not in (0, inf), or the move
             is too long for double precision at these limits (the duration would overflow,
-            ~1e308 s; the error names the limit that makes it so).
+            ~1e308 s; the error names the limit that makes it so); a boundary value not
+            finite or a target state outside the limits; with ``smax``: ``duration``, or a
+            start state that needs a 4th-order brake (not supported yet).
+        BlockedDurationError: ``duration`` is below the minimum or in a blocked interval.
     """
+    if not (duration is None and v0 is _Z and a0 is _Z and j0 is _Z and v1 is _Z
+            and a1 is _Z):
+        return _plan_state(q0, q1, vmax, amax, jmax, smax, v0, a0, j0, v1, a1, duration)
     q0f = val.as_float("q0", q0)
     q1f = val.as_float("q1", q1)
     v = val.positive_float("vmax", vmax)
@@ -177,3 +227,24 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
     if not math.isfinite(prof.duration):
         raise val.overflow_error(d, (v, a, j, s))
     return prof
+
+
+def _plan_state(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any, v0: Any,
+                a0: Any, j0: Any, v1: Any, a1: Any,
+                duration: Any) -> AxisProfile | StateProfile:
+    """:func:`plan_axis` with boundary values or a duration (validated here)."""
+    v0f, a0f, j0f, v1f, a1f = (val.as_float(name, x) for name, x in (
+        ("v0", v0), ("a0", a0), ("j0", j0), ("v1", v1), ("a1", a1)))
+    order3 = smax is None
+    if order3:
+        j0f = 0.0
+    if duration is None and v0f == a0f == j0f == v1f == a1f == 0.0:
+        return plan_axis(q0, q1, vmax, amax, jmax, smax)
+    if order3:
+        return state_to_state.plan3(q0, v0f, a0f, q1, v1f, a1f, vmax, amax, jmax,
+                                    duration=duration)
+    if duration is not None:
+        val.positive_float("smax", smax)
+        raise InvalidInputError("duration", duration, "None with smax", detail="duration "
+                                "with smax: not supported yet for 4th order")
+    return state_to_state.plan4(q0, v0f, a0f, j0f, q1, v1f, a1f, vmax, amax, jmax, smax)

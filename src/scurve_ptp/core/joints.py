@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 
@@ -24,6 +24,7 @@ from .profile import (
     sample_times,
 )
 from .rest_to_rest import cascade_scalar
+from .state_to_state import StateTrajectory, plan_joints_state
 from .sync import ZERO4, phase_sync, time_sync
 
 
@@ -154,9 +155,28 @@ def _frozen_rows(rows: Any, n: int) -> np.ndarray:
     return arr
 
 
+_Z = 0  # the default of the boundary keywords: ``x is _Z`` is the fast rest-to-rest test
+
+
+@overload
 def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,
-                sync: str = "time") -> JointTrajectory:
-    """Plan a synchronised rest-to-rest S-curve for n joints.
+                sync: str = "time", *, v0: Literal[0] = 0, a0: Literal[0] = 0,
+                j0: Literal[0] = 0, v1: Literal[0] = 0, a1: Literal[0] = 0,
+                duration: None = None) -> JointTrajectory: ...
+
+
+@overload
+def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,
+                sync: str = "time", *, v0: Any = 0, a0: Any = 0, j0: Any = 0, v1: Any = 0,
+                a1: Any = 0, duration: float | None = None
+                ) -> JointTrajectory | StateTrajectory: ...
+
+
+def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,
+                sync: str = "time", *, v0: Any = _Z, a0: Any = _Z, j0: Any = _Z,
+                v1: Any = _Z, a1: Any = _Z,
+                duration: float | None = None) -> JointTrajectory | StateTrajectory:
+    """Plan a synchronised S-curve for n joints: rest to rest, or between any states.
 
     Each joint gets the time-optimal profile of :func:`scurve_ptp.plan_axis`, then:
 
@@ -180,14 +200,37 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
         jmax: Jerk limits [u/s³].
         smax: Snap limits [u/s⁴], or ``None`` for the 3rd-order (7-segment) profile.
         sync: ``"time"`` (default), ``"phase"`` or ``"none"``.
+        v0, a0, j0, v1, a1: Boundary states (keywords, scalars broadcast or n values;
+            default rest): start velocity, acceleration, jerk (``j0`` ignored for 3rd
+            order), target velocity and acceleration. Any of them nonzero, or ``duration``,
+            plans the state-to-state profiles of :mod:`scurve_ptp.core.state_to_state`
+            (3rd order: Ruckig's minimum durations; ``sync="time"`` takes the earliest
+            common duration outside every joint's blocked intervals; ``sync="phase"`` falls
+            back to that, and the result's ``sync`` reads ``"time (phase not possible)"``).
+            With ``smax`` only ``sync="none"`` (each joint its own near-optimal ``plan4``).
+        duration: A given common duration [s] (3rd order), reachable by every joint.
 
     Returns:
-        The :class:`JointTrajectory`.
+        Rest to rest (every boundary value zero, no ``duration``): the
+        :class:`JointTrajectory`. Otherwise a
+        :class:`~scurve_ptp.core.state_to_state.StateTrajectory` (``duration``,
+        ``evaluate``, ``sample``, ``state``, ``axes``, ``sync``).
 
     Raises:
         InvalidInputError: Non-finite positions, limits not in (0, inf), mismatched shapes,
-            unknown ``sync``, or a move too long for double precision (~1e308).
+            unknown ``sync``, or a move too long for double precision (~1e308); a boundary
+            value not finite or a target state outside the joint's limits; with ``smax``:
+            ``duration``, a ``sync`` other than ``"none"`` with boundary states, or a start
+            state that needs a 4th-order brake (not supported yet).
+        BlockedDurationError: ``duration`` is below a joint's minimum or in one of its
+            blocked intervals (the error names the joint).
     """
+    if not (duration is None and v0 is _Z and a0 is _Z and j0 is _Z and v1 is _Z
+            and a1 is _Z):
+        traj = _plan_state(q0, q1, vmax, amax, jmax, smax, sync, (v0, a0, j0, v1, a1),
+                           duration)
+        if traj is not None:
+            return traj
     p0 = val.position_vector("q0", q0)
     n = len(p0)
     p1 = val.position_vector("q1", q1, n)
@@ -229,6 +272,35 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
     t_sync = time_sync(durations, phase_times, peaks) if mode == "time" else max(durations)
     return JointTrajectory(tuple(p0), tuple(p1), order, mode, t_sync, phase_times, peaks,
                            tuple(cases))
+
+
+def _boundary_vector(name: str, value: Any, n: int) -> list[float]:
+    """A boundary value: a scalar broadcast to n joints, or n finite values."""
+    if np.ndim(value) == 0 and not isinstance(value, list | tuple):
+        return [val.as_float(name, value)] * n
+    return val.position_vector(name, value, n)
+
+
+def _plan_state(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any, sync: Any,
+                boundary: tuple[Any, ...], duration: Any) -> StateTrajectory | None:
+    """:func:`plan_joints` with boundary values or a duration; ``None`` when they are all
+    zero and ``duration`` is ``None`` (then the rest-to-rest path plans it)."""
+    p0 = val.position_vector("q0", q0)
+    n = len(p0)
+    p1 = val.position_vector("q1", q1, n)
+    vs = val.limit_vector("vmax", vmax, n)
+    as_ = val.limit_vector("amax", amax, n)
+    js = val.limit_vector("jmax", jmax, n)
+    ss = None if smax is None else val.limit_vector("smax", smax, n)
+    mode = val.sync_mode(sync)
+    names = ("v0", "a0", "j0", "v1", "a1")
+    bnd = [_boundary_vector(name, x, n) for name, x in zip(names, boundary, strict=True)]
+    if ss is None:
+        bnd[2] = [0.0] * n  # the jerk may step at the start of a 3rd-order profile
+    if duration is None and not any(x != 0.0 for b in bnd for x in b):
+        return None
+    return plan_joints_state(p0, p1, vs, as_, js, ss, mode,
+                             (bnd[0], bnd[1], bnd[2], bnd[3], bnd[4]), duration)
 
 
 __all__ = ["JointTrajectory", "plan_joints"]

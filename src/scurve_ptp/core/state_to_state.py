@@ -1,0 +1,2479 @@
+"""State-to-state S-curves of one joint: any start state to any target state (numpy only).
+
+3rd order (jerk-limited): any start state ``(q0, v0, a0)`` to any target ``(q1, v1, a1)`` with
+``|v1| <= vmax``, ``|a1| <= amax`` (and a target that does not force a velocity overshoot),
+under ``|v| <= vmax``, ``|a| <= amax``, ``|j| <= jmax``; the same minimum duration as Ruckig
+(to ~1e-14 relative in the tests):
+
+* Step 1 (minimum duration): a braking pre-phase brings an out-of-limit start state back
+  (Ruckig's rule); then every candidate of the UDDU family (jerk +J, 0, -J, 0, -J, 0, +J;
+  J = +-jmax) is solved for each combination of reached limits by closed forms or by the real
+  roots of a quartic / quadratic (Ferrari / companion matrix, at most :data:`NEWTON_MAX_ITER`
+  polishing steps); every candidate is integrated exactly and kept if it reaches the target
+  and holds the limits. The fastest is time-optimal; the set of valid ones gives the blocked
+  intervals (:class:`Block`, Ruckig's rule).
+* Step 2 (a given duration): one-parameter families (cruise at a lower velocity, UDUD without
+  plateaus, step-1 profiles under lowered limits) with bracketed, iteration-bounded searches
+  (:data:`BISECT_MAX_ITER`). Completeness is empirical: a duration no family covers raises an
+  :class:`~scurve_ptp.InvalidInputError` naming ``duration``, never a wrong profile.
+* Time synchronisation of n joints (:func:`sync_duration`): the earliest duration outside
+  every joint's blocked intervals.
+
+4th order (snap-limited, start jerk ``j0``, target jerk 0): :func:`plan4`, *near* time-optimal,
+built exactly from the 3rd-order solver (moving average, ramped jumps, snap-level cruise).
+Not yet: a 4th-order brake, fixed duration or synchronisation (typed errors), and it is slow.
+
+The result is a :class:`StateProfile`: knots with their full state and the constant highest
+derivative per segment, evaluated in the time relative to the knot. Entry points for users are
+:func:`scurve_ptp.plan_axis` and :func:`scurve_ptp.plan_joints` with the boundary keywords.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .. import _validate as val
+from ..errors import BlockedDurationError, InvalidInputError
+from .profile import Samples, check_sample_count, sample_times
+
+__all__ = [
+    "BISECT_MAX_ITER",
+    "NEWTON_MAX_ITER",
+    "Block",
+    "Interval",
+    "StateProfile",
+    "StateTrajectory",
+    "block3",
+    "plan3",
+    "plan4",
+    "plan_joints_state",
+    "sync_duration",
+]
+
+_EPS = 2.220446049250313e-16
+_BRAKE_EPS = 2.2e-14  # small overshoot of the brake pre-phase (Ruckig uses the same)
+_P_PREC = 1e-8  # acceptance of a candidate: final position error
+_V_PREC = 1e-8  # final velocity error
+_A_PREC = 1e-10  # final acceleration error
+_LIM_REL = 5e-13  # relative tolerance on the limits (output held to 1e-12)
+_LIM_ABS = 0.0  # no absolute floor: the tolerance is relative
+NEWTON_MAX_ITER = 4  # polishing steps on a polynomial root (fixed bound)
+BISECT_MAX_ITER = 200  # bracketed searches: hard bound on iterations
+
+
+# ---------------------------------------------------------------------------------------
+# exact integration
+def _integ(t, p, v, a, j):
+    return (p + t * (v + t * (a * 0.5 + t * j / 6.0)), v + t * (a + t * j * 0.5), a + t * j)
+
+
+# ---------------------------------------------------------------------------------------
+# polynomial roots (real), bounded work
+def _real_roots(coeffs, scale):
+    """Real roots of the polynomial ``coeffs`` (highest degree first).
+
+    Companion-matrix eigenvalues (LAPACK, bounded), nearly-real roots kept (imag part small
+    against ``scale``), then at most NEWTON_MAX_ITER Newton steps each, a step only kept if it
+    reduces |p|.
+    """
+    c = [float(x) for x in coeffs]
+    # strip (numerically) vanishing leading coefficients
+    mag = max(abs(x) for x in c) if c else 0.0
+    if mag == 0.0 or not math.isfinite(mag):
+        return []
+    while len(c) > 1 and abs(c[0]) <= 1e-14 * mag:
+        c.pop(0)
+    n = len(c) - 1
+    if n < 1:
+        return []
+    if n == 1:
+        r = [-c[1] / c[0]]
+    elif n == 2:
+        a, b, cc = c
+        disc = b * b - 4 * a * cc
+        if disc < 0:
+            if disc > -1e-12 * (b * b + abs(4 * a * cc)):
+                disc = 0.0
+            else:
+                return []
+        s = math.sqrt(disc)
+        qq = -0.5 * (b + math.copysign(s, b))
+        r = []
+        if qq != 0.0:
+            r.append(qq / a)
+            r.append(cc / qq)
+        else:
+            r.append(0.0)
+    elif n == 4:
+        r = _quartic_roots(c, scale)
+    else:
+        r = _eig_roots(c, scale)
+    out = []
+    dc = [c[i] * (n - i) for i in range(n)]
+    for x in r:
+        px = _horner(c, x)
+        for _ in range(NEWTON_MAX_ITER):
+            d = _horner(dc, x)
+            if d == 0.0 or px == 0.0:
+                break
+            xn = x - px / d
+            pn = _horner(c, xn)
+            if abs(pn) < abs(px):
+                x, px = xn, pn
+            else:
+                break
+        out.append(x)
+    return out
+
+
+def _eig_roots(c, scale):
+    """Nearly-real roots via the companion-matrix eigenvalues (LAPACK, bounded work)."""
+    z = np.roots(c)
+    return [float(x.real) for x in z if abs(x.imag) <= 1e-5 * max(scale, abs(x.real))]
+
+
+def _cubic_max_root(b, c, d):
+    """Largest real root of x^3 + b x^2 + c x + d (closed form + 2 Newton steps)."""
+    # depressed: x = y - b/3, y^3 + p y + q
+    p = c - b * b / 3.0
+    q = 2.0 * b * b * b / 27.0 - b * c / 3.0 + d
+    disc = q * q / 4.0 + p * p * p / 27.0
+    if abs(disc) <= 1e-6 * (q * q / 4.0 + abs(p * p * p / 27.0)):
+        return None  # (nearly) a double root: not trusted here
+    if disc > 0.0:
+        sq = math.sqrt(disc)
+        u = -q / 2.0 + (sq if q <= 0 else -sq)
+        cu = math.copysign(abs(u) ** (1.0 / 3.0), u)
+        y = cu - p / (3.0 * cu) if cu != 0.0 else 0.0
+    elif p < 0.0:
+        m = 2.0 * math.sqrt(-p / 3.0)
+        arg = 3.0 * q / (p * m)
+        arg = min(1.0, max(-1.0, arg))
+        y = m * math.cos(math.acos(arg) / 3.0)
+    else:
+        y = 0.0
+    x = y - b / 3.0
+    for _ in range(2):
+        f = ((x + b) * x + c) * x + d
+        df = (3.0 * x + 2.0 * b) * x + c
+        if df == 0.0:
+            break
+        x -= f / df
+    return x
+
+
+def _quartic_roots(c, scale):
+    """Real roots of a quartic (Ferrari's closed form); falls back to the companion-matrix
+    eigenvalues when a quadratic factor is too close to a double root to trust the form."""
+    a4 = c[0]
+    b, cc, d, e = c[1] / a4, c[2] / a4, c[3] / a4, c[4] / a4
+    # depress x = y - b/4: y^4 + p y^2 + q y + r
+    b2 = b * b
+    p = cc - 3.0 * b2 / 8.0
+    q = d - b * cc / 2.0 + b2 * b / 8.0
+    r = e - b * d / 4.0 + b2 * cc / 16.0 - 3.0 * b2 * b2 / 256.0
+    sh = -b / 4.0
+    mag = abs(p) + math.sqrt(abs(r)) + abs(q) ** (2.0 / 3.0) + 1e-300
+    if abs(q) <= 1e-14 * mag**1.5:
+        # biquadratic
+        disc = p * p - 4.0 * r
+        if disc < -1e-10 * p * p:
+            return []
+        if disc < 1e-3 * (p * p + abs(4 * r)):
+            return _eig_roots(c, scale)
+        sq = math.sqrt(max(disc, 0.0))
+        out = []
+        for z in ((-p + sq) / 2.0, (-p - sq) / 2.0):
+            if z >= 0.0:
+                w = math.sqrt(z)
+                out += [sh + w, sh - w]
+        return out
+    # resolvent: 8m^3 + 8p m^2 + (2p^2 - 8r) m - q^2 = 0, root m > 0
+    m = _cubic_max_root(p, (p * p / 4.0 - r), -q * q / 8.0)
+    if m is None or not (m > 1e-6 * mag):
+        return _eig_roots(c, scale)
+    s2m = math.sqrt(2.0 * m)
+    out = []
+    for sg in (1.0, -1.0):
+        # y^2 + sg*s2m*y + (p/2 + m - sg*q/(2 s2m)) = 0
+        B = sg * s2m
+        C = p / 2.0 + m - sg * q / (2.0 * s2m)
+        disc = B * B - 4.0 * C
+        tol = 1e-3 * (B * B + abs(4.0 * C))
+        if abs(disc) <= tol:
+            return _eig_roots(c, scale)
+        if disc < 0.0:
+            continue
+        sq = math.sqrt(disc)
+        qq = -0.5 * (B + math.copysign(sq, B))
+        out.append(sh + qq)
+        if qq != 0.0:
+            out.append(sh + C / qq)
+    # verify: relative residual of every root
+    for x in out:
+        ax = abs(x)
+        den = (((abs(a4) * ax + abs(c[1])) * ax + abs(c[2])) * ax + abs(c[3])) * ax + abs(c[4])
+        if abs(_horner(c, x)) > 1e-9 * den:
+            return _eig_roots(c, scale)
+    return out
+
+
+def _horner(c, x):
+    s = 0.0
+    for ci in c:
+        s = s * x + ci
+    return s
+
+
+# ---------------------------------------------------------------------------------------
+# polynomial coefficients (derived with sympy, derive/derive3.py)
+def _poly_none(pd, v0, a0, vf, af, J):
+    return (
+        12 * J**4,
+        0.0,
+        24 * J**2 * (2 * J * v0 + 2 * J * vf - a0**2 - af**2),
+        -16 * J * (3 * J**2 * pd + 3 * J * a0 * v0 - 3 * J * af * vf - a0**3 + af**3),
+        -3 * (2 * J * v0 - 2 * J * vf - a0**2 + af**2) ** 2,
+    )
+
+
+def _poly_acc0(pd, v0, a0, vf, af, J, aM):
+    return (
+        12 * J**4,
+        -24 * J**3 * aM,
+        12 * J**2 * (2 * J * vf + aM**2 - af**2),
+        0.0,
+        -24 * J**2 * aM * pd
+        - 12 * J**2 * v0**2
+        + 12 * J**2 * vf**2
+        + 12 * J * a0**2 * v0
+        - 24 * J * a0 * aM * v0
+        + 12 * J * aM**2 * v0
+        - 12 * J * aM**2 * vf
+        + 24 * J * aM * af * vf
+        - 12 * J * af**2 * vf
+        - 3 * a0**4
+        + 8 * a0**3 * aM
+        - 6 * a0**2 * aM**2
+        + 6 * aM**2 * af**2
+        - 8 * aM * af**3
+        + 3 * af**4,
+    )
+
+
+def _poly_acc1(pd, v0, a0, vf, af, J, am):
+    return (
+        -12 * J**4,
+        -24 * J**3 * (2 * a0 - am),
+        -12 * J**2 * (2 * J * v0 + 5 * a0**2 - 6 * a0 * am + am**2),
+        -24 * J * (a0 - am) * (2 * J * v0 + a0**2 - a0 * am),
+        -24 * J**2 * am * pd
+        - 12 * J**2 * v0**2
+        + 12 * J**2 * vf**2
+        - 12 * J * a0**2 * v0
+        + 24 * J * a0 * am * v0
+        - 12 * J * af**2 * vf
+        + 24 * J * af * am * vf
+        - 12 * J * am**2 * v0
+        - 12 * J * am**2 * vf
+        - 3 * a0**4
+        + 8 * a0**3 * am
+        - 6 * a0**2 * am**2
+        + 3 * af**4
+        - 8 * af**3 * am
+        + 6 * af**2 * am**2,
+    )
+
+
+def _poly_acc0acc1(pd, v0, a0, vf, af, J, aM, am):
+    return (
+        -12 * J**2 * aM * (aM - am),
+        -12 * J * (aM - am) * (2 * J * v0 - a0**2 + 2 * aM**2 - aM * am),
+        -24 * J**2 * am * pd
+        - 12 * J**2 * v0**2
+        + 12 * J**2 * vf**2
+        + 12 * J * a0**2 * v0
+        - 24 * J * a0 * am * v0
+        - 24 * J * aM**2 * v0
+        + 48 * J * aM * am * v0
+        - 12 * J * af**2 * vf
+        + 24 * J * af * am * vf
+        - 12 * J * am**2 * v0
+        - 12 * J * am**2 * vf
+        - 3 * a0**4
+        + 8 * a0**3 * am
+        + 12 * a0**2 * aM**2
+        - 24 * a0**2 * aM * am
+        + 6 * a0**2 * am**2
+        - 12 * aM**4
+        + 24 * aM**3 * am
+        - 12 * aM**2 * am**2
+        + 3 * af**4
+        - 8 * af**3 * am
+        + 6 * af**2 * am**2,
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# candidate profiles: 7 durations, jerks UDDU (J, 0, -J, 0, -J, 0, J)
+_VEL, _ACC0, _ACC1 = 1, 2, 4  # bit flags of the reached limits
+
+
+class _Cand:
+    __slots__ = ("t", "j", "p", "v", "a", "dur", "dirn", "lim")
+
+    def __init__(self, t, j, p, v, a, dirn, lim):
+        self.t, self.j, self.p, self.v, self.a = t, j, p, v, a
+        self.dur = math.fsum(t)
+        self.dirn, self.lim = dirn, lim
+
+
+class _Problem:
+    """One step-1 problem (after braking): relative target pd, boundary v/a, limits."""
+
+    def __init__(self, pd, v0, a0, vf, af, vmax, amax, jmax, vdn=None, adn=None):
+        self.pd, self.v0, self.a0, self.vf, self.af = pd, v0, a0, vf, af
+        # upper limits vmax, amax; lower limits -vdn, -adn (default symmetric)
+        self.vmax, self.amax, self.jmax = vmax, amax, jmax
+        self.vdn = vmax if vdn is None else vdn
+        self.adn = amax if adn is None else adn
+        self.vtol = max(_LIM_ABS, _LIM_REL * vmax)
+        self.atol = max(_LIM_ABS, _LIM_REL * amax)
+        self.ptol = _P_PREC
+        self.cands: list[_Cand] = []
+
+    # -- validation of a candidate ----------------------------------------------------
+    def check(self, t, J, lim, up):
+        """Integrate the UDDU candidate ``t`` (7 durations) and keep it if valid."""
+        for x in t:
+            if not (x >= 0.0):  # also rejects NaN
+                return False
+        if lim & _VEL and t[3] < _EPS:
+            return False
+        if lim & _ACC0 and t[1] < _EPS:
+            return False
+        if lim & _ACC1 and t[5] < _EPS:
+            return False
+        js = (
+            J if t[0] > 0 else 0.0,
+            0.0,
+            -J if t[2] > 0 else 0.0,
+            0.0,
+            -J if t[4] > 0 else 0.0,
+            0.0,
+            J if t[6] > 0 else 0.0,
+        )
+        J_, aM, am, vM = self._dir(up)
+        amax = max(self.amax, self.adn)
+        vhi, vlo = self.vmax + self.vtol, -self.vdn - self.vtol
+        ahi, alo = self.amax + self.atol, -self.adn - self.atol
+        p, v, a = 0.0, self.v0, self.a0
+        vout = not (vlo <= v <= vhi)
+        P, V, A = [p], [v], [a]
+        for i in range(7):
+            ti, ji = t[i], js[i]
+            p, v, a = _integ(ti, p, v, a, ji)
+            # exact values of reached limits (as the structure defines them)
+            # (only rounding-level corrections; a structure that misses them is rejected)
+            if i == 0 and lim & _ACC0:
+                if abs(a - aM) > 1e-9 * amax:
+                    return False
+                a = aM
+            elif i == 2 and (lim & _VEL):
+                if abs(a) > 1e-9 * amax or abs(v - vM) > 1e-9 * max(1.0, abs(vM)):
+                    return False
+                a = 0.0
+            elif i == 4 and lim & _ACC1:
+                if abs(a - am) > 1e-9 * amax:
+                    return False
+                a = am
+            if not (alo <= a <= ahi):
+                return False
+            # a start velocity beyond the limit (left by the brake pre-phase, as Ruckig's)
+            # is only required to come back inside by the end of segment 2
+            if not (vlo <= v <= vhi) and not (vout and i < 2):
+                return False
+            # velocity extremum inside the segment (acceleration crosses zero)
+            if ji != 0.0 and not (vout and i < 2):
+                a_prev = A[-1]
+                if a_prev * a < 0.0:
+                    vz = V[-1] - a_prev * a_prev / (2.0 * ji)
+                    if not (vlo <= vz <= vhi):
+                        return False
+            P.append(p)
+            V.append(v)
+            A.append(a)
+        if (
+            abs(p - self.pd) >= self.ptol
+            or abs(v - self.vf) >= _V_PREC
+            or abs(a - self.af) >= _A_PREC
+        ):
+            return False
+        self.cands.append(_Cand(tuple(t), js, P, V, A, 1 if up else -1, lim))
+        return True
+
+    def _dir(self, up):
+        """Signed (J, aM, am, vM) of a direction (up: +jmax first)."""
+        if up:
+            return self.jmax, self.amax, -self.adn, self.vmax
+        return -self.jmax, -self.adn, self.amax, -self.vdn
+
+    # -- profile families ---------------------------------------------------------------
+    def fam_vel(self, up):
+        """Cruise at +-vmax: the two halves are closed-form velocity transitions."""
+        v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
+        J, aM, am, vM = self._dir(up)
+        # first half (v0, a0) -> (vM, 0)
+        halves1 = []
+        t1 = (a0 * a0 * 0.5 - aM * aM - J * (v0 - vM)) / (aM * J)
+        halves1.append(((aM - a0) / J, t1, aM / J, _ACC0))
+        r = a0 * a0 / (2 * J * J) + (vM - v0) / J
+        if r >= 0.0:
+            ta = math.sqrt(r)
+            halves1.append((ta - a0 / J, 0.0, ta, 0))
+        halves2 = []
+        t5 = -(af * af * 0.5 - am * am - J * (vf - vM)) / (am * J)
+        halves2.append((-am / J, t5, -am / J + af / J, _ACC1))
+        r = af * af / (2 * J * J) + (vM - vf) / J
+        if r >= 0.0:
+            tb = math.sqrt(r)
+            halves2.append((tb, 0.0, tb + af / J, 0))
+        order = []
+        for h2 in halves2:
+            for h1 in halves1:
+                order.append((h1, h2))
+        # Ruckig's order: ACC0_ACC1_VEL, ACC1_VEL, ACC0_VEL, VEL
+        order.sort(
+            key=lambda hh: {3: 0, 2: 1, 1: 2, 0: 3}[(hh[0][3] != 0) * 1 + (hh[1][3] != 0) * 2]
+        )
+        for h1, h2 in order:
+            if min(h1[:3]) < 0.0 or min(h2[:3]) < 0.0:
+                continue
+            # ramps' positions
+            p, v, a = _integ(h1[0], 0.0, v0, a0, J)
+            p, v, a = _integ(h1[1], p, v, a, 0.0)
+            p, v, a = _integ(h1[2], p, v, a, -J)
+            q, w, b = _integ(h2[0], 0.0, vM, 0.0, -J)
+            q, w, b = _integ(h2[1], q, w, b, 0.0)
+            q, w, b = _integ(h2[2], q, w, b, J)
+            t3 = (self.pd - p - q) / vM
+            t = (h1[0], h1[1], h1[2], t3, h2[0], h2[1], h2[2])
+            if self.check(t, J, _VEL | h1[3] | h2[3], up):
+                return True
+        return False
+
+    def fam_acc0acc1(self, up):
+        v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
+        J, aM, am, vM = self._dir(up)
+        c = _poly_acc0acc1(pd, v0, a0, vf, af, J, aM, am)
+        found = False
+        for x in _real_roots(c, abs(aM / J)):
+            y = (-J * (aM * x + v0 - vf) + 0.5 * a0 * a0 - aM * aM - 0.5 * af * af + am * am) / (
+                J * am
+            )
+            t = ((aM - a0) / J, x, aM / J, 0.0, -am / J, y, (af - am) / J)
+            found |= self.check(t, J, _ACC0 | _ACC1, up)
+        return found
+
+    def fam_none_acc(self, up):
+        v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
+        J, aM, am, vM = self._dir(up)
+        tsc = abs(aM / J)
+        found = False
+        # NONE: t = duration of the (merged) middle segment
+        h = (a0 * a0 - af * af) / (2 * J) + vf - v0
+        for t in _real_roots(_poly_none(pd, v0, a0, vf, af, J), tsc):
+            if not (t > 0.0):
+                continue
+            h0 = h / (2 * J * t)
+            tt = (h0 + t / 2 - a0 / J, 0.0, t, 0.0, 0.0, 0.0, -h0 + t / 2 + af / J)
+            found |= self.check(tt, J, 0, up)
+        # ACC0
+        for t in _real_roots(_poly_acc0(pd, v0, a0, vf, af, J, aM), tsc):
+            t1 = (
+                0.5
+                * (-4 * J * aM * t + 2 * J * (J * t * t - v0 + vf) + a0 * a0 - af * af)
+                / (J * aM)
+            )
+            tt = ((aM - a0) / J, t1, t, 0.0, 0.0, 0.0, (af - aM) / J + t)
+            found |= self.check(tt, J, _ACC0, up)
+        # ACC1
+        for t in _real_roots(_poly_acc1(pd, v0, a0, vf, af, J, am), tsc):
+            t5 = (
+                -J * (J * t * t + 2 * a0 * t + v0 - vf) - 0.5 * a0 * a0 - 0.5 * af * af + am * am
+            ) / (J * am)
+            tt = (t, 0.0, (a0 - am) / J + t, 0.0, 0.0, t5, (af - am) / J)
+            found |= self.check(tt, J, _ACC1, up)
+        return found
+
+    def fam_fallbacks(self, up):
+        """Degenerate structures (numerical edge cases: zero-length phases)."""
+        v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
+        J, aM, am, vM = self._dir(up)
+        s = 1.0 if up else -1.0
+        r = (a0 * a0 + af * af) / 2 + J * (vf - v0)
+        if r >= 0:
+            h0 = s * math.sqrt(r)
+            if self.check(((h0 - a0) / J, 0.0, (h0 - af) / J, 0.0, 0.0, 0.0, 0.0), J, 0, up):
+                return True
+        if self.check(((af - a0) / J, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), J, 0, up):
+            return True
+        if a0 != 0.0:
+            t = (
+                0.0,
+                (af * af - a0 * a0 + 2 * J * (vf - v0)) / (2 * a0 * J),
+                (a0 - af) / J,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            )
+            if self.check(t, J, _ACC0, up):
+                return True
+        t = (
+            (aM - a0) / J,
+            (a0 * a0 + af * af - 2 * aM * aM + 2 * J * (vf - v0)) / (2 * aM * J),
+            (aM - af) / J,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        )
+        if self.check(t, J, _ACC0, up):
+            return True
+        tm = (aM - am) / J
+        t = (
+            (aM - a0) / J,
+            (a0 * a0 - af * af) / (2 * aM * J) + (vf - v0 + J * tm * tm) / aM - 2 * tm,
+            tm,
+            0.0,
+            0.0,
+            0.0,
+            (af - am) / J,
+        )
+        if self.check(t, J, _ACC0, up):
+            return True
+        # cruise at vM entered with a ramp down only / first ramp skipped
+        r = af * af / (2 * J * J) + (vM - vf) / J
+        if r >= 0.0:
+            h1 = math.sqrt(r)
+            for first in ((-a0 / J, 0.0, 0.0), (0.0, 0.0, a0 / J)):
+                if self.check_cruise(first, (h1, 0.0, h1 + af / J), J, vM, up, _VEL):
+                    return True
+        t5 = -(af * af * 0.5 - am * am + J * (vM - vf)) / (am * J)
+        if self.check_cruise(
+            (0.0, 0.0, a0 / J), (-am / J, t5, -am / J + af / J), J, vM, up, _VEL | _ACC1
+        ):
+            return True
+        return False
+
+    def check_cruise(self, h1, h2, J, vM, up, lim):
+        p, v, a = _integ(h1[0], 0.0, self.v0, self.a0, J)
+        p, v, a = _integ(h1[1], p, v, a, 0.0)
+        p, v, a = _integ(h1[2], p, v, a, -J)
+        q, w, b = _integ(h2[0], 0.0, vM, 0.0, -J)
+        q, w, b = _integ(h2[1], q, w, b, 0.0)
+        q, w, b = _integ(h2[2], q, w, b, J)
+        t3 = (self.pd - p - q) / vM
+        return self.check((h1[0], h1[1], h1[2], t3, h2[0], h2[1], h2[2]), J, lim, up)
+
+    def solve_all(self):
+        """All structures of both directions (no early exits), then the fallbacks."""
+        for u in (True, False):
+            self.fam_none_acc(u)
+            self.fam_acc0acc1(u)
+            self.fam_vel(u)
+        if not self.cands:
+            for u in (True, False):
+                if self.fam_fallbacks(u):
+                    break
+        return self.cands
+
+    def solve(self):
+        """Run the enumeration (same order and early exits as Ruckig's step 1)."""
+        vf, af, pd = self.vf, self.af, self.pd
+        if abs(vf) < _EPS and abs(af) < _EPS:
+            up = pd >= 0
+            if abs(self.v0) < _EPS and abs(self.a0) < _EPS and abs(pd) < _EPS:
+                self.fam_none_acc(up)
+            else:
+                for u in (up, not up):
+                    if self.fam_vel(u) or self.fam_none_acc(u) or self.fam_acc0acc1(u):
+                        break
+        else:
+            self.fam_none_acc(True)
+            self.fam_none_acc(False)
+            self.fam_acc0acc1(True)
+            self.fam_acc0acc1(False)
+            self.fam_vel(True)
+            self.fam_vel(False)
+        if not self.cands:
+            for u in (True, False):
+                if self.fam_fallbacks(u):
+                    break
+        return self.cands
+
+
+# ---------------------------------------------------------------------------------------
+# braking pre-phase (same decisions as Ruckig's BrakeProfile)
+def _v_at_t(v0, a0, j, t):
+    return v0 + t * (a0 + j * t / 2)
+
+
+def _v_at_a_zero(v0, a0, j):
+    return v0 + (a0 * a0) / (2 * j)
+
+
+def _velocity_brake(v0, a0, vMax, vMin, aMax, aMin, jMax):
+    t_to_a_min = (a0 - aMin) / jMax
+    t_to_v_max = a0 / jMax + math.sqrt(max(a0 * a0 + 2 * jMax * (v0 - vMax), 0.0)) / abs(jMax)
+    t_to_v_min = a0 / jMax + math.sqrt(max(a0 * a0 / 2 + jMax * (v0 - vMin), 0.0)) / abs(jMax)
+    t_min_to_v_max = min(t_to_v_max, t_to_v_min)
+    if t_to_a_min < t_min_to_v_max:
+        v_at_a_min = _v_at_t(v0, a0, -jMax, t_to_a_min)
+        t_to_v_max_with_constant = -(v_at_a_min - vMax) / aMin
+        t_to_v_min_with_constant = aMin / (2 * jMax) - (v_at_a_min - vMin) / aMin
+        return (
+            max(t_to_a_min - _BRAKE_EPS, 0.0),
+            max(min(t_to_v_max_with_constant, t_to_v_min_with_constant), 0.0),
+        ), -jMax
+    return (max(t_min_to_v_max - _BRAKE_EPS, 0.0), 0.0), -jMax
+
+
+def _acceleration_brake(v0, a0, vMax, vMin, aMax, aMin, jMax):
+    t_to_a_max = (a0 - aMax) / jMax
+    t_to_a_zero = a0 / jMax
+    v_at_a_max = _v_at_t(v0, a0, -jMax, t_to_a_max)
+    v_at_a_zero = _v_at_t(v0, a0, -jMax, t_to_a_zero)
+    if (v_at_a_zero > vMax and jMax > 0) or (v_at_a_zero < vMax and jMax < 0):
+        return _velocity_brake(v0, a0, vMax, vMin, aMax, aMin, jMax)
+    if (v_at_a_max < vMin and jMax > 0) or (v_at_a_max > vMin and jMax < 0):
+        t_to_v_min = -(v_at_a_max - vMin) / aMax
+        t_to_v_max = -aMax / (2 * jMax) - (v_at_a_max - vMax) / aMax
+        return (t_to_a_max + _BRAKE_EPS, max(min(t_to_v_min, t_to_v_max - _BRAKE_EPS), 0.0)), -jMax
+    return (t_to_a_max + _BRAKE_EPS, 0.0), -jMax
+
+
+def _brake(v0, a0, vmax, amax, jmax):
+    """Brake pre-phase: ((t0, t1), jerk of segment 0); segment 1 has zero jerk."""
+    vMax, vMin, aMax, aMin = vmax, -vmax, amax, -amax
+    if a0 > aMax:
+        return _acceleration_brake(v0, a0, vMax, vMin, aMax, aMin, jmax)
+    if a0 < aMin:
+        return _acceleration_brake(v0, a0, vMin, vMax, aMin, aMax, -jmax)
+    if (v0 > vMax and _v_at_a_zero(v0, a0, -jmax) > vMin) or (
+        a0 > 0 and _v_at_a_zero(v0, a0, jmax) > vMax
+    ):
+        return _velocity_brake(v0, a0, vMax, vMin, aMax, aMin, jmax)
+    if (v0 < vMin and _v_at_a_zero(v0, a0, jmax) < vMax) or (
+        a0 < 0 and _v_at_a_zero(v0, a0, -jmax) < vMin
+    ):
+        return _velocity_brake(v0, a0, vMin, vMax, aMin, aMax, -jmax)
+    return (0.0, 0.0), 0.0
+
+
+# ---------------------------------------------------------------------------------------
+# result type
+@dataclass(frozen=True, eq=False)
+class StateProfile:
+    """A state-to-state profile of one joint, stored as knots (frozen).
+
+    Attributes:
+        t: Knot times ``t[0..K]`` [s], ``t[0] = 0``, ``t[K] = duration``.
+        q, v, a, j: The full state at every knot (order 3: ``j[k]`` is the jerk of the
+            segment that starts at knot k; order 4: the jerk at the knot); ``j[K] = 0``.
+        u: The constant highest derivative of each segment ``u[0..K-1]`` (jerk for order 3,
+            snap for order 4).
+        order: 3 (jerk-limited) or 4 (snap-limited).
+        n_brake: The first ``n_brake`` segments are the braking pre-phase (a start state
+            outside the limits brought back); :attr:`brake_duration` is its length.
+        limits: The limits ``(vmax, amax, jmax[, smax])`` it was planned under.
+        kind: Profile family, e.g. ``"UDDU/ACC0_VEL"``, ``"cruise"``, ``"ramped-3rd-order"``.
+        direction: Sign of the first jerk of a step-1 profile (+1 / -1), 0 otherwise.
+
+    After a brake pre-phase the velocity may still be outside its limit (as in Ruckig); from
+    there on it only shrinks in magnitude until it is inside, and the limits hold after that.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    j: np.ndarray
+    u: np.ndarray
+    order: int = 3
+    n_brake: int = 0
+    limits: tuple[float, ...] = ()
+    kind: str = ""
+    direction: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("t", "q", "v", "a", "j", "u"):
+            getattr(self, name).flags.writeable = False
+
+    @property
+    def duration(self) -> float:
+        """Time at which the target state is reached [s]."""
+        return float(self.t[-1])
+
+    @property
+    def knots(self) -> np.ndarray:
+        """Segment boundary times [s] (where the highest derivative may jump)."""
+        return self.t.copy()
+
+    @property
+    def brake_duration(self) -> float:
+        """Length of the braking pre-phase [s] (0 without one)."""
+        return float(self.t[self.n_brake])
+
+    @property
+    def is_brake(self) -> np.ndarray:
+        """Boolean per segment: True for the braking pre-phase."""
+        m = np.zeros(len(self.u), dtype=bool)
+        m[: self.n_brake] = True
+        return m
+
+    @property
+    def start(self) -> tuple[float, ...]:
+        """The start state ``(q0, v0, a0)`` (order 3) or ``(q0, v0, a0, j0)`` (order 4)."""
+        k = 4 if self.order == 4 else 3
+        return tuple(float(x[0]) for x in (self.q, self.v, self.a, self.j)[:k])
+
+    @property
+    def target(self) -> tuple[float, float, float]:
+        """The target state ``(q1, v1, a1)`` (the target jerk is 0)."""
+        return float(self.q[-1]), float(self.v[-1]), float(self.a[-1])
+
+    def evaluate(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity, acceleration, jerk and snap at times ``t`` [s].
+
+        Exact piecewise polynomials from the knot before each time, in the time relative to
+        that knot. For ``t < 0`` the start state (jerk 0 for order 3, ``j0`` for order 4;
+        snap 0), for ``t >= duration`` exactly the target state held (jerk and snap 0). Each
+        output has the shape of ``t`` (a scalar gives 0-d arrays). Order 3 has snap 0.
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
+        """
+        tt = val.times("t", t)
+        q, v, a, jj, s = self._evaluate(tt.reshape(-1))
+        shape = tt.shape
+        return (
+            q.reshape(shape),
+            v.reshape(shape),
+            a.reshape(shape),
+            jj.reshape(shape),
+            s.reshape(shape),
+        )
+
+    def _evaluate(self, tt: np.ndarray) -> tuple[np.ndarray, ...]:
+        kk = len(self.u)
+        if kk == 0:
+            z = np.zeros_like(tt)
+            j0 = self.j[0] if self.order == 4 else 0.0
+            return z + self.q[0], z + self.v[0], z + self.a[0], z + j0, z
+        k = np.searchsorted(self.t, tt, side="right") - 1
+        np.clip(k, 0, kk - 1, out=k)
+        tau = np.clip(tt - self.t[k], 0.0, self.t[k + 1] - self.t[k])
+        uk = self.u[k]
+        ak = self.a[k]
+        vk = self.v[k]
+        if self.order == 4:
+            jk = self.j[k]
+            q = self.q[k] + tau * (vk + tau * (ak * 0.5 + tau * (jk / 6.0 + tau * uk / 24.0)))
+            v = vk + tau * (ak + tau * (jk * 0.5 + tau * uk / 6.0))
+            a = ak + tau * (jk + tau * uk * 0.5)
+            jj = jk + tau * uk
+            s = uk.copy()
+        else:
+            q = self.q[k] + tau * (vk + tau * (ak * 0.5 + tau * uk / 6.0))
+            v = vk + tau * (ak + tau * uk * 0.5)
+            a = ak + tau * uk
+            jj = uk.copy()
+            s = np.zeros_like(tau)
+        end = tt >= self.t[-1]
+        if end.any():
+            q[end], v[end], a[end] = self.q[-1], self.v[-1], self.a[-1]
+            jj[end] = 0.0
+            s[end] = 0.0
+        before = tt < 0.0
+        if before.any():
+            jj[before] = self.j[0] if self.order == 4 else 0.0
+            s[before] = 0.0
+        return q, v, a, jj, s
+
+    def state(self, t: Any) -> tuple[Any, Any, Any, Any]:
+        """``(q, v, a, j)`` at ``t`` [s] — a state to re-plan from (``plan_axis(q, q1, ...,
+        v0=v, a0=a, j0=j)``). Floats for a scalar ``t``, else arrays shaped like ``t``. For
+        order 3 ``j`` is the jerk of the segment that starts at ``t``.
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
+        """
+        q, v, a, j, _ = self.evaluate(t)
+        if q.ndim == 0:
+            return float(q), float(v), float(a), float(j)
+        return q, v, a, j
+
+
+def _build(
+    q0, v0, a0, q1, v1, a1, brake, durs, jerks, limits=(), kind="", direction=0, states=None
+):
+    """Profile from the brake segments and the main segments (zero durations dropped).
+
+    ``states``: optional exact end states (p relative to the start of the main part, v, a) of
+    the main segments (as the candidate check made them: reached limits exact)."""
+    segs = [(d, jk, True) for d, jk in brake if d > 0.0]
+    nb = len(segs)
+    main = [(d, jk, False) for d, jk in zip(durs, jerks, strict=False) if d > 0.0]
+    if states is not None:
+        states = [st for d, st in zip(durs, states, strict=False) if d > 0.0]
+    segs += main
+    K = len(segs)
+    t = np.empty(K + 1)
+    q = np.empty(K + 1)
+    v = np.empty(K + 1)
+    a = np.empty(K + 1)
+    j = np.zeros(K + 1)
+    u = np.empty(K)
+    p, vv, aa = 0.0, v0, a0
+    t[0], q[0], v[0], a[0] = 0.0, q0, v0, a0
+    # accumulate time with compensated summation
+    ts = []
+    pb = 0.0
+    for i, (d, jk, _) in enumerate(segs):
+        u[i] = jk
+        j[i] = jk
+        p, vv, aa = _integ(d, p, vv, aa, jk)
+        if i == nb - 1:
+            pb = p
+        if states is not None and i >= nb:
+            sp, vv, aa = states[i - nb]
+            p = pb + sp
+        ts.append(d)
+        t[i + 1] = math.fsum(ts)
+        q[i + 1] = q0 + p
+        v[i + 1] = vv
+        a[i + 1] = aa
+    if K:
+        q[K], v[K], a[K] = q1, v1, a1
+    # exact limit values on constant segments (remove rounding beyond the limits)
+    if limits:
+        vmax, amax = limits[0], limits[1]
+        for arr, lim in ((v, vmax), (a, amax)):
+            seg = arr[nb:]
+            over = (np.abs(seg) > lim) & (np.abs(seg) <= lim + max(_LIM_ABS, _LIM_REL * lim))
+            seg[over] = np.sign(seg[over]) * lim
+    return StateProfile(
+        t=t,
+        q=q,
+        v=v,
+        a=a,
+        j=j,
+        u=u,
+        order=3,
+        n_brake=nb,
+        limits=tuple(limits),
+        kind=kind,
+        direction=direction,
+    )
+
+
+_LIM_NAMES = {
+    0: "NONE",
+    _VEL: "VEL",
+    _ACC0: "ACC0",
+    _ACC1: "ACC1",
+    _ACC0 | _ACC1: "ACC0_ACC1",
+    _VEL | _ACC0: "ACC0_VEL",
+    _VEL | _ACC1: "ACC1_VEL",
+    _VEL | _ACC0 | _ACC1: "ACC0_ACC1_VEL",
+}
+
+
+# ---------------------------------------------------------------------------------------
+# blocks
+@dataclass(frozen=True)
+class Interval:
+    """Open interval (left, right) of durations that cannot be reached."""
+
+    left: float
+    right: float
+
+
+@dataclass
+class Block:
+    """Reachable durations of one axis: [t_min, inf) minus up to two open intervals."""
+
+    t_min: float
+    blocked: list = field(default_factory=list)  # list of Interval
+    _profiles: dict = field(default_factory=dict, repr=False)  # duration -> _Cand
+
+    def is_blocked(self, T: float) -> bool:
+        if T < self.t_min:
+            return True
+        return any(b.left < T < b.right for b in self.blocked)
+
+    def interval_of(self, T: float):
+        if T < self.t_min:
+            return (0.0, self.t_min)
+        for b in self.blocked:
+            if b.left < T < b.right:
+                return (b.left, b.right)
+        return None
+
+
+def _block_from_cands(cands, tb):
+    """Ruckig's rule: 1 profile -> [tmin, inf); 3 -> min + one interval between the other
+    two; 5 -> two intervals; 2 -> an interval between them; duplicates removed."""
+    cs = sorted(cands, key=lambda c: c.dur)
+    # remove numerical duplicates (same duration within a few ulp, or same structure)
+    uniq = []
+    for c in cs:
+        if uniq and abs(c.dur - uniq[-1].dur) <= 1e-12 * max(1.0, c.dur):
+            continue
+        uniq.append(c)
+    cs = uniq
+    n = len(cs)
+    if n == 0:
+        return None
+    blk = Block(t_min=cs[0].dur + tb)
+    blk._profiles[blk.t_min] = cs[0]
+    if n == 1:
+        return blk
+    if n == 2:
+        blk.blocked.append(Interval(cs[0].dur + tb, cs[1].dur + tb))
+        blk._profiles[cs[1].dur + tb] = cs[1]
+        return blk
+    rest = cs[1:]
+    if len(rest) % 2 == 1:
+        # an even number of candidates beyond the minimum is expected; drop the largest
+        rest = rest[:-1]
+    for k in range(0, min(len(rest), 4), 2):
+        lo, hi = rest[k], rest[k + 1]
+        blk.blocked.append(Interval(lo.dur + tb, hi.dur + tb))
+        blk._profiles[hi.dur + tb] = hi
+    return blk
+
+
+# ---------------------------------------------------------------------------------------
+# public API
+def _unsolved(argument, value, detail):
+    return InvalidInputError(argument, value, "a state the solver can plan", detail=detail)
+
+
+def _check_target(v1, a1, vmax, amax, jmax):
+    """Refuse a target outside the limits or one that forces a velocity overshoot (as Ruckig)."""
+    if abs(v1) > vmax:
+        raise InvalidInputError("v1", v1, f"|v1| <= vmax = {vmax!r}")
+    if abs(a1) > amax:
+        raise InvalidInputError("a1", a1, f"|a1| <= amax = {amax!r}")
+    if a1 < 0 and _v_at_a_zero(v1, a1, jmax) > vmax:
+        raise InvalidInputError(
+            "a1",
+            a1,
+            "v1 + a1^2 / (2 jmax) <= vmax for a1 < 0",
+            detail=f"with v1 = {v1!r} the target forces a velocity above vmax = {vmax!r} "
+            "before it is reached",
+        )
+    if a1 > 0 and _v_at_a_zero(v1, a1, -jmax) < -vmax:
+        raise InvalidInputError(
+            "a1",
+            a1,
+            "v1 - a1^2 / (2 jmax) >= -vmax for a1 > 0",
+            detail=f"with v1 = {v1!r} the target forces a velocity below -vmax = {-vmax!r} "
+            "before it is reached",
+        )
+
+
+def _check_inputs(q0, v0, a0, q1, v1, a1, vmax, amax, jmax):
+    vals = [
+        val.as_float(name, x)
+        for name, x in (("q0", q0), ("v0", v0), ("a0", a0), ("q1", q1), ("v1", v1), ("a1", a1))
+    ]
+    vals += [
+        val.positive_float(name, x) for name, x in (("vmax", vmax), ("amax", amax), ("jmax", jmax))
+    ]
+    _check_target(vals[4], vals[5], vals[6], vals[7], vals[8])
+    return vals
+
+
+class _Axis:
+    """Step 1 of one axis: brake, candidates, block."""
+
+    def __init__(self, q0, v0, a0, q1, v1, a1, vmax, amax, jmax):
+        q0, v0, a0, q1, v1, a1, vmax, amax, jmax = _check_inputs(
+            q0, v0, a0, q1, v1, a1, vmax, amax, jmax
+        )
+        self.start = (q0, v0, a0)
+        self.target = (q1, v1, a1)
+        self.lims = (vmax, amax, jmax)
+        (tb0, tb1), jb = _brake(v0, a0, vmax, amax, jmax)
+        brake = []
+        p, v, a = 0.0, v0, a0
+        if tb0 > 0.0 or tb1 > 0.0:
+            brake.append((tb0, jb))
+            p, v, a = _integ(tb0, p, v, a, jb)
+            if tb1 > 0.0:
+                brake.append((tb1, 0.0))
+                p, v, a = _integ(tb1, p, v, a, 0.0)
+        self.brake = brake
+        self.tb = math.fsum(d for d, _ in brake)
+        self.s = (p, v, a)  # state after braking, position relative to q0
+        self.prob = _Problem((q1 - q0) - p, v, a, v1, a1, vmax, amax, jmax)
+        cands = self.prob.solve()
+        self.block = _block_from_cands(cands, self.tb)
+        if self.block is None:
+            raise _unsolved(
+                "q1", q1, "no valid profile found (numerical failure); please report the input"
+            )
+
+    def profile_of(self, c: _Cand) -> StateProfile:
+        q0, v0, a0 = self.start
+        q1, v1, a1 = self.target
+        st = [(c.p[i + 1], c.v[i + 1], c.a[i + 1]) for i in range(7)]
+        return _build(
+            q0,
+            v0,
+            a0,
+            q1,
+            v1,
+            a1,
+            self.brake,
+            c.t,
+            c.j,
+            self.lims,
+            kind=f"UDDU/{_LIM_NAMES[c.lim]}",
+            direction=c.dirn,
+            states=st,
+        )
+
+
+def block3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax) -> Block:
+    """Minimum duration and blocked intervals of one axis (durations include the brake)."""
+    return _Axis(q0, v0, a0, q1, v1, a1, vmax, amax, jmax).block
+
+
+def plan3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, duration: float | None = None) -> StateProfile:
+    """Time-optimal (or, with ``duration``, exactly that long) 3rd-order profile of one axis."""
+    ax = _Axis(q0, v0, a0, q1, v1, a1, vmax, amax, jmax)
+    if duration is None:
+        return ax.profile_of(ax.block._profiles[ax.block.t_min])
+    return _plan_duration(ax, val.as_float("duration", duration))
+
+
+# ---------------------------------------------------------------------------------------
+# fixed duration (step 2)
+def _vel_transition(vs, as_, ve, ae, amax, jmax):
+    """Time-optimal velocity transition (vs, as) -> (ve, ae) under amax, jmax.
+
+    Returns [(duration, jerk), ...] (at most 3 phases: jerk, hold, jerk) or None.
+    """
+    if as_ == ae:
+        sig = 1.0 if ve >= vs else -1.0
+    else:
+        sd = 1.0 if ae > as_ else -1.0
+        v_direct = vs + (ae * ae - as_ * as_) / (2.0 * sd * jmax)
+        sig = 1.0 if ve >= v_direct else -1.0
+    J = sig * jmax
+    r = J * (ve - vs) + 0.5 * (as_ * as_ + ae * ae)
+    if r < 0.0:
+        if r > -1e-12 * (as_ * as_ + ae * ae + abs(J * (ve - vs))):
+            r = 0.0
+        else:
+            return None
+    A = sig * math.sqrt(r)
+    if abs(A) <= amax:
+        return [((A - as_) / J, J), (0.0, 0.0), ((A - ae) / J, -J)]
+    A = sig * amax
+    t0 = (A - as_) / J
+    t2 = (A - ae) / J
+    th = (ve - vs - (A * A - as_ * as_) / (2 * J) - (A * A - ae * ae) / (2 * J)) / A
+    return [(t0, J), (th, 0.0), (t2, -J)]
+
+
+def _run(segs, p, v, a):
+    tt = 0.0
+    for d, jk in segs:
+        p, v, a = _integ(d, p, v, a, jk)
+        tt += d
+    return tt, p, v, a
+
+
+def _cruise_eval(prob, Vc):
+    """Family A: time-optimal transition to (Vc, 0), cruise, transition to the target."""
+    h1 = _vel_transition(prob.v0, prob.a0, Vc, 0.0, prob.amax, prob.jmax)
+    h2 = _vel_transition(Vc, 0.0, prob.vf, prob.af, prob.amax, prob.jmax)
+    if h1 is None or h2 is None:
+        return None
+    if min(d for d, _ in h1) < 0.0 or min(d for d, _ in h2) < 0.0:
+        return None
+    T1, p1, _, _ = _run(h1, 0.0, prob.v0, prob.a0)
+    T2, p2, _, _ = _run(h2, 0.0, Vc, 0.0)
+    t3 = (prob.pd - p1 - p2) / Vc
+    return T1 + T2 + t3, t3, h1, h2
+
+
+def _validate_segments(prob, segs):
+    """Exact integration + limit / target check of a general segment list (after brake)."""
+    vlim = prob.vmax + prob.vtol
+    alim = prob.amax + prob.atol
+    jlim = prob.jmax * (1 + 1e-12)
+    p, v, a = 0.0, prob.v0, prob.a0
+    vout = abs(v) > vlim
+    entered = not vout
+    for d, jk in segs:
+        if not (d >= 0.0) or abs(jk) > jlim:
+            return False
+        p2, v2, a2 = _integ(d, p, v, a, jk)
+        if abs(a2) > alim:
+            return False
+        if entered:
+            if abs(v2) > vlim:
+                return False
+            if jk != 0.0 and a * a2 < 0.0 and abs(v - a * a / (2 * jk)) > vlim:
+                return False
+        elif abs(v2) <= vlim:
+            entered = True
+        p, v, a = p2, v2, a2
+    return (
+        abs(p - prob.pd) < prob.ptol and abs(v - prob.vf) < _V_PREC and abs(a - prob.af) < _A_PREC
+    )
+
+
+def _bisect(f, lo, hi, flo, fhi):
+    """Bracketed root of f on [lo, hi] (f(lo), f(hi) of opposite signs); at most
+    BISECT_MAX_ITER halvings (floating point exhausts far earlier: <= ~1100 for any
+    double interval, ~60 for a positive one)."""
+    for _ in range(BISECT_MAX_ITER):
+        mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
+        fm = f(mid)
+        if fm is None:
+            return None
+        if (fm < 0.0) == (flo < 0.0):
+            lo, flo = mid, fm
+        else:
+            hi, fhi = mid, fm
+    return lo if abs(flo) <= abs(fhi) else hi
+
+
+def _illinois(f, lo, hi, flo, fhi, ftol):
+    """Bracketed root (Illinois regula falsi with a bisection safeguard): at most
+    BISECT_MAX_ITER evaluations; stops when |f| <= ftol or the bracket is one ulp wide."""
+    side = 0
+    for it in range(BISECT_MAX_ITER):
+        if flo == fhi:
+            x = 0.5 * (lo + hi)
+        else:
+            x = hi - fhi * (hi - lo) / (fhi - flo)
+        # safeguard: every third step, or outside the bracket, bisect
+        if it % 3 == 2 or not (min(lo, hi) < x < max(lo, hi)):
+            x = 0.5 * (lo + hi)
+        if x == lo or x == hi:
+            break
+        fx = f(x)
+        if fx is None:
+            return None
+        if abs(fx) <= ftol:
+            return x
+        if (fx < 0.0) == (fhi < 0.0):
+            hi, fhi = x, fx
+            if side == -1:
+                flo *= 0.5
+            side = -1
+        else:
+            lo, flo = x, fx
+            if side == 1:
+                fhi *= 0.5
+            side = 1
+    return lo if abs(flo) <= abs(fhi) else hi
+
+
+_N_GRID = 96
+_GRID_COARSE = np.concatenate([np.geomspace(1e-9, 1e-2, 4), np.linspace(0.03, 1.0, 12)])
+_GRID_FINE = np.concatenate([np.geomspace(1e-9, 1e-2, 12), np.linspace(0.02, 1.0, _N_GRID - 12)])
+
+
+def _cruise_solve(prob, T):
+    """Find Vc with T(Vc) = T in family A; returns the segment list or None."""
+    for g in (_GRID_FINE,):
+        segs = _cruise_solve_grid(prob, T, g)
+        if segs is not None:
+            return segs
+    return None
+
+
+def _vel_transition_vec(vs, as_, ve, ae, amax, jmax):
+    """Vectorised _vel_transition: durations (t0, th, t2) and jerk sign arrays (NaN: none)."""
+    vs, ve = np.broadcast_arrays(np.asarray(vs, float), np.asarray(ve, float))
+    if as_ == ae:
+        sig = np.where(ve >= vs, 1.0, -1.0)
+    else:
+        sd = 1.0 if ae > as_ else -1.0
+        v_direct = vs + (ae * ae - as_ * as_) / (2.0 * sd * jmax)
+        sig = np.where(ve >= v_direct, 1.0, -1.0)
+    J = sig * jmax
+    r = J * (ve - vs) + 0.5 * (as_ * as_ + ae * ae)
+    r = np.where((r < 0.0) & (r > -1e-12 * (as_ * as_ + ae * ae + np.abs(J * (ve - vs)))), 0.0, r)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        A = sig * np.sqrt(r)
+        over = np.abs(A) > amax
+        A = np.where(over, sig * amax, A)
+        t0 = (A - as_) / J
+        t2 = (A - ae) / J
+        th = np.where(
+            over, (ve - vs - (A * A - as_ * as_) / (2 * J) - (A * A - ae * ae) / (2 * J)) / A, 0.0
+        )
+    return t0, th, t2, J
+
+
+def _cruise_grid_vec(prob, Vc):
+    """T(Vc) - and validity - of family A on an array of cruise velocities."""
+    t0, t1, t2, J1 = _vel_transition_vec(prob.v0, prob.a0, Vc, 0.0, prob.amax, prob.jmax)
+    t4, t5, t6, J2 = _vel_transition_vec(Vc, 0.0, prob.vf, prob.af, prob.amax, prob.jmax)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p, v, a = _integ(t0, 0.0, prob.v0, prob.a0, J1)
+        p, v, a = _integ(t1, p, v, a, 0.0)
+        p, v, a = _integ(t2, p, v, a, -J1)
+        q, w, b = _integ(t4, 0.0, Vc, 0.0, J2)
+        q, w, b = _integ(t5, q, w, b, 0.0)
+        q, w, b = _integ(t6, q, w, b, -J2)
+        t3 = (prob.pd - p - q) / Vc
+        Tt = t0 + t1 + t2 + t3 + t4 + t5 + t6
+        ok = (
+            np.minimum(
+                np.minimum(np.minimum(t0, t1), np.minimum(t2, t3)),
+                np.minimum(np.minimum(t4, t5), t6),
+            )
+            >= 0.0
+        ) & np.isfinite(Tt)
+    return Tt, ok
+
+
+def _cruise_finish(prob, T, x):
+    r = _cruise_eval(prob, x)
+    if r is None or r[1] < 0.0:
+        return None
+    _, t3, h1, h2 = r
+    # make the total exactly T by the cruise duration
+    t3 = T - math.fsum([d for d, _ in h1] + [d for d, _ in h2])
+    if t3 < 0.0:
+        return None
+    segs = h1 + [(t3, 0.0)] + h2
+    return segs if _validate_segments(prob, segs) else None
+
+
+def _cruise_valid(prob, x):
+    r = _cruise_eval(prob, x)
+    if r is None or not (r[1] >= 0.0):
+        return None
+    if min(d for d, _ in r[2]) < 0.0 or min(d for d, _ in r[3]) < 0.0:
+        return None
+    return r[0]
+
+
+def _cruise_solve_grid(prob, T, g):
+    vmax = prob.vmax
+
+    def f(x):
+        r = _cruise_eval(prob, x)
+        return None if r is None else r[0] - T
+
+    # grid in Vc on both signs: geometric near 0 (where t3 -> infinity), uniform elsewhere
+    edges = []
+    for sgn in (1.0, -1.0):
+        xa = sgn * vmax * g
+        Tt, ok = _cruise_grid_vec(prob, xa)
+        xs = xa.tolist()
+        vals = [float(x) - T if o else None for x, o in zip(Tt.tolist(), ok.tolist(), strict=False)]
+        for k in range(len(xs) - 1):
+            fa, fb = vals[k], vals[k + 1]
+            if (fa is None) != (fb is None):
+                edges.append((xs[k], xs[k + 1], fa, fb))
+            if fa is None or fb is None:
+                continue
+            if fa == 0.0 or (fa < 0.0) != (fb < 0.0) or fb == 0.0:
+                x = (
+                    xs[k]
+                    if fa == 0.0
+                    else (
+                        xs[k + 1]
+                        if fb == 0.0
+                        else _illinois(f, xs[k], xs[k + 1], fa, fb, 1e-15 * T)
+                    )
+                )
+                if x is None:
+                    continue
+                segs = _cruise_finish(prob, T, x)
+                if segs is not None:
+                    return segs
+    # second pass: the family's domain ends between two grid points (e.g. t3 -> 0): find the
+    # end by bisection on validity, then bracket between it and the valid grid point
+    for xa_, xb_, fa, fb in edges:
+        good, bad, fg = (xa_, xb_, fa) if fa is not None else (xb_, xa_, fb)
+        fe = fg
+        xe = good
+        for _ in range(60):
+            m = 0.5 * (good + bad)
+            if m == good or m == bad:
+                break
+            tm = _cruise_valid(prob, m)
+            if tm is None:
+                bad = m
+            else:
+                good, fe, xe = m, tm - T, m
+        if xe == (xa_ if fa is not None else xb_) or (fe < 0.0) == (fg < 0.0):
+            continue
+        x0 = xa_ if fa is not None else xb_
+        x = _illinois(f, x0, xe, fg, fe, 1e-15 * T)
+        if x is None:
+            continue
+        segs = _cruise_finish(prob, T, x)
+        if segs is not None:
+            return segs
+    return None
+
+
+_FAMILY_SCALES = {
+    # name: exponents (e_vup, e_vdown, e_aup, e_adown, e_j): the limits are scaled by
+    # 2^(e x), x <= 0
+    "reduced-jerk": (0.0, 0.0, 0.0, 0.0, 1.0),
+    "reduced-acceleration": (0.0, 0.0, 1.0, 1.0, 0.0),
+    "reduced-lower-acceleration": (0.0, 0.0, 0.0, 1.0, 0.0),
+    "reduced-upper-acceleration": (0.0, 0.0, 1.0, 0.0, 0.0),
+    "reduced-jerk+acceleration": (0.0, 0.0, 1.0, 1.0, 1.0),
+    "reduced-upper-velocity": (1.0, 0.0, 0.0, 0.0, 0.0),
+    "reduced-lower-velocity": (0.0, 1.0, 0.0, 0.0, 0.0),
+    "time-scaled-limits": (1.0, 1.0, 2.0, 2.0, 3.0),
+}
+_X_GRID = (
+    -0.01,
+    -0.03,
+    -0.06,
+    -0.1,
+    -0.15,
+    -0.2,
+    -0.3,
+    -0.4,
+    -0.55,
+    -0.75,
+    -1.0,
+    -1.4,
+    -2.0,
+    -3.0,
+    -4.5,
+    -6.5,
+    -9.0,
+    -13.0,
+    -20.0,
+    -30.0,
+)
+
+
+def _family_cands(prob, x, ex):
+    """Step-1 candidates under the lowered limits of family ``ex`` at parameter x, one per
+    structure (direction, reached limits): {key: candidate}."""
+    evu, evd, eau, ead, ej = ex
+    vu, vd = prob.vmax * 2.0 ** (evu * x), prob.vdn * 2.0 ** (evd * x)
+    au, ad = prob.amax * 2.0 ** (eau * x), prob.adn * 2.0 ** (ead * x)
+    if not (-vd <= prob.vf <= vu and -ad <= prob.af <= au):
+        return {}
+    p = _Problem(
+        prob.pd,
+        prob.v0,
+        prob.a0,
+        prob.vf,
+        prob.af,
+        vu,
+        au,
+        prob.jmax * 2.0 ** (ej * x),
+        vdn=vd,
+        adn=ad,
+    )
+    p.vtol, p.atol = prob.vtol, prob.atol
+    out = {}
+    # structures: (direction, reached limits, rank by duration among equal structures)
+    cs = sorted(p.solve_all(), key=lambda c: c.dur)
+    for c in cs:
+        r = 0
+        while (c.dirn, c.lim, r) in out:
+            if abs(out[(c.dirn, c.lim, r)].dur - c.dur) <= 1e-12 * max(1.0, c.dur):
+                break
+            r += 1
+        out.setdefault((c.dirn, c.lim, r), c)
+        if "min" not in out:
+            out["min"] = c
+    return out
+
+
+def _limit_family_solve(prob, T, ex):
+    """Family: step-1 profiles (each structure followed separately) under lowered limits
+    (scaled by 2^(e x), x <= 0); x found by a bracketed bisection so that the duration of one
+    structure is T. Segments or None."""
+    prev = _family_cands(prob, 0.0, ex)
+    x_prev = 0.0
+    if not prev or min(c.dur for c in prev.values()) > T:
+        return None
+    for x in _X_GRID:
+        cur = _family_cands(prob, x, ex)
+        keys = sorted(cur, key=lambda k: k != "min")  # the fastest one first
+        for k in keys:
+            c = cur[k]
+            cp = prev.get(k)
+            if cp is None:
+                continue
+            fa, fb = cp.dur - T, c.dur - T
+            if (fa < 0.0) == (fb < 0.0) and fa != 0.0 and fb != 0.0:
+                continue
+
+            def f(xx, k=k):
+                cc = _family_cands(prob, xx, ex).get(k)
+                return None if cc is None else cc.dur - T
+
+            xr = _bisect(f, x, x_prev, fb, fa)
+            if xr is None:
+                continue
+            cc = _family_cands(prob, xr, ex).get(k)
+            if cc is None or abs(cc.dur - T) > 1e-12 * max(1.0, T):
+                continue
+            segs = [(d, jk) for d, jk in zip(cc.t, cc.j, strict=False)]
+            if _validate_segments(prob, segs):
+                return segs
+        # structures that ended between x_prev and x: follow each to its end (bisection on
+        # existence) and look for the duration there
+        for k, cp in prev.items():
+            if k in cur or k == "min":
+                continue
+            a_, b_ = x_prev, x
+            c_end = cp
+            for _ in range(60):
+                m = 0.5 * (a_ + b_)
+                cm = _family_cands(prob, m, ex).get(k)
+                if cm is None:
+                    b_ = m
+                else:
+                    a_, c_end = m, cm
+            fa, fb = cp.dur - T, c_end.dur - T
+            if a_ == x_prev or (fa < 0.0) == (fb < 0.0):
+                continue
+
+            def f(xx, k=k):
+                cc = _family_cands(prob, xx, ex).get(k)
+                return None if cc is None else cc.dur - T
+
+            xr = _bisect(f, a_, x_prev, fb, fa)
+            if xr is None:
+                continue
+            cc = _family_cands(prob, xr, ex).get(k)
+            if cc is None or abs(cc.dur - T) > 1e-12 * max(1.0, T):
+                continue
+            segs = [(d, jk) for d, jk in zip(cc.t, cc.j, strict=False)]
+            if _validate_segments(prob, segs):
+                return segs
+        if not cur:
+            return None
+        prev, x_prev = cur, x
+        if min(c.dur for c in cur.values()) > T + 10.0 * T:
+            break
+    return None
+
+
+def _poly_udud_T(pd, v0, a0, vf, af, J, T):
+    """Cubic (highest first) in x = t0 of the fixed-duration UDUD profile without plateaus
+    (jerks +J, -J, +J, -J; durations x, y, S1 - x, S2 - y); derived with sympy,
+    derive/derive_udud.py (resultant of the velocity and position equations in y)."""
+    c0 = (
+        (1 / 2)
+        * J
+        * (
+            J**2 * T**2
+            + 2 * J * T * a0
+            + 2 * J * T * af
+            + 4 * J * v0
+            - 4 * J * vf
+            - a0**2
+            + 2 * a0 * af
+            - af**2
+        )
+    )
+    c1 = (1 / 12) * (
+        -9 * J**3 * T**3
+        - 9 * J**2 * T**2 * a0
+        - 27 * J**2 * T**2 * af
+        - 12 * J**2 * T * v0
+        + 60 * J**2 * T * vf
+        - 48 * J**2 * pd
+        + 15 * J * T * a0**2
+        - 18 * J * T * a0 * af
+        + 3 * J * T * af**2
+        + 12 * J * a0 * v0
+        - 12 * J * a0 * vf
+        - 12 * J * af * v0
+        + 12 * J * af * vf
+        - 5 * a0**3
+        + 15 * a0**2 * af
+        - 15 * a0 * af**2
+        + 5 * af**3
+    )
+    c2 = (
+        -1
+        / 48
+        * (
+            -15 * J**4 * T**4
+            + 12 * J**3 * T**3 * a0
+            - 60 * J**3 * T**3 * af
+            + 48 * J**3 * T**2 * v0
+            + 144 * J**3 * T**2 * vf
+            - 192 * J**3 * T * pd
+            + 30 * J**2 * T**2 * a0**2
+            + 36 * J**2 * T**2 * a0 * af
+            - 18 * J**2 * T**2 * af**2
+            - 192 * J**2 * T * a0 * vf
+            + 96 * J**2 * T * af * v0
+            + 96 * J**2 * T * af * vf
+            + 192 * J**2 * a0 * pd
+            - 192 * J**2 * af * pd
+            + 48 * J**2 * v0**2
+            - 96 * J**2 * v0 * vf
+            + 48 * J**2 * vf**2
+            - 20 * J * T * a0**3
+            + 60 * J * T * a0**2 * af
+            - 60 * J * T * a0 * af**2
+            + 20 * J * T * af**3
+            + 5 * a0**4
+            - 20 * a0**3 * af
+            + 30 * a0**2 * af**2
+            - 20 * a0 * af**3
+            + 5 * af**4
+        )
+        / J
+    )
+    c3 = (
+        -1
+        / 96
+        * (-J * T + a0 - af)
+        * (
+            -3 * J**4 * T**4
+            + 12 * J**3 * T**3 * a0
+            - 12 * J**3 * T**3 * af
+            + 48 * J**3 * T**2 * v0
+            + 48 * J**3 * T**2 * vf
+            - 96 * J**3 * T * pd
+            + 6 * J**2 * T**2 * a0**2
+            + 36 * J**2 * T**2 * a0 * af
+            + 6 * J**2 * T**2 * af**2
+            - 96 * J**2 * T * a0 * vf
+            + 96 * J**2 * T * af * v0
+            + 96 * J**2 * a0 * pd
+            - 96 * J**2 * af * pd
+            + 48 * J**2 * v0**2
+            - 96 * J**2 * v0 * vf
+            + 48 * J**2 * vf**2
+            - 4 * J * T * a0**3
+            + 12 * J * T * a0**2 * af
+            - 12 * J * T * a0 * af**2
+            + 4 * J * T * af**3
+            + a0**4
+            - 4 * a0**3 * af
+            + 6 * a0**2 * af**2
+            - 4 * a0 * af**3
+            + af**4
+        )
+        / J**2
+    )
+    return (c0, c1, c2, c3)
+
+
+def _y_udud_T(v0, a0, vf, af, J, T, x):
+    """y = t2 from the (linear in y) velocity equation."""
+    A = -J * T + 2 * J * x + a0 - af
+    B = (
+        (1 / 4) * J * T**2
+        + (1 / 2) * T * a0
+        + (1 / 2) * T * af
+        + v0
+        - vf
+        - 1 / 4 * a0**2 / J
+        + (1 / 2) * a0 * af / J
+        - 1 / 4 * af**2 / J
+    )
+    return -B / A
+
+
+def _udud_solve(prob, T):
+    """Fixed duration T with the four-phase UDUD profile (no plateaus), both directions:
+    a cubic in t0 (closed-form coefficients), t2 from the velocity equation."""
+    for J in (prob.jmax, -prob.jmax):
+        S1 = (T + (prob.af - prob.a0) / J) / 2
+        S2 = (T - (prob.af - prob.a0) / J) / 2
+        if S1 < 0.0 or S2 < 0.0:
+            continue
+        c = _poly_udud_T(prob.pd, prob.v0, prob.a0, prob.vf, prob.af, J, T)
+        for x in _real_roots(c, max(T, 1e-300)):
+            if not (0.0 <= x <= S1):
+                continue
+            try:
+                y = _y_udud_T(prob.v0, prob.a0, prob.vf, prob.af, J, T, x)
+            except ZeroDivisionError:
+                continue
+            if not (0.0 <= y <= S2):
+                continue
+            segs = [(x, J), (y, -J), (S1 - x, J), (S2 - y, -J)]
+            if _validate_segments(prob, segs):
+                return segs
+    return None
+
+
+def _plan_duration(ax, T, index=None):
+    blk = ax.block
+    tol = 1e-12 * max(1.0, T)
+    iv = blk.interval_of(T)
+    if iv is not None and not (abs(T - blk.t_min) <= tol):
+        raise BlockedDurationError(
+            T, blk.t_min, [(b.left, b.right) for b in blk.blocked], iv, index
+        )
+    # a step-1 candidate of (nearly) that duration
+    for d, c in blk._profiles.items():
+        if abs(d - T) <= tol:
+            return ax.profile_of(c)
+    Tm = T - ax.tb
+    pr = ax.prob
+    if pr.pd == 0.0 and pr.v0 == 0.0 and pr.a0 == 0.0 and pr.vf == 0.0 and pr.af == 0.0:
+        # at rest on the target: stand still
+        q0, v0, a0 = ax.start
+        q1, v1, a1 = ax.target
+        return _build(q0, v0, a0, q1, v1, a1, ax.brake, [Tm], [0.0], ax.lims, kind="stand-still")
+    segs = _cruise_solve(ax.prob, Tm)
+    kind = "cruise"
+    if segs is None:
+        segs = _udud_solve(ax.prob, Tm)
+        kind = "UDUD/NONE"
+    if segs is None:
+        for kind, ex in _FAMILY_SCALES.items():  # noqa: B007 (kind is used after the loop)
+            segs = _limit_family_solve(ax.prob, Tm, ex)
+            if segs is not None:
+                break
+    if segs is None:
+        raise InvalidInputError(
+            "duration",
+            T,
+            f"a duration >= {blk.t_min!r} s outside the blocked intervals",
+            detail="reachable, but no profile of this duration was found: a shape not covered "
+            "yet by the fixed-duration search; please report the input",
+        )
+    q0, v0, a0 = ax.start
+    q1, v1, a1 = ax.target
+    return _build(
+        q0,
+        v0,
+        a0,
+        q1,
+        v1,
+        a1,
+        ax.brake,
+        [d for d, _ in segs],
+        [j for _, j in segs],
+        ax.lims,
+        kind=kind,
+        direction=0,
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# time synchronisation of several axes
+def sync_duration(blocks: Sequence[Block]) -> float:
+    """Earliest duration reachable by every axis (outside every blocked interval)."""
+    cands = [b.t_min for b in blocks] + [iv.right for b in blocks for iv in b.blocked]
+    lower = max(b.t_min for b in blocks)
+    for T in sorted(cands):
+        if T < lower:
+            continue
+        if not any(b.is_blocked(T) for b in blocks):
+            return T
+    raise AssertionError("no common duration")  # cannot happen: the largest right end is free
+
+
+# =======================================================================================
+# 4th order (snap-limited): moving-average construction
+#
+# A feasible 3rd-order trajectory x3 (jerk limit j' <= jmax) averaged over a sliding window
+# of width tau = 2 j'/smax, x4(t) = (1/tau) * integral_{t-tau}^{t} x3(u) du, is a 4th-order
+# trajectory: its snap (j3(t) - j3(t-tau))/tau is bounded by 2 j'/tau = smax, and averaging
+# keeps |v|, |a|, |j| within the bounds x3 holds. The pre-history of x3 on [-tau, 0] is one
+# segment of constant jerk j0 chosen so that its average is the start state (q0, v0, a0, j0);
+# after its end x3 holds the constant acceleration a1 so that the average over the last window
+# is the target (q1, v1, a1, 0). The 3rd-order part from x3(0) to the shifted target is the
+# time-optimal one above; j' is chosen (bounded grid + golden-section search) to minimise the
+# total duration T3(j') + tau(j').
+def _seg_window_integral(q, v, a, j, L):
+    """Integrals over [0, L] of (q, v, a, j) along a constant-jerk segment from (q, v, a)."""
+    return (
+        L * (q + L * (v / 2 + L * (a / 6 + L * j / 24))),
+        L * (v + L * (a / 2 + L * j / 6)),
+        L * (a + L * j / 2),
+        L * j,
+    )
+
+
+class _Traj3:
+    """Piecewise constant-jerk trajectory: knot times s[0..K], states, jerks (on a time axis
+    that may start before 0)."""
+
+    def __init__(self, s0, q, v, a, segs):
+        self.s = [s0]
+        self.q, self.v, self.a = [q], [v], [a]
+        self.j = []
+        for d, jk in segs:
+            if d <= 0.0:
+                continue
+            q, v, a = _integ(d, q, v, a, jk)
+            self.s.append(self.s[-1] + d)
+            self.q.append(q)
+            self.v.append(v)
+            self.a.append(a)
+            self.j.append(jk)
+
+    def jerk_at(self, t):
+        """Jerk of the segment containing t (right-continuous)."""
+        k = max(0, min(len(self.j) - 1, _bisect_right(self.s, t) - 1))
+        return self.j[k]
+
+    def window(self, ta, tb):
+        """Integrals of (q, v, a, j) over [ta, tb]."""
+        out = [0.0, 0.0, 0.0, 0.0]
+        k = max(0, min(len(self.j) - 1, _bisect_right(self.s, ta) - 1))
+        t = ta
+        while t < tb and k < len(self.j):
+            end = self.s[k + 1] if k + 1 < len(self.j) else tb
+            end = min(end, tb)
+            if end > t:
+                h = t - self.s[k]
+                q, v, a = _integ(h, self.q[k], self.v[k], self.a[k], self.j[k])
+                w = _seg_window_integral(q, v, a, self.j[k], end - t)
+                for i in range(4):
+                    out[i] += w[i]
+            t = end
+            k += 1
+        return out
+
+
+def _bisect_right(arr, x):
+    lo, hi = 0, len(arr)
+    while lo < hi:  # bounded: log2(len) steps
+        mid = (lo + hi) // 2
+        if x < arr[mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+def _order4_attempt(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, jp):
+    """One moving-average plan with 3rd-order jerk limit jp; (duration, pieces) or None."""
+    tau = 2.0 * jp / smax
+    if abs(j0) > jp * (1 + 1e-15):
+        return None
+    # pre-segment on [-tau, 0]: constant jerk j0 from (qs, vs, as) with average = start state
+    as_ = a0 - j0 * tau / 2
+    vs = v0 - as_ * tau / 2 - j0 * tau * tau / 6
+    qs = q0 - vs * tau / 2 - as_ * tau * tau / 6 - j0 * tau**3 / 24
+    _, vz, az = _integ(tau, 0.0, vs, as_, j0)
+    qz = q0 + (_integ(tau, qs - q0, vs, as_, j0)[0])
+    tolv = max(_LIM_ABS, _LIM_REL * vmax)
+    tola = max(_LIM_ABS, _LIM_REL * amax)
+    if max(abs(as_), abs(az)) > amax + tola:
+        return None
+    for vv in (vs, vz):
+        if abs(vv) > vmax + tolv:
+            return None
+    if as_ * az < 0.0 and j0 != 0.0 and abs(vs - as_ * as_ / (2 * j0)) > vmax + tolv:
+        return None
+    # shifted target: x3 holds a1 after its end
+    v1s = v1 - a1 * tau / 2
+    q1s = q1 - v1s * tau / 2 - a1 * tau * tau / 6
+    if max(abs(v1s), abs(v1s + a1 * tau)) > vmax + tolv:
+        return None
+    try:
+        ax = _Axis(qz, vz, az, q1s, v1s, a1, vmax, amax, jp)
+    except InvalidInputError:
+        return None
+    if ax.brake:
+        return None
+    c = ax.block._profiles[ax.block.t_min]
+    T3 = ax.block.t_min
+    return T3 + tau, (tau, (qs, vs, as_, j0), ax, c)
+
+
+def _order4_build(q0, v0, a0, j0, q1, v1, a1, pieces, limits):
+    tau, (qs, vs, as_, j0_), ax, c = pieces
+    segs = [(tau, j0_)] + [(d, jk) for d, jk in zip(c.t, c.j, strict=False)]
+    T3 = math.fsum(d for d, _ in segs[1:])
+    segs.append((tau, 0.0))  # hold of the target acceleration a1 (jerk 0)
+    tr = _Traj3(-tau, qs, vs, as_, segs)
+    # 4th-order knots: x3 knots s and s + tau inside [0, T3 + tau]
+    T4 = T3 + tau
+    ks = sorted(
+        set(
+            [0.0, T4]
+            + [s for s in tr.s if 0.0 < s < T4]
+            + [s + tau for s in tr.s if 0.0 < s + tau < T4]
+        )
+    )
+    # merge knots closer than a few ulps
+    knots = [ks[0]]
+    for s in ks[1:]:
+        if s - knots[-1] > 4 * _EPS * max(1.0, T4):
+            knots.append(s)
+    knots[-1] = T4
+    K = len(knots) - 1
+    t = np.array(knots)
+    q = np.empty(K + 1)
+    v = np.empty(K + 1)
+    a = np.empty(K + 1)
+    j = np.empty(K + 1)
+    u = np.empty(K)
+    for i, tk in enumerate(knots):
+        w = tr.window(tk - tau, tk)
+        q[i], v[i], a[i], j[i] = w[0] / tau, w[1] / tau, w[2] / tau, w[3] / tau
+    for i in range(K):
+        mid = 0.5 * (knots[i] + knots[i + 1])
+        u[i] = (tr.jerk_at(mid) - tr.jerk_at(mid - tau)) / tau
+    # exact boundary states
+    q[0], v[0], a[0], j[0] = q0, v0, a0, j0
+    q[K], v[K], a[K], j[K] = q1, v1, a1, 0.0
+    return StateProfile(
+        t=t,
+        q=q,
+        v=v,
+        a=a,
+        j=j,
+        u=u,
+        order=4,
+        n_brake=0,
+        limits=tuple(limits),
+        kind="moving-average",
+        direction=0,
+    )
+
+
+_GOLDEN_MAX_ITER = 60
+
+
+def _integ4(t, q, v, a, j, sn):
+    return (
+        q + t * (v + t * (a / 2 + t * (j / 6 + t * sn / 24))),
+        v + t * (a + t * (j / 2 + t * sn / 6)),
+        a + t * (j + t * sn / 2),
+        j + t * sn,
+    )
+
+
+def _prefix_ok(q, v, a, j, sn, d, vmax, amax):
+    """Limits along a constant-snap segment (exact extremes)."""
+    tolv = max(_LIM_ABS, _LIM_REL * vmax)
+    tola = max(_LIM_ABS, _LIM_REL * amax)
+    ts = [0.0, d]
+    if sn != 0.0 and 0.0 < -j / sn < d:
+        ts.append(-j / sn)  # extremum of a
+    # extrema of v: a(t) = a + j t + sn t^2 / 2 = 0
+    A2, B2, C2 = sn / 2, j, a
+    if A2 != 0.0:
+        disc = B2 * B2 - 4 * A2 * C2
+        if disc >= 0.0:
+            r = math.sqrt(disc)
+            ts += [(-B2 + r) / (2 * A2), (-B2 - r) / (2 * A2)]
+    elif B2 != 0.0:
+        ts.append(-C2 / B2)
+    for t in ts:
+        if 0.0 <= t <= d:
+            _, vv, aa, _ = _integ4(t, q, v, a, j, sn)
+            if abs(vv) > vmax + tolv or abs(aa) > amax + tola:
+                return False
+    return True
+
+
+def _plan4_from(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax):
+    """Moving-average plan with the pre-segment jerk j0: (duration, pieces) or None."""
+    lo = max(abs(j0), jmax * 1e-6)
+    if lo > jmax:
+        return None
+    xs = np.geomspace(lo, jmax, 24).tolist() if lo < jmax else [jmax]
+    best = None
+    for x in xs:
+        r = _order4_attempt(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, x)
+        if r and (best is None or r[0] < best[0]):
+            best = (r[0], x, r[1])
+    if best is None:
+        return None
+    # golden-section refinement around the best grid point (in log j')
+    k = xs.index(best[1])
+    a_, b_ = math.log(xs[max(k - 1, 0)]), math.log(xs[min(k + 1, len(xs) - 1)])
+    gr = (math.sqrt(5.0) - 1.0) / 2.0
+
+    def f(lx):
+        r = _order4_attempt(
+            q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, min(jmax, max(lo, math.exp(lx)))
+        )
+        return (r[0], r) if r else (math.inf, None)
+
+    c_, d_ = b_ - gr * (b_ - a_), a_ + gr * (b_ - a_)
+    fc, fd = f(c_), f(d_)
+    for _ in range(_GOLDEN_MAX_ITER):
+        if b_ - a_ <= 1e-10:
+            break
+        if fc[0] < fd[0]:
+            b_, d_, fd = d_, c_, fc
+            c_ = b_ - gr * (b_ - a_)
+            fc = f(c_)
+        else:
+            a_, c_, fc = c_, d_, fd
+            d_ = a_ + gr * (b_ - a_)
+            fd = f(d_)
+    for cand in (fc, fd):
+        if cand[1] is not None and cand[0] < best[0]:
+            best = (cand[0], None, cand[1][1])
+    return best[0], best[2]
+
+
+_J0_FRACTIONS = (1.0, 0.5, 0.0)
+
+
+def plan4(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax) -> StateProfile:
+    """Snap-limited state-to-state profile (start jerk j0, target jerk 0).
+
+    Near time-optimal (moving-average construction, see the module notes); ``u`` holds the
+    snap of each segment, ``j`` the jerk at the knots.
+
+    Raises:
+        InvalidInputError: Bad input, or a start state that would need a 4th-order braking
+            phase (not supported yet).
+    """
+    q0, v0, a0, j0, q1, v1, a1 = (
+        val.as_float(name, x)
+        for name, x in (
+            ("q0", q0),
+            ("v0", v0),
+            ("a0", a0),
+            ("j0", j0),
+            ("q1", q1),
+            ("v1", v1),
+            ("a1", a1),
+        )
+    )
+    vmax, amax, jmax, smax = (
+        val.positive_float(name, x)
+        for name, x in (("vmax", vmax), ("amax", amax), ("jmax", jmax), ("smax", smax))
+    )
+    if abs(j0) > jmax:
+        raise InvalidInputError(
+            "j0",
+            j0,
+            f"|j0| <= jmax = {jmax!r}",
+            detail="j0 with smax: a start jerk beyond the limit needs a 4th-order brake, "
+            "not supported yet for 4th order",
+        )
+    _check_target(v1, a1, vmax, amax, jmax)
+    if q0 == q1 and v0 == v1 and a0 == a1 and j0 == 0.0:
+        z = np.array([0.0])
+        return StateProfile(
+            t=z,
+            q=np.array([q0]),
+            v=np.array([v0]),
+            a=np.array([a0]),
+            j=np.array([0.0]),
+            u=np.zeros(0),
+            order=4,
+            limits=(vmax, amax, jmax, smax),
+            kind="zero",
+        )
+    # optional prefix: ramp the start jerk j0 towards jc = f*j0 with full snap, then the
+    # moving-average construction from there (its window must be >= 2|jc|/smax)
+    best = None
+    for f in _J0_FRACTIONS:
+        jc = f * j0
+        if f != 1.0 and j0 == 0.0:
+            continue
+        d = abs(j0 - jc) / smax
+        sn = -math.copysign(smax, j0 - jc) if d > 0 else 0.0
+        if d > 0 and not _prefix_ok(q0, v0, a0, j0, sn, d, vmax, amax):
+            continue
+        qs, vs, as_, js = _integ4(d, q0, v0, a0, j0, sn) if d > 0 else (q0, v0, a0, j0)
+        if d > 0:
+            js = jc
+        r = _plan4_from(qs, vs, as_, js, q1, v1, a1, vmax, amax, jmax, smax)
+        if r is not None and (best is None or d + r[0] < best[0]):
+            best = (d + r[0], d, sn, (qs, vs, as_, js), r[1])
+    # second construction: ramp j0 to 0, then the ramped 3rd-order profile
+    r4 = None
+    d0 = abs(j0) / smax
+    sn0 = -math.copysign(smax, j0) if d0 > 0 else 0.0
+    if d0 == 0.0 or _prefix_ok(q0, v0, a0, j0, sn0, d0, vmax, amax):
+        qs, vs, as_, _ = _integ4(d0, q0, v0, a0, j0, sn0) if d0 > 0 else (q0, v0, a0, 0.0)
+        rr = _r4_plan(qs, vs, as_, q1, v1, a1, vmax, amax, jmax, smax)
+        if rr is not None:
+            r4 = (d0 + rr[0], ([(d0, sn0)] if d0 > 0 else []) + rr[1])
+    c4 = _cruise4_plan(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax)
+    if c4 is not None and (r4 is None or c4[0] < r4[0]) and (best is None or c4[0] < best[0]):
+        return _profile4_from_segs(
+            q0, v0, a0, j0, q1, v1, a1, c4[1], (vmax, amax, jmax, smax), "snap-cruise"
+        )
+    if r4 is not None and (best is None or r4[0] < best[0]):
+        return _profile4_from_segs(
+            q0, v0, a0, j0, q1, v1, a1, r4[1], (vmax, amax, jmax, smax), "ramped-3rd-order"
+        )
+    if best is None:
+        raise InvalidInputError(
+            "v0/a0/j0",
+            (v0, a0, j0),
+            "a start state that needs no 4th-order brake",
+            detail="v0/a0/j0 with smax: a start state that needs a snap-limited braking "
+            "phase is not supported yet for 4th order",
+        )
+    _, d, sn, x1s, pieces = best
+    p = _order4_build(*x1s, q1, v1, a1, pieces, (vmax, amax, jmax, smax))
+    if d <= 0.0:
+        return p
+    # prepend the jerk ramp
+    t = np.concatenate([[0.0], d + p.t])
+    return StateProfile(
+        t=t,
+        q=np.concatenate([[q0], p.q]),
+        v=np.concatenate([[v0], p.v]),
+        a=np.concatenate([[a0], p.a]),
+        j=np.concatenate([[j0], p.j]),
+        u=np.concatenate([[sn], p.u]),
+        order=4,
+        n_brake=0,
+        limits=p.limits,
+        kind="jerk-ramp+moving-average",
+        direction=0,
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# 4th order, second construction: the 3rd-order profile with every jerk jump replaced by a
+# full-snap ramp centred on the jump. A centred ramp leaves the acceleration after it
+# unchanged and only shifts the velocity by dJ*delta^2/24 (delta = |dJ|/smax); the small
+# velocity / position shifts are removed by re-planning the 3rd-order part towards a
+# corrected target (a fixed number of fixed-point steps). The first and last jumps are
+# centred by holding the boundary acceleration for delta/2 before / after the 3rd-order part.
+_R4_FIXED_POINT_ITER = 6
+
+
+def _r4_segments(jerks3, durs3, h0, he, smax):
+    """4th-order (duration, snap) list for the x3 = [hold h0] + P3 + [hold he] jerk sequence.
+    Returns None when two ramps overlap."""
+    seq = (
+        [(h0, 0.0)]
+        + [(d, jk) for d, jk in zip(durs3, jerks3, strict=False) if d > 0.0]
+        + [(he, 0.0)]
+    )
+    # merge equal consecutive jerks
+    m = []
+    for d, jk in seq:
+        if m and m[-1][1] == jk:
+            m[-1] = (m[-1][0] + d, jk)
+        else:
+            m.append((d, jk))
+    times = [0.0]
+    for d, _ in m:
+        times.append(times[-1] + d)
+    jumps = []  # (time, dJ)
+    prev = 0.0
+    for i, (_d, jk) in enumerate(m):
+        if jk != prev:
+            jumps.append((times[i], jk - prev))
+        prev = jk
+    if prev != 0.0:
+        jumps.append((times[-1], -prev))
+    out = []
+    t = 0.0
+    for tk, dj in jumps:
+        dl = abs(dj) / smax
+        a, b = tk - dl / 2, tk + dl / 2
+        if a < t - 1e-12 * max(1.0, tk):
+            return None
+        a = max(a, t)
+        if a > t:
+            out.append((a - t, 0.0))
+        out.append((b - a, math.copysign(smax, dj)))
+        t = b
+    T = times[-1]
+    if t < T:
+        out.append((T - t, 0.0))
+    return out
+
+
+def _r4_check(q0, v0, a0, j0, segs, vmax, amax, jmax, smax):
+    """Exact integration of a (duration, snap) list; limits checked at the exact extremes.
+    Returns the end state or None."""
+    tolj = max(_LIM_ABS, _LIM_REL * jmax)
+    q, v, a, j = q0, v0, a0, j0
+    for d, sn in segs:
+        if not _prefix_ok(q, v, a, j, sn, d, vmax, amax):
+            return None
+        q, v, a, j = _integ4(d, q, v, a, j, sn)
+        if abs(j) > jmax + tolj:
+            return None
+    return q, v, a, j
+
+
+def _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, jp):
+    """Ramped 3rd-order plan (start jerk 0) with 3rd-order jerk limit jp: (T, segs) or None."""
+    d0 = de = jp / smax
+    dv = dq = 0.0
+    vlim3 = vmax
+    for _ in range(_R4_FIXED_POINT_ITER):
+        h0, he = d0 / 2, de / 2
+        qs, vs, as_ = _integ(h0, q0, v0, a0, 0.0)
+        v1s = v1 - a1 * he - dv
+        q1s = q1 - (v1 - a1 * he) * he - a1 * he * he / 2 - dq
+        if abs(v1s) > vlim3:
+            return None
+        try:
+            ax = _Axis(qs, vs, as_, q1s, v1s, a1, vlim3, amax, jp)
+        except InvalidInputError:
+            return None
+        if ax.brake:
+            return None
+        c = ax.block._profiles[ax.block.t_min]
+        js = [jk for d, jk in zip(c.t, c.j, strict=False) if d > 0.0]
+        if not js:
+            return None
+        nd0 = abs(js[0]) / smax
+        nde = abs(js[-1]) / smax
+        if nd0 != d0 or nde != de:
+            d0, de = nd0, nde
+            continue
+        segs = _r4_segments(c.j, c.t, h0, he, smax)
+        if segs is None:
+            return None
+        end = _r4_check(q0, v0, a0, 0.0, segs, vmax, amax, jmax, smax)
+        if end is None:
+            # a velocity overshoot at a ramp next to a cruise: plan with a lower 3rd-order
+            # velocity limit once
+            if vlim3 == vmax:
+                vlim3 = vmax * (1.0 - 1e-3) - jp**3 / (24.0 * smax * smax)
+                if vlim3 <= 0.0:
+                    return None
+                continue
+            return None
+        eq, ev, ea = end[0] - q1, end[1] - v1, end[2] - a1
+        scale = max(1.0, abs(q1), abs(q0))
+        if (
+            abs(eq) <= 1e-11 * scale
+            and abs(ev) <= 1e-12 * max(1.0, vmax)
+            and abs(ea) <= 1e-12 * max(1.0, amax)
+        ):
+            return math.fsum(d for d, _ in segs), segs
+        dv += ev
+        dq += eq
+    return None
+
+
+def _r4_plan(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax):
+    xs = np.geomspace(jmax * 1e-3, jmax, 16).tolist()
+    best = None
+    for x in xs:
+        r = _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, x)
+        if r and (best is None or r[0] < best[0]):
+            best = (r[0], x, r[1])
+    if best is None:
+        return None
+    k = xs.index(best[1])
+    a_, b_ = math.log(xs[max(k - 1, 0)]), math.log(xs[min(k + 1, len(xs) - 1)])
+    gr = (math.sqrt(5.0) - 1.0) / 2.0
+
+    def f(lx):
+        r = _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, min(jmax, math.exp(lx)))
+        return (r[0], r) if r else (math.inf, None)
+
+    c_, d_ = b_ - gr * (b_ - a_), a_ + gr * (b_ - a_)
+    fc, fd = f(c_), f(d_)
+    for _ in range(_GOLDEN_MAX_ITER):
+        if b_ - a_ <= 1e-9:
+            break
+        if fc[0] < fd[0]:
+            b_, d_, fd = d_, c_, fc
+            c_ = b_ - gr * (b_ - a_)
+            fc = f(c_)
+        else:
+            a_, c_, fc = c_, d_, fd
+            d_ = a_ + gr * (b_ - a_)
+            fd = f(d_)
+    for cand in (fc, fd):
+        if cand[1] is not None and cand[0] < best[0]:
+            best = (cand[0], None, cand[1][1])
+    return best[0], best[2]
+
+
+def _profile4_from_segs(q0, v0, a0, j0, q1, v1, a1, segs, limits, kind):
+    segs = [(d, sn) for d, sn in segs if d > 0.0]
+    K = len(segs)
+    t, q, v, a, j = (np.empty(K + 1) for _ in range(5))
+    u = np.empty(K)
+    t[0], q[0], v[0], a[0], j[0] = 0.0, q0, v0, a0, j0
+    qq, vv, aa, jj = q0, v0, a0, j0
+    acc = []
+    for i, (d, sn) in enumerate(segs):
+        qq, vv, aa, jj = _integ4(d, qq, vv, aa, jj, sn)
+        acc.append(d)
+        t[i + 1] = math.fsum(acc)
+        q[i + 1], v[i + 1], a[i + 1], j[i + 1] = qq, vv, aa, jj
+        u[i] = sn
+    q[K], v[K], a[K], j[K] = q1, v1, a1, 0.0
+    return StateProfile(
+        t=t,
+        q=q,
+        v=v,
+        a=a,
+        j=j,
+        u=u,
+        order=4,
+        n_brake=0,
+        limits=tuple(limits),
+        kind=kind,
+        direction=0,
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# 4th order, third construction: cruise family one order up. Ignoring the position, (v, a, j)
+# with snap control is a 3rd-order system, so the time-optimal transition (v0, a0, j0) ->
+# (Vc, 0, 0) is the 3rd-order step-1 solution with (vmax, amax, jmax) -> (amax, jmax, smax);
+# then a cruise at Vc and the transition (Vc, 0, 0) -> (v1, a1, 0); the cruise length comes from
+# the position, Vc is optimised (grid + golden section). Bang-bang in snap: good where the snap
+# limit dominates.
+def _snap_transition(v0, a0, j0, v1, a1, amax, jmax, smax):
+    """(duration, snap) list of the time-optimal (v, a, j) transition, or None."""
+    try:
+        ax = _Axis(v0, a0, j0, v1, a1, 0.0, amax, jmax, smax)
+    except InvalidInputError:
+        return None
+    if ax.brake:
+        return None
+    c = ax.block._profiles[ax.block.t_min]
+    return [(d, sn) for d, sn in zip(c.t, c.j, strict=False) if d > 0.0]
+
+
+def _cruise4_eval(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, Vc):
+    h1 = _snap_transition(v0, a0, j0, Vc, 0.0, amax, jmax, smax)
+    h2 = _snap_transition(Vc, 0.0, 0.0, v1, a1, amax, jmax, smax)
+    if h1 is None or h2 is None:
+        return None
+    qa, va, aa, ja = q0, v0, a0, j0
+    for d, sn in h1:
+        qa, va, aa, ja = _integ4(d, qa, va, aa, ja, sn)
+    qb, vb, ab, jb = 0.0, Vc, 0.0, 0.0
+    for d, sn in h2:
+        qb, vb, ab, jb = _integ4(d, qb, vb, ab, jb, sn)
+    t3 = (q1 - qa - qb) / Vc
+    if not (t3 >= 0.0):
+        return None
+    segs = h1 + [(t3, 0.0)] + h2
+    T = math.fsum(d for d, _ in segs)
+    return T, segs
+
+
+def _cruise4_plan(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax):
+    sgn = 1.0 if q1 >= q0 else -1.0
+    best = None
+    g = np.concatenate([np.geomspace(1e-6, 1e-2, 4), np.linspace(0.03, 1.0, 20)])
+    for s_ in (sgn, -sgn):
+        xs = (s_ * vmax * g).tolist()
+        vals = []
+        for x in xs:
+            r = _cruise4_eval(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, x)
+            vals.append(r)
+            if r is not None and (best is None or r[0] < best[0]):
+                best = (r[0], x, r[1], xs, len(vals) - 1)
+    if best is None:
+        return None
+    _, x, segs, xs, k = best
+    # golden section between the neighbours of the best grid point
+    a_, b_ = xs[max(k - 1, 0)], xs[min(k + 1, len(xs) - 1)]
+    gr = (math.sqrt(5.0) - 1.0) / 2.0
+
+    def f(x):
+        r = _cruise4_eval(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, x)
+        return (r[0], r) if r else (math.inf, None)
+
+    c_, d_ = b_ - gr * (b_ - a_), a_ + gr * (b_ - a_)
+    fc, fd = f(c_), f(d_)
+    for _ in range(_GOLDEN_MAX_ITER):
+        if abs(b_ - a_) <= 1e-12 * vmax:
+            break
+        if fc[0] < fd[0]:
+            b_, d_, fd = d_, c_, fc
+            c_ = b_ - gr * (b_ - a_)
+            fc = f(c_)
+        else:
+            a_, c_, fc = c_, d_, fd
+            d_ = a_ + gr * (b_ - a_)
+            fd = f(d_)
+    for cand in (fc, fd):
+        if cand[1] is not None and cand[0] < best[0]:
+            best = (cand[0], None, cand[1][1], None, None)
+    segs = best[2]
+    end = _r4_check(q0, v0, a0, j0, segs, vmax, amax, jmax, smax)
+    if end is None:
+        return None
+    scale = max(1.0, abs(q1), abs(q0))
+    if (
+        abs(end[0] - q1) > 1e-9 * scale
+        or abs(end[1] - v1) > 1e-9 * max(1.0, vmax)
+        or abs(end[2] - a1) > 1e-9 * max(1.0, amax)
+        or abs(end[3]) > 1e-9 * max(1.0, jmax)
+    ):
+        return None
+    return best[0], segs
+
+
+# ---------------------------------------------------------------------------------------
+# n joints
+@dataclass(frozen=True, eq=False)
+class StateTrajectory:
+    """A state-to-state trajectory of n joints (frozen): one :class:`StateProfile` each.
+
+    Attributes:
+        axes: Per joint its profile as executed.
+        order: 3 or 4.
+        sync: ``"time"`` (every joint takes ``duration``: the earliest common duration
+            outside every joint's blocked intervals, or the given one), ``"time (phase not
+            possible)"`` (``sync="phase"`` was asked: a straight line in joint space does not
+            exist between general boundary states, so it is time-synchronised) or ``"none"``
+            (each joint its own time-optimal profile, holding its target state afterwards).
+        duration: Time at which the last joint arrives [s].
+    """
+
+    axes: tuple[StateProfile, ...]
+    order: int
+    sync: str
+    duration: float
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return len(self.axes)
+
+    @property
+    def q0(self) -> tuple[float, ...]:
+        """Start positions."""
+        return tuple(float(p.q[0]) for p in self.axes)
+
+    @property
+    def q1(self) -> tuple[float, ...]:
+        """Target positions."""
+        return tuple(float(p.q[-1]) for p in self.axes)
+
+    @property
+    def knots(self) -> np.ndarray:
+        """Sorted union of every joint's knot times [s]."""
+        return np.unique(np.concatenate([p.t for p in self.axes]))
+
+    def evaluate(self, t: Any) -> tuple[np.ndarray, ...]:
+        """``(q, v, a, j, s)`` at times ``t`` [s], each shaped ``(*np.shape(t), n)``.
+
+        Per joint as :meth:`StateProfile.evaluate`: the start state before 0, the target
+        state held from the joint's own end on.
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
+        """
+        return self._evaluate(val.times("t", t))
+
+    def _evaluate(self, tt: np.ndarray) -> tuple[np.ndarray, ...]:
+        flat = tt.reshape(-1)
+        cols = [p._evaluate(flat) for p in self.axes]
+        shape = (*tt.shape, self.n)
+        return tuple(np.stack([c[i] for c in cols], axis=-1).reshape(shape) for i in range(5))
+
+    def sample(self, dt: float) -> Samples:
+        """Sample every ``dt`` [s]: ``Samples(t, q, v, a, j, s)``, t[0] = 0, t[-1] = duration.
+
+        Raises:
+            InvalidInputError: ``dt`` is not in (0, inf), or it would give more than
+                :data:`~scurve_ptp.core.profile.MAX_JOINT_SAMPLES` joint-samples.
+        """
+        dt = val.positive_float("dt", dt)
+        check_sample_count(self.duration, self.n, dt)
+        t = sample_times(self.duration, dt)
+        return Samples(t, *self._evaluate(t))
+
+    def state(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(q, v, a, j)`` at ``t`` [s], each ``(*np.shape(t), n)`` — a state to re-plan from.
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
+        """
+        q, v, a, j, _ = self.evaluate(t)
+        return q, v, a, j
+
+
+def _indexed(err: InvalidInputError, k: int) -> InvalidInputError:
+    """The same error naming joint ``k``."""
+    if isinstance(err, BlockedDurationError):
+        return BlockedDurationError(err.duration, err.t_min, err.blocked, err.interval, k)
+    if err.index is not None:
+        return err
+    msg = str(err)
+    head = f"valid: {err.valid}"
+    rest = msg[msg.find(head) + len(head):] if head in msg else ""
+    detail = rest[2:-1] if rest.startswith(" (") and rest.endswith(")") else None
+    return InvalidInputError(err.argument, err.value, err.valid, k, detail)
+
+
+def plan_joints_state(
+    q0: Sequence[float], q1: Sequence[float], vmax: Sequence[float], amax: Sequence[float],
+    jmax: Sequence[float], smax: Sequence[float] | None, mode: str,
+    boundary: tuple[Sequence[float], ...], duration: float | None,
+) -> StateTrajectory:
+    """n joints between general boundary states (validated vectors; see
+    :func:`scurve_ptp.plan_joints`). ``boundary`` = (v0, a0, j0, v1, a1) per joint."""
+    n = len(q0)
+    v0, a0, j0, v1, a1 = boundary
+    if smax is not None:
+        if duration is not None:
+            raise InvalidInputError("duration", duration, "None with smax", detail="duration "
+                                    "with smax: not supported yet for 4th order")
+        if mode != "none":
+            raise InvalidInputError("sync", mode, "'none' with smax and boundary states",
+                                    detail=f"sync={mode!r} with smax: not supported yet for "
+                                    "4th order (no 4th-order fixed duration)")
+        profs = []
+        for k in range(n):
+            try:
+                profs.append(plan4(q0[k], v0[k], a0[k], j0[k], q1[k], v1[k], a1[k], vmax[k],
+                                   amax[k], jmax[k], smax[k]))
+            except InvalidInputError as e:
+                raise _indexed(e, k) from None
+        return StateTrajectory(tuple(profs), 4, "none", max(p.duration for p in profs))
+    axes = []
+    for k in range(n):
+        try:
+            axes.append(_Axis(q0[k], v0[k], a0[k], q1[k], v1[k], a1[k], vmax[k], amax[k],
+                              jmax[k]))
+        except InvalidInputError as e:
+            raise _indexed(e, k) from None
+    if mode == "none" and duration is None:
+        profs = [ax.profile_of(ax.block._profiles[ax.block.t_min]) for ax in axes]
+        return StateTrajectory(tuple(profs), 3, "none", max(p.duration for p in profs))
+    if duration is None:
+        t_sync = sync_duration([ax.block for ax in axes])
+    else:
+        t_sync = val.as_float("duration", duration)
+    profs = []
+    for k, ax in enumerate(axes):
+        try:
+            profs.append(_plan_duration(ax, t_sync, k))
+        except InvalidInputError as e:
+            raise _indexed(e, k) from None
+    label = "time (phase not possible)" if mode == "phase" else "time"
+    return StateTrajectory(tuple(profs), 3, label, t_sync)

@@ -1,0 +1,758 @@
+"""State-to-state S-curves (``core/state_to_state.py``; ``plan_axis`` / ``plan_joints`` with the
+boundary keywords).
+
+3rd order, compared with Ruckig (>= 0.12, ``ruckig.Ruckig(n).calculate``): minimum durations to
+1e-9 relative on random cases drawn as in Ruckig's own tests (positions N(0, 4), velocities and
+accelerations N(0, 0.8), zero with probability 0.1 ... 0.4; limits U(0.08, 16) + |target|, the
+"high" set U(10, 1e6); start states clipped into the feasible set or left as drawn, which needs
+the brake pre-phase), final state errors (q, v <= 1e-8, a <= 1e-10, integrated from the last
+knot), limits at dense samples, at every knot and every interior velocity extremum (<= 1e-12
+relative, from the moment the velocity is inside its limit after a brake), blocked intervals vs
+Ruckig's ``minimum_duration``, fixed durations, 3- and 6-DoF synchronisation vs Ruckig's
+multi-DoF duration. An LP oracle (scipy HiGHS, piecewise-constant jerk / snap) checks
+independently of Ruckig.
+
+Cases per random set: ``SCURVE_PTP_S2S_N`` (default 300); ``SCURVE_PTP_SLOW=1`` runs 2000 per set
+and the larger 4th-order LP sweep.
+
+4th order (``plan4``, near-optimal): measured against the LP oracle (piecewise-constant snap on
+100-150 steps, v/a/j constrained at the grid points, bisection on T to 1e-4; the LP resolution
+itself is ~0.5 %, so ratios slightly below 1 occur). Measured by the prototype (60 cases,
+smax = jmax * 10^U(-0.5, 1.5) /s): median 1.019, 90 % 1.088, max 1.28. Asserted here only what
+holds: <= 1.10 on moderate snap limits (smax = jmax * 10^U(0.7, 2) /s). Snap-dominated moves
+(smax ~ jmax per second) that do not pass through a = j = 0 are up to ~1.31x the LP optimum
+(the construction is not a true 4th-order step 1): there only feasibility, exactness and a
+ratio <= 1.5 are asserted — a documented gap, not a target met.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as hst
+from strategies import log_uniform
+
+import scurve_ptp as sp
+from scurve_ptp.core import state_to_state as sts
+from scurve_ptp.core.axis import AxisProfile
+
+ruckig = pytest.importorskip("ruckig")
+
+SLOW = os.environ.get("SCURVE_PTP_SLOW") == "1"
+N_RANDOM = int(os.environ.get("SCURVE_PTP_S2S_N", "2000" if SLOW else "300"))
+
+
+# -- references and helpers --
+def _ruckig_input(starts, targets, lims):
+    n = len(starts)
+    inp = ruckig.InputParameter(n)
+    inp.current_position = [s[0] for s in starts]
+    inp.current_velocity = [s[1] for s in starts]
+    inp.current_acceleration = [s[2] for s in starts]
+    inp.target_position = [s[0] for s in targets]
+    inp.target_velocity = [s[1] for s in targets]
+    inp.target_acceleration = [s[2] for s in targets]
+    inp.max_velocity = [lim[0] for lim in lims]
+    inp.max_acceleration = [lim[1] for lim in lims]
+    inp.max_jerk = [lim[2] for lim in lims]
+    return inp
+
+
+def ruckig_duration(starts, targets, lims, minimum_duration=None):
+    """Ruckig's duration of n DoF (``None`` if Ruckig refuses the input)."""
+    n = len(starts)
+    inp = _ruckig_input(starts, targets, lims)
+    if minimum_duration is not None:
+        inp.minimum_duration = minimum_duration
+    traj = ruckig.Trajectory(n)
+    try:
+        res = ruckig.Ruckig(n).calculate(inp, traj)
+    except Exception:
+        return None
+    if res not in (ruckig.Result.Working, ruckig.Result.Finished):
+        return None
+    return traj.duration
+
+
+def _target_ok(v1, a1, vmax, amax, jmax):
+    if abs(v1) > vmax or abs(a1) > amax:
+        return False
+    if a1 < 0 and v1 + a1 * a1 / (2 * jmax) > vmax:
+        return False
+    return not (a1 > 0 and v1 - a1 * a1 / (2 * jmax) < -vmax)
+
+
+def random_case(rng, high=False, inside=True, dyn=0.8, pos=4.0):
+    """One case as Ruckig's random tests (``high``: False, True (limits to 1e6), "small")."""
+    lo, hi = {False: (0.08, 16.0), True: (10.0, 1e6), "small": (0.08, 1.0)}[high]
+    p_nonzero = (0.9, 0.8, 0.7, 0.6)
+    while True:
+        q0, q1 = rng.normal(0, pos), rng.normal(0, pos)
+        v0 = rng.normal(0, dyn) if rng.random() < p_nonzero[0] else 0.0
+        a0 = rng.normal(0, dyn) if rng.random() < p_nonzero[1] else 0.0
+        v1 = rng.normal(0, dyn) if rng.random() < p_nonzero[2] else 0.0
+        a1 = rng.normal(0, dyn) if rng.random() < p_nonzero[3] else 0.0
+        vmax = rng.uniform(lo, hi) + abs(v1)
+        amax = rng.uniform(lo, hi) + abs(a1)
+        jmax = rng.uniform(lo, hi)
+        if not _target_ok(v1, a1, vmax, amax, jmax):
+            continue
+        if inside:  # clipped 1e-9 inside the feasible start set: no brake
+            a0 = float(np.clip(a0, -amax, amax))
+            v0 = float(np.clip(v0, -vmax, vmax))
+            if a0 > 0 and v0 + a0 * a0 / (2 * jmax) > vmax:
+                v0 = vmax - a0 * a0 / (2 * jmax) - 1e-9 * vmax
+                if v0 < -vmax:
+                    continue
+            if a0 < 0 and v0 - a0 * a0 / (2 * jmax) < -vmax:
+                v0 = -vmax + a0 * a0 / (2 * jmax) + 1e-9 * vmax
+                if v0 > vmax:
+                    continue
+        return (q0, v0, a0), (q1, v1, a1), (vmax, amax, jmax)
+
+
+def _integ(t, p, v, a, j):
+    return p + t * (v + t * (a * 0.5 + t * j / 6.0)), v + t * (a + t * j * 0.5), a + t * j
+
+
+def check_profile(prof, start, target, lims, n_dense=2000):
+    """Worst final error (q, v, a), start error, relative limit excess of a 3rd-order profile."""
+    vmax, amax, jmax = lims
+    T = prof.duration
+    q, v, a, j, s = prof.evaluate(T)
+    ef = [abs(q - target[0]), abs(v - target[1]), abs(a - target[2])]
+    K = len(prof.u)
+    if K:  # the last segment integrated from its knot, not the held target
+        tau = prof.t[K] - prof.t[K - 1]
+        end = _integ(tau, prof.q[K - 1], prof.v[K - 1], prof.a[K - 1], prof.u[K - 1])
+        ef = [max(e, abs(x - y)) for e, x, y in zip(ef, end, target, strict=True)]
+    s0 = prof.state(0.0)
+    es = max(abs(x - y) for x, y in zip(s0[:3], start, strict=True))
+    ts = np.concatenate([np.linspace(0, T, n_dense), prof.t,
+                         np.nextafter(prof.t, -np.inf).clip(0)])
+    tb = prof.brake_duration
+    ts = ts[ts >= tb]
+    ext = [prof.t[k] - prof.a[k] / prof.u[k] for k in range(K)
+           if prof.u[k] != 0 and prof.t[k] >= tb
+           and 0 < -prof.a[k] / prof.u[k] < prof.t[k + 1] - prof.t[k]]
+    ts = np.sort(np.concatenate([ts, np.array(ext)]))
+    _, vs, as_, js, _ = prof.evaluate(ts)
+    inside = np.abs(vs) <= vmax
+    kn = np.arange(len(prof.t)) >= prof.n_brake
+    if len(ts) and not inside[0]:  # after a brake: |v| only shrinks until it is inside
+        k = int(np.argmax(inside)) if inside.any() else len(ts)
+        pre = np.abs(vs[:k])
+        assert np.all(np.diff(pre) <= 1e-12 * max(1.0, pre[0])), "velocity grows outside"
+        vs, as_, js = vs[k:], as_[k:], js[k:]
+        kn = prof.t >= (ts[k] if k < len(ts) else np.inf)
+    ex = max(np.max(np.abs(vs), initial=0) / vmax, np.max(np.abs(as_), initial=0) / amax,
+             np.max(np.abs(js), initial=0) / jmax,
+             np.max(np.abs(prof.v[kn]), initial=0) / vmax,
+             np.max(np.abs(prof.a[kn]), initial=0) / amax) - 1
+    return ef, es, ex
+
+
+def _assert_exact(ef, es, ex):
+    assert ef[0] <= 1e-8 and ef[1] <= 1e-8 and ef[2] <= 1e-10, ef
+    assert es == 0.0
+    assert ex <= 1e-12, ex
+
+
+def plan(st, tg, lim, duration=None):
+    """Through the public entry point."""
+    p = sp.plan_axis(st[0], tg[0], *lim, v0=st[1], a0=st[2], v1=tg[1], a1=tg[2],
+                     duration=duration)
+    if isinstance(p, AxisProfile):  # rest to rest: the state-to-state solver directly
+        return sts.plan3(*st, *tg, *lim, duration=duration)
+    return p
+
+
+# -- 3rd order, single axis, vs Ruckig --
+SETS = [  # (seed, limits, start inside the limits?, dynamics sigma, position sigma)
+    pytest.param(1, False, True, 0.8, 4.0, id="ruckig-random"),
+    pytest.param(2, True, True, 0.8, 4.0, id="ruckig-random-high"),
+    pytest.param(3, False, False, 0.8, 4.0, id="brake"),
+    pytest.param(4, True, False, 0.8, 4.0, id="brake-high"),
+    pytest.param(5, "small", False, 1.0, 1.0, id="small-limits-brake"),
+    pytest.param(6, False, False, 3.0, 1.0, id="fast-states"),
+]
+
+
+@pytest.mark.parametrize("seed,high,inside,dyn,pos", SETS)
+def test_random_vs_ruckig(seed, high, inside, dyn, pos):
+    rng = np.random.default_rng(seed)
+    n = 0
+    worst = 0.0
+    while n < N_RANDOM:
+        st, tg, lim = random_case(rng, high=high, inside=inside, dyn=dyn, pos=pos)
+        tr = ruckig_duration([st], [tg], [lim])
+        if tr is None:
+            continue
+        n += 1
+        p = plan(st, tg, lim)
+        rel = abs(p.duration - tr) / tr
+        worst = max(worst, rel)
+        assert rel <= 1e-9, (st, tg, lim, p.duration, tr)
+        _assert_exact(*check_profile(p, st, tg, lim, n_dense=400))
+        if inside and high is not True:
+            assert p.n_brake == 0
+    print(f"{n} cases, worst relative duration difference {worst:.2e}")
+
+
+EDGE = [
+    ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (1.0, 1.0, 1.0)),  # zero move
+    ((0.0, 0.5, 0.0), (0.0, 0.5, 0.0), (1.0, 1.0, 1.0)),  # same state, moving
+    ((0.0, 1.0, 0.0), (5.0, 1.0, 0.0), (1.0, 1.0, 1.0)),  # at vmax both ends
+    ((0.0, 1.0, 0.0), (5.0, -1.0, 0.0), (1.0, 1.0, 1.0)),
+    ((0.0, 0.0, 1.0), (1.0, 0.0, -1.0), (2.0, 1.0, 1.0)),  # a at the limit
+    ((0.0, 0.5, 1.0), (3.0, 0.5, -1.0), (1.0, 1.0, 2.0)),  # v0 + a0^2/2j == vmax
+    ((0.0, 0.0, 0.0), (1e-9, 0.0, 0.0), (1.0, 1.0, 1.0)),  # tiny move
+    ((0.0, 0.0, 0.0), (1e4, 0.0, 0.0), (1.0, 1.0, 1.0)),  # long move
+    ((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1e6, 1e6, 1e6)),  # high limits
+    ((0.0, -0.3, 0.2), (-2.0, 0.3, -0.4), (0.5, 0.6, 0.7)),
+    ((3.0, 0.0, 0.0), (-3.0, 0.0, 0.0), (2.0, 3.0, 5.0)),  # negative move
+    ((0.0, 0.0, 0.0), (0.0, 0.7, 0.0), (1.0, 1.0, 1.0)),  # velocity change only
+    ((0.0, 0.2, 0.0), (0.0, 0.0, 0.5), (1.0, 1.0, 1.0)),
+]
+
+
+@pytest.mark.parametrize("st,tg,lim", EDGE)
+def test_edge_vs_ruckig(st, tg, lim):
+    p = sts.plan3(*st, *tg, *lim)
+    tr = ruckig_duration([st], [tg], [lim])
+    assert abs(p.duration - tr) <= 1e-9 * max(tr, 1e-12), (p.duration, tr)
+    _assert_exact(*check_profile(p, st, tg, lim))
+
+
+def test_high_limit_set():
+    """Ruckig's high-limit distribution with boundary states up to the limits' scale."""
+    rng = np.random.default_rng(7)
+    for _ in range(max(50, N_RANDOM // 3)):
+        st, tg, lim = random_case(rng, high=True, inside=True, dyn=200.0, pos=100.0)
+        tr = ruckig_duration([st], [tg], [lim])
+        if tr is None:
+            continue
+        p = sts.plan3(*st, *tg, *lim)
+        assert abs(p.duration - tr) <= 1e-9 * tr, (st, tg, lim)
+        ef, es, ex = check_profile(p, st, tg, lim, n_dense=300)
+        assert ef[0] <= 1e-8 and ef[1] <= 1e-8 and ef[2] <= 1e-9 * lim[1] and ex <= 1e-12
+
+
+def test_rest_to_rest_agrees_with_the_closed_form():
+    """The state-to-state solver at rest boundaries gives the paper's 3rd-order duration."""
+    rng = np.random.default_rng(8)
+    for _ in range(100):
+        q1 = rng.normal(0, 4)
+        lim = tuple(10 ** rng.uniform(-2, 2, 3))
+        t_closed = sp.plan_axis(0.0, q1, *lim).duration
+        assert sts.plan3(0.0, 0.0, 0.0, q1, 0.0, 0.0, *lim).duration == pytest.approx(
+            t_closed, rel=1e-12)
+
+
+def test_brake_marker():
+    tg, lim = (1.0, 0.0, 0.0), (1.0, 2.0, 4.0)
+    for st in ((0.0, 2.0, 0.0), (0.0, 0.0, 3.0), (0.0, 0.9, 1.9)):  # v, a, overshoot
+        p = plan(st, tg, lim)
+        assert p.n_brake >= 1 and p.is_brake[0] and not p.is_brake[-1]
+        assert 0.0 < p.brake_duration < p.duration
+        tr = ruckig_duration([st], [tg], [lim])
+        assert abs(p.duration - tr) <= 1e-9 * tr
+        ef, es, ex = check_profile(p, st, tg, lim)
+        assert ex <= 1e-12 and max(ef) <= 1e-10
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_independent_lp_oracle(seed):
+    """Independent of Ruckig: no piecewise-constant-jerk LP plan (150 steps) is faster than
+    the time-optimal profile (to the LP's resolution), and the LP gets close to it."""
+    rng = np.random.default_rng(300 + seed)
+    st, tg, lim = random_case(rng)
+    p = sts.plan3(*st, *tg, *lim)
+    t_lp = _lp_min_duration(st, tg, lim, p.duration * 1.05, steps=150)
+    assert p.duration * (1 - 2e-3) <= t_lp <= p.duration * 1.03
+
+
+# -- the profile object --
+def test_representation_and_evaluate():
+    p = sp.plan_axis(1000.0, 1003.0, 1.5, 2.0, 3.0, v0=0.3, a0=-0.2, v1=-0.1, a1=0.2)
+    assert isinstance(p, sp.StateProfile) and p.order == 3
+    kk = len(p.u)
+    assert p.t[0] == 0.0 and len(p.t) == kk + 1 and np.all(np.diff(p.t) > 0)
+    assert np.array_equal(p.knots, p.t) and p.duration == p.t[-1]
+    for k in range(kk):  # knot states: the exact integration of the previous segment
+        q, v, a = _integ(p.t[k + 1] - p.t[k], p.q[k], p.v[k], p.a[k], p.u[k])
+        assert abs(q - p.q[k + 1]) <= 1e-9 and abs(v - p.v[k + 1]) <= 1e-10
+        assert abs(a - p.a[k + 1]) <= 1e-10
+    ts = np.linspace(-1.0, p.duration + 2.0, 1001)
+    q, v, a, j, s = p.evaluate(ts)
+    assert q.shape == ts.shape and np.all(s == 0.0)
+    after, before = ts >= p.duration, ts < 0
+    assert np.all(q[after] == 1003.0) and np.all(v[after] == -0.1) and np.all(a[after] == 0.2)
+    assert np.all(j[after] == 0.0)
+    assert np.all(q[before] == 1000.0) and np.all(v[before] == 0.3) and np.all(j[before] == 0)
+    for t in ts[::97]:  # scalar evaluation agrees; state() is the same as floats
+        k = np.searchsorted(ts, t)
+        qs, vs, as_, js, _ = p.evaluate(float(t))
+        assert qs.shape == () and qs == q[k] and vs == v[k]
+        assert p.state(float(t)) == (q[k], v[k], a[k], j[k])
+    assert p.evaluate(ts.reshape(7, -1)[:, :143])[0].shape == (7, 143)
+    for k in range(1, len(p.t) - 1):  # continuity at the knots
+        left, right = p.evaluate(np.nextafter(p.t[k], -np.inf)), p.evaluate(p.t[k])
+        assert abs(left[0] - right[0]) < 1e-9 and abs(left[1] - right[1]) < 1e-12
+    with pytest.raises(sp.InvalidInputError):
+        p.evaluate(math.nan)
+    with pytest.raises(ValueError):
+        p.t[0] = 1.0  # read-only
+
+
+def test_replan_from_state():
+    """Re-planning from ``state(t)`` of either profile kind continues the motion."""
+    for first in (sp.plan_axis(0.0, 2.0, 1.0, 1.0, 1.0),
+                  sp.plan_axis(0.0, 2.0, 1.0, 1.0, 1.0, v0=0.4, a1=0.3)):
+        t = 0.4 * first.duration
+        q, v, a, j = first.state(t)
+        assert all(isinstance(x, float) for x in (q, v, a, j))
+        second = sp.plan_axis(q, -1.0, 1.0, 1.0, 1.0, v0=v, a0=a, j0=j)
+        assert second.state(0.0)[:3] == (q, v, a)
+        ref = ruckig_duration([(q, v, a)], [(-1.0, 0.0, 0.0)], [(1.0, 1.0, 1.0)])
+        assert second.duration == pytest.approx(ref, rel=1e-9)
+    q, v, a, j = first.state(np.array([0.0, 1.0]))
+    assert q.shape == (2,)
+
+
+def test_dispatch_and_fast_path():
+    rest = sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0)
+    assert type(rest) is AxisProfile
+    same = sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, v0=0.0, a0=np.float64(0.0), v1=0.0, a1=-0.0)
+    assert type(same) is AxisProfile and same == rest
+    assert sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, j0=0.5) == rest  # the jerk steps at order 3
+    r4 = sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, 20.0)
+    assert sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, 20.0, v0=0.0) == r4
+    p = sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, v0=0.2)
+    ref = sts.plan3(0.0, 0.2, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 1.0)
+    assert np.array_equal(p.t, ref.t) and np.array_equal(p.q, ref.q)
+    # a rest-to-rest move of a given duration
+    p = sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, duration=2 * rest.duration)
+    assert isinstance(p, sp.StateProfile) and p.duration == pytest.approx(2 * rest.duration)
+    p4 = sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, 20.0, v0=0.2, j0=0.3)
+    assert p4.order == 4 and p4.state(0.0) == (0.0, 0.2, 0.0, 0.3)
+
+
+@pytest.mark.parametrize("kw,argument", [
+    (dict(vmax=0.0), "vmax"), (dict(amax=-1.0), "amax"), (dict(jmax=math.nan), "jmax"),
+    (dict(v1=2.0), "v1"), (dict(a1=2.0), "a1"), (dict(v1=0.9, a1=-0.9, jmax=0.1), "a1"),
+    (dict(v0=math.inf), "v0"), (dict(a0="1"), "a0"), (dict(v1=True), "v1"),
+    (dict(q1=math.nan, v0=0.1), "q1"), (dict(duration=math.nan), "duration"),
+])
+def test_invalid_inputs(kw, argument):
+    args = dict(q0=0.0, q1=1.0, vmax=1.0, amax=1.0, jmax=1.0)
+    args.update(kw)
+    boundary = {k: args.pop(k) for k in ("v0", "a0", "v1", "a1", "duration") if k in args}
+    boundary.setdefault("v0", 0.1)
+    with pytest.raises(sp.InvalidInputError) as ei:
+        sp.plan_axis(args["q0"], args["q1"], args["vmax"], args["amax"], args["jmax"],
+                     **boundary)
+    assert ei.value.argument == argument
+
+
+@pytest.mark.parametrize("kw,argument", [
+    (dict(duration=3.0), "duration"), (dict(v0=3.0, a0=2.0), "v0/a0/j0"),
+    (dict(j0=2.0), "j0"), (dict(v1=0.5, smax=-1.0), "smax"),
+])
+def test_order4_unsupported_is_a_typed_error(kw, argument):
+    smax = kw.pop("smax", 10.0)
+    with pytest.raises(sp.InvalidInputError) as ei:
+        sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, smax, **kw)
+    assert ei.value.argument == argument
+    if argument != "smax":
+        assert "not supported yet for 4th order" in str(ei.value)
+
+
+# -- blocked intervals and fixed durations --
+BLOCKED = ((0.6469383074518499, -1.2851040106222216, -0.04872380878692045),
+           (-0.31770684435370156, 0.0, 0.9951825357518445),
+           (10.006010064972676, 5.54723938771707, 2.7996973027085623))
+
+
+def test_known_blocked_case():
+    st, tg, lim = BLOCKED
+    b = sts.block3(*st, *tg, *lim)
+    assert len(b.blocked) == 1
+    iv = b.blocked[0]
+    assert b.t_min < iv.left < iv.right
+    for t, expect in ((0.5 * (b.t_min + iv.left), None), (0.5 * (iv.left + iv.right), iv.right),
+                      (iv.right * 1.01, None)):
+        rk = ruckig_duration([st], [tg], [lim], minimum_duration=t)
+        assert abs(rk - (t if expect is None else expect)) <= 1e-9 * rk
+    t = 0.5 * (iv.left + iv.right)
+    with pytest.raises(sp.BlockedDurationError) as ei:
+        plan(st, tg, lim, duration=t)
+    e = ei.value
+    assert isinstance(e, sp.InvalidInputError) and isinstance(e, ValueError)
+    assert e.argument == "duration" and e.duration == t
+    assert e.t_min == b.t_min and e.interval == (iv.left, iv.right)
+    assert e.blocked == ((iv.left, iv.right),)
+    assert repr(iv.left) in str(e) and repr(iv.right) in str(e) and repr(b.t_min) in str(e)
+    with pytest.raises(sp.BlockedDurationError) as ei:
+        plan(st, tg, lim, duration=0.5 * b.t_min)
+    assert ei.value.interval == (0.0, b.t_min) and "minimum" in str(ei.value)
+    for t in (0.5 * (b.t_min + iv.left), iv.right, iv.right * 1.2, b.t_min):
+        p = plan(st, tg, lim, duration=t)
+        assert abs(p.duration - t) <= 1e-12 * t
+        _assert_exact(*check_profile(p, st, tg, lim))
+
+
+@pytest.mark.parametrize("seed,high,inside,dyn,pos", [(11, False, True, 0.8, 4.0),
+                                                      (12, False, False, 2.0, 0.5),
+                                                      (13, "small", False, 1.0, 1.0)])
+def test_blocked_intervals_vs_ruckig(seed, high, inside, dyn, pos):
+    """Ruckig with minimum_duration = T returns T if reachable, else the blocked interval's
+    right end: compared with ours inside / around every interval and at random durations."""
+    rng = np.random.default_rng(seed)
+    n_blocked = 0
+    for _ in range(N_RANDOM):
+        st, tg, lim = random_case(rng, high=high, inside=inside, dyn=dyn, pos=pos)
+        b = sts.block3(*st, *tg, *lim)
+        durations = [b.t_min * (1 + rng.uniform(0, 2))]
+        for iv in b.blocked:
+            n_blocked += 1
+            durations += [iv.left + (iv.right - iv.left) * f for f in (0.01, 0.5, 0.99)]
+            durations += [iv.left * (1 - 1e-7), iv.right * (1 + 1e-7)]
+        for t in durations:
+            iv = b.interval_of(t)
+            mine = t if iv is None else iv[1]
+            rk = ruckig_duration([st], [tg], [lim], minimum_duration=t)
+            if rk is not None:
+                assert abs(rk - mine) <= 1e-9 * mine, (st, tg, lim, t, mine, rk, b)
+    print("cases with a blocked interval:", n_blocked)
+
+
+@pytest.mark.parametrize("seed,high,inside", [(21, False, True), (22, True, True),
+                                              (23, False, False)])
+def test_fixed_duration(seed, high, inside):
+    """Given reachable durations: exact duration, target reached, limits held; a duration no
+    family covers is a typed error (at most 1 % here; 0 in the prototype's 24 000 cases)."""
+    rng = np.random.default_rng(seed)
+    ok = fail = 0
+    for _ in range(max(50, N_RANDOM // 5)):
+        st, tg, lim = random_case(rng, high=high, inside=inside)
+        b = sts.block3(*st, *tg, *lim)
+        for f in (1e-6, 1e-3, 0.05, 0.3, 1.0, 3.0):
+            t = b.t_min * (1 + f)
+            if b.is_blocked(t):
+                continue
+            try:
+                p = plan(st, tg, lim, duration=t)
+            except sp.InvalidInputError as e:
+                assert e.argument == "duration" and "not covered" in str(e)
+                fail += 1
+                continue
+            ok += 1
+            assert abs(p.duration - t) <= 1e-12 * t
+            _assert_exact(*check_profile(p, st, tg, lim, n_dense=300))
+    print("fixed duration: planned", ok, "not covered", fail)
+    assert fail <= 0.01 * (ok + fail)
+
+
+def test_fixed_duration_edge_cases():
+    cases = [((0, 0, 0), (0, 0, 0), (1, 1, 1)), ((0, 0.5, 0), (0, 0.5, 0), (1, 1, 1)),
+             ((0, 0, 0), (1, 0, 0), (1, 1, 1)), ((0, 1, 0), (5, 1, 0), (1, 1, 1)),
+             ((0, 0, 0), (0, 0.7, 0), (1, 1, 1)), ((0, 0.2, 0), (0, 0, 0.5), (1, 1, 1)),
+             ((0, 2, 0), (1, 0, 0), (1, 2, 4)), ((0, 0, 3), (1, 0, 0), (1, 2, 4))]
+    for st, tg, lim in cases:
+        b = sts.block3(*st, *tg, *lim)
+        for t in (b.t_min, b.t_min * 1.0001, b.t_min + 1, b.t_min * 10 + 1, 1e4):
+            if b.is_blocked(t) or t == 0.0:
+                continue
+            p = plan(st, tg, lim, duration=t)
+            assert abs(p.duration - t) <= 1e-12 * max(t, 1.0)
+            ef, es, ex = check_profile(p, st, tg, lim)
+            assert max(ef) <= 1e-8 and ex <= 1e-12, (st, tg, t, p.kind, ef, ex)
+
+
+# -- n joints --
+@pytest.mark.parametrize("ndof,seed,high,inside", [(3, 31, False, True), (3, 32, False, False),
+                                                   (6, 33, False, True), (6, 34, True, False),
+                                                   (6, 35, "small", False)])
+def test_sync_vs_ruckig(ndof, seed, high, inside):
+    rng = np.random.default_rng(seed)
+    n = max(50, N_RANDOM // 5)
+    fails = 0
+    for _ in range(n):
+        cases = [random_case(rng, high=high, inside=inside) for _ in range(ndof)]
+        st, tg, lim = ([c[i] for c in cases] for i in range(3))
+        tr = ruckig_duration(st, tg, lim)
+        if tr is None:
+            continue
+        t_sync = sts.sync_duration([sts.block3(*st[k], *tg[k], *lim[k]) for k in range(ndof)])
+        assert abs(t_sync - tr) <= 1e-9 * tr, (st, tg, lim, t_sync, tr)
+        cols = [np.array([x[i] for x in st]) for i in range(3)]
+        tcols = [np.array([x[i] for x in tg]) for i in range(3)]
+        lcols = [np.array([x[i] for x in lim]) for i in range(3)]
+        try:
+            traj = sp.plan_joints(cols[0], tcols[0], *lcols, v0=cols[1], a0=cols[2],
+                                  v1=tcols[1], a1=tcols[2])
+        except sp.InvalidInputError as e:
+            assert "not covered" in str(e)
+            fails += 1
+            continue
+        assert traj.duration == t_sync and traj.sync == "time"
+        for k in range(ndof):
+            assert abs(traj.axes[k].duration - t_sync) <= 1e-12 * t_sync
+            _assert_exact(*check_profile(traj.axes[k], st[k], tg[k], lim[k], n_dense=200))
+    print("sync plans not covered by the fixed-duration families:", fails, "of", n)
+    assert fails <= 0.02 * n
+
+
+def test_plan_joints_object_and_modes():
+    q0, q1 = [0.0, 0.5, -1.0], [1.0, 2.0, -1.0]
+    traj = sp.plan_joints(q0, q1, 1.0, [1.0, 2.0, 1.0], 2.0, v0=[0.5, 0.0, -0.2], a1=0.1)
+    assert isinstance(traj, sp.StateTrajectory) and traj.n == 3 and traj.order == 3
+    ts = np.linspace(-0.5, traj.duration + 0.5, 333)
+    out = traj.evaluate(ts)
+    assert len(out) == 5 and all(x.shape == (333, 3) for x in out)
+    for k, ax in enumerate(traj.axes):
+        assert np.array_equal(out[1][:, k], ax.evaluate(ts)[1])
+    assert traj.evaluate(0.3)[0].shape == (3,)
+    smp = traj.sample(0.01)
+    assert isinstance(smp, sp.Samples) and smp.t[0] == 0.0 and smp.t[-1] == traj.duration
+    assert smp.q.shape == (len(smp.t), 3)
+    assert np.allclose(smp.q[-1], q1, rtol=0, atol=1e-12) and np.allclose(smp.a[-1], 0.1)
+    assert traj.state(0.0)[1].tolist() == [0.5, 0.0, -0.2]
+    assert traj.q0 == tuple(q0) and traj.q1 == tuple(q1)
+    # phase sync is not possible between general states: time sync, and it says so
+    ph = sp.plan_joints(q0, q1, 1.0, 1.0, 2.0, sync="phase", v0=0.2)
+    assert ph.sync == "time (phase not possible)"
+    assert ph.duration == sp.plan_joints(q0, q1, 1.0, 1.0, 2.0, v0=0.2).duration
+    none = sp.plan_joints(q0, q1, 1.0, 1.0, 2.0, sync="none", v0=0.2)
+    assert none.sync == "none" and none.duration == max(a.duration for a in none.axes)
+    fixed = sp.plan_joints(q0, q1, 1.0, 1.0, 2.0, v0=0.2, duration=10.0)
+    assert fixed.duration == 10.0 and all(a.duration == pytest.approx(10.0) for a in fixed.axes)
+    four = sp.plan_joints(q0, q1, 1.0, 1.0, 2.0, 20.0, sync="none", v0=0.2, j0=0.1)
+    assert four.order == 4 and four.evaluate(0.0)[3].tolist() == [0.1, 0.1, 0.1]
+
+
+def test_plan_joints_rest_to_rest_unchanged():
+    args = ([0.0, 0.5, -1.0], [1.0, 2.0, -1.0], 1.0, 1.5, 2.0)
+    for smax in (None, 30.0):
+        for sync in ("time", "phase", "none"):
+            ref = sp.plan_joints(*args, smax, sync)
+            again = sp.plan_joints(*args, smax, sync, v0=0.0, a0=[0, 0, 0], v1=np.zeros(3),
+                                   a1=0.0)
+            assert type(ref) is sp.JointTrajectory and type(again) is sp.JointTrajectory
+            assert again == ref
+
+
+def test_plan_joints_errors():
+    q0, q1 = [0.0, 0.0, 0.0], [1.0, 2.0, -1.0]
+    with pytest.raises(sp.InvalidInputError) as ei:
+        sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, v1=[0.0, 2.0, 0.0])
+    assert ei.value.argument == "v1" and ei.value.index == 1
+    with pytest.raises(sp.InvalidInputError) as ei:
+        sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, v0=[0.1, 0.2])
+    assert ei.value.argument == "v0"
+    with pytest.raises(sp.InvalidInputError) as ei:
+        sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, 10.0, v0=0.1)
+    assert ei.value.argument == "sync" and "not supported yet for 4th order" in str(ei.value)
+    with pytest.raises(sp.InvalidInputError) as ei:
+        sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, 10.0, sync="none", duration=5.0)
+    assert ei.value.argument == "duration"
+    st, tg, lim = BLOCKED
+    b = sts.block3(*st, *tg, *lim)
+    t = 0.5 * (b.blocked[0].left + b.blocked[0].right)
+    with pytest.raises(sp.BlockedDurationError) as ei:
+        sp.plan_joints([0.0, st[0]], [0.1, tg[0]], [10.0, lim[0]], [10.0, lim[1]],
+                       [10.0, lim[2]], v0=[0.0, st[1]], a0=[0.0, st[2]], a1=[0.0, tg[2]],
+                       duration=t)
+    assert ei.value.index == 1 and ei.value.interval == (b.blocked[0].left, b.blocked[0].right)
+
+
+# -- 4th order vs the LP oracle --
+def _lp_feasible(t, x0, x1, lims, steps):
+    """A piecewise-constant highest derivative (len(x0) = 3: jerk, 4: snap) on ``steps`` equal
+    steps reaching x1 from x0 in t, every limit held at the grid points (HiGHS)."""
+    from scipy.optimize import linprog
+
+    m = len(x0)
+    h = t / steps
+    a_mat = np.array([[h**(c - r) / math.factorial(c - r) if c >= r else 0.0
+                       for c in range(m)] for r in range(m)])
+    b_vec = np.array([h**(m - r) / math.factorial(m - r) for r in range(m)])
+    powers = [np.eye(m)]
+    for _ in range(steps):
+        powers.append(a_mat @ powers[-1])
+    ab = [powers[k] @ b_vec for k in range(steps)]
+    rows, rhs = [], []
+    for k in range(1, steps + 1):
+        mk = np.zeros((m, steps))
+        for i in range(k):
+            mk[:, i] = ab[k - 1 - i]
+        free = powers[k] @ x0
+        if k == steps:
+            a_eq, b_eq = mk, x1 - free
+            break
+        for comp in range(1, m):
+            rows += [mk[comp], -mk[comp]]
+            rhs += [lims[comp - 1] - free[comp], lims[comp - 1] + free[comp]]
+    res = linprog(np.zeros(steps), A_ub=np.array(rows), b_ub=np.array(rhs), A_eq=a_eq,
+                  b_eq=b_eq, bounds=[(-lims[m - 1], lims[m - 1])] * steps, method="highs")
+    return res.status == 0
+
+
+def _lp_min_duration(x0, x1, lims, t_hi, steps=120):
+    """Smallest feasible t (bisection to ~1e-4 relative; ``t_hi`` enlarged until feasible)."""
+    x0, x1 = np.asarray(x0, float), np.asarray(x1, float)
+    for _ in range(10):
+        if _lp_feasible(t_hi, x0, x1, lims, steps):
+            break
+        t_hi *= 1.25
+    else:
+        return None
+    lo = 0.0
+    for _ in range(30):
+        mid = 0.5 * (lo + t_hi)
+        if _lp_feasible(mid, x0, x1, lims, steps):
+            t_hi = mid
+        else:
+            lo = mid
+        if t_hi - lo < 1e-4 * t_hi:
+            break
+    return t_hi
+
+
+def _check4(p, start, target, lims, n=4000):
+    vmax, amax, jmax, smax = lims
+    ts = np.concatenate([np.linspace(0, p.duration, n), p.t])
+    _, v, a, j, s = p.evaluate(ts)
+    ex = max(np.abs(v).max() / vmax, np.abs(a).max() / amax, np.abs(j).max() / jmax,
+             np.abs(s).max() / smax, np.abs(p.u).max() / smax) - 1
+    k = len(p.u) - 1  # the final state from the last knot's polynomial, not the held target
+    h = p.t[k + 1] - p.t[k]
+    end = (p.q[k] + h * (p.v[k] + h * (p.a[k] / 2 + h * (p.j[k] / 6 + h * p.u[k] / 24))),
+           p.v[k] + h * (p.a[k] + h * (p.j[k] / 2 + h * p.u[k] / 6)),
+           p.a[k] + h * (p.j[k] + h * p.u[k] / 2), p.j[k] + h * p.u[k])
+    ef = max(abs(x - y) for x, y in zip(end, (*target[:3], 0.0), strict=True))
+    es = max(abs(x - y) for x, y in zip(p.state(0.0), start, strict=True))
+    return ex, ef, es
+
+
+def _random4(rng, snap_range):
+    while True:
+        vmax, amax, jmax = rng.uniform(0.5, 2.0, 3)
+        smax = jmax * 10 ** rng.uniform(*snap_range)
+        v0, v1 = rng.uniform(-0.6, 0.6, 2) * vmax
+        a0, a1 = rng.uniform(-0.6, 0.6, 2) * amax
+        j0 = rng.uniform(-0.6, 0.6) * jmax
+        q0, q1 = rng.normal(0, 1.5, 2)
+        try:
+            p = sp.plan_axis(q0, q1, vmax, amax, jmax, smax, v0=v0, a0=a0, j0=j0, v1=v1,
+                             a1=a1)
+        except sp.InvalidInputError:
+            continue
+        return (q0, v0, a0, j0), (q1, v1, a1, 0.0), (vmax, amax, jmax, smax), p
+
+
+def test_order4_rest_to_rest_vs_lp():
+    lims = (1.0, 1.0, 1.0, 10.0)
+    p = sts.plan4(0, 0, 0, 0, 1, 0, 0, *lims)
+    t_lp = _lp_min_duration([0, 0, 0, 0], [1, 0, 0, 0], lims, p.duration, steps=150)
+    assert p.duration <= 1.10 * t_lp
+    # Measured: here plan4 (3.27900 s, jerk ramped from +jmax straight to -jmax) is 1.05 %
+    # FASTER than the paper's closed-form 15-segment profile (3.31389 s, which passes through
+    # j = 0 between the acceleration and deceleration phases), and within the LP's resolution
+    # of the optimum (LP 3.27945 s at 200 steps). plan_axis keeps returning the closed form
+    # for rest-to-rest moves (unchanged results); this records the gap.
+    closed = sp.plan_axis(0, 1, *lims).duration
+    assert p.duration == pytest.approx(3.2790018383132864, rel=1e-9)
+    assert closed == pytest.approx(3.3138915766960038, rel=1e-12)
+    ex, ef, es = _check4(p, (0, 0, 0, 0), (1, 0, 0), lims)
+    assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12
+
+
+@pytest.mark.parametrize("seed", range(24 if SLOW else 8))
+def test_order4_moderate_snap_vs_lp(seed):
+    """Moderate snap limits (smax = jmax * 10^U(0.7, 2) /s): within 10 % of the LP optimum."""
+    rng = np.random.default_rng(100 + seed)
+    st, tg, lims, p = _random4(rng, (0.7, 2.0))
+    ex, ef, es = _check4(p, st, tg, lims)
+    assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12, (ex, ef, es)
+    t_lp = _lp_min_duration(st, tg, lims, p.duration, steps=120)
+    ratio = p.duration / t_lp
+    print(f"seed {seed}: T4 / T_LP = {ratio:.4f}")
+    assert ratio <= 1.10
+
+
+@pytest.mark.parametrize("seed", range(6 if SLOW else 3))
+def test_order4_snap_dominated_vs_lp(seed):
+    """Snap-dominated moves (smax ~ jmax per second): feasible and exact, but NOT within 10 %
+    of the optimum (measured 1.00 ... 1.31): the documented gap, asserted only <= 1.5."""
+    rng = np.random.default_rng(200 + seed)
+    st, tg, lims, p = _random4(rng, (-0.5, 0.3))
+    ex, ef, es = _check4(p, st, tg, lims)
+    assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12
+    ratio = p.duration / _lp_min_duration(st, tg, lims, p.duration, steps=100)
+    print(f"snap-dominated seed {seed}: T4 / T_LP = {ratio:.4f}")
+    assert ratio <= 1.5
+
+
+def test_order4_smax_to_infinity():
+    st, tg, lim = (0.0, 0.2, 0.3), (2.0, -0.3, 0.1), (1.0, 1.0, 1.0)
+    t3 = sts.plan3(*st, *tg, *lim).duration
+    prev = math.inf
+    for smax in (1e2, 1e4, 1e6, 1e9):
+        t4 = sp.plan_axis(st[0], tg[0], *lim, smax, v0=st[1], a0=st[2], v1=tg[1],
+                          a1=tg[2]).duration
+        assert t3 - 1e-12 <= t4 <= t3 + 3 * lim[2] / smax + 1e-9
+        assert t4 <= prev + 1e-12
+        prev = t4
+
+
+# -- bounded work, and a property over 12 decades --
+def test_bisect_and_newton_bounds():
+    calls = [0]
+
+    def f(x):
+        calls[0] += 1
+        return x - math.pi
+
+    x = sts._bisect(f, 0.0, 10.0, f(0.0), f(10.0))
+    assert abs(x - math.pi) <= 4e-16 * math.pi and calls[0] <= 2 + 64
+    calls[0] = 0
+
+    def g(x):
+        calls[0] += 1
+        return -1.0 if x < 1.0 else 1.0
+
+    sts._bisect(g, -1e300, 1e300, -1.0, 1.0)  # a sign change without a root terminates
+    assert calls[0] <= sts.BISECT_MAX_ITER
+    for x in sts._real_roots([12.0, 0.0, -5.0, 1.0, -3.0], 1.0):
+        assert abs(np.polyval([12.0, 0.0, -5.0, 1.0, -3.0], x)) < 1e-12
+    assert sts.NEWTON_MAX_ITER <= 8
+
+
+@settings(max_examples=1000 if SLOW else 300, deadline=None)
+@given(scale=log_uniform(1e-6, 1e6), vmax=log_uniform(1e-6, 1e6), amax=log_uniform(1e-6, 1e6),
+       jmax=log_uniform(1e-6, 1e6),
+       fr=hst.tuples(*[hst.floats(-2.0, 2.0)] * 2, *[hst.floats(-1.0, 1.0)] * 2),
+       dq=hst.floats(-1.0, 1.0), duration_factor=hst.none() | hst.floats(1.0, 4.0))
+def test_property_12_decades(scale, vmax, amax, jmax, fr, dq, duration_factor):
+    """Limits and distances over 12 decades, start states up to twice the limits (brakes),
+    any target: a StateProfile without NaN that ends in the target, or a typed error."""
+    v0, a0, v1, a1 = fr[0] * vmax, fr[1] * amax, fr[2] * vmax, fr[3] * amax
+    q1 = dq * scale
+    try:
+        p = sp.plan_axis(0.0, q1, vmax, amax, jmax, v0=v0, a0=a0, v1=v1, a1=a1)
+        if duration_factor is not None and isinstance(p, sp.StateProfile):
+            p = sp.plan_axis(0.0, q1, vmax, amax, jmax, v0=v0, a0=a0, v1=v1, a1=a1,
+                             duration=p.duration * duration_factor)
+    except sp.InvalidInputError:
+        return
+    assert math.isfinite(p.duration) and p.duration >= 0.0
+    out = p.evaluate(np.linspace(0.0, p.duration, 64))
+    assert all(np.isfinite(x).all() for x in out)
+    q, v, a, _ = p.state(p.duration)
+    assert (q, v, a) == (q1, v1, a1) or isinstance(p, AxisProfile)
