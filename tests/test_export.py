@@ -127,3 +127,15 @@ def test_write_to_a_device_is_direct(plan):
     out = write(plan, "/dev/null", dt=0.1, fmt=".csv")
     assert pathlib.Path(out).is_char_device()
     assert math.isfinite(plan.duration)
+
+
+def test_written_files_get_the_usual_permissions(plan, tmp_path):
+    """Not the temporary file's 0o600: 0o666 less the umask, like any file a tool writes."""
+    import os
+
+    old = os.umask(0o022)
+    try:
+        path = write(plan, tmp_path / "p.csv", dt=0.1)
+    finally:
+        os.umask(old)
+    assert path.stat().st_mode & 0o777 == 0o644

@@ -218,10 +218,23 @@ def write(plan: MotionPlan, path: str | os.PathLike[str], *, dt: float,
     return out
 
 
+def umask() -> int:
+    """The process umask, read without changing it where Linux shows it (``os.umask``
+    alone must set a new value to read the old one, which races with other threads)."""
+    with contextlib.suppress(OSError, ValueError):
+        for line in pathlib.Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_file(path: pathlib.Path) -> Any:
     """A binary file handle on a temporary file in ``path``'s folder, renamed onto ``path``
-    when the block ends without error, removed otherwise.
+    when the block ends without error, removed otherwise. The file gets the usual
+    permissions (``0o666`` less the umask), not the temporary file's ``0o600``.
 
     A ``path`` that exists and is not a regular file (a device such as ``/dev/null``, a
     FIFO) cannot be replaced by a rename: it is opened and written directly.
@@ -234,6 +247,7 @@ def atomic_file(path: pathlib.Path) -> Any:
                                prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
+            os.fchmod(fh.fileno(), 0o666 & ~umask())
             yield fh
             fh.flush()
             os.fsync(fh.fileno())

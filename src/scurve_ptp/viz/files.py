@@ -59,18 +59,6 @@ def _disk_error(exc: OSError, path: pathlib.Path, doing: str) -> OSError:
     return new
 
 
-def _umask() -> int:
-    """The process umask, read without changing it where Linux shows it (``os.umask``
-    alone must set a new value to read the old one, which races with other threads)."""
-    with contextlib.suppress(OSError, ValueError):
-        for line in pathlib.Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("Umask:"):
-                return int(line.split()[1], 8)
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
 @contextlib.contextmanager
 def output_file(path: str | os.PathLike[str]) -> Iterator[IO[bytes]]:
     """A binary handle whose content becomes ``path`` when the block ends without error.
@@ -93,8 +81,7 @@ def output_file(path: str | os.PathLike[str]) -> Iterator[IO[bytes]]:
         except OSError as exc:
             raise _disk_error(exc, p.parent, "create the folder") from exc
         try:
-            with atomic_file(p) as fh:
-                os.fchmod(fh.fileno(), 0o666 & ~_umask())
+            with atomic_file(p) as fh:  # the usual permissions (0o666 less the umask)
                 yield fh
         except OSError as exc:
             raise _disk_error(exc, p, "write") from exc
