@@ -60,6 +60,7 @@ _BRAKE_EPS = 2.2e-14  # small overshoot of the brake pre-phase (Ruckig uses the 
 _P_PREC = 1e-8  # acceptance of a candidate: final position error
 _V_PREC = 1e-8  # final velocity error
 _A_PREC = 1e-10  # final acceleration error
+_END_REL = 1e-12  # ... or relative to the move's scale, when larger (see end_tolerances)
 _LIM_REL = 5e-13  # relative tolerance on the limits (output held to 1e-12)
 _LIM_ABS = 0.0  # no absolute floor: the tolerance is relative
 NEWTON_MAX_ITER = 4  # polishing steps on a polynomial root (fixed bound)
@@ -408,14 +409,21 @@ class _Problem:
             P.append(p)
             V.append(v)
             A.append(a)
-        if (
-            abs(p - self.pd) >= self.ptol
-            or abs(v - self.vf) >= _V_PREC
-            or abs(a - self.af) >= _A_PREC
-        ):
+        ptol, vtol, atol = self.end_tolerances(math.fsum(t))
+        if abs(p - self.pd) >= ptol or abs(v - self.vf) >= vtol or abs(a - self.af) >= atol:
             return False
         self.cands.append(_Cand(tuple(t), js, P, V, A, 1 if up else -1, lim))
         return True
+
+    def end_tolerances(self, duration):
+        """Accepted final errors (q, v, a) of a candidate of this duration: Ruckig's absolute
+        1e-8 / 1e-8 / 1e-10, or :data:`_END_REL` of the scale the integration works at when
+        that is larger (a long move at a high speed: positions of 1e8 cannot be met to 1e-8)."""
+        vs = max(self.vmax, self.vdn, abs(self.v0), abs(self.vf))
+        as_ = max(self.amax, self.adn, abs(self.a0), abs(self.af))
+        return (max(self.ptol, _END_REL * (abs(self.pd) + vs * duration)),
+                max(_V_PREC, _END_REL * (vs + as_ * duration)),
+                max(_A_PREC, _END_REL * as_))
 
     def _dir(self, up):
         """Signed (J, aM, am, vM) of a direction (up: +jmax first)."""
@@ -1141,9 +1149,8 @@ def _validate_segments(prob, segs):
         elif abs(v2) <= vlim:
             entered = True
         p, v, a = p2, v2, a2
-    return (
-        abs(p - prob.pd) < prob.ptol and abs(v - prob.vf) < _V_PREC and abs(a - prob.af) < _A_PREC
-    )
+    ptol, vtol, atol = prob.end_tolerances(math.fsum(d for d, _ in segs))
+    return abs(p - prob.pd) < ptol and abs(v - prob.vf) < vtol and abs(a - prob.af) < atol
 
 
 def _bisect(f, lo, hi, flo, fhi):
