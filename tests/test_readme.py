@@ -96,9 +96,10 @@ def test_readme_first_command_installs_and_runs_the_demo():
     assert cmds[0].endswith("&& .venv/bin/scurve-ptp demo")
 
 
-@pytest.mark.parametrize("heading", ["Straight lines (LIN)", "Collisions"])
+@pytest.mark.parametrize("heading", ["Any state to any state", "Straight lines (LIN)",
+                                     "Collisions"])
 def test_section_snippets_run(tmp_path, heading):
-    """The python blocks of the LIN and collision sections run as they are."""
+    """The python blocks of the state-to-state, LIN and collision sections run as they are."""
     blocks = [re.findall(r"^```python[^\n]*\n(.*?)^```", body, re.S | re.M)
               for h, body in _sections(README.read_text()) if h == heading]
     assert blocks and blocks[0], f"README has no python block under '## {heading}'"
