@@ -12,13 +12,13 @@ call uses its own ``pin.Data`` (safe to run from several threads on one robot).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
+from .core.search import golden_min
 from .robot.model import Robot
 
 __all__ = [
@@ -89,25 +89,11 @@ def refine_peak_speed(robot: Robot, evaluate: Evaluate, duration: float, t: np.n
     best = float(speed[i])
     data = robot.model.createData()
 
-    def at(x: float) -> float:
-        return float(tcp_speeds(robot, evaluate, np.array([x]), data)[0])
+    def neg_speed(x: float) -> tuple[float]:
+        return (-float(tcp_speeds(robot, evaluate, np.array([x]), data)[0]),)
 
-    gr = (math.sqrt(5.0) - 1.0) / 2.0
-    c = hi - gr * (hi - lo)
-    d = lo + gr * (hi - lo)
-    fc, fd = at(c), at(d)
-    for _ in range(60):
-        if hi - lo <= 1e-12 * max(1.0, duration):
-            break
-        if fc > fd:
-            hi, d, fd = d, c, fc
-            c = hi - gr * (hi - lo)
-            fc = at(c)
-        else:
-            lo, c, fc = c, d, fd
-            d = lo + gr * (hi - lo)
-            fd = at(d)
-    return max(best, fc, fd)
+    fc, fd = golden_min(neg_speed, lo, hi, 1e-12 * max(1.0, duration))
+    return max(best, -fc[0], -fd[0])
 
 
 PEAK_SEARCH_SAMPLES = 500

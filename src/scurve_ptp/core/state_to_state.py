@@ -40,6 +40,7 @@ import numpy as np
 from .. import _validate as val
 from ..errors import BlockedDurationError, InvalidInputError
 from .profile import Samples, check_sample_count, sample_times
+from .search import golden_min
 
 __all__ = [
     "BISECT_MAX_ITER",
@@ -1870,7 +1871,6 @@ def _order4_build(q0, v0, a0, j0, q1, v1, a1, pieces, limits):
     )
 
 
-_GOLDEN_MAX_ITER = 60
 
 
 def _integ4(t, q, v, a, j, sn):
@@ -1922,7 +1922,6 @@ def _plan4_from(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax):
     # golden-section refinement around the best grid point (in log j')
     k = xs.index(best[1])
     a_, b_ = math.log(xs[max(k - 1, 0)]), math.log(xs[min(k + 1, len(xs) - 1)])
-    gr = (math.sqrt(5.0) - 1.0) / 2.0
 
     def f(lx):
         r = _order4_attempt(
@@ -1930,19 +1929,7 @@ def _plan4_from(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax):
         )
         return (r[0], r) if r else (math.inf, None)
 
-    c_, d_ = b_ - gr * (b_ - a_), a_ + gr * (b_ - a_)
-    fc, fd = f(c_), f(d_)
-    for _ in range(_GOLDEN_MAX_ITER):
-        if b_ - a_ <= 1e-10:
-            break
-        if fc[0] < fd[0]:
-            b_, d_, fd = d_, c_, fc
-            c_ = b_ - gr * (b_ - a_)
-            fc = f(c_)
-        else:
-            a_, c_, fc = c_, d_, fd
-            d_ = a_ + gr * (b_ - a_)
-            fd = f(d_)
+    fc, fd = golden_min(f, a_, b_, 1e-10)
     for cand in (fc, fd):
         if cand[1] is not None and cand[0] < best[0]:
             best = (cand[0], None, cand[1][1])
@@ -2196,25 +2183,12 @@ def _r4_plan(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax):
         return None
     k = xs.index(best[1])
     a_, b_ = math.log(xs[max(k - 1, 0)]), math.log(xs[min(k + 1, len(xs) - 1)])
-    gr = (math.sqrt(5.0) - 1.0) / 2.0
 
     def f(lx):
         r = _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, min(jmax, math.exp(lx)))
         return (r[0], r) if r else (math.inf, None)
 
-    c_, d_ = b_ - gr * (b_ - a_), a_ + gr * (b_ - a_)
-    fc, fd = f(c_), f(d_)
-    for _ in range(_GOLDEN_MAX_ITER):
-        if b_ - a_ <= 1e-9:
-            break
-        if fc[0] < fd[0]:
-            b_, d_, fd = d_, c_, fc
-            c_ = b_ - gr * (b_ - a_)
-            fc = f(c_)
-        else:
-            a_, c_, fc = c_, d_, fd
-            d_ = a_ + gr * (b_ - a_)
-            fd = f(d_)
+    fc, fd = golden_min(f, a_, b_, 1e-9)
     for cand in (fc, fd):
         if cand[1] is not None and cand[0] < best[0]:
             best = (cand[0], None, cand[1][1])
@@ -2306,25 +2280,12 @@ def _cruise4_plan(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax):
     _, x, segs, xs, k = best
     # golden section between the neighbours of the best grid point
     a_, b_ = xs[max(k - 1, 0)], xs[min(k + 1, len(xs) - 1)]
-    gr = (math.sqrt(5.0) - 1.0) / 2.0
 
     def f(x):
         r = _cruise4_eval(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, x)
         return (r[0], r) if r else (math.inf, None)
 
-    c_, d_ = b_ - gr * (b_ - a_), a_ + gr * (b_ - a_)
-    fc, fd = f(c_), f(d_)
-    for _ in range(_GOLDEN_MAX_ITER):
-        if abs(b_ - a_) <= 1e-12 * vmax:
-            break
-        if fc[0] < fd[0]:
-            b_, d_, fd = d_, c_, fc
-            c_ = b_ - gr * (b_ - a_)
-            fc = f(c_)
-        else:
-            a_, c_, fc = c_, d_, fd
-            d_ = a_ + gr * (b_ - a_)
-            fd = f(d_)
+    fc, fd = golden_min(f, a_, b_, 1e-12 * vmax)
     for cand in (fc, fd):
         if cand[1] is not None and cand[0] < best[0]:
             best = (cand[0], None, cand[1][1], None, None)
