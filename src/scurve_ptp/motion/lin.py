@@ -71,7 +71,6 @@ import pinocchio as pin
 from numpy.polynomial import chebyshev as cheb
 
 from .. import _validate as val
-from ..check.report import CheckReport, check_plan
 from ..core.axis import AxisProfile, plan_axis
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, PathError
@@ -79,6 +78,7 @@ from ..robot.ik import beyond_reach
 from ..robot.model import Limits, Robot, check_robot
 from ..robot.poses import as_se3
 from .endpoints import configuration, is_pose, same_configuration, start_configuration
+from .plan import PlanBase
 
 __all__ = ["ROT_PER_METRE", "LinPlan", "plan_lin"]
 
@@ -103,7 +103,7 @@ _NAMES = ("velocity", "acceleration", "jerk", "snap")
 
 
 @dataclass(frozen=True, eq=False)
-class LinPlan:
+class LinPlan(PlanBase):
     """A planned linear (LIN) motion: the TCP on the straight line, slerp orientation.
 
     Attributes:
@@ -156,14 +156,6 @@ class LinPlan:
     peaks: np.ndarray
     ik_tol: float = 1e-9
     position_only: bool = False
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "limits", Limits(*self.limits))
-
-    @cached_property
-    def check(self) -> CheckReport:
-        """The FK check report at ``check_dt`` (computed on first access, then cached)."""
-        return check_plan(self, self.check_dt)
 
     @property
     def order(self) -> int:

@@ -30,7 +30,6 @@ from ..check.collision import (
     check_swept,
     collision_error,
 )
-from ..check.report import CheckReport, check_plan
 from ..core.joints import JointTrajectory, plan_joints
 from ..core.profile import Samples, stretch
 from ..errors import IKError, InvalidInputError
@@ -47,6 +46,7 @@ from .endpoints import (
     start_configuration,
     which_pose,
 )
+from .plan import PlanBase
 
 __all__ = ["Candidate", "PTPPlan", "plan_ptp"]
 
@@ -73,7 +73,7 @@ class Candidate:
 
 
 @dataclass(frozen=True, eq=False)
-class PTPPlan:
+class PTPPlan(PlanBase):
     """A planned point-to-point motion.
 
     Attributes:
@@ -124,14 +124,6 @@ class PTPPlan:
     #: The joints of a rest-to-rest S-curve never reverse: the swept collision check bounds
     #: each joint's travel by |Δq| (a MotionPlan option).
     joints_monotone = True
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "limits", Limits(*self.limits))
-
-    @cached_property
-    def check(self) -> CheckReport:
-        """The FK check report at ``check_dt`` (computed on first access, then cached)."""
-        return check_plan(self, self.check_dt)
 
     @property
     def order(self) -> int:
