@@ -39,9 +39,9 @@ def test_avoid_returns_the_fastest_free_candidate(ur5, cell):
     res = plan.collision_results
     assert res and res[-1].free is True and all(r.free is False for r in res[:-1])
     assert len(res) >= 2  # the fastest candidate collides: the case under test
-    fastest = min(c.duration for c in plan.candidates)
-    assert plan.duration >= fastest and plan.duration == pytest.approx(
-        sorted(c.duration for c in plan.candidates)[len(res) - 1], rel=1e-12)
+    durations = sorted(c.duration for c in plan.candidates)
+    assert plan.duration > durations[0]  # not the fastest: that one collides
+    assert any(plan.duration == pytest.approx(d, rel=1e-12) for d in durations)
     assert plan.check.ok and plan.check.collision_free is True
     assert plan.check.min_distance > 0.01 * (1 - 1e-6) - 1e-5
 
@@ -100,3 +100,33 @@ def test_robot_methods(ur5, cell):
     assert plan.check.collision_free is None and plan.check.ok
     with pytest.raises(InvalidInputError, match="collision geometry"):
         plan_ptp(paper, [0.1, 0.2, 0.3, 0.4, 0.5], scene=cell)
+
+
+def test_adjacent_links_are_never_checked_even_with_an_srdf():
+    """example-robot-data's Kinova SRDF lists no <disable_collisions>: the links that touch
+    at their joint must still be left out (they were checked, 0.05 mm apart at home)."""
+    from robots_fixtures import kinova
+
+    import scurve_ptp.robot.collision as rc
+
+    r = kinova()
+    geo = rc.robot_geometry(r)
+    model, gm = r.model, geo.geom_model
+    active = {(p.first, p.second) for p in gm.collisionPairs}
+    parents = list(model.parents)
+    gos = list(gm.geometryObjects)
+    for i, j in active:
+        ja, jb = gos[i].parentJoint, gos[j].parentJoint
+        assert parents[ja] != jb and parents[jb] != ja, (gos[i].name, gos[j].name)
+    assert any(p.reason == "adjacent" for p in r.disabled_pairs)
+
+
+def test_goal_pose_in_collision_is_bad_input_naming_the_pair(ur5):
+    """A goal pose inside an obstacle: every IK solution collides, so the pose itself is the
+    problem (InvalidInputError naming the pair), not the paths to it (CollisionError)."""
+    scene = Scene()
+    goal = pose((0.45, 0.2, 0.3), rpy=DOWN)
+    scene.add_box("crate", (0.2, 0.2, 0.2), ((0.45, 0.2, 0.3), (0, 0, 0)))
+    with pytest.raises(InvalidInputError, match="crate") as exc:
+        plan_ptp(ur5, goal, scene=scene)
+    assert exc.value.argument == "goal" and "--collisions ignore" in str(exc.value)

@@ -184,7 +184,7 @@ def _build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--clearance", type=float, default=0.0, metavar="M",
                     help="smallest distance between the robot's links and the scene [m] "
                     "(default 0)")
-    pl.add_argument("--collisions", choices=("avoid", "report", "ignore"), default="avoid",
+    pl.add_argument("--collisions", choices=("avoid", "report", "ignore"), default=None,
                     help="avoid (default): plan the fastest IK candidate whose motion is "
                     "proven collision-free (continuous check, self-collisions and the scene); "
                     "report: plan the fastest and report (exit 1 if it collides); ignore")
@@ -549,7 +549,7 @@ _PTP_ONLY = {"--sync": lambda a: a.sync is not None,
              "--position-only": lambda a: a.position_only,
              "--scene": lambda a: a.scene is not None,
              "--clearance": lambda a: a.clearance != 0.0,
-             "--collisions": lambda a: a.collisions != "avoid"}
+             "--collisions": lambda a: a.collisions is not None}
 _LIN_ONLY = {"--tcp-velocity": lambda a: a.tcp_velocity != 0.25,
              "--tcp-acceleration": lambda a: a.tcp_acceleration != 1.0,
              "--tcp-jerk": lambda a: a.tcp_jerk != 10.0,
@@ -562,7 +562,8 @@ def _check_motion_options(args: argparse.Namespace) -> None:
     given = [flag for flag, used in other.items() if used(args)]
     if given:
         raise CliError(f"{given[0]} does not apply to --motion {args.motion}"
-                       + (" (LIN plans the TCP on its line: use --tcp-velocity etc.)"
+                       + (" (LIN plans the TCP on its line: use --tcp-velocity etc.; it is "
+                          "not collision-checked yet)"
                           if args.motion == "lin" else " (it is a --motion lin option)"))
 
 
@@ -644,7 +645,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                         velocity_scaling=args.velocity_scaling,
                         acceleration_scaling=args.acceleration_scaling,
                         tcp_speed_limit=args.tcp_speed_limit, position_only=position_only,
-                        scene=scene, clearance=args.clearance, collisions=args.collisions)
+                        scene=scene, clearance=args.clearance,
+                        collisions=args.collisions or "avoid")
         _print_summary(plan, start_text, goal_text)
     outs = _Outputs()
     try:

@@ -310,7 +310,9 @@ class Scene:
             raise InvalidInputError("scene", doc, "a table with [[object]] entries")
         unknown = sorted(set(doc) - {"object", "allowed"})
         if unknown:
-            raise InvalidInputError("scene", unknown[0], "the keys object, allowed")
+            raise InvalidInputError("scene", unknown[0], "the top-level keys [[object]] and "
+                                    "allowed", detail=f"unknown key {unknown[0]!r} (each "
+                                    "obstacle is an [[object]] table)")
         scene = cls()
         objs = doc.get("object", [])
         if not isinstance(objs, list):
@@ -360,7 +362,11 @@ def _add_entry(scene: Scene, k: int, o: Any, base: pathlib.Path) -> None:
     name: Any = o.get("name")  # validated by the add_* method
     where = f"object[{k}] ({name!r})"
     if kind not in _KEYS:
-        raise InvalidInputError(f"{where}.type", kind, "one of " + ", ".join(SHAPES))
+        extra = [k for k in o if k not in {"name", "type"} | _POSE_KEYS
+                 and not any(k in keys for keys in _KEYS.values())]
+        raise InvalidInputError(f"{where}.type", kind, "one of " + ", ".join(SHAPES),
+                                detail=f"unknown key {extra[0]!r}" if extra and kind is None
+                                else "")
     allowed = {"name", "type"} | _KEYS[kind] | (_POSE_KEYS if kind != "plane" else set())
     unknown = sorted(set(o) - allowed)
     if unknown:

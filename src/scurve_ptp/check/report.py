@@ -132,9 +132,14 @@ class CheckReport:
         lines = [
             f"Check of the {self.robot} plan: {status} — duration {self.duration:.6g} s, "
             f"{self.samples} samples at {self.dt * 1e3:.3g} ms, order {self.order}",
-            f"  final error vs {goal}: {self.final_position_error:.3g} m, "
-            f"{self.final_rotation_error:.3g} rad (tolerance {GOAL_TOL_M:g} m, "
-            f"{GOAL_TOL_RAD:g} rad); joints {self.final_joint_error:.3g}",
+            (f"  final error vs {goal}: {self.final_position_error:.3g} m (tolerance "
+             f"{GOAL_TOL_M:g} m; orientation not constrained, "
+             f"{self.final_rotation_error:.3g} rad from the goal's); joints "
+             f"{self.final_joint_error:.3g}")
+            if self.goal_is_pose and self.position_only else
+            (f"  final error vs {goal}: {self.final_position_error:.3g} m, "
+             f"{self.final_rotation_error:.3g} rad (tolerance {GOAL_TOL_M:g} m, "
+             f"{GOAL_TOL_RAD:g} rad); joints {self.final_joint_error:.3g}"),
         ]
         w = max([5, *(len(n) for n in self.joint_names)])
         head = f"  {'joint':<{w}}  {'v/vmax':>7} {'a/amax':>7} {'j/jmax':>7} {'s/smax':>7}" \

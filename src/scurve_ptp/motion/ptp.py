@@ -312,8 +312,11 @@ def plan_ptp(
         cands = [planner.candidate(q, None)]
     cands.sort(key=lambda c: c.duration)
     results: tuple[SweptResult, ...] = ()
+    free_goals = cands
+    if world and goal_pose is not None:
+        free_goals = _free_goal_candidates(robot, cands, scene, clearance)
     if world and collisions == "avoid":
-        best, limits, traj, results = _first_free(planner, cands, scene, clearance)
+        best, limits, traj, results = _first_free(planner, free_goals, scene, clearance)
         q_goal = robot.clip(best.q)
     else:
         best = cands[0]
@@ -358,7 +361,34 @@ def _free_configuration(robot: Robot, name: str, q: np.ndarray, scene: Scene | N
         raise InvalidInputError(
             name, [round(float(x), 6) for x in q], "a configuration free of collisions",
             detail=f"{pair[0]} and {pair[1]} are {what} there (distance {d:.4g} m); "
-            "pass collisions='ignore' to plan anyway")
+            "pass collisions='ignore' (CLI: --collisions ignore) to plan anyway")
+
+
+def _free_goal_candidates(robot: Robot, cands: list[Candidate], scene: Scene | None,
+                          clearance: float) -> list[Candidate]:
+    """The candidates whose goal configuration is itself free of collisions.
+
+    Raises:
+        InvalidInputError: Every IK solution of the goal pose is in collision (naming the
+            pair of the fastest): the pose itself cannot be reached without contact.
+    """
+    free, first = [], None
+    for cand in cands:
+        d, pair = robot_collision.distance(robot, cand.q, scene)
+        if pair is None or d > clearance:
+            free.append(cand)
+        elif first is None:
+            first = (d, pair)
+    if free:
+        return free
+    assert first is not None
+    d, pair = first
+    what = "in contact" if d <= 0.0 else f"closer than the clearance {clearance:g} m"
+    raise InvalidInputError(
+        "goal", "pose", "a goal pose reachable without collision",
+        detail=f"all {len(cands)} IK solution(s) collide; at the fastest, {pair[0]} and "
+        f"{pair[1]} are {what} (distance {d:.4g} m); pass collisions='ignore' (CLI: "
+        "--collisions ignore) to plan anyway")
 
 
 def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,

@@ -235,8 +235,10 @@ def select_pairs(model: pin.Model, geom_model: pin.GeometryModel, srdf: str | No
     Args:
         model: The kinematic model (reduced or not) the geometry belongs to.
         geom_model: Its geometry model.
-        srdf: SRDF path whose ``disable_collisions`` are removed; ``None``: remove the pairs
-            of adjacent links instead.
+        srdf: SRDF path whose ``disable_collisions`` are removed (or ``None``). The pairs of
+            adjacent links (one's joint the parent of the other's) are removed in any case:
+            an SRDF that lists none of them (some of example-robot-data's) would otherwise
+            leave links that touch at their joint in the check.
         home: A configuration (nq) at which touching pairs are disabled; ``None``: skip.
         contact_margin: Distance [m] (≥ 0) at or below which a pair touches at ``home``.
     """
@@ -264,13 +266,13 @@ def select_pairs(model: pin.Model, geom_model: pin.GeometryModel, srdf: str | No
         for i, j in candidates:
             if (i, j) not in kept:
                 record(i, j, "srdf")
-    else:
-        parents = list(model.parents)
-        for i, j in candidates:
-            ja, jb = gos[i].parentJoint, gos[j].parentJoint
-            if parents[ja] == jb or parents[jb] == ja:
-                geom_model.removeCollisionPair(pin.CollisionPair(i, j))
-                record(i, j, "adjacent")
+        candidates = [c for c in candidates if c in kept]
+    parents = list(model.parents)
+    for i, j in candidates:
+        ja, jb = gos[i].parentJoint, gos[j].parentJoint
+        if parents[ja] == jb or parents[jb] == ja:
+            geom_model.removeCollisionPair(pin.CollisionPair(i, j))
+            record(i, j, "adjacent")
     if home is not None:
         q = np.asarray(home, dtype=float)
         if q.shape != (model.nq,) or not np.all(np.isfinite(q)):
