@@ -26,6 +26,7 @@ import pinocchio as pin
 
 from scurve_ptp import IKError
 from scurve_ptp.core.joints import plan_joints
+from scurve_ptp.errors import CollisionError, InvalidInputError
 from scurve_ptp.motion.ptp import plan_ptp
 from scurve_ptp.robot import Robot, load_robot
 from scurve_ptp.robot.ik import solve_ik
@@ -96,14 +97,22 @@ def bench_robot(name: str, n: int, budget: float, tol: float) -> dict[str, float
     return out
 
 
-def bench_plan(n: int) -> dict[str, float]:
+def bench_plan(n: int, collisions: str) -> dict[str, float]:
+    """plan_ptp and its check on n random goal poses; with collisions="avoid" (the default)
+    the IK candidates go through the swept self-collision check, and goals whose every
+    candidate collides (CollisionError / InvalidInputError) are counted, not timed."""
     robot = load_robot("ur5")
     rng = np.random.default_rng(7)
     goals = [robot.fk(robot.random_configuration(rng)) for _ in range(n)]
     t_plan, t_check, t_core, cands = [], [], [], []
+    refused = 0
     for g in goals:
         t0 = time.perf_counter()
-        plan = plan_ptp(robot, g)
+        try:
+            plan = plan_ptp(robot, g, collisions=collisions)
+        except (CollisionError, InvalidInputError):
+            refused += 1
+            continue
         t1 = time.perf_counter()
         _ = plan.check
         t2 = time.perf_counter()
@@ -120,6 +129,7 @@ def bench_plan(n: int) -> dict[str, float]:
         "check_median": 1e3 * float(np.median(t_check)),
         "core_median": 1e3 * float(np.median(t_core)),
         "candidates": float(np.mean(cands)),
+        "refused": float(refused),
     }
 
 
@@ -146,15 +156,20 @@ def main() -> None:
         print(f"| {name} | TRAC-IK, published (tol 1e-5) | {s:.2f} | – | – | {m:.2f} |")
         ratio = r["peer_median"] / r["ours_median"] if r["ours_median"] > 0 else math.nan
         print(f"| {name} | ratio peer / ours (median time) | | {ratio:.1f}x | | |")
-    p = bench_plan(args.n_plan)
     print(f"\n# plan_ptp end to end, ur5, {args.n_plan} random reachable goal poses from home "
           f"(8 IK candidates, 4th order, time sync)\n")
-    print("| step | median ms |")
-    print("|---|---:|")
-    print(f"| plan_ptp (IK candidates + S-curves; p95 {p['plan_p95']:.2f} ms; "
-          f"{p['candidates']:.1f} distinct candidates on average) | {p['plan_median']:.3f} |")
-    print(f"| plan.check (FK report at 1 ms, on first access) | {p['check_median']:.3f} |")
-    print(f"| core plan_joints alone (6 joints) | {p['core_median']:.3f} |")
+    print("| collisions | step | median ms |")
+    print("|---|---|---:|")
+    for mode in ("ignore", "avoid"):
+        p = bench_plan(args.n_plan, mode)
+        extra = "" if mode == "ignore" else (
+            f"; {p['refused']:.0f} goals refused: every candidate self-collides")
+        print(f"| {mode} | plan_ptp (IK candidates + S-curves; p95 {p['plan_p95']:.2f} ms; "
+              f"{p['candidates']:.1f} distinct candidates on average{extra}) | "
+              f"{p['plan_median']:.3f} |")
+        print(f"| {mode} | plan.check (FK report at 1 ms, on first access) | "
+              f"{p['check_median']:.3f} |")
+        print(f"| {mode} | core plan_joints alone (6 joints) | {p['core_median']:.3f} |")
 
 
 if __name__ == "__main__":
