@@ -20,6 +20,7 @@ import pinocchio as pin
 
 from .core.search import golden_min
 from .robot.model import Robot
+from .robot.reach import ee_chain
 
 __all__ = [
     "MAX_CHECK_INTERVALS",
@@ -131,24 +132,31 @@ def lever_arms(robot: Robot) -> np.ndarray:
     For a revolute joint of the end-effector's chain, the largest distance the TCP can be
     from its axis: the sum of the constant joint-to-joint distances from it to the TCP frame
     plus the travel of the prismatic joints after it; 1 for a prismatic joint; 0 for a
-    joint off the chain. ``Σ_i |v_i| lever_i`` bounds the TCP speed at any configuration.
+    joint off the chain; a mimic joint adds ``|multiplier|`` times its own lever to the joint
+    it mimics. ``Σ_i |v_i| lever_i`` bounds the TCP speed at any configuration.
     """
     model = robot.model
     fr = model.frames[robot.ee_frame_id]
-    chain = []
-    jid = int(fr.parentJoint)
-    while jid > 0:
-        chain.append(jid)
-        jid = int(model.parents[jid])
+    mimics = {m.name: m for m in robot.mimic_joints}
     levers = np.zeros(robot.nv)
     reach = float(np.linalg.norm(fr.placement.translation))
-    for k in chain:  # from the TCP's joint towards the base
+    for k in reversed(ee_chain(robot)):  # from the TCP's joint towards the base
         jm = model.joints[k]
-        prismatic = jm.shortname().startswith("JointModelP")
-        levers[jm.idx_v] = 1.0 if prismatic else reach
-        if prismatic and jm.nq == 1:
-            i = jm.idx_q
-            reach += max(abs(float(robot.lower[i])), abs(float(robot.upper[i])))
+        if model.names[k] in mimics:  # moves at |m| times the joint it mimics
+            mim = mimics[model.names[k]]
+            src = model.joints[model.getJointId(mim.mimicked)]
+            prismatic = src.shortname().startswith("JointModelP")
+            levers[src.idx_v] += abs(mim.multiplier) * (1.0 if prismatic else reach)
+            if prismatic:
+                i = src.idx_q
+                reach += abs(mim.multiplier) * max(abs(float(robot.lower[i])),
+                                                   abs(float(robot.upper[i]))) + abs(mim.offset)
+        else:
+            prismatic = jm.shortname().startswith("JointModelP")
+            levers[jm.idx_v] += 1.0 if prismatic else reach
+            if prismatic and jm.nq == 1:
+                i = jm.idx_q
+                reach += max(abs(float(robot.lower[i])), abs(float(robot.upper[i])))
         reach += float(np.linalg.norm(model.jointPlacements[k].translation))
     return levers
 

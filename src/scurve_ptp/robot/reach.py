@@ -11,7 +11,7 @@ import pinocchio as pin
 if TYPE_CHECKING:
     from .model import Robot
 
-__all__ = ["REACH_SAMPLES", "Reach", "reach_bound", "sampled_reach"]
+__all__ = ["REACH_SAMPLES", "Reach", "ee_chain", "reach_bound", "sampled_reach"]
 
 
 @dataclass(frozen=True)
@@ -45,12 +45,7 @@ def reach_bound(robot: Robot) -> tuple[np.ndarray, float]:
     """
     model = robot.model
     fr = model.frames[robot.ee_frame_id]
-    chain = []
-    jid = int(fr.parentJoint)
-    while jid > 0:
-        chain.append(jid)
-        jid = int(model.parents[jid])
-    chain.reverse()
+    chain = ee_chain(robot)
     if not chain:  # the frame is fixed to the world
         return np.array(robot.fk(robot.home).translation), 0.0
     first = chain[0]
@@ -72,6 +67,18 @@ def reach_bound(robot: Robot) -> tuple[np.ndarray, float]:
                 bound += abs(mim.multiplier) * max(abs(float(robot.lower[i])),
                                                    abs(float(robot.upper[i]))) + abs(mim.offset)
     return origin, bound
+
+
+def ee_chain(robot: Robot) -> list[int]:
+    """Joint ids of the end-effector frame's chain, from the base to the frame's joint."""
+    model = robot.model
+    chain = []
+    jid = int(model.frames[robot.ee_frame_id].parentJoint)
+    while jid > 0:
+        chain.append(jid)
+        jid = int(model.parents[jid])
+    chain.reverse()
+    return chain
 
 
 def sampled_reach(robot: Robot) -> Reach:
