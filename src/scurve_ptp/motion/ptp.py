@@ -312,10 +312,9 @@ def plan_ptp(
         cands = [planner.candidate(q, None)]
     cands.sort(key=lambda c: c.duration)
     results: tuple[SweptResult, ...] = ()
-    free_goals = cands
-    if world and goal_pose is not None:
-        free_goals = _free_goal_candidates(robot, cands, scene, clearance)
     if world and collisions == "avoid":
+        free_goals = cands if goal_pose is None else \
+            _free_goal_candidates(robot, cands, scene, clearance)
         best, limits, traj, results = _first_free(planner, free_goals, scene, clearance)
         q_goal = robot.clip(best.q)
     else:
