@@ -157,3 +157,14 @@ def test_subnormal_robot_limit_is_refused_at_load():
     with pytest.raises(InvalidInputError, match="normal float") as exc:
         load_robot("ur5", acceleration=1e-320)
     assert exc.value.argument == "acceleration"
+
+
+def test_batch_with_boundary_states_is_a_typed_error():
+    """plan_joints_batch plans rest-to-rest moves; a boundary state says so, typed."""
+    with pytest.raises(InvalidInputError, match="rest-to-rest") as exc:
+        plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, v0=np.ones((2, 3)))
+    assert exc.value.argument == "v0"
+    with pytest.raises(InvalidInputError) as exc:
+        plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, duration=5.0)
+    assert exc.value.argument == "duration"
+    assert len(plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, a1=0.0)) == 2

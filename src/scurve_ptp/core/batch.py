@@ -88,7 +88,8 @@ class BatchPlan:
 
 
 def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,
-                      sync: str = "time") -> BatchPlan:
+                      sync: str = "time", *, v0: Any = 0, a0: Any = 0, j0: Any = 0,
+                      v1: Any = 0, a1: Any = 0, duration: Any = None) -> BatchPlan:
     """Plan N rest-to-rest moves of n joints at once (vectorised; no Python loop over moves).
 
     Same semantics as :func:`scurve_ptp.plan_joints`, applied row by row; ``result[i]`` is
@@ -102,10 +103,14 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
         jmax: Jerk limits [u/s³].
         smax: Snap limits [u/s⁴], or ``None`` for the 3rd-order profile.
         sync: ``"time"``, ``"phase"`` or ``"none"``.
+        v0, a0, j0, v1, a1, duration: As :func:`scurve_ptp.plan_joints`, but only their
+            rest-to-rest values (zero, ``None``) are accepted for now.
 
     Raises:
-        InvalidInputError: As :func:`scurve_ptp.plan_joints`.
+        InvalidInputError: As :func:`scurve_ptp.plan_joints`; a non-zero boundary state or a
+            duration (state-to-state batches are not supported yet).
     """
+    _rest_to_rest_only(v0=v0, a0=a0, j0=j0, v1=v1, a1=a1, duration=duration)
     p0 = val.matrix("Q0", Q0)
     n_moves, n = p0.shape
     check_batch_size(n_moves, n)
@@ -155,6 +160,19 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
         arr.flags.writeable = False
     q0c, q1c, dur, phases, peaks, flags = arrays
     return BatchPlan(q0c, q1c, order, mode, dur, phases, peaks, flags)
+
+
+def _rest_to_rest_only(**boundary: Any) -> None:
+    """The batch path plans rest-to-rest moves only: any other boundary is a typed error."""
+    for name, value in boundary.items():
+        if value is None:
+            continue
+        arr = val.configuration_values(name, value)
+        if name == "duration" or np.any(arr != 0.0):
+            raise InvalidInputError(
+                name, "given", "0 (the batch path plans rest-to-rest moves only)",
+                detail="state-to-state batches are not supported yet: call plan_joints per "
+                "move with v0, a0, j0, v1, a1, duration")
 
 
 MAX_BATCH_ELEMENTS = 5 * 10**7
