@@ -55,11 +55,13 @@ def main() -> None:
     oM1 = pin.SE3(oM0.rotation @ pin.exp3(np.array([0.0, 0.1, 0.2])),
                   oM0.translation + direction)
 
-    t_lin, lin = _median_ms(lambda: plan_lin(robot, oM1, q0, **LIMITS), args.n)
+    # the geometry and timing of the line alone, then with its swept self-collision check
+    t_lin, lin = _median_ms(lambda: plan_lin(robot, oM1, q0, **LIMITS, collisions="ignore"),
+                            args.n)
+    t_lin_c, lin_c = _median_ms(lambda: plan_lin(robot, oM1, q0, **LIMITS), args.n)
     t_eval, samples = _median_ms(lambda: lin.sample(1e-3), max(3, args.n // 3))
-    t_ptp, ptp = _median_ms(lambda: plan_ptp(robot, oM1, q0), args.n)
-    t_ptp_lim, ptp_lim = _median_ms(
-        lambda: plan_ptp(robot, oM1, q0, tcp_speed_limit=LIMITS["tcp_velocity"]), args.n)
+    t_ptp, ptp = _median_ms(lambda: plan_ptp(robot, oM1, q0, collisions="ignore"), args.n)
+    t_ptp_c, ptp_c = _median_ms(lambda: plan_ptp(robot, oM1, q0), args.n)
     t_check, report = _median_ms(lambda: type(lin).check.func(lin), 3)  # uncached
 
     print(f"UR5, 0.3 m line with a 0.22 rad turn; {platform.processor() or platform.machine()},"
@@ -69,16 +71,18 @@ def main() -> None:
     print(f"| plan_lin | {t_lin:.2f} | {_CPU[id(lin)]:.2f} | {lin.duration:.4f} | "
           f"{report.max_line_deviation * 1e3:.2g} | λ = {lin.time_scale:.3f}, "
           f"{lin.coefficients.shape[0]} Chebyshev terms, target ≤ 20 ms |")
+    print(f"| plan_lin, collisions='avoid' (default) | {t_lin_c:.2f} | "
+          f"{_CPU[id(lin_c)]:.2f} | {lin_c.duration:.4f} | | swept self-collision check: "
+          f"{lin_c.collision_results[0].queries} queries |")
     print(f"| LinPlan.sample(1e-3) | {t_eval:.2f} | {_CPU[id(samples)]:.2f} | | | "
           f"{len(samples.t)} samples "
           f"({t_eval * 1e3 / len(samples.t):.1f} µs each) |")
     print(f"| LinPlan.check (FK report) | {t_check:.2f} | {_CPU[id(report)]:.2f} | | | "
           f"ok = {report.ok} |")
-    print(f"| plan_ptp (peer) | {t_ptp:.2f} | {_CPU[id(ptp)]:.2f} | {ptp.duration:.4f} | "
-          f"{ptp.check.max_line_deviation * 1e3:.1f} | 8 IK candidates |")
-    print(f"| plan_ptp, tcp_speed_limit=0.5 (peer) | {t_ptp_lim:.2f} | "
-          f"{_CPU[id(ptp_lim)]:.2f} | {ptp_lim.duration:.4f} | "
-          f"{ptp_lim.check.max_line_deviation * 1e3:.1f} | |")
+    print(f"| plan_ptp, collisions='ignore' (peer) | {t_ptp:.2f} | {_CPU[id(ptp)]:.2f} | "
+          f"{ptp.duration:.4f} | {ptp.check.max_line_deviation * 1e3:.1f} | 8 IK candidates |")
+    print(f"| plan_ptp, collisions='avoid' (peer, default) | {t_ptp_c:.2f} | "
+          f"{_CPU[id(ptp_c)]:.2f} | {ptp_c.duration:.4f} | | |")
     print(f"\nratio plan_lin / plan_ptp: {t_lin / t_ptp:.2f} (wall), "
           f"{_CPU[id(lin)] / _CPU[id(ptp)]:.2f} (CPU)")
 

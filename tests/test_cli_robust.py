@@ -181,6 +181,9 @@ def test_motion_lin(tmp_path, capsys):
     code, _, err = run(capsys, "plan", "--robot", "ur5", "--motion", "lin", "--goal", 0.4, 0.2,
                        0.3, "--sync", "phase")
     assert code == 2 and "--sync" in one_error_line(err)
+    code, out, err = run(capsys, "plan", "--robot", "ur5", "--motion", "lin", "--goal", 0.4,
+                         0.2, 0.3, "--rpy", 3.14159, 0, 0, "--collisions", "report")
+    assert code == 0 and "self-collision proven free" in out, err
     code, _, err = run(capsys, "plan", "--robot", "ur5", "--goal", 0.4, 0.2, 0.3,
                        "--tcp-jerk", 5)
     assert code == 2 and "--tcp-jerk" in one_error_line(err)

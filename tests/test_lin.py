@@ -46,7 +46,10 @@ from scurve_ptp.motion.base import is_motion_plan
 
 SLOW = bool(os.environ.get("SCURVE_PTP_SLOW"))
 slow = pytest.mark.skipif(not SLOW, reason="set SCURVE_PTP_SLOW=1 for the 200-line sweep")
-LIMITS = {"tcp_velocity": 0.5, "tcp_acceleration": 2.0, "tcp_jerk": 20.0, "tcp_snap": 400.0}
+# collisions="ignore": lines near random configurations; the line's geometry is the subject
+# here (the collision-checked LIN is in tests/test_ptp_collisions.py)
+LIMITS = {"tcp_velocity": 0.5, "tcp_acceleration": 2.0, "tcp_jerk": 20.0, "tcp_snap": 400.0,
+          "collisions": "ignore"}
 ROBOTS = {"ur5": lambda: bundled("ur5"), "panda": lambda: bundled("panda"), "kinova": kinova}
 DELTA = 1e-4  # finite-difference step [s]
 EPS_Q = 1e-12  # rounding of an evaluated configuration [rad]
@@ -196,7 +199,8 @@ def test_duration_is_cartesian_when_no_joint_limit_binds():
     oM0 = fk_direct(robot, q0)
     oM1 = pin.SE3(oM0.rotation @ pin.exp3(np.array([0.0, 0.0, 0.1])),
                   oM0.translation + np.array([0.1, 0.05, -0.08]))
-    plan = plan_lin(robot, oM1, q0, tcp_velocity=0.05, tcp_acceleration=0.2, tcp_jerk=2.0)
+    plan = plan_lin(robot, oM1, q0, tcp_velocity=0.05, tcp_acceleration=0.2, tcp_jerk=2.0,
+                    collisions="ignore")
     assert plan.time_scale == 1.0
     assert plan.duration == pytest.approx(_cartesian_duration(plan), rel=1e-12)
     assert plan.duration == plan.cartesian_duration

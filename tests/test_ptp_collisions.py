@@ -130,3 +130,24 @@ def test_goal_pose_in_collision_is_bad_input_naming_the_pair(ur5):
     with pytest.raises(InvalidInputError, match="crate") as exc:
         plan_ptp(ur5, goal, scene=scene)
     assert exc.value.argument == "goal" and "--collisions ignore" in str(exc.value)
+
+
+def test_lin_through_an_obstacle_is_refused_and_reported(ur5):
+    """A LIN line through a box: "avoid" raises CollisionError (the line is its only
+    candidate), "report" plans it and the check names the box; a clear line is proven free."""
+    from scurve_ptp import plan_lin
+
+    start = pose((0.40, -0.20, 0.30), rpy=DOWN)
+    goal = pose((0.40, 0.20, 0.30), rpy=DOWN)
+    lim = dict(tcp_velocity=0.25, tcp_acceleration=1.0, tcp_jerk=10.0)
+    wall = Scene()
+    wall.add_box("wall", (0.3, 0.02, 0.3), ((0.40, 0.0, 0.30), (0, 0, 0)))
+    with pytest.raises(CollisionError, match="wall") as exc:
+        plan_lin(ur5, goal, start, scene=wall, **lim)
+    assert len(exc.value.contacts) == 1 and exc.value.contacts[0] is not None
+    plan = plan_lin(ur5, goal, start, scene=wall, collisions="report", **lim)
+    assert plan.check.collision_free is False and "wall" in str(plan.check.first_contact)
+    far = Scene()
+    far.add_box("far", (0.1, 0.1, 0.1), ((-0.6, -0.6, 0.05), (0, 0, 0)))
+    ok = plan_lin(ur5, goal, start, scene=far, **lim)
+    assert ok.collision_results[0].free is True and ok.check.collision_free is True

@@ -546,10 +546,7 @@ def _oMgoal(robot: Any, xyz: Sequence[float], rpy: Sequence[float] | None,
 _PTP_ONLY = {"--sync": lambda a: a.sync is not None,
              "--acceleration-scaling": lambda a: a.acceleration_scaling != 1.0,
              "--tcp-speed-limit": lambda a: a.tcp_speed_limit is not None,
-             "--position-only": lambda a: a.position_only,
-             "--scene": lambda a: a.scene is not None,
-             "--clearance": lambda a: a.clearance != 0.0,
-             "--collisions": lambda a: a.collisions is not None}
+             "--position-only": lambda a: a.position_only}
 _LIN_ONLY = {"--tcp-velocity": lambda a: a.tcp_velocity != 0.25,
              "--tcp-acceleration": lambda a: a.tcp_acceleration != 1.0,
              "--tcp-jerk": lambda a: a.tcp_jerk != 10.0,
@@ -562,8 +559,7 @@ def _check_motion_options(args: argparse.Namespace) -> None:
     given = [flag for flag, used in other.items() if used(args)]
     if given:
         raise CliError(f"{given[0]} does not apply to --motion {args.motion}"
-                       + (" (LIN plans the TCP on its line: use --tcp-velocity etc.; it is "
-                          "not collision-checked yet)"
+                       + (" (LIN plans the TCP on its line: use --tcp-velocity etc.)"
                           if args.motion == "lin" else " (it is a --motion lin option)"))
 
 
@@ -623,30 +619,31 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     else:
         goal = [float(x) for x in args.goal_joints]
         goal_text = f"joints {_vec(goal)}"
+    scene = None
+    if args.scene is not None:
+        from .scene import load_scene
+
+        try:
+            scene = load_scene(args.scene)
+        except InvalidInputError as exc:
+            raise CliError(f"--scene: {exc}") from None
+    collisions = args.collisions or "avoid"
     if args.motion == "lin":
         from .motion.lin import plan_lin
 
         plan: Any = plan_lin(robot, goal, start, tcp_velocity=args.tcp_velocity,
                              tcp_acceleration=args.tcp_acceleration, tcp_jerk=args.tcp_jerk,
                              tcp_snap=args.tcp_snap, order=args.order,
-                             velocity_scaling=args.velocity_scaling)
+                             velocity_scaling=args.velocity_scaling, scene=scene,
+                             clearance=args.clearance, collisions=collisions)
         _print_lin_summary(plan, start_text, goal_text)
     else:
-        scene = None
-        if args.scene is not None:
-            from .scene import load_scene
-
-            try:
-                scene = load_scene(args.scene)
-            except InvalidInputError as exc:
-                raise CliError(f"--scene: {exc}") from None
         # an IKError for a full pose on < 6 joints already suggests --position-only
         plan = plan_ptp(robot, goal, start, sync=args.sync or "time", order=args.order,
                         velocity_scaling=args.velocity_scaling,
                         acceleration_scaling=args.acceleration_scaling,
                         tcp_speed_limit=args.tcp_speed_limit, position_only=position_only,
-                        scene=scene, clearance=args.clearance,
-                        collisions=args.collisions or "avoid")
+                        scene=scene, clearance=args.clearance, collisions=collisions)
         _print_summary(plan, start_text, goal_text)
     outs = _Outputs()
     try:

@@ -3,7 +3,9 @@
 Shared by every motion type: :func:`is_pose` tells a placement from a configuration,
 :func:`configuration` validates a configuration (nq values, or nv joint angles on a robot
 with continuous joints), :func:`start_configuration` resolves a start given in any form,
-:func:`same_configuration` tells two IK solutions apart.
+:func:`same_configuration` tells two IK solutions apart, :func:`collision_options` validates
+the collision options of a planner and :func:`free_configuration` refuses a start or goal
+already in collision.
 """
 
 from __future__ import annotations
@@ -15,13 +17,16 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _validate as val
+from ..check.collision import COLLISION_MODES
 from ..errors import IKError, InvalidInputError
+from ..robot import collision as robot_collision
 from ..robot.ik import solve_ik
 from ..robot.model import Robot
 from ..robot.poses import as_se3
+from ..scene import Scene
 
-__all__ = ["DISTINCT", "configuration", "is_pose", "same_configuration",
-           "start_configuration", "which_pose"]
+__all__ = ["DISTINCT", "collision_options", "configuration", "free_configuration", "is_pose",
+           "same_configuration", "start_configuration", "which_pose"]
 
 DISTINCT = 1e-4  # two IK solutions are the same if no joint differs by more [rad or m]
 
@@ -118,3 +123,36 @@ def start_configuration(robot: Robot, start: Any, *, position_only: bool, tol: f
     except IKError as exc:
         raise which_pose("start", exc) from None
     return q, start_pose
+
+
+def collision_options(robot: Robot, scene: Any, clearance: Any, collisions: Any) -> bool:
+    """Validate the collision options; whether the motion is to be collision-checked."""
+    if collisions not in COLLISION_MODES:
+        raise InvalidInputError("collisions", collisions, " or ".join(map(repr, COLLISION_MODES)))
+    if scene is not None and not isinstance(scene, Scene):
+        raise InvalidInputError("scene", type(scene).__name__, "a Scene (scurve_ptp.Scene) or "
+                                "None")
+    c = val.as_float("clearance", clearance)
+    if c < 0.0:
+        raise InvalidInputError("clearance", clearance, "a distance >= 0 [m]")
+    if collisions == "ignore":
+        return False
+    if robot_collision.has_collision_geometry(robot):
+        return True
+    if scene is not None:
+        raise InvalidInputError("scene", "Scene", f"no scene for robot {robot.name!r}: it has no "
+                                "collision geometry", detail="load a URDF with <collision> "
+                                "elements, or pass collisions='ignore'")
+    return False
+
+
+def free_configuration(robot: Robot, name: str, q: np.ndarray, scene: Scene | None,
+                        clearance: float) -> None:
+    """A start or goal configuration already in collision is bad input, naming the pair."""
+    d, pair = robot_collision.distance(robot, q, scene)
+    if pair is not None and d <= clearance:
+        what = "in contact" if d <= 0.0 else f"closer than the clearance {clearance:g} m"
+        raise InvalidInputError(
+            name, [round(float(x), 6) for x in q], "a configuration free of collisions",
+            detail=f"{pair[0]} and {pair[1]} are {what} there (distance {d:.4g} m); "
+            "pass collisions='ignore' (CLI: --collisions ignore) to plan anyway")

@@ -61,6 +61,7 @@ Pipeline:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -71,13 +72,22 @@ import pinocchio as pin
 from numpy.polynomial import chebyshev as cheb
 
 from .. import _validate as val
+from ..check.collision import SweptResult, check_plan_collisions, collision_error
 from ..core.axis import AxisProfile, plan_axis
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, PathError
 from ..robot.ik import beyond_reach
 from ..robot.model import Limits, Robot, check_robot
 from ..robot.poses import as_se3
-from .endpoints import configuration, is_pose, same_configuration, start_configuration
+from ..scene import Scene
+from .endpoints import (
+    collision_options,
+    configuration,
+    free_configuration,
+    is_pose,
+    same_configuration,
+    start_configuration,
+)
 from .plan import PlanBase
 
 __all__ = ["ROT_PER_METRE", "LinPlan", "plan_lin"]
@@ -134,6 +144,10 @@ class LinPlan(PlanBase):
             refined between them (snap ``inf`` for order 3).
         ik_tol: Pose tolerance [m and rad] of every evaluated configuration: FK of each q
             :meth:`evaluate` returns is within it of the path pose at u(t).
+        scene, clearance, collisions: As given to :func:`plan_lin` (MotionPlan options: the
+            check's collision section runs unless ``collisions="ignore"``; the joints of a
+            line may reverse, so the swept check bounds their travel by the peak speeds).
+        collision_results: With ``collisions="avoid"``, the swept check of the line.
     """
 
     robot: Robot
@@ -156,6 +170,10 @@ class LinPlan(PlanBase):
     peaks: np.ndarray
     ik_tol: float = 1e-9
     position_only: bool = False
+    scene: Scene | None = None
+    clearance: float = 0.0
+    collisions: str = "ignore"
+    collision_results: tuple[SweptResult, ...] = ()
 
     @property
     def order(self) -> int:
@@ -255,6 +273,9 @@ def plan_lin(
     ik_max_time: float = 0.05,
     check_dt: float = 1e-3,
     seed: int = 0,
+    scene: Scene | None = None,
+    clearance: float = 0.0,
+    collisions: str = "avoid",
 ) -> LinPlan:
     """Plan a linear motion: the TCP on the straight line from start to goal, orientation by
     slerp, one S-curve on the path parameter, the joint limits held by an exact time stretch.
@@ -299,9 +320,17 @@ def plan_lin(
     Returns:
         The :class:`LinPlan`.
 
+    Collisions: with ``collisions="avoid"`` (default) the line's motion goes through the swept
+    check (:func:`scurve_ptp.check.collision.check_swept`, with the robot's self-collisions
+    and ``scene`` at ``clearance``); a line that is not proven free raises
+    :class:`~scurve_ptp.CollisionError` (there is no other candidate: the line is the line).
+    ``"report"`` returns it and the check reports; ``"ignore"`` skips the check. A start or
+    goal configuration already in collision is an InvalidInputError naming the pair.
+
     Raises:
         InvalidInputError: An invalid argument (named, with its valid range), a robot of
-            fewer than 6 joints.
+            fewer than 6 joints, a start or goal in collision.
+        CollisionError: ``collisions="avoid"`` and the line is not proven free.
         IKError: No IK solution for a start pose (message begins with ``"start pose: "``).
         PathError: The line cannot be followed from the start's branch — out of reach,
             through a singularity (a λ above ``max_stretch``, Newton failing, a branch
@@ -327,9 +356,13 @@ def plan_lin(
                                  rot_velocity, rot_acceleration, rot_jerk, rot_snap, f)
     limits = Limits(robot.velocity * f, robot.acceleration * f**2, robot.jerk * f**3,
                     robot.snap * f**4)
+    world = collision_options(robot, scene, clearance, collisions)
+    clearance = val.as_float("clearance", clearance)
 
     q_start, start_pose = start_configuration(robot, start, position_only=False, tol=ik_tol,
                                               max_time=ik_max_time, seed=seed)
+    if world:
+        free_configuration(robot, "start", q_start, scene, clearance)
     oM0 = start_pose if start_pose is not None else robot.fk(q_start)
     goal_pose: pin.SE3 | None = None
     q_goal_req: np.ndarray | None = None
@@ -362,13 +395,22 @@ def plan_lin(
     series = _Series(coef)
     lam, peaks = _stretch(robot, series, prof, limits, order, max_stretch, path)
     prof_s = prof.time_scaled(lam) if lam != 1.0 else prof
-    return LinPlan(
+    if world:
+        free_configuration(robot, "goal", q_end, scene, clearance)
+    plan = LinPlan(
         robot=robot, q_start=q_start, q_goal=q_end, duration=prof_s.duration, profile=prof_s,
         limits=limits, start_placement=oM0.copy(), goal_placement=oM1.copy(),
         goal_pose=goal_pose, start_pose=start_pose, tcp_limits=tcp, rot_limits=rot,
         cartesian_duration=prof.duration, time_scale=lam, tcp_speed_limit=tcp[0],
-        check_dt=check_dt, coefficients=coef, peaks=peaks, ik_tol=ik_tol,
+        check_dt=check_dt, coefficients=coef, peaks=peaks, ik_tol=ik_tol, scene=scene,
+        clearance=clearance, collisions=collisions,
     )
+    if world and collisions == "avoid" and plan.duration > 0.0:
+        res = check_plan_collisions(plan, scene, clearance)
+        if res.free is not True:
+            raise collision_error([res], what="line")
+        plan = dataclasses.replace(plan, collision_results=(res,))
+    return plan
 
 
 def _cartesian_limits(tv: Any, ta: Any, tj: Any, ts: Any, rv: Any, ra: Any, rj: Any, rs: Any,

@@ -24,7 +24,6 @@ import pinocchio as pin
 
 from .. import _validate as val
 from ..check.collision import (
-    COLLISION_MODES,
     MonotoneTravel,
     SweptResult,
     check_swept,
@@ -40,7 +39,9 @@ from ..robot.model import Limits, Robot, check_robot
 from ..robot.poses import as_se3
 from ..scene import Scene
 from .endpoints import (
+    collision_options,
     configuration,
+    free_configuration,
     is_pose,
     same_configuration,
     start_configuration,
@@ -289,7 +290,7 @@ def plan_ptp(
     position_only = val.flag("position_only", position_only)
     check_dt = val.positive_float("check_dt", check_dt)
     sync = val.sync_mode(sync)
-    world = _collision_setup(robot, scene, clearance, collisions)
+    world = collision_options(robot, scene, clearance, collisions)
     clearance = val.as_float("clearance", clearance)
     _check_scaled(robot, f, g, order)
     limits = Limits(robot.velocity * f, robot.acceleration * (g * f**2),
@@ -298,7 +299,7 @@ def plan_ptp(
     q_start, start_pose = start_configuration(robot, start, position_only=position_only,
                                               tol=ik_tol, max_time=ik_max_time, seed=seed)
     if world:
-        _free_configuration(robot, "start", q_start, scene, clearance)
+        free_configuration(robot, "start", q_start, scene, clearance)
     planner = _Planner(robot, q_start, limits, order, sync, tcp_speed_limit)
     goal_pose: pin.SE3 | None = None
     if is_pose(goal):
@@ -308,7 +309,7 @@ def plan_ptp(
     else:
         q = configuration(robot, "goal", goal)
         if world:
-            _free_configuration(robot, "goal", q, scene, clearance)
+            free_configuration(robot, "goal", q, scene, clearance)
         cands = [planner.candidate(q, None)]
     cands.sort(key=lambda c: c.duration)
     results: tuple[SweptResult, ...] = ()
@@ -328,39 +329,6 @@ def plan_ptp(
         position_only=position_only, check_dt=check_dt, scene=scene, clearance=clearance,
         collisions=collisions, collision_results=results,
     )
-
-
-def _collision_setup(robot: Robot, scene: Any, clearance: Any, collisions: Any) -> bool:
-    """Validate the collision options; whether the motion is to be collision-checked."""
-    if collisions not in COLLISION_MODES:
-        raise InvalidInputError("collisions", collisions, " or ".join(map(repr, COLLISION_MODES)))
-    if scene is not None and not isinstance(scene, Scene):
-        raise InvalidInputError("scene", type(scene).__name__, "a Scene (scurve_ptp.Scene) or "
-                                "None")
-    c = val.as_float("clearance", clearance)
-    if c < 0.0:
-        raise InvalidInputError("clearance", clearance, "a distance >= 0 [m]")
-    if collisions == "ignore":
-        return False
-    if robot_collision.has_collision_geometry(robot):
-        return True
-    if scene is not None:
-        raise InvalidInputError("scene", "Scene", f"no scene for robot {robot.name!r}: it has no "
-                                "collision geometry", detail="load a URDF with <collision> "
-                                "elements, or pass collisions='ignore'")
-    return False
-
-
-def _free_configuration(robot: Robot, name: str, q: np.ndarray, scene: Scene | None,
-                        clearance: float) -> None:
-    """A start or goal configuration already in collision is bad input, naming the pair."""
-    d, pair = robot_collision.distance(robot, q, scene)
-    if pair is not None and d <= clearance:
-        what = "in contact" if d <= 0.0 else f"closer than the clearance {clearance:g} m"
-        raise InvalidInputError(
-            name, [round(float(x), 6) for x in q], "a configuration free of collisions",
-            detail=f"{pair[0]} and {pair[1]} are {what} there (distance {d:.4g} m); "
-            "pass collisions='ignore' (CLI: --collisions ignore) to plan anyway")
 
 
 def _free_goal_candidates(robot: Robot, cands: list[Candidate], scene: Scene | None,
