@@ -27,7 +27,8 @@ def _repo_listing() -> set[pathlib.Path]:
 
 def test_examples_exist():
     names = {p.name for p in NOTEBOOKS}
-    assert {"01_paper_case_study.ipynb", "02_linear_axes.ipynb", "05_collisions.ipynb"} <= names
+    assert {"01_paper_case_study.ipynb", "02_linear_axes.ipynb", "04_moving_start.ipynb",
+            "05_collisions.ipynb"} <= names
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
