@@ -168,3 +168,15 @@ def test_batch_with_boundary_states_is_a_typed_error():
         plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, duration=5.0)
     assert exc.value.argument == "duration"
     assert len(plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, a1=0.0)) == 2
+
+
+def test_joint_trajectory_state_to_replan_from():
+    """traj.state(t) on a rest-to-rest trajectory gives (q, v, a, j) to re-plan from; the
+    re-plan starts exactly there (the state-to-state planner's start is the given state)."""
+    tr = plan_joints([0, 0, 0], [1.2, -0.8, 0.5], 1.0, 2.0, 10.0)
+    q, v, a, j = tr.state(0.4 * tr.duration)
+    assert q.shape == v.shape == (3,)
+    re = plan_joints(q, [-0.4, 0.6, 1.5], 1.0, 2.0, 10.0, v0=v, a0=a)
+    q2, v2, a2, _ = re.state(0.0)
+    np.testing.assert_allclose(np.concatenate([q2, v2, a2]), np.concatenate([q, v, a]),
+                               rtol=0, atol=1e-12)

@@ -127,6 +127,16 @@ class JointTrajectory:
         shape = (*t_arr.shape, self.n)
         return tuple(x.reshape(shape) for x in out)
 
+    def state(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(q, v, a, j)`` at ``t`` [s], each ``(*np.shape(t), n)`` — a state to re-plan from
+        (``plan_joints(q, q1, ..., v0=v, a0=a, j0=j)``).
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
+        """
+        q, v, a, j, _ = self.evaluate(t)
+        return q, v, a, j
+
     def sample(self, dt: float) -> Samples:
         """Sample every ``dt`` [s]: ``(t, q, v, a, j, s)``, t[0] = 0 and t[-1] = duration.
 
