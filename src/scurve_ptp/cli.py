@@ -442,14 +442,20 @@ def _write_samples(plan: Any, dt: float, paths: dict[str, pathlib.Path],
                                                          samples=samples))
 
 
-def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
-    traj = plan.trajectory
+def _print_endpoints(plan: Any, start_text: str, goal_text: str) -> None:
+    """The summary's first lines, common to every motion type: robot, start, goal."""
     robot = plan.robot
     print(f"robot     {robot.name} (frame {robot.ee_frame}, nq {robot.nq}, nv {robot.nv})")
     print(f"start     {start_text}")
     print(f"          q_start {_vec(plan.q_start)}")
     print(f"goal      {goal_text}")
     print(f"          q_goal  {_vec(plan.q_goal)}")
+
+
+def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
+    traj = plan.trajectory
+    robot = plan.robot
+    _print_endpoints(plan, start_text, goal_text)
     cands = tuple(plan.candidates)
     if plan.goal_pose is not None and cands:
         others = ", ".join(f"{float(c.duration):.4f}" for c in cands[1:6]) or "none"
@@ -480,12 +486,7 @@ def _print_summary(plan: Any, start_text: str, goal_text: str) -> None:
 def _print_lin_summary(plan: Any, start_text: str, goal_text: str) -> None:
     from .core.profile import case_text
 
-    robot = plan.robot
-    print(f"robot     {robot.name} (frame {robot.ee_frame}, nq {robot.nq}, nv {robot.nv})")
-    print(f"start     {start_text}")
-    print(f"          q_start {_vec(plan.q_start)}")
-    print(f"goal      {goal_text}")
-    print(f"          q_goal  {_vec(plan.q_goal)}")
+    _print_endpoints(plan, start_text, goal_text)
     stretch = "" if plan.time_scale == 1.0 else \
         f", stretched x{plan.time_scale:.4f} for the joint limits (Cartesian " \
         f"{plan.cartesian_duration:.6f} s)"

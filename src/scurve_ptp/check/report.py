@@ -119,6 +119,13 @@ class CheckReport:
     problems: tuple[str, ...]
     ok: bool
 
+    def section(self, name: str) -> Any:
+        """The ``Section`` NamedTuple of section ``name`` (see :data:`SECTIONS`), rebuilt from
+        the report's fields (its ``problems`` are the report's, all sections')."""
+        cls = SECTIONS[name].Section
+        return cls(**{f: getattr(self, f) for f in cls._fields if f != "problems"},
+                   problems=list(self.problems))
+
     @property
     def sections(self) -> dict[str, Any]:
         """The report's fields grouped by the section that measured them."""
@@ -159,10 +166,7 @@ class CheckReport:
         cont = "continuous" if self.jerk_continuous else "NOT continuous"
         lines.append(f"  jerk at {self.knots_checked} knots: largest jump "
                      f"{self.max_jerk_jump:.3g} of the jerk limit — {cont}")
-        lines.append(collision.describe(collision.Section(
-            self.collision_free, self.min_distance, self.min_distance_pair,
-            self.min_distance_time, self.first_contact, self.collision_queries,
-            self.collision_note, [])))
+        lines.append(collision.describe(self.section("collision")))
         for p in self.problems:
             lines.append(f"  problem: {p}")
         return "\n".join(lines)

@@ -27,6 +27,7 @@ from .profile import (
     phase_duration,
     piecewise_table,
     segment_table,
+    state_of,
     stretch,
 )
 from .rest_to_rest import cascade_scalar
@@ -128,10 +129,7 @@ class AxisProfile:
         Raises:
             InvalidInputError: ``t`` is NaN or not real.
         """
-        q, v, a, j, _ = self.evaluate(t)
-        if q.ndim == 0:
-            return float(q), float(v), float(a), float(j)
-        return q, v, a, j
+        return state_of(self.evaluate(t))
 
 
 def zero_profile(q: float, order: int) -> AxisProfile:

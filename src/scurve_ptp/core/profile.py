@@ -158,6 +158,15 @@ def stretch(values: Any, lam: Any) -> tuple[Any, ...]:
     return tuple(out)
 
 
+def state_of(evaluated: tuple[Any, ...]) -> tuple[Any, Any, Any, Any]:
+    """``(q, v, a, j)`` of one profile's ``evaluate(t)`` output: floats for a scalar ``t``,
+    else the arrays (the ``state(t)`` of every single-axis profile)."""
+    q, v, a, j = evaluated[:4]
+    if np.ndim(q) == 0:
+        return float(q), float(v), float(a), float(j)
+    return q, v, a, j
+
+
 MAX_JOINT_SAMPLES = 2 * 10**7
 """Most joint-samples (samples x joints) a ``sample(dt)`` makes; a larger request is an
 :class:`~scurve_ptp.InvalidInputError` naming ``dt``. Its output arrays (q, v, a, j, s) are

@@ -39,7 +39,7 @@ import numpy as np
 
 from .. import _validate as val
 from ..errors import BlockedDurationError, InvalidInputError
-from .profile import Samples, check_sample_count, sample_times
+from .profile import Samples, check_sample_count, sample_times, state_of
 from .search import golden_min
 
 __all__ = [
@@ -824,10 +824,7 @@ class StateProfile:
         Raises:
             InvalidInputError: ``t`` is NaN or not real.
         """
-        q, v, a, j, _ = self.evaluate(t)
-        if q.ndim == 0:
-            return float(q), float(v), float(a), float(j)
-        return q, v, a, j
+        return state_of(self.evaluate(t))
 
 
 def _build(
@@ -1421,6 +1418,25 @@ def _family_cands(prob, x, ex):
     return out
 
 
+def _structure_at_duration(prob, T, ex, k, x_lo, x_hi, f_lo, f_hi):
+    """Structure ``k`` of :func:`_family_cands` bisected (bracketed, bounded) between x_lo
+    and x_hi, where its duration minus T changes sign (f_lo, f_hi), to duration T: its
+    validated segments, or None."""
+
+    def f(xx):
+        cc = _family_cands(prob, xx, ex).get(k)
+        return None if cc is None else cc.dur - T
+
+    xr = _bisect(f, x_lo, x_hi, f_lo, f_hi)
+    if xr is None:
+        return None
+    cc = _family_cands(prob, xr, ex).get(k)
+    if cc is None or abs(cc.dur - T) > 1e-12 * max(1.0, T):
+        return None
+    segs = [(d, jk) for d, jk in zip(cc.t, cc.j, strict=False)]
+    return segs if _validate_segments(prob, segs) else None
+
+
 def _limit_family_solve(prob, T, ex):
     """Family: step-1 profiles (each structure followed separately) under lowered limits
     (scaled by 2^(e x), x <= 0); x found by a bracketed bisection so that the duration of one
@@ -1441,18 +1457,8 @@ def _limit_family_solve(prob, T, ex):
             if (fa < 0.0) == (fb < 0.0) and fa != 0.0 and fb != 0.0:
                 continue
 
-            def f(xx, k=k):
-                cc = _family_cands(prob, xx, ex).get(k)
-                return None if cc is None else cc.dur - T
-
-            xr = _bisect(f, x, x_prev, fb, fa)
-            if xr is None:
-                continue
-            cc = _family_cands(prob, xr, ex).get(k)
-            if cc is None or abs(cc.dur - T) > 1e-12 * max(1.0, T):
-                continue
-            segs = [(d, jk) for d, jk in zip(cc.t, cc.j, strict=False)]
-            if _validate_segments(prob, segs):
+            segs = _structure_at_duration(prob, T, ex, k, x, x_prev, fb, fa)
+            if segs is not None:
                 return segs
         # structures that ended between x_prev and x: follow each to its end (bisection on
         # existence) and look for the duration there
@@ -1472,18 +1478,8 @@ def _limit_family_solve(prob, T, ex):
             if a_ == x_prev or (fa < 0.0) == (fb < 0.0):
                 continue
 
-            def f(xx, k=k):
-                cc = _family_cands(prob, xx, ex).get(k)
-                return None if cc is None else cc.dur - T
-
-            xr = _bisect(f, a_, x_prev, fb, fa)
-            if xr is None:
-                continue
-            cc = _family_cands(prob, xr, ex).get(k)
-            if cc is None or abs(cc.dur - T) > 1e-12 * max(1.0, T):
-                continue
-            segs = [(d, jk) for d, jk in zip(cc.t, cc.j, strict=False)]
-            if _validate_segments(prob, segs):
+            segs = _structure_at_duration(prob, T, ex, k, a_, x_prev, fb, fa)
+            if segs is not None:
                 return segs
         if not cur:
             return None
