@@ -37,6 +37,7 @@ from hypothesis import strategies as hst
 from strategies import log_uniform
 
 import scurve_ptp as sp
+from scurve_ptp.core import state3 as st3
 from scurve_ptp.core import state_to_state as sts
 from scurve_ptp.core.axis import AxisProfile
 
@@ -719,7 +720,7 @@ def test_bisect_and_newton_bounds():
         calls[0] += 1
         return x - math.pi
 
-    x = sts._bisect(f, 0.0, 10.0, f(0.0), f(10.0))
+    x = st3._bisect(f, 0.0, 10.0, f(0.0), f(10.0))
     assert abs(x - math.pi) <= 4e-16 * math.pi and calls[0] <= 2 + 64
     calls[0] = 0
 
@@ -727,9 +728,9 @@ def test_bisect_and_newton_bounds():
         calls[0] += 1
         return -1.0 if x < 1.0 else 1.0
 
-    sts._bisect(g, -1e300, 1e300, -1.0, 1.0)  # a sign change without a root terminates
+    st3._bisect(g, -1e300, 1e300, -1.0, 1.0)  # a sign change without a root terminates
     assert calls[0] <= sts.BISECT_MAX_ITER
-    for x in sts._real_roots([12.0, 0.0, -5.0, 1.0, -3.0], 1.0):
+    for x in st3._real_roots([12.0, 0.0, -5.0, 1.0, -3.0], 1.0):
         assert abs(np.polyval([12.0, 0.0, -5.0, 1.0, -3.0], x)) < 1e-12
     assert sts.NEWTON_MAX_ITER <= 8
 

@@ -1,0 +1,1543 @@
+"""3rd-order (jerk-limited) state-to-state profiles of one joint (numpy only).
+
+3rd order (jerk-limited): any start state ``(q0, v0, a0)`` to any target ``(q1, v1, a1)`` with
+``|v1| <= vmax``, ``|a1| <= amax`` (and a target that does not force a velocity overshoot),
+under ``|v| <= vmax``, ``|a| <= amax``, ``|j| <= jmax``; the same minimum duration as Ruckig
+(to ~1e-14 relative in the tests):
+
+* Step 1 (minimum duration): a braking pre-phase brings an out-of-limit start state back
+  (Ruckig's rule); then every candidate of the UDDU family (jerk +J, 0, -J, 0, -J, 0, +J;
+  J = +-jmax) is solved for each combination of reached limits by closed forms or by the real
+  roots of a quartic / quadratic (Ferrari / companion matrix, at most :data:`NEWTON_MAX_ITER`
+  polishing steps); every candidate is integrated exactly and kept if it reaches the target
+  and holds the limits. The fastest is time-optimal; the set of valid ones gives the blocked
+  intervals (:class:`Block`, Ruckig's rule).
+* Step 2 (a given duration): one-parameter families (cruise at a lower velocity, UDUD without
+  plateaus, step-1 profiles under lowered limits) with bracketed, iteration-bounded searches
+  (:data:`BISECT_MAX_ITER`). Completeness is empirical: a duration no family covers raises an
+  :class:`~scurve_ptp.InvalidInputError` naming ``duration``, never a wrong profile.
+* Time synchronisation of n joints (:func:`sync_duration`): the earliest duration outside
+  every joint's blocked intervals.
+
+
+The result is a :class:`~.state_profile.StateProfile` with ``order=3``. :class:`Axis3` (step 1 of
+one axis) and :func:`plan_duration3` (step 2) are the building blocks :mod:`.state4` and
+:mod:`.state_to_state` use.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import _validate as val
+from ..errors import BlockedDurationError, InvalidInputError
+from .state_profile import StateProfile
+
+EPS = 2.220446049250313e-16
+_BRAKE_EPS = 2.2e-14  # small overshoot of the brake pre-phase (Ruckig uses the same)
+_P_PREC = 1e-8  # acceptance of a candidate: final position error
+_V_PREC = 1e-8  # final velocity error
+_A_PREC = 1e-10  # final acceleration error
+_END_REL = 1e-12  # ... or relative to the move's scale, when larger (see end_tolerances)
+LIM_REL = 5e-13  # relative tolerance on the limits (output held to 1e-12)
+LIM_ABS = 0.0  # no absolute floor: the tolerance is relative
+NEWTON_MAX_ITER = 4  # polishing steps on a polynomial root (fixed bound)
+BISECT_MAX_ITER = 200  # bracketed searches: hard bound on iterations
+
+
+# ---------------------------------------------------------------------------------------
+# exact integration
+def integ3(t, p, v, a, j):
+    return (p + t * (v + t * (a * 0.5 + t * j / 6.0)), v + t * (a + t * j * 0.5), a + t * j)
+
+
+# ---------------------------------------------------------------------------------------
+# polynomial roots (real), bounded work
+def _real_roots(coeffs, scale):
+    """Real roots of the polynomial ``coeffs`` (highest degree first).
+
+    Companion-matrix eigenvalues (LAPACK, bounded), nearly-real roots kept (imag part small
+    against ``scale``), then at most NEWTON_MAX_ITER Newton steps each, a step only kept if it
+    reduces |p|.
+    """
+    c = [float(x) for x in coeffs]
+    # strip (numerically) vanishing leading coefficients
+    mag = max(abs(x) for x in c) if c else 0.0
+    if mag == 0.0 or not math.isfinite(mag):
+        return []
+    while len(c) > 1 and abs(c[0]) <= 1e-14 * mag:
+        c.pop(0)
+    n = len(c) - 1
+    if n < 1:
+        return []
+    if n == 1:
+        r = [-c[1] / c[0]]
+    elif n == 2:
+        a, b, cc = c
+        disc = b * b - 4 * a * cc
+        if disc < 0:
+            if disc > -1e-12 * (b * b + abs(4 * a * cc)):
+                disc = 0.0
+            else:
+                return []
+        s = math.sqrt(disc)
+        qq = -0.5 * (b + math.copysign(s, b))
+        r = []
+        if qq != 0.0:
+            r.append(qq / a)
+            r.append(cc / qq)
+        else:
+            r.append(0.0)
+    elif n == 4:
+        r = _quartic_roots(c, scale)
+    else:
+        r = _eig_roots(c, scale)
+    out = []
+    dc = [c[i] * (n - i) for i in range(n)]
+    for x in r:
+        px = _horner(c, x)
+        for _ in range(NEWTON_MAX_ITER):
+            d = _horner(dc, x)
+            if d == 0.0 or px == 0.0:
+                break
+            xn = x - px / d
+            pn = _horner(c, xn)
+            if abs(pn) < abs(px):
+                x, px = xn, pn
+            else:
+                break
+        out.append(x)
+    return out
+
+
+def _eig_roots(c, scale):
+    """Nearly-real roots via the companion-matrix eigenvalues (LAPACK, bounded work)."""
+    z = np.roots(c)
+    return [float(x.real) for x in z if abs(x.imag) <= 1e-5 * max(scale, abs(x.real))]
+
+
+def _cubic_max_root(b, c, d):
+    """Largest real root of x^3 + b x^2 + c x + d (closed form + 2 Newton steps)."""
+    # depressed: x = y - b/3, y^3 + p y + q
+    p = c - b * b / 3.0
+    q = 2.0 * b * b * b / 27.0 - b * c / 3.0 + d
+    disc = q * q / 4.0 + p * p * p / 27.0
+    if abs(disc) <= 1e-6 * (q * q / 4.0 + abs(p * p * p / 27.0)):
+        return None  # (nearly) a double root: not trusted here
+    if disc > 0.0:
+        sq = math.sqrt(disc)
+        u = -q / 2.0 + (sq if q <= 0 else -sq)
+        cu = math.copysign(abs(u) ** (1.0 / 3.0), u)
+        y = cu - p / (3.0 * cu) if cu != 0.0 else 0.0
+    elif p < 0.0:
+        m = 2.0 * math.sqrt(-p / 3.0)
+        arg = 3.0 * q / (p * m)
+        arg = min(1.0, max(-1.0, arg))
+        y = m * math.cos(math.acos(arg) / 3.0)
+    else:
+        y = 0.0
+    x = y - b / 3.0
+    for _ in range(2):
+        f = ((x + b) * x + c) * x + d
+        df = (3.0 * x + 2.0 * b) * x + c
+        if df == 0.0:
+            break
+        x -= f / df
+    return x
+
+
+def _quartic_roots(c, scale):
+    """Real roots of a quartic (Ferrari's closed form); falls back to the companion-matrix
+    eigenvalues when a quadratic factor is too close to a double root to trust the form."""
+    a4 = c[0]
+    b, cc, d, e = c[1] / a4, c[2] / a4, c[3] / a4, c[4] / a4
+    # depress x = y - b/4: y^4 + p y^2 + q y + r
+    b2 = b * b
+    p = cc - 3.0 * b2 / 8.0
+    q = d - b * cc / 2.0 + b2 * b / 8.0
+    r = e - b * d / 4.0 + b2 * cc / 16.0 - 3.0 * b2 * b2 / 256.0
+    sh = -b / 4.0
+    mag = abs(p) + math.sqrt(abs(r)) + abs(q) ** (2.0 / 3.0) + 1e-300
+    if abs(q) <= 1e-14 * mag**1.5:
+        # biquadratic
+        disc = p * p - 4.0 * r
+        if disc < -1e-10 * p * p:
+            return []
+        if disc < 1e-3 * (p * p + abs(4 * r)):
+            return _eig_roots(c, scale)
+        sq = math.sqrt(max(disc, 0.0))
+        out = []
+        for z in ((-p + sq) / 2.0, (-p - sq) / 2.0):
+            if z >= 0.0:
+                w = math.sqrt(z)
+                out += [sh + w, sh - w]
+        return out
+    # resolvent: 8m^3 + 8p m^2 + (2p^2 - 8r) m - q^2 = 0, root m > 0
+    m = _cubic_max_root(p, (p * p / 4.0 - r), -q * q / 8.0)
+    if m is None or not (m > 1e-6 * mag):
+        return _eig_roots(c, scale)
+    s2m = math.sqrt(2.0 * m)
+    out = []
+    for sg in (1.0, -1.0):
+        # y^2 + sg*s2m*y + (p/2 + m - sg*q/(2 s2m)) = 0
+        B = sg * s2m
+        C = p / 2.0 + m - sg * q / (2.0 * s2m)
+        disc = B * B - 4.0 * C
+        tol = 1e-3 * (B * B + abs(4.0 * C))
+        if abs(disc) <= tol:
+            return _eig_roots(c, scale)
+        if disc < 0.0:
+            continue
+        sq = math.sqrt(disc)
+        qq = -0.5 * (B + math.copysign(sq, B))
+        out.append(sh + qq)
+        if qq != 0.0:
+            out.append(sh + C / qq)
+    # verify: relative residual of every root
+    for x in out:
+        ax = abs(x)
+        den = (((abs(a4) * ax + abs(c[1])) * ax + abs(c[2])) * ax + abs(c[3])) * ax + abs(c[4])
+        if abs(_horner(c, x)) > 1e-9 * den:
+            return _eig_roots(c, scale)
+    return out
+
+
+def _horner(c, x):
+    s = 0.0
+    for ci in c:
+        s = s * x + ci
+    return s
+
+
+# ---------------------------------------------------------------------------------------
+# polynomial coefficients (derived with sympy, derive/derive3.py)
+def _poly_none(pd, v0, a0, vf, af, J):
+    return (
+        12 * J**4,
+        0.0,
+        24 * J**2 * (2 * J * v0 + 2 * J * vf - a0**2 - af**2),
+        -16 * J * (3 * J**2 * pd + 3 * J * a0 * v0 - 3 * J * af * vf - a0**3 + af**3),
+        -3 * (2 * J * v0 - 2 * J * vf - a0**2 + af**2) ** 2,
+    )
+
+
+def _poly_acc0(pd, v0, a0, vf, af, J, aM):
+    return (
+        12 * J**4,
+        -24 * J**3 * aM,
+        12 * J**2 * (2 * J * vf + aM**2 - af**2),
+        0.0,
+        -24 * J**2 * aM * pd
+        - 12 * J**2 * v0**2
+        + 12 * J**2 * vf**2
+        + 12 * J * a0**2 * v0
+        - 24 * J * a0 * aM * v0
+        + 12 * J * aM**2 * v0
+        - 12 * J * aM**2 * vf
+        + 24 * J * aM * af * vf
+        - 12 * J * af**2 * vf
+        - 3 * a0**4
+        + 8 * a0**3 * aM
+        - 6 * a0**2 * aM**2
+        + 6 * aM**2 * af**2
+        - 8 * aM * af**3
+        + 3 * af**4,
+    )
+
+
+def _poly_acc1(pd, v0, a0, vf, af, J, am):
+    return (
+        -12 * J**4,
+        -24 * J**3 * (2 * a0 - am),
+        -12 * J**2 * (2 * J * v0 + 5 * a0**2 - 6 * a0 * am + am**2),
+        -24 * J * (a0 - am) * (2 * J * v0 + a0**2 - a0 * am),
+        -24 * J**2 * am * pd
+        - 12 * J**2 * v0**2
+        + 12 * J**2 * vf**2
+        - 12 * J * a0**2 * v0
+        + 24 * J * a0 * am * v0
+        - 12 * J * af**2 * vf
+        + 24 * J * af * am * vf
+        - 12 * J * am**2 * v0
+        - 12 * J * am**2 * vf
+        - 3 * a0**4
+        + 8 * a0**3 * am
+        - 6 * a0**2 * am**2
+        + 3 * af**4
+        - 8 * af**3 * am
+        + 6 * af**2 * am**2,
+    )
+
+
+def _poly_acc0acc1(pd, v0, a0, vf, af, J, aM, am):
+    return (
+        -12 * J**2 * aM * (aM - am),
+        -12 * J * (aM - am) * (2 * J * v0 - a0**2 + 2 * aM**2 - aM * am),
+        -24 * J**2 * am * pd
+        - 12 * J**2 * v0**2
+        + 12 * J**2 * vf**2
+        + 12 * J * a0**2 * v0
+        - 24 * J * a0 * am * v0
+        - 24 * J * aM**2 * v0
+        + 48 * J * aM * am * v0
+        - 12 * J * af**2 * vf
+        + 24 * J * af * am * vf
+        - 12 * J * am**2 * v0
+        - 12 * J * am**2 * vf
+        - 3 * a0**4
+        + 8 * a0**3 * am
+        + 12 * a0**2 * aM**2
+        - 24 * a0**2 * aM * am
+        + 6 * a0**2 * am**2
+        - 12 * aM**4
+        + 24 * aM**3 * am
+        - 12 * aM**2 * am**2
+        + 3 * af**4
+        - 8 * af**3 * am
+        + 6 * af**2 * am**2,
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# candidate profiles: 7 durations, jerks UDDU (J, 0, -J, 0, -J, 0, J)
+_VEL, _ACC0, _ACC1 = 1, 2, 4  # bit flags of the reached limits
+
+
+class _Cand:
+    __slots__ = ("t", "j", "p", "v", "a", "dur", "dirn", "lim")
+
+    def __init__(self, t, j, p, v, a, dirn, lim):
+        self.t, self.j, self.p, self.v, self.a = t, j, p, v, a
+        self.dur = math.fsum(t)
+        self.dirn, self.lim = dirn, lim
+
+
+class _Problem:
+    """One step-1 problem (after braking): relative target pd, boundary v/a, limits."""
+
+    def __init__(self, pd, v0, a0, vf, af, vmax, amax, jmax, vdn=None, adn=None):
+        self.pd, self.v0, self.a0, self.vf, self.af = pd, v0, a0, vf, af
+        # upper limits vmax, amax; lower limits -vdn, -adn (default symmetric)
+        self.vmax, self.amax, self.jmax = vmax, amax, jmax
+        self.vdn = vmax if vdn is None else vdn
+        self.adn = amax if adn is None else adn
+        self.vtol = max(LIM_ABS, LIM_REL * vmax)
+        self.atol = max(LIM_ABS, LIM_REL * amax)
+        self.ptol = _P_PREC
+        self.cands: list[_Cand] = []
+
+    # -- validation of a candidate ----------------------------------------------------
+    def check(self, t, J, lim, up):
+        """Integrate the UDDU candidate ``t`` (7 durations) and keep it if valid."""
+        for x in t:
+            if not (x >= 0.0):  # also rejects NaN
+                return False
+        if lim & _VEL and t[3] < EPS:
+            return False
+        if lim & _ACC0 and t[1] < EPS:
+            return False
+        if lim & _ACC1 and t[5] < EPS:
+            return False
+        js = (
+            J if t[0] > 0 else 0.0,
+            0.0,
+            -J if t[2] > 0 else 0.0,
+            0.0,
+            -J if t[4] > 0 else 0.0,
+            0.0,
+            J if t[6] > 0 else 0.0,
+        )
+        J_, aM, am, vM = self._dir(up)
+        amax = max(self.amax, self.adn)
+        vhi, vlo = self.vmax + self.vtol, -self.vdn - self.vtol
+        ahi, alo = self.amax + self.atol, -self.adn - self.atol
+        p, v, a = 0.0, self.v0, self.a0
+        vout = not (vlo <= v <= vhi)
+        P, V, A = [p], [v], [a]
+        for i in range(7):
+            ti, ji = t[i], js[i]
+            p, v, a = integ3(ti, p, v, a, ji)
+            # exact values of reached limits (as the structure defines them)
+            # (only rounding-level corrections; a structure that misses them is rejected)
+            if i == 0 and lim & _ACC0:
+                if abs(a - aM) > 1e-9 * amax:
+                    return False
+                a = aM
+            elif i == 2 and (lim & _VEL):
+                if abs(a) > 1e-9 * amax or abs(v - vM) > 1e-9 * max(1.0, abs(vM)):
+                    return False
+                a = 0.0
+            elif i == 4 and lim & _ACC1:
+                if abs(a - am) > 1e-9 * amax:
+                    return False
+                a = am
+            if not (alo <= a <= ahi):
+                return False
+            # a start velocity beyond the limit (left by the brake pre-phase, as Ruckig's)
+            # is only required to come back inside by the end of segment 2
+            if not (vlo <= v <= vhi) and not (vout and i < 2):
+                return False
+            # velocity extremum inside the segment (acceleration crosses zero)
+            if ji != 0.0 and not (vout and i < 2):
+                a_prev = A[-1]
+                if a_prev * a < 0.0:
+                    vz = V[-1] - a_prev * a_prev / (2.0 * ji)
+                    if not (vlo <= vz <= vhi):
+                        return False
+            P.append(p)
+            V.append(v)
+            A.append(a)
+        ptol, vtol, atol = self.end_tolerances(math.fsum(t))
+        if abs(p - self.pd) >= ptol or abs(v - self.vf) >= vtol or abs(a - self.af) >= atol:
+            return False
+        self.cands.append(_Cand(tuple(t), js, P, V, A, 1 if up else -1, lim))
+        return True
+
+    def end_tolerances(self, duration):
+        """Accepted final errors (q, v, a) of a candidate of this duration: Ruckig's absolute
+        1e-8 / 1e-8 / 1e-10, or :data:`_END_REL` of the scale the integration works at when
+        that is larger (a long move at a high speed: positions of 1e8 cannot be met to 1e-8)."""
+        vs = max(self.vmax, self.vdn, abs(self.v0), abs(self.vf))
+        as_ = max(self.amax, self.adn, abs(self.a0), abs(self.af))
+        return (max(self.ptol, _END_REL * (abs(self.pd) + vs * duration)),
+                max(_V_PREC, _END_REL * (vs + as_ * duration)),
+                max(_A_PREC, _END_REL * as_))
+
+    def _dir(self, up):
+        """Signed (J, aM, am, vM) of a direction (up: +jmax first)."""
+        if up:
+            return self.jmax, self.amax, -self.adn, self.vmax
+        return -self.jmax, -self.adn, self.amax, -self.vdn
+
+    # -- profile families ---------------------------------------------------------------
+    def fam_vel(self, up):
+        """Cruise at +-vmax: the two halves are closed-form velocity transitions."""
+        v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
+        J, aM, am, vM = self._dir(up)
+        # first half (v0, a0) -> (vM, 0)
+        halves1 = []
+        t1 = (a0 * a0 * 0.5 - aM * aM - J * (v0 - vM)) / (aM * J)
+        halves1.append(((aM - a0) / J, t1, aM / J, _ACC0))
+        r = a0 * a0 / (2 * J * J) + (vM - v0) / J
+        if r >= 0.0:
+            ta = math.sqrt(r)
+            halves1.append((ta - a0 / J, 0.0, ta, 0))
+        halves2 = []
+        t5 = -(af * af * 0.5 - am * am - J * (vf - vM)) / (am * J)
+        halves2.append((-am / J, t5, -am / J + af / J, _ACC1))
+        r = af * af / (2 * J * J) + (vM - vf) / J
+        if r >= 0.0:
+            tb = math.sqrt(r)
+            halves2.append((tb, 0.0, tb + af / J, 0))
+        order = []
+        for h2 in halves2:
+            for h1 in halves1:
+                order.append((h1, h2))
+        # Ruckig's order: ACC0_ACC1_VEL, ACC1_VEL, ACC0_VEL, VEL
+        order.sort(
+            key=lambda hh: {3: 0, 2: 1, 1: 2, 0: 3}[(hh[0][3] != 0) * 1 + (hh[1][3] != 0) * 2]
+        )
+        for h1, h2 in order:
+            if min(h1[:3]) < 0.0 or min(h2[:3]) < 0.0:
+                continue
+            # ramps' positions
+            p, v, a = integ3(h1[0], 0.0, v0, a0, J)
+            p, v, a = integ3(h1[1], p, v, a, 0.0)
+            p, v, a = integ3(h1[2], p, v, a, -J)
+            q, w, b = integ3(h2[0], 0.0, vM, 0.0, -J)
+            q, w, b = integ3(h2[1], q, w, b, 0.0)
+            q, w, b = integ3(h2[2], q, w, b, J)
+            t3 = (self.pd - p - q) / vM
+            t = (h1[0], h1[1], h1[2], t3, h2[0], h2[1], h2[2])
+            if self.check(t, J, _VEL | h1[3] | h2[3], up):
+                return True
+        return False
+
+    def fam_acc0acc1(self, up):
+        v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
+        J, aM, am, vM = self._dir(up)
+        c = _poly_acc0acc1(pd, v0, a0, vf, af, J, aM, am)
+        found = False
+        for x in _real_roots(c, abs(aM / J)):
+            y = (-J * (aM * x + v0 - vf) + 0.5 * a0 * a0 - aM * aM - 0.5 * af * af + am * am) / (
+                J * am
+            )
+            t = ((aM - a0) / J, x, aM / J, 0.0, -am / J, y, (af - am) / J)
+            found |= self.check(t, J, _ACC0 | _ACC1, up)
+        return found
+
+    def fam_none_acc(self, up):
+        v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
+        J, aM, am, vM = self._dir(up)
+        tsc = abs(aM / J)
+        found = False
+        # NONE: t = duration of the (merged) middle segment
+        h = (a0 * a0 - af * af) / (2 * J) + vf - v0
+        for t in _real_roots(_poly_none(pd, v0, a0, vf, af, J), tsc):
+            if not (t > 0.0):
+                continue
+            h0 = h / (2 * J * t)
+            tt = (h0 + t / 2 - a0 / J, 0.0, t, 0.0, 0.0, 0.0, -h0 + t / 2 + af / J)
+            found |= self.check(tt, J, 0, up)
+        # ACC0
+        for t in _real_roots(_poly_acc0(pd, v0, a0, vf, af, J, aM), tsc):
+            t1 = (
+                0.5
+                * (-4 * J * aM * t + 2 * J * (J * t * t - v0 + vf) + a0 * a0 - af * af)
+                / (J * aM)
+            )
+            tt = ((aM - a0) / J, t1, t, 0.0, 0.0, 0.0, (af - aM) / J + t)
+            found |= self.check(tt, J, _ACC0, up)
+        # ACC1
+        for t in _real_roots(_poly_acc1(pd, v0, a0, vf, af, J, am), tsc):
+            t5 = (
+                -J * (J * t * t + 2 * a0 * t + v0 - vf) - 0.5 * a0 * a0 - 0.5 * af * af + am * am
+            ) / (J * am)
+            tt = (t, 0.0, (a0 - am) / J + t, 0.0, 0.0, t5, (af - am) / J)
+            found |= self.check(tt, J, _ACC1, up)
+        return found
+
+    def fam_fallbacks(self, up):
+        """Degenerate structures (numerical edge cases: zero-length phases)."""
+        v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
+        J, aM, am, vM = self._dir(up)
+        s = 1.0 if up else -1.0
+        r = (a0 * a0 + af * af) / 2 + J * (vf - v0)
+        if r >= 0:
+            h0 = s * math.sqrt(r)
+            if self.check(((h0 - a0) / J, 0.0, (h0 - af) / J, 0.0, 0.0, 0.0, 0.0), J, 0, up):
+                return True
+        if self.check(((af - a0) / J, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), J, 0, up):
+            return True
+        if a0 != 0.0:
+            t = (
+                0.0,
+                (af * af - a0 * a0 + 2 * J * (vf - v0)) / (2 * a0 * J),
+                (a0 - af) / J,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            )
+            if self.check(t, J, _ACC0, up):
+                return True
+        t = (
+            (aM - a0) / J,
+            (a0 * a0 + af * af - 2 * aM * aM + 2 * J * (vf - v0)) / (2 * aM * J),
+            (aM - af) / J,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        )
+        if self.check(t, J, _ACC0, up):
+            return True
+        tm = (aM - am) / J
+        t = (
+            (aM - a0) / J,
+            (a0 * a0 - af * af) / (2 * aM * J) + (vf - v0 + J * tm * tm) / aM - 2 * tm,
+            tm,
+            0.0,
+            0.0,
+            0.0,
+            (af - am) / J,
+        )
+        if self.check(t, J, _ACC0, up):
+            return True
+        # cruise at vM entered with a ramp down only / first ramp skipped
+        r = af * af / (2 * J * J) + (vM - vf) / J
+        if r >= 0.0:
+            h1 = math.sqrt(r)
+            for first in ((-a0 / J, 0.0, 0.0), (0.0, 0.0, a0 / J)):
+                if self.check_cruise(first, (h1, 0.0, h1 + af / J), J, vM, up, _VEL):
+                    return True
+        t5 = -(af * af * 0.5 - am * am + J * (vM - vf)) / (am * J)
+        if self.check_cruise(
+            (0.0, 0.0, a0 / J), (-am / J, t5, -am / J + af / J), J, vM, up, _VEL | _ACC1
+        ):
+            return True
+        return False
+
+    def check_cruise(self, h1, h2, J, vM, up, lim):
+        p, v, a = integ3(h1[0], 0.0, self.v0, self.a0, J)
+        p, v, a = integ3(h1[1], p, v, a, 0.0)
+        p, v, a = integ3(h1[2], p, v, a, -J)
+        q, w, b = integ3(h2[0], 0.0, vM, 0.0, -J)
+        q, w, b = integ3(h2[1], q, w, b, 0.0)
+        q, w, b = integ3(h2[2], q, w, b, J)
+        t3 = (self.pd - p - q) / vM
+        return self.check((h1[0], h1[1], h1[2], t3, h2[0], h2[1], h2[2]), J, lim, up)
+
+    def solve_all(self):
+        """All structures of both directions (no early exits), then the fallbacks."""
+        for u in (True, False):
+            self.fam_none_acc(u)
+            self.fam_acc0acc1(u)
+            self.fam_vel(u)
+        if not self.cands:
+            for u in (True, False):
+                if self.fam_fallbacks(u):
+                    break
+        return self.cands
+
+    def solve(self):
+        """Run the enumeration (same order and early exits as Ruckig's step 1)."""
+        vf, af, pd = self.vf, self.af, self.pd
+        if abs(vf) < EPS and abs(af) < EPS:
+            up = pd >= 0
+            if abs(self.v0) < EPS and abs(self.a0) < EPS and abs(pd) < EPS:
+                self.fam_none_acc(up)
+            else:
+                for u in (up, not up):
+                    if self.fam_vel(u) or self.fam_none_acc(u) or self.fam_acc0acc1(u):
+                        break
+        else:
+            self.fam_none_acc(True)
+            self.fam_none_acc(False)
+            self.fam_acc0acc1(True)
+            self.fam_acc0acc1(False)
+            self.fam_vel(True)
+            self.fam_vel(False)
+        if not self.cands:
+            for u in (True, False):
+                if self.fam_fallbacks(u):
+                    break
+        return self.cands
+
+
+# ---------------------------------------------------------------------------------------
+# braking pre-phase (same decisions as Ruckig's BrakeProfile)
+def _v_at_t(v0, a0, j, t):
+    return v0 + t * (a0 + j * t / 2)
+
+
+def _v_at_a_zero(v0, a0, j):
+    return v0 + (a0 * a0) / (2 * j)
+
+
+def _velocity_brake(v0, a0, vMax, vMin, aMax, aMin, jMax):
+    t_to_a_min = (a0 - aMin) / jMax
+    t_to_v_max = a0 / jMax + math.sqrt(max(a0 * a0 + 2 * jMax * (v0 - vMax), 0.0)) / abs(jMax)
+    t_to_v_min = a0 / jMax + math.sqrt(max(a0 * a0 / 2 + jMax * (v0 - vMin), 0.0)) / abs(jMax)
+    t_min_to_v_max = min(t_to_v_max, t_to_v_min)
+    if t_to_a_min < t_min_to_v_max:
+        v_at_a_min = _v_at_t(v0, a0, -jMax, t_to_a_min)
+        t_to_v_max_with_constant = -(v_at_a_min - vMax) / aMin
+        t_to_v_min_with_constant = aMin / (2 * jMax) - (v_at_a_min - vMin) / aMin
+        return (
+            max(t_to_a_min - _BRAKE_EPS, 0.0),
+            max(min(t_to_v_max_with_constant, t_to_v_min_with_constant), 0.0),
+        ), -jMax
+    return (max(t_min_to_v_max - _BRAKE_EPS, 0.0), 0.0), -jMax
+
+
+def _acceleration_brake(v0, a0, vMax, vMin, aMax, aMin, jMax):
+    t_to_a_max = (a0 - aMax) / jMax
+    t_to_a_zero = a0 / jMax
+    v_at_a_max = _v_at_t(v0, a0, -jMax, t_to_a_max)
+    v_at_a_zero = _v_at_t(v0, a0, -jMax, t_to_a_zero)
+    if (v_at_a_zero > vMax and jMax > 0) or (v_at_a_zero < vMax and jMax < 0):
+        return _velocity_brake(v0, a0, vMax, vMin, aMax, aMin, jMax)
+    if (v_at_a_max < vMin and jMax > 0) or (v_at_a_max > vMin and jMax < 0):
+        t_to_v_min = -(v_at_a_max - vMin) / aMax
+        t_to_v_max = -aMax / (2 * jMax) - (v_at_a_max - vMax) / aMax
+        return (t_to_a_max + _BRAKE_EPS, max(min(t_to_v_min, t_to_v_max - _BRAKE_EPS), 0.0)), -jMax
+    return (t_to_a_max + _BRAKE_EPS, 0.0), -jMax
+
+
+def _brake(v0, a0, vmax, amax, jmax):
+    """Brake pre-phase: ((t0, t1), jerk of segment 0); segment 1 has zero jerk."""
+    vMax, vMin, aMax, aMin = vmax, -vmax, amax, -amax
+    if a0 > aMax:
+        return _acceleration_brake(v0, a0, vMax, vMin, aMax, aMin, jmax)
+    if a0 < aMin:
+        return _acceleration_brake(v0, a0, vMin, vMax, aMin, aMax, -jmax)
+    if (v0 > vMax and _v_at_a_zero(v0, a0, -jmax) > vMin) or (
+        a0 > 0 and _v_at_a_zero(v0, a0, jmax) > vMax
+    ):
+        return _velocity_brake(v0, a0, vMax, vMin, aMax, aMin, jmax)
+    if (v0 < vMin and _v_at_a_zero(v0, a0, jmax) < vMax) or (
+        a0 < 0 and _v_at_a_zero(v0, a0, -jmax) < vMin
+    ):
+        return _velocity_brake(v0, a0, vMin, vMax, aMin, aMax, -jmax)
+    return (0.0, 0.0), 0.0
+
+def _build(
+    q0, v0, a0, q1, v1, a1, brake, durs, jerks, limits=(), kind="", direction=0, states=None
+):
+    """Profile from the brake segments and the main segments (zero durations dropped).
+
+    ``states``: optional exact end states (p relative to the start of the main part, v, a) of
+    the main segments (as the candidate check made them: reached limits exact)."""
+    segs = [(d, jk, True) for d, jk in brake if d > 0.0]
+    nb = len(segs)
+    main = [(d, jk, False) for d, jk in zip(durs, jerks, strict=False) if d > 0.0]
+    if states is not None:
+        states = [st for d, st in zip(durs, states, strict=False) if d > 0.0]
+    segs += main
+    K = len(segs)
+    t = np.empty(K + 1)
+    q = np.empty(K + 1)
+    v = np.empty(K + 1)
+    a = np.empty(K + 1)
+    j = np.zeros(K + 1)
+    u = np.empty(K)
+    p, vv, aa = 0.0, v0, a0
+    t[0], q[0], v[0], a[0] = 0.0, q0, v0, a0
+    # accumulate time with compensated summation
+    ts = []
+    pb = 0.0
+    for i, (d, jk, _) in enumerate(segs):
+        u[i] = jk
+        j[i] = jk
+        p, vv, aa = integ3(d, p, vv, aa, jk)
+        if i == nb - 1:
+            pb = p
+        if states is not None and i >= nb:
+            sp, vv, aa = states[i - nb]
+            p = pb + sp
+        ts.append(d)
+        t[i + 1] = math.fsum(ts)
+        q[i + 1] = q0 + p
+        v[i + 1] = vv
+        a[i + 1] = aa
+    if K:
+        q[K], v[K], a[K] = q1, v1, a1
+    # exact limit values on constant segments (remove rounding beyond the limits)
+    if limits:
+        vmax, amax = limits[0], limits[1]
+        for arr, lim in ((v, vmax), (a, amax)):
+            seg = arr[nb:]
+            over = (np.abs(seg) > lim) & (np.abs(seg) <= lim + max(LIM_ABS, LIM_REL * lim))
+            seg[over] = np.sign(seg[over]) * lim
+    return StateProfile(
+        t=t,
+        q=q,
+        v=v,
+        a=a,
+        j=j,
+        u=u,
+        order=3,
+        n_brake=nb,
+        limits=tuple(limits),
+        kind=kind,
+        direction=direction,
+    )
+
+
+_LIM_NAMES = {
+    0: "NONE",
+    _VEL: "VEL",
+    _ACC0: "ACC0",
+    _ACC1: "ACC1",
+    _ACC0 | _ACC1: "ACC0_ACC1",
+    _VEL | _ACC0: "ACC0_VEL",
+    _VEL | _ACC1: "ACC1_VEL",
+    _VEL | _ACC0 | _ACC1: "ACC0_ACC1_VEL",
+}
+
+
+# ---------------------------------------------------------------------------------------
+# blocks
+@dataclass(frozen=True)
+class Interval:
+    """Open interval (left, right) of durations that cannot be reached."""
+
+    left: float
+    right: float
+
+
+@dataclass
+class Block:
+    """Reachable durations of one axis: [t_min, inf) minus up to two open intervals."""
+
+    t_min: float
+    blocked: list = field(default_factory=list)  # list of Interval
+    _profiles: dict = field(default_factory=dict, repr=False)  # duration -> _Cand
+
+    def is_blocked(self, T: float) -> bool:
+        if T < self.t_min:
+            return True
+        return any(b.left < T < b.right for b in self.blocked)
+
+    def interval_of(self, T: float):
+        if T < self.t_min:
+            return (0.0, self.t_min)
+        for b in self.blocked:
+            if b.left < T < b.right:
+                return (b.left, b.right)
+        return None
+
+
+def _block_from_cands(cands, tb):
+    """Ruckig's rule: 1 profile -> [tmin, inf); 3 -> min + one interval between the other
+    two; 5 -> two intervals; 2 -> an interval between them; duplicates removed."""
+    cs = sorted(cands, key=lambda c: c.dur)
+    # remove numerical duplicates (same duration within a few ulp, or same structure)
+    uniq = []
+    for c in cs:
+        if uniq and abs(c.dur - uniq[-1].dur) <= 1e-12 * max(1.0, c.dur):
+            continue
+        uniq.append(c)
+    cs = uniq
+    n = len(cs)
+    if n == 0:
+        return None
+    blk = Block(t_min=cs[0].dur + tb)
+    blk._profiles[blk.t_min] = cs[0]
+    if n == 1:
+        return blk
+    if n == 2:
+        blk.blocked.append(Interval(cs[0].dur + tb, cs[1].dur + tb))
+        blk._profiles[cs[1].dur + tb] = cs[1]
+        return blk
+    rest = cs[1:]
+    if len(rest) % 2 == 1:
+        # an even number of candidates beyond the minimum is expected; drop the largest
+        rest = rest[:-1]
+    for k in range(0, min(len(rest), 4), 2):
+        lo, hi = rest[k], rest[k + 1]
+        blk.blocked.append(Interval(lo.dur + tb, hi.dur + tb))
+        blk._profiles[hi.dur + tb] = hi
+    return blk
+
+
+# ---------------------------------------------------------------------------------------
+# public API
+def _unsolved(argument, value, detail):
+    return InvalidInputError(argument, value, "a state the solver can plan", detail=detail)
+
+
+def check_target(v1, a1, vmax, amax, jmax):
+    """Refuse a target outside the limits or one that forces a velocity overshoot (as Ruckig)."""
+    if abs(v1) > vmax:
+        raise InvalidInputError("v1", v1, f"|v1| <= vmax = {vmax!r}")
+    if abs(a1) > amax:
+        raise InvalidInputError("a1", a1, f"|a1| <= amax = {amax!r}")
+    if a1 < 0 and _v_at_a_zero(v1, a1, jmax) > vmax:
+        raise InvalidInputError(
+            "a1",
+            a1,
+            "v1 + a1^2 / (2 jmax) <= vmax for a1 < 0",
+            detail=f"with v1 = {v1!r} the target forces a velocity above vmax = {vmax!r} "
+            "before it is reached",
+        )
+    if a1 > 0 and _v_at_a_zero(v1, a1, -jmax) < -vmax:
+        raise InvalidInputError(
+            "a1",
+            a1,
+            "v1 - a1^2 / (2 jmax) >= -vmax for a1 > 0",
+            detail=f"with v1 = {v1!r} the target forces a velocity below -vmax = {-vmax!r} "
+            "before it is reached",
+        )
+
+
+def _check_inputs(q0, v0, a0, q1, v1, a1, vmax, amax, jmax):
+    vals = [
+        val.as_float(name, x)
+        for name, x in (("q0", q0), ("v0", v0), ("a0", a0), ("q1", q1), ("v1", v1), ("a1", a1))
+    ]
+    vals += [
+        val.positive_float(name, x) for name, x in (("vmax", vmax), ("amax", amax), ("jmax", jmax))
+    ]
+    check_target(vals[4], vals[5], vals[6], vals[7], vals[8])
+    return vals
+
+
+class Axis3:
+    """Step 1 of one axis: brake, candidates, block."""
+
+    def __init__(self, q0, v0, a0, q1, v1, a1, vmax, amax, jmax):
+        q0, v0, a0, q1, v1, a1, vmax, amax, jmax = _check_inputs(
+            q0, v0, a0, q1, v1, a1, vmax, amax, jmax
+        )
+        self.start = (q0, v0, a0)
+        self.target = (q1, v1, a1)
+        self.lims = (vmax, amax, jmax)
+        (tb0, tb1), jb = _brake(v0, a0, vmax, amax, jmax)
+        brake = []
+        p, v, a = 0.0, v0, a0
+        if tb0 > 0.0 or tb1 > 0.0:
+            brake.append((tb0, jb))
+            p, v, a = integ3(tb0, p, v, a, jb)
+            if tb1 > 0.0:
+                brake.append((tb1, 0.0))
+                p, v, a = integ3(tb1, p, v, a, 0.0)
+        self.brake = brake
+        self.tb = math.fsum(d for d, _ in brake)
+        self.s = (p, v, a)  # state after braking, position relative to q0
+        self.prob = _Problem((q1 - q0) - p, v, a, v1, a1, vmax, amax, jmax)
+        cands = self.prob.solve()
+        self.block = _block_from_cands(cands, self.tb)
+        if self.block is None:
+            raise _unsolved(
+                "q1", q1, "no valid profile found (numerical failure); please report the input"
+            )
+
+    def profile_of(self, c: _Cand) -> StateProfile:
+        q0, v0, a0 = self.start
+        q1, v1, a1 = self.target
+        st = [(c.p[i + 1], c.v[i + 1], c.a[i + 1]) for i in range(7)]
+        return _build(
+            q0,
+            v0,
+            a0,
+            q1,
+            v1,
+            a1,
+            self.brake,
+            c.t,
+            c.j,
+            self.lims,
+            kind=f"UDDU/{_LIM_NAMES[c.lim]}",
+            direction=c.dirn,
+            states=st,
+        )
+
+
+def block3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax) -> Block:
+    """Minimum duration and blocked intervals of one axis (durations include the brake)."""
+    return Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax).block
+
+
+def plan3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, duration: float | None = None) -> StateProfile:
+    """Time-optimal (or, with ``duration``, exactly that long) 3rd-order profile of one axis."""
+    ax = Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax)
+    if duration is None:
+        return ax.profile_of(ax.block._profiles[ax.block.t_min])
+    return plan_duration3(ax, val.as_float("duration", duration))
+
+
+# ---------------------------------------------------------------------------------------
+# fixed duration (step 2)
+def _vel_transition(vs, as_, ve, ae, amax, jmax):
+    """Time-optimal velocity transition (vs, as) -> (ve, ae) under amax, jmax.
+
+    Returns [(duration, jerk), ...] (at most 3 phases: jerk, hold, jerk) or None.
+    """
+    if as_ == ae:
+        sig = 1.0 if ve >= vs else -1.0
+    else:
+        sd = 1.0 if ae > as_ else -1.0
+        v_direct = vs + (ae * ae - as_ * as_) / (2.0 * sd * jmax)
+        sig = 1.0 if ve >= v_direct else -1.0
+    J = sig * jmax
+    r = J * (ve - vs) + 0.5 * (as_ * as_ + ae * ae)
+    if r < 0.0:
+        if r > -1e-12 * (as_ * as_ + ae * ae + abs(J * (ve - vs))):
+            r = 0.0
+        else:
+            return None
+    A = sig * math.sqrt(r)
+    if abs(A) <= amax:
+        return [((A - as_) / J, J), (0.0, 0.0), ((A - ae) / J, -J)]
+    A = sig * amax
+    t0 = (A - as_) / J
+    t2 = (A - ae) / J
+    th = (ve - vs - (A * A - as_ * as_) / (2 * J) - (A * A - ae * ae) / (2 * J)) / A
+    return [(t0, J), (th, 0.0), (t2, -J)]
+
+
+def _run(segs, p, v, a):
+    tt = 0.0
+    for d, jk in segs:
+        p, v, a = integ3(d, p, v, a, jk)
+        tt += d
+    return tt, p, v, a
+
+
+def _cruise_eval(prob, Vc):
+    """Family A: time-optimal transition to (Vc, 0), cruise, transition to the target."""
+    h1 = _vel_transition(prob.v0, prob.a0, Vc, 0.0, prob.amax, prob.jmax)
+    h2 = _vel_transition(Vc, 0.0, prob.vf, prob.af, prob.amax, prob.jmax)
+    if h1 is None or h2 is None:
+        return None
+    if min(d for d, _ in h1) < 0.0 or min(d for d, _ in h2) < 0.0:
+        return None
+    T1, p1, _, _ = _run(h1, 0.0, prob.v0, prob.a0)
+    T2, p2, _, _ = _run(h2, 0.0, Vc, 0.0)
+    t3 = (prob.pd - p1 - p2) / Vc
+    return T1 + T2 + t3, t3, h1, h2
+
+
+def _validate_segments(prob, segs):
+    """Exact integration + limit / target check of a general segment list (after brake)."""
+    vlim = prob.vmax + prob.vtol
+    alim = prob.amax + prob.atol
+    jlim = prob.jmax * (1 + 1e-12)
+    p, v, a = 0.0, prob.v0, prob.a0
+    vout = abs(v) > vlim
+    entered = not vout
+    for d, jk in segs:
+        if not (d >= 0.0) or abs(jk) > jlim:
+            return False
+        p2, v2, a2 = integ3(d, p, v, a, jk)
+        if abs(a2) > alim:
+            return False
+        if entered:
+            if abs(v2) > vlim:
+                return False
+            if jk != 0.0 and a * a2 < 0.0 and abs(v - a * a / (2 * jk)) > vlim:
+                return False
+        elif abs(v2) <= vlim:
+            entered = True
+        p, v, a = p2, v2, a2
+    ptol, vtol, atol = prob.end_tolerances(math.fsum(d for d, _ in segs))
+    return abs(p - prob.pd) < ptol and abs(v - prob.vf) < vtol and abs(a - prob.af) < atol
+
+
+def _bisect(f, lo, hi, flo, fhi):
+    """Bracketed root of f on [lo, hi] (f(lo), f(hi) of opposite signs); at most
+    BISECT_MAX_ITER halvings (floating point exhausts far earlier: <= ~1100 for any
+    double interval, ~60 for a positive one)."""
+    for _ in range(BISECT_MAX_ITER):
+        mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
+        fm = f(mid)
+        if fm is None:
+            return None
+        if (fm < 0.0) == (flo < 0.0):
+            lo, flo = mid, fm
+        else:
+            hi, fhi = mid, fm
+    return lo if abs(flo) <= abs(fhi) else hi
+
+
+def _illinois(f, lo, hi, flo, fhi, ftol):
+    """Bracketed root (Illinois regula falsi with a bisection safeguard): at most
+    BISECT_MAX_ITER evaluations; stops when |f| <= ftol or the bracket is one ulp wide."""
+    side = 0
+    for it in range(BISECT_MAX_ITER):
+        if flo == fhi:
+            x = 0.5 * (lo + hi)
+        else:
+            x = hi - fhi * (hi - lo) / (fhi - flo)
+        # safeguard: every third step, or outside the bracket, bisect
+        if it % 3 == 2 or not (min(lo, hi) < x < max(lo, hi)):
+            x = 0.5 * (lo + hi)
+        if x == lo or x == hi:
+            break
+        fx = f(x)
+        if fx is None:
+            return None
+        if abs(fx) <= ftol:
+            return x
+        if (fx < 0.0) == (fhi < 0.0):
+            hi, fhi = x, fx
+            if side == -1:
+                flo *= 0.5
+            side = -1
+        else:
+            lo, flo = x, fx
+            if side == 1:
+                fhi *= 0.5
+            side = 1
+    return lo if abs(flo) <= abs(fhi) else hi
+
+
+_N_GRID = 96
+_GRID_COARSE = np.concatenate([np.geomspace(1e-9, 1e-2, 4), np.linspace(0.03, 1.0, 12)])
+_GRID_FINE = np.concatenate([np.geomspace(1e-9, 1e-2, 12), np.linspace(0.02, 1.0, _N_GRID - 12)])
+
+
+def _cruise_solve(prob, T):
+    """Find Vc with T(Vc) = T in family A; returns the segment list or None."""
+    for g in (_GRID_FINE,):
+        segs = _cruise_solve_grid(prob, T, g)
+        if segs is not None:
+            return segs
+    return None
+
+
+def _vel_transition_vec(vs, as_, ve, ae, amax, jmax):
+    """Vectorised _vel_transition: durations (t0, th, t2) and jerk sign arrays (NaN: none)."""
+    vs, ve = np.broadcast_arrays(np.asarray(vs, float), np.asarray(ve, float))
+    if as_ == ae:
+        sig = np.where(ve >= vs, 1.0, -1.0)
+    else:
+        sd = 1.0 if ae > as_ else -1.0
+        v_direct = vs + (ae * ae - as_ * as_) / (2.0 * sd * jmax)
+        sig = np.where(ve >= v_direct, 1.0, -1.0)
+    J = sig * jmax
+    r = J * (ve - vs) + 0.5 * (as_ * as_ + ae * ae)
+    r = np.where((r < 0.0) & (r > -1e-12 * (as_ * as_ + ae * ae + np.abs(J * (ve - vs)))), 0.0, r)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        A = sig * np.sqrt(r)
+        over = np.abs(A) > amax
+        A = np.where(over, sig * amax, A)
+        t0 = (A - as_) / J
+        t2 = (A - ae) / J
+        th = np.where(
+            over, (ve - vs - (A * A - as_ * as_) / (2 * J) - (A * A - ae * ae) / (2 * J)) / A, 0.0
+        )
+    return t0, th, t2, J
+
+
+def _cruise_grid_vec(prob, Vc):
+    """T(Vc) - and validity - of family A on an array of cruise velocities."""
+    t0, t1, t2, J1 = _vel_transition_vec(prob.v0, prob.a0, Vc, 0.0, prob.amax, prob.jmax)
+    t4, t5, t6, J2 = _vel_transition_vec(Vc, 0.0, prob.vf, prob.af, prob.amax, prob.jmax)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p, v, a = integ3(t0, 0.0, prob.v0, prob.a0, J1)
+        p, v, a = integ3(t1, p, v, a, 0.0)
+        p, v, a = integ3(t2, p, v, a, -J1)
+        q, w, b = integ3(t4, 0.0, Vc, 0.0, J2)
+        q, w, b = integ3(t5, q, w, b, 0.0)
+        q, w, b = integ3(t6, q, w, b, -J2)
+        t3 = (prob.pd - p - q) / Vc
+        Tt = t0 + t1 + t2 + t3 + t4 + t5 + t6
+        ok = (
+            np.minimum(
+                np.minimum(np.minimum(t0, t1), np.minimum(t2, t3)),
+                np.minimum(np.minimum(t4, t5), t6),
+            )
+            >= 0.0
+        ) & np.isfinite(Tt)
+    return Tt, ok
+
+
+def _cruise_finish(prob, T, x):
+    r = _cruise_eval(prob, x)
+    if r is None or r[1] < 0.0:
+        return None
+    _, t3, h1, h2 = r
+    # make the total exactly T by the cruise duration
+    t3 = T - math.fsum([d for d, _ in h1] + [d for d, _ in h2])
+    if t3 < 0.0:
+        return None
+    segs = h1 + [(t3, 0.0)] + h2
+    return segs if _validate_segments(prob, segs) else None
+
+
+def _cruise_valid(prob, x):
+    r = _cruise_eval(prob, x)
+    if r is None or not (r[1] >= 0.0):
+        return None
+    if min(d for d, _ in r[2]) < 0.0 or min(d for d, _ in r[3]) < 0.0:
+        return None
+    return r[0]
+
+
+def _cruise_solve_grid(prob, T, g):
+    vmax = prob.vmax
+
+    def f(x):
+        r = _cruise_eval(prob, x)
+        return None if r is None else r[0] - T
+
+    # grid in Vc on both signs: geometric near 0 (where t3 -> infinity), uniform elsewhere
+    edges = []
+    for sgn in (1.0, -1.0):
+        xa = sgn * vmax * g
+        Tt, ok = _cruise_grid_vec(prob, xa)
+        xs = xa.tolist()
+        vals = [float(x) - T if o else None for x, o in zip(Tt.tolist(), ok.tolist(), strict=False)]
+        for k in range(len(xs) - 1):
+            fa, fb = vals[k], vals[k + 1]
+            if (fa is None) != (fb is None):
+                edges.append((xs[k], xs[k + 1], fa, fb))
+            if fa is None or fb is None:
+                continue
+            if fa == 0.0 or (fa < 0.0) != (fb < 0.0) or fb == 0.0:
+                x = (
+                    xs[k]
+                    if fa == 0.0
+                    else (
+                        xs[k + 1]
+                        if fb == 0.0
+                        else _illinois(f, xs[k], xs[k + 1], fa, fb, 1e-15 * T)
+                    )
+                )
+                if x is None:
+                    continue
+                segs = _cruise_finish(prob, T, x)
+                if segs is not None:
+                    return segs
+    # second pass: the family's domain ends between two grid points (e.g. t3 -> 0): find the
+    # end by bisection on validity, then bracket between it and the valid grid point
+    for xa_, xb_, fa, fb in edges:
+        good, bad, fg = (xa_, xb_, fa) if fa is not None else (xb_, xa_, fb)
+        fe = fg
+        xe = good
+        for _ in range(60):
+            m = 0.5 * (good + bad)
+            if m == good or m == bad:
+                break
+            tm = _cruise_valid(prob, m)
+            if tm is None:
+                bad = m
+            else:
+                good, fe, xe = m, tm - T, m
+        if xe == (xa_ if fa is not None else xb_) or (fe < 0.0) == (fg < 0.0):
+            continue
+        x0 = xa_ if fa is not None else xb_
+        x = _illinois(f, x0, xe, fg, fe, 1e-15 * T)
+        if x is None:
+            continue
+        segs = _cruise_finish(prob, T, x)
+        if segs is not None:
+            return segs
+    return None
+
+
+_FAMILY_SCALES = {
+    # name: exponents (e_vup, e_vdown, e_aup, e_adown, e_j): the limits are scaled by
+    # 2^(e x), x <= 0
+    "reduced-jerk": (0.0, 0.0, 0.0, 0.0, 1.0),
+    "reduced-acceleration": (0.0, 0.0, 1.0, 1.0, 0.0),
+    "reduced-lower-acceleration": (0.0, 0.0, 0.0, 1.0, 0.0),
+    "reduced-upper-acceleration": (0.0, 0.0, 1.0, 0.0, 0.0),
+    "reduced-jerk+acceleration": (0.0, 0.0, 1.0, 1.0, 1.0),
+    "reduced-upper-velocity": (1.0, 0.0, 0.0, 0.0, 0.0),
+    "reduced-lower-velocity": (0.0, 1.0, 0.0, 0.0, 0.0),
+    "time-scaled-limits": (1.0, 1.0, 2.0, 2.0, 3.0),
+}
+_X_GRID = (
+    -0.01,
+    -0.03,
+    -0.06,
+    -0.1,
+    -0.15,
+    -0.2,
+    -0.3,
+    -0.4,
+    -0.55,
+    -0.75,
+    -1.0,
+    -1.4,
+    -2.0,
+    -3.0,
+    -4.5,
+    -6.5,
+    -9.0,
+    -13.0,
+    -20.0,
+    -30.0,
+)
+
+
+def _family_cands(prob, x, ex):
+    """Step-1 candidates under the lowered limits of family ``ex`` at parameter x, one per
+    structure (direction, reached limits): {key: candidate}."""
+    evu, evd, eau, ead, ej = ex
+    vu, vd = prob.vmax * 2.0 ** (evu * x), prob.vdn * 2.0 ** (evd * x)
+    au, ad = prob.amax * 2.0 ** (eau * x), prob.adn * 2.0 ** (ead * x)
+    if not (-vd <= prob.vf <= vu and -ad <= prob.af <= au):
+        return {}
+    p = _Problem(
+        prob.pd,
+        prob.v0,
+        prob.a0,
+        prob.vf,
+        prob.af,
+        vu,
+        au,
+        prob.jmax * 2.0 ** (ej * x),
+        vdn=vd,
+        adn=ad,
+    )
+    p.vtol, p.atol = prob.vtol, prob.atol
+    out = {}
+    # structures: (direction, reached limits, rank by duration among equal structures)
+    cs = sorted(p.solve_all(), key=lambda c: c.dur)
+    for c in cs:
+        r = 0
+        while (c.dirn, c.lim, r) in out:
+            if abs(out[(c.dirn, c.lim, r)].dur - c.dur) <= 1e-12 * max(1.0, c.dur):
+                break
+            r += 1
+        out.setdefault((c.dirn, c.lim, r), c)
+        if "min" not in out:
+            out["min"] = c
+    return out
+
+
+def _structure_at_duration(prob, T, ex, k, x_lo, x_hi, f_lo, f_hi):
+    """Structure ``k`` of :func:`_family_cands` bisected (bracketed, bounded) between x_lo
+    and x_hi, where its duration minus T changes sign (f_lo, f_hi), to duration T: its
+    validated segments, or None."""
+
+    def f(xx):
+        cc = _family_cands(prob, xx, ex).get(k)
+        return None if cc is None else cc.dur - T
+
+    xr = _bisect(f, x_lo, x_hi, f_lo, f_hi)
+    if xr is None:
+        return None
+    cc = _family_cands(prob, xr, ex).get(k)
+    if cc is None or abs(cc.dur - T) > 1e-12 * max(1.0, T):
+        return None
+    segs = [(d, jk) for d, jk in zip(cc.t, cc.j, strict=False)]
+    return segs if _validate_segments(prob, segs) else None
+
+
+def _limit_family_solve(prob, T, ex):
+    """Family: step-1 profiles (each structure followed separately) under lowered limits
+    (scaled by 2^(e x), x <= 0); x found by a bracketed bisection so that the duration of one
+    structure is T. Segments or None."""
+    prev = _family_cands(prob, 0.0, ex)
+    x_prev = 0.0
+    if not prev or min(c.dur for c in prev.values()) > T:
+        return None
+    for x in _X_GRID:
+        cur = _family_cands(prob, x, ex)
+        keys = sorted(cur, key=lambda k: k != "min")  # the fastest one first
+        for k in keys:
+            c = cur[k]
+            cp = prev.get(k)
+            if cp is None:
+                continue
+            fa, fb = cp.dur - T, c.dur - T
+            if (fa < 0.0) == (fb < 0.0) and fa != 0.0 and fb != 0.0:
+                continue
+
+            segs = _structure_at_duration(prob, T, ex, k, x, x_prev, fb, fa)
+            if segs is not None:
+                return segs
+        # structures that ended between x_prev and x: follow each to its end (bisection on
+        # existence) and look for the duration there
+        for k, cp in prev.items():
+            if k in cur or k == "min":
+                continue
+            a_, b_ = x_prev, x
+            c_end = cp
+            for _ in range(60):
+                m = 0.5 * (a_ + b_)
+                cm = _family_cands(prob, m, ex).get(k)
+                if cm is None:
+                    b_ = m
+                else:
+                    a_, c_end = m, cm
+            fa, fb = cp.dur - T, c_end.dur - T
+            if a_ == x_prev or (fa < 0.0) == (fb < 0.0):
+                continue
+
+            segs = _structure_at_duration(prob, T, ex, k, a_, x_prev, fb, fa)
+            if segs is not None:
+                return segs
+        if not cur:
+            return None
+        prev, x_prev = cur, x
+        if min(c.dur for c in cur.values()) > T + 10.0 * T:
+            break
+    return None
+
+
+def _poly_udud_T(pd, v0, a0, vf, af, J, T):
+    """Cubic (highest first) in x = t0 of the fixed-duration UDUD profile without plateaus
+    (jerks +J, -J, +J, -J; durations x, y, S1 - x, S2 - y); derived with sympy,
+    derive/derive_udud.py (resultant of the velocity and position equations in y)."""
+    c0 = (
+        (1 / 2)
+        * J
+        * (
+            J**2 * T**2
+            + 2 * J * T * a0
+            + 2 * J * T * af
+            + 4 * J * v0
+            - 4 * J * vf
+            - a0**2
+            + 2 * a0 * af
+            - af**2
+        )
+    )
+    c1 = (1 / 12) * (
+        -9 * J**3 * T**3
+        - 9 * J**2 * T**2 * a0
+        - 27 * J**2 * T**2 * af
+        - 12 * J**2 * T * v0
+        + 60 * J**2 * T * vf
+        - 48 * J**2 * pd
+        + 15 * J * T * a0**2
+        - 18 * J * T * a0 * af
+        + 3 * J * T * af**2
+        + 12 * J * a0 * v0
+        - 12 * J * a0 * vf
+        - 12 * J * af * v0
+        + 12 * J * af * vf
+        - 5 * a0**3
+        + 15 * a0**2 * af
+        - 15 * a0 * af**2
+        + 5 * af**3
+    )
+    c2 = (
+        -1
+        / 48
+        * (
+            -15 * J**4 * T**4
+            + 12 * J**3 * T**3 * a0
+            - 60 * J**3 * T**3 * af
+            + 48 * J**3 * T**2 * v0
+            + 144 * J**3 * T**2 * vf
+            - 192 * J**3 * T * pd
+            + 30 * J**2 * T**2 * a0**2
+            + 36 * J**2 * T**2 * a0 * af
+            - 18 * J**2 * T**2 * af**2
+            - 192 * J**2 * T * a0 * vf
+            + 96 * J**2 * T * af * v0
+            + 96 * J**2 * T * af * vf
+            + 192 * J**2 * a0 * pd
+            - 192 * J**2 * af * pd
+            + 48 * J**2 * v0**2
+            - 96 * J**2 * v0 * vf
+            + 48 * J**2 * vf**2
+            - 20 * J * T * a0**3
+            + 60 * J * T * a0**2 * af
+            - 60 * J * T * a0 * af**2
+            + 20 * J * T * af**3
+            + 5 * a0**4
+            - 20 * a0**3 * af
+            + 30 * a0**2 * af**2
+            - 20 * a0 * af**3
+            + 5 * af**4
+        )
+        / J
+    )
+    c3 = (
+        -1
+        / 96
+        * (-J * T + a0 - af)
+        * (
+            -3 * J**4 * T**4
+            + 12 * J**3 * T**3 * a0
+            - 12 * J**3 * T**3 * af
+            + 48 * J**3 * T**2 * v0
+            + 48 * J**3 * T**2 * vf
+            - 96 * J**3 * T * pd
+            + 6 * J**2 * T**2 * a0**2
+            + 36 * J**2 * T**2 * a0 * af
+            + 6 * J**2 * T**2 * af**2
+            - 96 * J**2 * T * a0 * vf
+            + 96 * J**2 * T * af * v0
+            + 96 * J**2 * a0 * pd
+            - 96 * J**2 * af * pd
+            + 48 * J**2 * v0**2
+            - 96 * J**2 * v0 * vf
+            + 48 * J**2 * vf**2
+            - 4 * J * T * a0**3
+            + 12 * J * T * a0**2 * af
+            - 12 * J * T * a0 * af**2
+            + 4 * J * T * af**3
+            + a0**4
+            - 4 * a0**3 * af
+            + 6 * a0**2 * af**2
+            - 4 * a0 * af**3
+            + af**4
+        )
+        / J**2
+    )
+    return (c0, c1, c2, c3)
+
+
+def _y_udud_T(v0, a0, vf, af, J, T, x):
+    """y = t2 from the (linear in y) velocity equation."""
+    A = -J * T + 2 * J * x + a0 - af
+    B = (
+        (1 / 4) * J * T**2
+        + (1 / 2) * T * a0
+        + (1 / 2) * T * af
+        + v0
+        - vf
+        - 1 / 4 * a0**2 / J
+        + (1 / 2) * a0 * af / J
+        - 1 / 4 * af**2 / J
+    )
+    return -B / A
+
+
+def _udud_solve(prob, T):
+    """Fixed duration T with the four-phase UDUD profile (no plateaus), both directions:
+    a cubic in t0 (closed-form coefficients), t2 from the velocity equation."""
+    for J in (prob.jmax, -prob.jmax):
+        S1 = (T + (prob.af - prob.a0) / J) / 2
+        S2 = (T - (prob.af - prob.a0) / J) / 2
+        if S1 < 0.0 or S2 < 0.0:
+            continue
+        c = _poly_udud_T(prob.pd, prob.v0, prob.a0, prob.vf, prob.af, J, T)
+        for x in _real_roots(c, max(T, 1e-300)):
+            if not (0.0 <= x <= S1):
+                continue
+            try:
+                y = _y_udud_T(prob.v0, prob.a0, prob.vf, prob.af, J, T, x)
+            except ZeroDivisionError:
+                continue
+            if not (0.0 <= y <= S2):
+                continue
+            segs = [(x, J), (y, -J), (S1 - x, J), (S2 - y, -J)]
+            if _validate_segments(prob, segs):
+                return segs
+    return None
+
+
+def plan_duration3(ax, T, index=None):
+    blk = ax.block
+    tol = 1e-12 * max(1.0, T)
+    iv = blk.interval_of(T)
+    if iv is not None and not (abs(T - blk.t_min) <= tol):
+        raise BlockedDurationError(
+            T, blk.t_min, [(b.left, b.right) for b in blk.blocked], iv, index
+        )
+    # a step-1 candidate of (nearly) that duration
+    for d, c in blk._profiles.items():
+        if abs(d - T) <= tol:
+            return ax.profile_of(c)
+    Tm = T - ax.tb
+    pr = ax.prob
+    if pr.pd == 0.0 and pr.v0 == 0.0 and pr.a0 == 0.0 and pr.vf == 0.0 and pr.af == 0.0:
+        # at rest on the target: stand still
+        q0, v0, a0 = ax.start
+        q1, v1, a1 = ax.target
+        return _build(q0, v0, a0, q1, v1, a1, ax.brake, [Tm], [0.0], ax.lims, kind="stand-still")
+    segs = _cruise_solve(ax.prob, Tm)
+    kind = "cruise"
+    if segs is None:
+        segs = _udud_solve(ax.prob, Tm)
+        kind = "UDUD/NONE"
+    if segs is None:
+        for kind, ex in _FAMILY_SCALES.items():  # noqa: B007 (kind is used after the loop)
+            segs = _limit_family_solve(ax.prob, Tm, ex)
+            if segs is not None:
+                break
+    if segs is None:
+        raise InvalidInputError(
+            "duration",
+            T,
+            f"a duration >= {blk.t_min!r} s outside the blocked intervals",
+            detail="reachable, but no profile of this duration was found: a shape not covered "
+            "yet by the fixed-duration search; please report the input",
+        )
+    q0, v0, a0 = ax.start
+    q1, v1, a1 = ax.target
+    return _build(
+        q0,
+        v0,
+        a0,
+        q1,
+        v1,
+        a1,
+        ax.brake,
+        [d for d, _ in segs],
+        [j for _, j in segs],
+        ax.lims,
+        kind=kind,
+        direction=0,
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# time synchronisation of several axes
+def sync_duration(blocks: Sequence[Block]) -> float:
+    """Earliest duration reachable by every axis (outside every blocked interval)."""
+    cands = [b.t_min for b in blocks] + [iv.right for b in blocks for iv in b.blocked]
+    lower = max(b.t_min for b in blocks)
+    for T in sorted(cands):
+        if T < lower:
+            continue
+        if not any(b.is_blocked(T) for b in blocks):
+            return T
+    raise AssertionError("no common duration")  # cannot happen: the largest right end is free
