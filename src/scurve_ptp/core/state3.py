@@ -673,53 +673,56 @@ def _build(
 
     ``states``: optional exact end states (p relative to the start of the main part, v, a) of
     the main segments (as the candidate check made them: reached limits exact)."""
-    segs = [(d, jk, True) for d, jk in brake if d > 0.0]
+    segs = [(d, jk) for d, jk in brake if d > 0.0]
     nb = len(segs)
-    main = [(d, jk, False) for d, jk in zip(durs, jerks, strict=False) if d > 0.0]
-    if states is not None:
-        states = [st for d, st in zip(durs, states, strict=False) if d > 0.0]
-    segs += main
+    if states is None:
+        segs += [(d, jk) for d, jk in zip(durs, jerks, strict=False) if d > 0.0]
+        sts = None
+    else:
+        sts = [st for d, st in zip(durs, states, strict=False) if d > 0.0]
+        segs += [(d, jk) for d, jk in zip(durs, jerks, strict=False) if d > 0.0]
     K = len(segs)
-    t = np.empty(K + 1)
-    q = np.empty(K + 1)
-    v = np.empty(K + 1)
-    a = np.empty(K + 1)
-    j = np.zeros(K + 1)
-    u = np.empty(K)
+    t, q, v, a, j = [0.0], [q0], [v0], [a0], []
     p, vv, aa = 0.0, v0, a0
-    t[0], q[0], v[0], a[0] = 0.0, q0, v0, a0
     # accumulate time with compensated summation
     ts = []
     pb = 0.0
-    for i, (d, jk, _) in enumerate(segs):
-        u[i] = jk
-        j[i] = jk
-        p, vv, aa = integ3(d, p, vv, aa, jk)
+    for i, (d, jk) in enumerate(segs):
+        j.append(jk)
+        p, vv, aa = (
+            p + d * (vv + d * (aa * 0.5 + d * jk / 6.0)),
+            vv + d * (aa + d * jk * 0.5),
+            aa + d * jk,
+        )
         if i == nb - 1:
             pb = p
-        if states is not None and i >= nb:
-            sp, vv, aa = states[i - nb]
+        if sts is not None and i >= nb:
+            sp, vv, aa = sts[i - nb]
             p = pb + sp
         ts.append(d)
-        t[i + 1] = math.fsum(ts)
-        q[i + 1] = q0 + p
-        v[i + 1] = vv
-        a[i + 1] = aa
+        t.append(math.fsum(ts))
+        q.append(q0 + p)
+        v.append(vv)
+        a.append(aa)
     if K:
         q[K], v[K], a[K] = q1, v1, a1
     # exact limit values on constant segments (remove rounding beyond the limits)
     if limits:
-        vmax, amax = limits[0], limits[1]
-        for arr, lim in ((v, vmax), (a, amax)):
-            seg = arr[nb:]
-            over = (np.abs(seg) > lim) & (np.abs(seg) <= lim + max(LIM_ABS, LIM_REL * lim))
-            seg[over] = np.sign(seg[over]) * lim
+        for arr, lim in ((v, limits[0]), (a, limits[1])):
+            hi = lim + max(LIM_ABS, LIM_REL * lim)
+            for k in range(nb, K + 1):
+                x = arr[k]
+                if lim < abs(x) <= hi:
+                    arr[k] = lim if x > 0.0 else -lim
+    u = np.array(j, dtype=float)
+    j.append(0.0)
+    tab = np.array([t, q, v, a, j], dtype=float)
     return StateProfile(
-        t=t,
-        q=q,
-        v=v,
-        a=a,
-        j=j,
+        t=tab[0],
+        q=tab[1],
+        v=tab[2],
+        a=tab[3],
+        j=tab[4],
         u=u,
         order=3,
         n_brake=nb,
@@ -1046,12 +1049,12 @@ _GRID_FINE = np.concatenate([np.geomspace(1e-9, 1e-2, 12), np.linspace(0.02, 1.0
 
 
 def _cruise_solve(prob, T):
-    """Find Vc with T(Vc) = T in family A; returns the segment list or None."""
-    for g in (_GRID_FINE,):
-        segs = _cruise_solve_grid(prob, T, g)
-        if segs is not None:
-            return segs
-    return None
+    """Find Vc with T(Vc) = T in family A; returns the segment list or None. The bracketed
+    root of :func:`_cruise_D` first; the grid search only when that gives no valid profile."""
+    segs = _cruise_fast(prob, T)
+    if segs is not None:
+        return segs
+    return _cruise_solve_grid(prob, T, _GRID_FINE)
 
 
 def _vel_transition_vec(vs, as_, ve, ae, amax, jmax):
@@ -1179,6 +1182,130 @@ def _cruise_solve_grid(prob, T, g):
         x = _illinois(f, x0, xe, fg, fe, 1e-15 * T)
         if x is None:
             continue
+        segs = _cruise_finish(prob, T, x)
+        if segs is not None:
+            return segs
+    return None
+
+
+def _cruise_D(prob, Vc, T):
+    """Displacement error of family A at cruise velocity ``Vc`` and total duration ``T``:
+    p1 + p2 + Vc (T - T1 - T2) - pd (T1, p1: the time-optimal transition (v0, a0) -> (Vc, 0);
+    T2, p2: (Vc, 0) -> (vf, af)). Smooth in Vc (no 1/Vc), its sign is that of
+    Vc (T - T(Vc)); at the valid Vc (cruise time >= 0) it increases with Vc (a faster cruise
+    covers more in the same time), so the valid root is unique."""
+    jmax, amax = prob.jmax, prob.amax
+    # transition 1: (v0, a0) -> (Vc, 0)
+    v0, a0 = prob.v0, prob.a0
+    if a0 == 0.0:
+        J = jmax if Vc >= v0 else -jmax
+    elif a0 < 0.0:
+        J = jmax if Vc >= v0 - a0 * a0 / (2.0 * jmax) else -jmax
+    else:
+        J = jmax if Vc >= v0 + a0 * a0 / (2.0 * jmax) else -jmax
+    r = J * (Vc - v0) + 0.5 * a0 * a0
+    A = math.sqrt(r) if r > 0.0 else 0.0
+    if J < 0.0:
+        A = -A
+    if abs(A) <= amax:
+        t0 = (A - a0) / J
+        t2 = A / J
+        # p over (t0, +J), (t2, -J)
+        v1 = v0 + t0 * (a0 + 0.5 * t0 * J)
+        p = t0 * (v0 + t0 * (0.5 * a0 + t0 * J / 6.0)) + t2 * (v1 + t2 * (0.5 * A - t2 * J / 6.0))
+        T1 = t0 + t2
+    else:
+        A = amax if J > 0.0 else -amax
+        t0 = (A - a0) / J
+        t2 = A / J
+        th = (Vc - v0 - (A * A - a0 * a0) / (2.0 * J) - A * A / (2.0 * J)) / A
+        v1 = v0 + t0 * (a0 + 0.5 * t0 * J)
+        p = t0 * (v0 + t0 * (0.5 * a0 + t0 * J / 6.0)) + th * (v1 + 0.5 * th * A)
+        v1 += th * A
+        p += t2 * (v1 + t2 * (0.5 * A - t2 * J / 6.0))
+        T1 = t0 + th + t2
+    # transition 2: (Vc, 0) -> (vf, af)
+    vf, af = prob.vf, prob.af
+    if af == 0.0:
+        J = jmax if vf >= Vc else -jmax
+    elif af > 0.0:
+        J = jmax if vf >= Vc + af * af / (2.0 * jmax) else -jmax
+    else:
+        J = jmax if vf >= Vc - af * af / (2.0 * jmax) else -jmax
+    r = J * (vf - Vc) + 0.5 * af * af
+    A = math.sqrt(r) if r > 0.0 else 0.0
+    if J < 0.0:
+        A = -A
+    if abs(A) <= amax:
+        t0 = A / J
+        t2 = (A - af) / J
+        v1 = Vc + 0.5 * t0 * A
+        p += t0 * (Vc + t0 * t0 * J / 6.0) + t2 * (v1 + t2 * (0.5 * A - t2 * J / 6.0))
+        T2 = t0 + t2
+    else:
+        A = amax if J > 0.0 else -amax
+        t0 = A / J
+        t2 = (A - af) / J
+        th = (vf - Vc - A * A / (2.0 * J) - (A * A - af * af) / (2.0 * J)) / A
+        v1 = Vc + 0.5 * t0 * A
+        p += t0 * (Vc + t0 * t0 * J / 6.0) + th * (v1 + 0.5 * th * A)
+        v1 += th * A
+        p += t2 * (v1 + t2 * (0.5 * A - t2 * J / 6.0))
+        T2 = t0 + th + t2
+    return p + Vc * (T - T1 - T2) - prob.pd
+
+
+def _cruise_root(prob, T, lo, hi, dlo, dhi):
+    """Root of _cruise_D in [lo, hi] (dlo, dhi of opposite signs): Anderson-Bjorck regula
+    falsi with a bisection safeguard, at most BISECT_MAX_ITER evaluations."""
+    tol = 1e-16 * (abs(prob.pd) + prob.vmax * T)
+    side = 0
+    for it in range(BISECT_MAX_ITER):
+        x = hi - dhi * (hi - lo) / (dhi - dlo)
+        if it % 4 == 3 or not (min(lo, hi) < x < max(lo, hi)):
+            x = 0.5 * (lo + hi)
+            if x == lo or x == hi:
+                break
+        dx = _cruise_D(prob, x, T)
+        if abs(dx) <= tol:
+            return x
+        if (dx < 0.0) == (dhi < 0.0):
+            m = 1.0 - dx / dhi
+            hi, dhi = x, dx
+            if side == -1:
+                dlo *= m if m > 0.0 else 0.5
+            side = -1
+        else:
+            m = 1.0 - dx / dlo
+            lo, dlo = x, dx
+            if side == 1:
+                dhi *= m if m > 0.0 else 0.5
+            side = 1
+        if dlo == dhi:
+            break
+    return lo if abs(dlo) <= abs(dhi) else hi
+
+
+def _cruise_fast(prob, T):
+    """Family A through the unique valid root of _cruise_D: bracketed between Vc = 0 and
+    +-vmax (the side the sign of D(0) points to first); None when that bracket does not give
+    a valid profile (the grid search then decides)."""
+    vmax = prob.vmax
+    d0 = _cruise_D(prob, 0.0, T)
+    if d0 == 0.0:
+        return None
+    order = (1.0, -1.0) if d0 < 0.0 else (-1.0, 1.0)
+    for sgn in order:
+        xe = sgn * vmax
+        de = _cruise_D(prob, xe, T)
+        if de == 0.0:
+            x = xe
+        elif (de < 0.0) == (d0 < 0.0):
+            continue
+        else:
+            x = _cruise_root(prob, T, 0.0, xe, d0, de)
+        if not (abs(x) >= 1e-9 * vmax):
+            return None
         segs = _cruise_finish(prob, T, x)
         if segs is not None:
             return segs
