@@ -57,16 +57,17 @@ def integ3(t, p, v, a, j):
 
 # ---------------------------------------------------------------------------------------
 # polynomial roots (real), bounded work
-def _real_roots(coeffs, scale):
+def _real_roots(coeffs, scale, lo=None):
     """Real roots of the polynomial ``coeffs`` (highest degree first).
 
     Companion-matrix eigenvalues (LAPACK, bounded), nearly-real roots kept (imag part small
     against ``scale``), then at most NEWTON_MAX_ITER Newton steps each, a step only kept if it
-    reduces |p|.
+    reduces |p|. ``lo``: roots below it (before polishing) are dropped (a caller that needs
+    a root >= 0 passes a small negative margin: a polish moves a root by far less).
     """
     c = [float(x) for x in coeffs]
     # strip (numerically) vanishing leading coefficients
-    mag = max(abs(x) for x in c) if c else 0.0
+    mag = max(map(abs, c)) if c else 0.0
     if mag == 0.0 or not math.isfinite(mag):
         return []
     while len(c) > 1 and abs(c[0]) <= 1e-14 * mag:
@@ -74,6 +75,27 @@ def _real_roots(coeffs, scale):
     n = len(c) - 1
     if n < 1:
         return []
+    if n == 4:
+        r = _quartic_roots(c, scale)
+        c0, c1, c2, c3, c4 = c
+        d0, d1, d2 = 4.0 * c0, 3.0 * c1, 2.0 * c2
+        out = []
+        for x in r:
+            if lo is not None and x < lo:
+                continue
+            px = (((c0 * x + c1) * x + c2) * x + c3) * x + c4
+            for _ in range(NEWTON_MAX_ITER):
+                d = ((d0 * x + d1) * x + d2) * x + c3
+                if d == 0.0 or px == 0.0:
+                    break
+                xn = x - px / d
+                pn = (((c0 * xn + c1) * xn + c2) * xn + c3) * xn + c4
+                if abs(pn) < abs(px):
+                    x, px = xn, pn
+                else:
+                    break
+            out.append(x)
+        return out
     if n == 1:
         r = [-c[1] / c[0]]
     elif n == 2:
@@ -92,13 +114,13 @@ def _real_roots(coeffs, scale):
             r.append(cc / qq)
         else:
             r.append(0.0)
-    elif n == 4:
-        r = _quartic_roots(c, scale)
     else:
         r = _eig_roots(c, scale)
     out = []
     dc = [c[i] * (n - i) for i in range(n)]
     for x in r:
+        if lo is not None and x < lo:
+            continue
         px = _horner(c, x)
         for _ in range(NEWTON_MAX_ITER):
             d = _horner(dc, x)
@@ -152,9 +174,10 @@ def _cubic_max_root(b, c, d):
 
 def _quartic_roots(c, scale):
     """Real roots of a quartic (Ferrari's closed form); falls back to the companion-matrix
-    eigenvalues when a quadratic factor is too close to a double root to trust the form."""
-    a4 = c[0]
-    b, cc, d, e = c[1] / a4, c[2] / a4, c[3] / a4, c[4] / a4
+    eigenvalues when a quadratic factor is too close to a double root to trust the form.
+    (The resolvent's largest root as :func:`_cubic_max_root`, written inline.)"""
+    a4, c1, c2, c3, c4 = c
+    b, cc, d, e = c1 / a4, c2 / a4, c3 / a4, c4 / a4
     # depress x = y - b/4: y^4 + p y^2 + q y + r
     b2 = b * b
     p = cc - 3.0 * b2 / 8.0
@@ -176,9 +199,34 @@ def _quartic_roots(c, scale):
                 w = math.sqrt(z)
                 out += [sh + w, sh - w]
         return out
-    # resolvent: 8m^3 + 8p m^2 + (2p^2 - 8r) m - q^2 = 0, root m > 0
-    m = _cubic_max_root(p, (p * p / 4.0 - r), -q * q / 8.0)
-    if m is None or not (m > 1e-6 * mag):
+    # resolvent: 8m^3 + 8p m^2 + (2p^2 - 8r) m - q^2 = 0, root m > 0: the largest real root
+    # of m^3 + B m^2 + C m + D (closed form + 2 Newton steps; None near a double root)
+    B_, C_, D_ = p, (p * p / 4.0 - r), -q * q / 8.0
+    pp = C_ - B_ * B_ / 3.0
+    qc = 2.0 * B_ * B_ * B_ / 27.0 - B_ * C_ / 3.0 + D_
+    disc = qc * qc / 4.0 + pp * pp * pp / 27.0
+    if abs(disc) <= 1e-6 * (qc * qc / 4.0 + abs(pp * pp * pp / 27.0)):
+        return _eig_roots(c, scale)
+    if disc > 0.0:
+        sq = math.sqrt(disc)
+        u = -qc / 2.0 + (sq if qc <= 0 else -sq)
+        cu = math.copysign(abs(u) ** (1.0 / 3.0), u)
+        y = cu - pp / (3.0 * cu) if cu != 0.0 else 0.0
+    elif pp < 0.0:
+        m = 2.0 * math.sqrt(-pp / 3.0)
+        arg = 3.0 * qc / (pp * m)
+        arg = min(1.0, max(-1.0, arg))
+        y = m * math.cos(math.acos(arg) / 3.0)
+    else:
+        y = 0.0
+    m = y - B_ / 3.0
+    for _ in range(2):
+        f = ((m + B_) * m + C_) * m + D_
+        df = (3.0 * m + 2.0 * B_) * m + C_
+        if df == 0.0:
+            break
+        m -= f / df
+    if not (m > 1e-6 * mag):
         return _eig_roots(c, scale)
     s2m = math.sqrt(2.0 * m)
     out = []
@@ -198,10 +246,11 @@ def _quartic_roots(c, scale):
         if qq != 0.0:
             out.append(sh + C / qq)
     # verify: relative residual of every root
+    e4, e1, e2, e3, e0 = abs(a4), abs(c1), abs(c2), abs(c3), abs(c4)
     for x in out:
         ax = abs(x)
-        den = (((abs(a4) * ax + abs(c[1])) * ax + abs(c[2])) * ax + abs(c[3])) * ax + abs(c[4])
-        if abs(_horner(c, x)) > 1e-9 * den:
+        den = (((e4 * ax + e1) * ax + e2) * ax + e3) * ax + e0
+        if abs((((a4 * x + c1) * x + c2) * x + c3) * x + c4) > 1e-9 * den:
             return _eig_roots(c, scale)
     return out
 
@@ -216,89 +265,132 @@ def _horner(c, x):
 # ---------------------------------------------------------------------------------------
 # polynomial coefficients (derived with sympy, derive/derive3.py)
 def _poly_none(pd, v0, a0, vf, af, J):
+    J2 = J**2
+    J4 = J**4
+    a02 = a0**2
+    a03 = a0**3
+    af2 = af**2
+    af3 = af**3
     return (
-        12 * J**4,
+        12 * J4,
         0.0,
-        24 * J**2 * (2 * J * v0 + 2 * J * vf - a0**2 - af**2),
-        -16 * J * (3 * J**2 * pd + 3 * J * a0 * v0 - 3 * J * af * vf - a0**3 + af**3),
-        -3 * (2 * J * v0 - 2 * J * vf - a0**2 + af**2) ** 2,
+        24 * J2 * (2 * J * v0 + 2 * J * vf - a02 - af2),
+        -16 * J * (3 * J2 * pd + 3 * J * a0 * v0 - 3 * J * af * vf - a03 + af3),
+        -3 * (2 * J * v0 - 2 * J * vf - a02 + af2) ** 2,
     )
 
 
 def _poly_acc0(pd, v0, a0, vf, af, J, aM):
+    J2 = J**2
+    J3 = J**3
+    J4 = J**4
+    a02 = a0**2
+    a03 = a0**3
+    a04 = a0**4
+    aM2 = aM**2
+    af2 = af**2
+    af3 = af**3
+    af4 = af**4
+    v02 = v0**2
+    vf2 = vf**2
     return (
-        12 * J**4,
-        -24 * J**3 * aM,
-        12 * J**2 * (2 * J * vf + aM**2 - af**2),
+        12 * J4,
+        -24 * J3 * aM,
+        12 * J2 * (2 * J * vf + aM2 - af2),
         0.0,
-        -24 * J**2 * aM * pd
-        - 12 * J**2 * v0**2
-        + 12 * J**2 * vf**2
-        + 12 * J * a0**2 * v0
+        -24 * J2 * aM * pd
+        - 12 * J2 * v02
+        + 12 * J2 * vf2
+        + 12 * J * a02 * v0
         - 24 * J * a0 * aM * v0
-        + 12 * J * aM**2 * v0
-        - 12 * J * aM**2 * vf
+        + 12 * J * aM2 * v0
+        - 12 * J * aM2 * vf
         + 24 * J * aM * af * vf
-        - 12 * J * af**2 * vf
-        - 3 * a0**4
-        + 8 * a0**3 * aM
-        - 6 * a0**2 * aM**2
-        + 6 * aM**2 * af**2
-        - 8 * aM * af**3
-        + 3 * af**4,
+        - 12 * J * af2 * vf
+        - 3 * a04
+        + 8 * a03 * aM
+        - 6 * a02 * aM2
+        + 6 * aM2 * af2
+        - 8 * aM * af3
+        + 3 * af4,
     )
 
 
 def _poly_acc1(pd, v0, a0, vf, af, J, am):
+    J2 = J**2
+    J3 = J**3
+    J4 = J**4
+    a02 = a0**2
+    a03 = a0**3
+    a04 = a0**4
+    af2 = af**2
+    af3 = af**3
+    af4 = af**4
+    am2 = am**2
+    v02 = v0**2
+    vf2 = vf**2
     return (
-        -12 * J**4,
-        -24 * J**3 * (2 * a0 - am),
-        -12 * J**2 * (2 * J * v0 + 5 * a0**2 - 6 * a0 * am + am**2),
-        -24 * J * (a0 - am) * (2 * J * v0 + a0**2 - a0 * am),
-        -24 * J**2 * am * pd
-        - 12 * J**2 * v0**2
-        + 12 * J**2 * vf**2
-        - 12 * J * a0**2 * v0
+        -12 * J4,
+        -24 * J3 * (2 * a0 - am),
+        -12 * J2 * (2 * J * v0 + 5 * a02 - 6 * a0 * am + am2),
+        -24 * J * (a0 - am) * (2 * J * v0 + a02 - a0 * am),
+        -24 * J2 * am * pd
+        - 12 * J2 * v02
+        + 12 * J2 * vf2
+        - 12 * J * a02 * v0
         + 24 * J * a0 * am * v0
-        - 12 * J * af**2 * vf
+        - 12 * J * af2 * vf
         + 24 * J * af * am * vf
-        - 12 * J * am**2 * v0
-        - 12 * J * am**2 * vf
-        - 3 * a0**4
-        + 8 * a0**3 * am
-        - 6 * a0**2 * am**2
-        + 3 * af**4
-        - 8 * af**3 * am
-        + 6 * af**2 * am**2,
+        - 12 * J * am2 * v0
+        - 12 * J * am2 * vf
+        - 3 * a04
+        + 8 * a03 * am
+        - 6 * a02 * am2
+        + 3 * af4
+        - 8 * af3 * am
+        + 6 * af2 * am2,
     )
 
 
 def _poly_acc0acc1(pd, v0, a0, vf, af, J, aM, am):
+    J2 = J**2
+    a02 = a0**2
+    a03 = a0**3
+    a04 = a0**4
+    aM2 = aM**2
+    aM3 = aM**3
+    aM4 = aM**4
+    af2 = af**2
+    af3 = af**3
+    af4 = af**4
+    am2 = am**2
+    v02 = v0**2
+    vf2 = vf**2
     return (
-        -12 * J**2 * aM * (aM - am),
-        -12 * J * (aM - am) * (2 * J * v0 - a0**2 + 2 * aM**2 - aM * am),
-        -24 * J**2 * am * pd
-        - 12 * J**2 * v0**2
-        + 12 * J**2 * vf**2
-        + 12 * J * a0**2 * v0
+        -12 * J2 * aM * (aM - am),
+        -12 * J * (aM - am) * (2 * J * v0 - a02 + 2 * aM2 - aM * am),
+        -24 * J2 * am * pd
+        - 12 * J2 * v02
+        + 12 * J2 * vf2
+        + 12 * J * a02 * v0
         - 24 * J * a0 * am * v0
-        - 24 * J * aM**2 * v0
+        - 24 * J * aM2 * v0
         + 48 * J * aM * am * v0
-        - 12 * J * af**2 * vf
+        - 12 * J * af2 * vf
         + 24 * J * af * am * vf
-        - 12 * J * am**2 * v0
-        - 12 * J * am**2 * vf
-        - 3 * a0**4
-        + 8 * a0**3 * am
-        + 12 * a0**2 * aM**2
-        - 24 * a0**2 * aM * am
-        + 6 * a0**2 * am**2
-        - 12 * aM**4
-        + 24 * aM**3 * am
-        - 12 * aM**2 * am**2
-        + 3 * af**4
-        - 8 * af**3 * am
-        + 6 * af**2 * am**2,
+        - 12 * J * am2 * v0
+        - 12 * J * am2 * vf
+        - 3 * a04
+        + 8 * a03 * am
+        + 12 * a02 * aM2
+        - 24 * a02 * aM * am
+        + 6 * a02 * am2
+        - 12 * aM4
+        + 24 * aM3 * am
+        - 12 * aM2 * am2
+        + 3 * af4
+        - 8 * af3 * am
+        + 6 * af2 * am2,
     )
 
 
@@ -333,26 +425,31 @@ class _Problem:
     # -- validation of a candidate ----------------------------------------------------
     def check(self, t, J, lim, up):
         """Integrate the UDDU candidate ``t`` (7 durations) and keep it if valid."""
-        for x in t:
-            if not (x >= 0.0):  # also rejects NaN
-                return False
-        if lim & _VEL and t[3] < EPS:
+        t0, t1, t2, t3, t4, t5, t6 = t
+        # also rejects NaN
+        if not (t0 >= 0.0 and t1 >= 0.0 and t2 >= 0.0 and t3 >= 0.0 and t4 >= 0.0
+                and t5 >= 0.0 and t6 >= 0.0):
             return False
-        if lim & _ACC0 and t[1] < EPS:
+        if lim & _VEL and t3 < EPS:
             return False
-        if lim & _ACC1 and t[5] < EPS:
+        if lim & _ACC0 and t1 < EPS:
+            return False
+        if lim & _ACC1 and t5 < EPS:
             return False
         js = (
-            J if t[0] > 0 else 0.0,
+            J if t0 > 0 else 0.0,
             0.0,
-            -J if t[2] > 0 else 0.0,
+            -J if t2 > 0 else 0.0,
             0.0,
-            -J if t[4] > 0 else 0.0,
+            -J if t4 > 0 else 0.0,
             0.0,
-            J if t[6] > 0 else 0.0,
+            J if t6 > 0 else 0.0,
         )
-        J_, aM, am, vM = self._dir(up)
-        amax = max(self.amax, self.adn)
+        if up:
+            aM, am, vM = self.amax, -self.adn, self.vmax
+        else:
+            aM, am, vM = -self.adn, self.amax, -self.vdn
+        atl = 1e-9 * max(self.amax, self.adn)
         vhi, vlo = self.vmax + self.vtol, -self.vdn - self.vtol
         ahi, alo = self.amax + self.atol, -self.adn - self.atol
         p, v, a = 0.0, self.v0, self.a0
@@ -360,32 +457,38 @@ class _Problem:
         P, V, A = [p], [v], [a]
         for i in range(7):
             ti, ji = t[i], js[i]
-            p, v, a = integ3(ti, p, v, a, ji)
+            vp, ap = v, a
+            p, v, a = (
+                p + ti * (v + ti * (a * 0.5 + ti * ji / 6.0)),
+                v + ti * (a + ti * ji * 0.5),
+                a + ti * ji,
+            )
             # exact values of reached limits (as the structure defines them)
             # (only rounding-level corrections; a structure that misses them is rejected)
-            if i == 0 and lim & _ACC0:
-                if abs(a - aM) > 1e-9 * amax:
-                    return False
-                a = aM
-            elif i == 2 and (lim & _VEL):
-                if abs(a) > 1e-9 * amax or abs(v - vM) > 1e-9 * max(1.0, abs(vM)):
-                    return False
-                a = 0.0
+            if i == 0:
+                if lim & _ACC0:
+                    if abs(a - aM) > atl:
+                        return False
+                    a = aM
+            elif i == 2:
+                if lim & _VEL:
+                    if abs(a) > atl or abs(v - vM) > 1e-9 * max(1.0, abs(vM)):
+                        return False
+                    a = 0.0
             elif i == 4 and lim & _ACC1:
-                if abs(a - am) > 1e-9 * amax:
+                if abs(a - am) > atl:
                     return False
                 a = am
             if not (alo <= a <= ahi):
                 return False
             # a start velocity beyond the limit (left by the brake pre-phase, as Ruckig's)
             # is only required to come back inside by the end of segment 2
-            if not (vlo <= v <= vhi) and not (vout and i < 2):
-                return False
-            # velocity extremum inside the segment (acceleration crosses zero)
-            if ji != 0.0 and not (vout and i < 2):
-                a_prev = A[-1]
-                if a_prev * a < 0.0:
-                    vz = V[-1] - a_prev * a_prev / (2.0 * ji)
+            if not (vout and i < 2):
+                if not (vlo <= v <= vhi):
+                    return False
+                # velocity extremum inside the segment (acceleration crosses zero)
+                if ji != 0.0 and ap * a < 0.0:
+                    vz = vp - ap * ap / (2.0 * ji)
                     if not (vlo <= vz <= vhi):
                         return False
             P.append(p)
@@ -417,31 +520,29 @@ class _Problem:
     def fam_vel(self, up):
         """Cruise at +-vmax: the two halves are closed-form velocity transitions."""
         v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
-        J, aM, am, vM = self._dir(up)
+        if up:
+            J, aM, am, vM = self.jmax, self.amax, -self.adn, self.vmax
+        else:
+            J, aM, am, vM = -self.jmax, -self.adn, self.amax, -self.vdn
         # first half (v0, a0) -> (vM, 0)
-        halves1 = []
         t1 = (a0 * a0 * 0.5 - aM * aM - J * (v0 - vM)) / (aM * J)
-        halves1.append(((aM - a0) / J, t1, aM / J, _ACC0))
+        hA0 = ((aM - a0) / J, t1, aM / J, _ACC0)
+        hN0 = None
         r = a0 * a0 / (2 * J * J) + (vM - v0) / J
         if r >= 0.0:
             ta = math.sqrt(r)
-            halves1.append((ta - a0 / J, 0.0, ta, 0))
-        halves2 = []
+            hN0 = (ta - a0 / J, 0.0, ta, 0)
         t5 = -(af * af * 0.5 - am * am - J * (vf - vM)) / (am * J)
-        halves2.append((-am / J, t5, -am / J + af / J, _ACC1))
+        hA1 = (-am / J, t5, -am / J + af / J, _ACC1)
+        hN1 = None
         r = af * af / (2 * J * J) + (vM - vf) / J
         if r >= 0.0:
             tb = math.sqrt(r)
-            halves2.append((tb, 0.0, tb + af / J, 0))
-        order = []
-        for h2 in halves2:
-            for h1 in halves1:
-                order.append((h1, h2))
+            hN1 = (tb, 0.0, tb + af / J, 0)
         # Ruckig's order: ACC0_ACC1_VEL, ACC1_VEL, ACC0_VEL, VEL
-        order.sort(
-            key=lambda hh: {3: 0, 2: 1, 1: 2, 0: 3}[(hh[0][3] != 0) * 1 + (hh[1][3] != 0) * 2]
-        )
-        for h1, h2 in order:
+        for h1, h2 in ((hA0, hA1), (hN0, hA1), (hA0, hN1), (hN0, hN1)):
+            if h1 is None or h2 is None:
+                continue
             if min(h1[:3]) < 0.0 or min(h2[:3]) < 0.0:
                 continue
             # ramps' positions
@@ -462,7 +563,7 @@ class _Problem:
         J, aM, am, vM = self._dir(up)
         c = _poly_acc0acc1(pd, v0, a0, vf, af, J, aM, am)
         found = False
-        for x in _real_roots(c, abs(aM / J)):
+        for x in _real_roots(c, abs(aM / J), -1e-3 * abs(aM / J)):
             y = (-J * (aM * x + v0 - vf) + 0.5 * a0 * a0 - aM * aM - 0.5 * af * af + am * am) / (
                 J * am
             )
@@ -474,17 +575,18 @@ class _Problem:
         v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
         J, aM, am, vM = self._dir(up)
         tsc = abs(aM / J)
+        lo = -1e-3 * tsc  # every root here is a duration (>= 0): far negative ones dropped
         found = False
         # NONE: t = duration of the (merged) middle segment
         h = (a0 * a0 - af * af) / (2 * J) + vf - v0
-        for t in _real_roots(_poly_none(pd, v0, a0, vf, af, J), tsc):
+        for t in _real_roots(_poly_none(pd, v0, a0, vf, af, J), tsc, lo):
             if not (t > 0.0):
                 continue
             h0 = h / (2 * J * t)
             tt = (h0 + t / 2 - a0 / J, 0.0, t, 0.0, 0.0, 0.0, -h0 + t / 2 + af / J)
             found |= self.check(tt, J, 0, up)
         # ACC0
-        for t in _real_roots(_poly_acc0(pd, v0, a0, vf, af, J, aM), tsc):
+        for t in _real_roots(_poly_acc0(pd, v0, a0, vf, af, J, aM), tsc, lo):
             t1 = (
                 0.5
                 * (-4 * J * aM * t + 2 * J * (J * t * t - v0 + vf) + a0 * a0 - af * af)
@@ -493,7 +595,7 @@ class _Problem:
             tt = ((aM - a0) / J, t1, t, 0.0, 0.0, 0.0, (af - aM) / J + t)
             found |= self.check(tt, J, _ACC0, up)
         # ACC1
-        for t in _real_roots(_poly_acc1(pd, v0, a0, vf, af, J, am), tsc):
+        for t in _real_roots(_poly_acc1(pd, v0, a0, vf, af, J, am), tsc, lo):
             t5 = (
                 -J * (J * t * t + 2 * a0 * t + v0 - vf) - 0.5 * a0 * a0 - 0.5 * af * af + am * am
             ) / (J * am)
@@ -840,6 +942,14 @@ def check_target(v1, a1, vmax, amax, jmax):
 
 
 def _check_inputs(q0, v0, a0, q1, v1, a1, vmax, amax, jmax):
+    if (type(q0) is float and type(v0) is float and type(a0) is float and type(q1) is float
+            and type(v1) is float and type(a1) is float and type(vmax) is float
+            and type(amax) is float and type(jmax) is float
+            and math.isfinite(q0 + v0 + a0 + q1 + v1 + a1)
+            and 0.0 < vmax < math.inf and 0.0 < amax < math.inf and 0.0 < jmax < math.inf):
+        # plain finite floats: what the checks below return unchanged
+        check_target(v1, a1, vmax, amax, jmax)
+        return [q0, v0, a0, q1, v1, a1, vmax, amax, jmax]
     vals = [
         val.as_float(name, x)
         for name, x in (("q0", q0), ("v0", v0), ("a0", a0), ("q1", q1), ("v1", v1), ("a1", a1))
