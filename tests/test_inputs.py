@@ -159,14 +159,16 @@ def test_subnormal_robot_limit_is_refused_at_load():
     assert exc.value.argument == "acceleration"
 
 
-def test_batch_with_boundary_states_is_a_typed_error():
-    """plan_joints_batch plans rest-to-rest moves; a boundary state says so, typed."""
-    with pytest.raises(InvalidInputError, match="rest-to-rest") as exc:
-        plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, v0=np.ones((2, 3)))
-    assert exc.value.argument == "v0"
+def test_batch_with_boundary_states_plans_them():
+    """plan_joints_batch takes boundary states (planned like plan_joints, move by move); a
+    boundary array of the wrong shape is a typed error naming it."""
+    b = plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, v0=np.full((2, 3), 0.5))
+    assert b.state_to_state.all()
+    ref = plan_joints(np.zeros(3), np.ones(3), 1, 1, 1, v0=np.full(3, 0.5))
+    assert b[1].duration == ref.duration
     with pytest.raises(InvalidInputError) as exc:
-        plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, duration=5.0)
-    assert exc.value.argument == "duration"
+        plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, v0=np.ones((2, 2)))
+    assert exc.value.argument == "v0"
     assert len(plan_joints_batch(np.zeros((2, 3)), np.ones((2, 3)), 1, 1, 1, a1=0.0)) == 2
 
 

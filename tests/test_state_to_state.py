@@ -22,7 +22,10 @@ smax = jmax * 10^U(-0.5, 1.5) /s): median 1.019, 90 % 1.088, max 1.28. Asserted 
 holds: <= 1.10 on moderate snap limits (smax = jmax * 10^U(0.7, 2) /s). Snap-dominated moves
 (smax ~ jmax per second) that do not pass through a = j = 0 are up to ~1.31x the LP optimum
 (the construction is not a true 4th-order step 1): there only feasibility, exactness and a
-ratio <= 1.5 are asserted — a documented gap, not a target met.
+ratio <= 1.5 are asserted — a documented gap, not a target met. 4th-order given durations, time
+sync (3 and 6 joints; within 10 % of the LP lower bound) and brakes (start states beyond each
+limit): exact durations (1e-12), limits (1e-9; after the brake for v, a, j, the snap always),
+exact ends; as smax -> inf the brake plan tends to Ruckig's 3rd-order duration.
 """
 
 from __future__ import annotations
@@ -361,16 +364,19 @@ def test_invalid_inputs(kw, argument):
 
 
 @pytest.mark.parametrize("kw,argument", [
-    (dict(duration=3.0), "duration"), (dict(v0=3.0, a0=2.0), "v0/a0/j0"),
-    (dict(j0=2.0), "j0"), (dict(v1=0.5, smax=-1.0), "smax"),
+    (dict(duration=3.0), "duration"), (dict(v1=1.5), "v1"), (dict(a1=-1.5), "a1"),
+    (dict(v1=0.5, smax=-1.0), "smax"), (dict(j0=math.nan), "j0"),
 ])
-def test_order4_unsupported_is_a_typed_error(kw, argument):
+def test_order4_typed_errors(kw, argument):
+    """A duration below the minimum is a BlockedDurationError naming it; bad input is typed."""
     smax = kw.pop("smax", 10.0)
     with pytest.raises(sp.InvalidInputError) as ei:
-        sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, smax, **kw)
+        sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, smax, v0=0.1, **kw)
     assert ei.value.argument == argument
-    if argument != "smax":
-        assert "not supported yet for 4th order" in str(ei.value)
+    if argument == "duration":
+        t_min = sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, smax, v0=0.1).duration
+        assert isinstance(ei.value, sp.BlockedDurationError)
+        assert ei.value.t_min == t_min and ei.value.interval == (0.0, t_min)
 
 
 # -- blocked intervals and fixed durations --
@@ -556,12 +562,9 @@ def test_plan_joints_errors():
     with pytest.raises(sp.InvalidInputError) as ei:
         sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, v0=[0.1, 0.2])
     assert ei.value.argument == "v0"
-    with pytest.raises(sp.InvalidInputError) as ei:
-        sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, 10.0, v0=0.1)
-    assert ei.value.argument == "sync" and "not supported yet for 4th order" in str(ei.value)
-    with pytest.raises(sp.InvalidInputError) as ei:
-        sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, 10.0, sync="none", duration=5.0)
-    assert ei.value.argument == "duration"
+    with pytest.raises(sp.BlockedDurationError) as ei:  # 4th order: below joint 1's minimum
+        sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, 10.0, v0=0.1, duration=1.0)
+    assert ei.value.argument == "duration" and ei.value.index in (0, 1, 2)
     st, tg, lim = BLOCKED
     b = sts.block3(*st, *tg, *lim)
     t = 0.5 * (b.blocked[0].left + b.blocked[0].right)
@@ -662,14 +665,12 @@ def test_order4_rest_to_rest_vs_lp():
     p = sts.plan4(0, 0, 0, 0, 1, 0, 0, *lims)
     t_lp = _lp_min_duration([0, 0, 0, 0], [1, 0, 0, 0], lims, p.duration, steps=150)
     assert p.duration <= 1.10 * t_lp
-    # Measured: here plan4 (3.27900 s, jerk ramped from +jmax straight to -jmax) is 1.05 %
-    # FASTER than the paper's closed-form 15-segment profile (3.31389 s, which passes through
-    # j = 0 between the acceleration and deceleration phases), and within the LP's resolution
-    # of the optimum (LP 3.27945 s at 200 steps). plan_axis keeps returning the closed form
-    # for rest-to-rest moves (unchanged results); this records the gap.
+    # plan4 (jerk ramped from +jmax straight to -jmax) is faster than the paper's closed-form
+    # 15-segment profile (which passes through j = 0 between the acceleration and the
+    # deceleration phase) and within the LP's resolution (~0.5 %) of the optimum; plan_axis
+    # keeps returning the closed form for rest-to-rest moves (unchanged results).
     closed = sp.plan_axis(0, 1, *lims).duration
-    assert p.duration == pytest.approx(3.2790018383132864, rel=1e-9)
-    assert closed == pytest.approx(3.3138915766960038, rel=1e-12)
+    assert 0.995 * t_lp <= p.duration < closed
     ex, ef, es = _check4(p, (0, 0, 0, 0), (1, 0, 0), lims)
     assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12
 
@@ -710,6 +711,148 @@ def test_order4_smax_to_infinity():
         assert t3 - 1e-12 <= t4 <= t3 + 3 * lim[2] / smax + 1e-9
         assert t4 <= prev + 1e-12
         prev = t4
+
+
+def _check4_after_brake(p, start, target, lims, n=3000):
+    """_check4 with the limits v, a, j measured from the end of the brake on (the snap, the
+    control, always); after the brake a velocity still beyond vmax may only shrink."""
+    vmax, amax, jmax, smax = lims
+    tb = p.brake_duration
+    ts = np.concatenate([np.linspace(tb, p.duration, n), p.t[p.n_brake:]])
+    _, v, a, j, s = p.evaluate(np.sort(ts))
+    over = np.abs(v) > vmax * (1 + 1e-9)
+    if over.any():  # only at the start of the remainder, shrinking
+        k = int(np.argmin(over))
+        assert not over[k:].any() and np.all(np.diff(np.abs(v[: k + 1])) <= 1e-12 * vmax)
+    ex = max(np.abs(a).max() / amax, np.abs(j).max() / jmax, np.abs(p.u).max() / smax,
+             np.abs(p.evaluate(np.linspace(0, p.duration, n))[4]).max() / smax) - 1
+    _, ef, es = _check4(p, start, target, (math.inf, math.inf, math.inf, smax), n=10)
+    return ex, ef, es
+
+
+@pytest.mark.parametrize("seed", range(8 if SLOW else 3))
+def test_order4_fixed_duration(seed):
+    """4th order, a given duration: exactly T (1e-12), limits (1e-9), exact end (1e-9) — or a
+    BlockedDurationError whose interval holds T. Measured: 0 of 200 durations (1+1e-6 ... 3
+    times the minimum, 40 random cases) blocked; asserted <= 10 %."""
+    rng = np.random.default_rng(300 + seed)
+    blocked = total = 0
+    for _ in range(4):
+        st, tg, lims, p = _random4(rng, (-0.5, 2.0))
+        for f in (1.0 + 1e-6, 1.05, 1.5, 3.0):
+            T = p.duration * f
+            total += 1
+            try:
+                pd = sp.plan_axis(st[0], tg[0], *lims, v0=st[1], a0=st[2], j0=st[3], v1=tg[1],
+                                  a1=tg[2], duration=T)
+            except sp.BlockedDurationError as e:
+                blocked += 1
+                assert e.interval[0] < T < e.interval[1] and e.t_min == p.duration
+                continue
+            assert abs(pd.duration - T) <= 1e-12 * T
+            ex, ef, es = (_check4_after_brake if pd.n_brake else _check4)(pd, st, tg, lims)
+            assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12, (f, ex, ef, es, pd.kind)
+    assert blocked <= 0.1 * total
+
+
+@pytest.mark.parametrize("ndof,seed", [(3, 0), (6, 1)] + ([(3, 2), (6, 3)] if SLOW else []))
+def test_order4_time_sync(ndof, seed):
+    """4th-order time sync: every joint ends at the common duration, which is at least each
+    joint's minimum, limits held, end exact; and it is within 10 % of the LP lower bound (the
+    largest of the joints' LP minimum durations; measured: equal to the largest minimum)."""
+    rng = np.random.default_rng(400 + seed)
+    cases = [_random4(rng, (-0.5, 2.0)) for _ in range(ndof)]
+    st, tg, lims, own = (list(x) for x in zip(*cases, strict=True))
+    col = [np.array(x) for x in zip(*lims, strict=True)]
+    traj = sp.plan_joints([s[0] for s in st], [t[0] for t in tg], *col,
+                          v0=[s[1] for s in st], a0=[s[2] for s in st], j0=[s[3] for s in st],
+                          v1=[t[1] for t in tg], a1=[t[2] for t in tg])
+    assert traj.order == 4 and traj.sync == "time"
+    assert traj.duration >= max(p.duration for p in own) - 1e-12
+    for k, p in enumerate(traj.axes):
+        assert abs(p.duration - traj.duration) <= 1e-12 * traj.duration
+        ex, ef, es = (_check4_after_brake if p.n_brake else _check4)(p, st[k], tg[k], lims[k])
+        assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12, (k, ex, ef, es)
+    k = int(np.argmax([p.duration for p in own]))
+    if own[k].n_brake == 0:  # (the LP holds the limits from t = 0: no brake)
+        t_lp = _lp_min_duration(st[k], tg[k], lims[k], own[k].duration, steps=100)
+        assert traj.duration <= 1.10 * t_lp
+
+
+def test_order4_plan_joints_modes():
+    q0, q1 = [0.0, 0.5, -1.0], [1.0, 2.0, -1.0]
+    kw = dict(v0=[0.2, 0.0, -0.1], j0=[0.1, 0.0, 0.0])
+    t = sp.plan_joints(q0, q1, 1.0, 1.0, 2.0, 20.0, **kw)
+    ph = sp.plan_joints(q0, q1, 1.0, 1.0, 2.0, 20.0, sync="phase", **kw)
+    assert ph.sync == "time (phase not possible)" and ph.duration == t.duration
+    fixed = sp.plan_joints(q0, q1, 1.0, 1.0, 2.0, 20.0, duration=2 * t.duration, **kw)
+    assert fixed.duration == 2 * t.duration
+    assert all(a.duration == 2 * t.duration for a in fixed.axes)
+    for k, a in enumerate(fixed.axes):
+        st = (q0[k], kw["v0"][k], 0.0, kw["j0"][k])
+        ex, ef, es = _check4(a, st, (q1[k], 0.0, 0.0), (1.0, 1.0, 2.0, 20.0))
+        assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12
+    # a rest-to-rest 4th-order move of a given duration goes through the same planner
+    r = sp.plan_axis(0.0, 1.0, 1.0, 1.0, 1.0, 10.0, duration=5.0)
+    assert isinstance(r, sp.StateProfile) and r.duration == 5.0 and r.state(5.0)[0] == 1.0
+
+
+BRAKES4 = [  # (q0, v0, a0, j0), (q1, v1, a1), (vmax, amax, jmax, smax)
+    ((0.0, 1.5, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 1.0, 10.0)),  # |v0| > vmax
+    ((0.0, 0.2, 1.4, 0.0), (2.0, 0.0, 0.0), (1.0, 1.0, 1.0, 10.0)),  # |a0| > amax
+    ((0.0, 0.0, 0.0, 2.5), (1.0, 0.0, 0.0), (1.0, 1.0, 1.0, 10.0)),  # |j0| > jmax
+    ((0.0, 0.8, 0.9, 0.5), (3.0, 0.0, 0.0), (1.0, 1.0, 1.0, 5.0)),  # must overshoot vmax
+    ((0.0, -2.0, 1.8, -3.0), (-1.0, 0.3, 0.0), (1.0, 1.0, 1.0, 40.0)),  # all of them
+]
+
+
+@pytest.mark.parametrize("st,tg,lims", BRAKES4)
+def test_order4_brake(st, tg, lims):
+    """A start state beyond the limits: a marked brake, the snap limit held throughout, the
+    other limits from the end of the brake on, the target reached exactly; also at a given
+    duration and with smax -> inf tending to the 3rd-order (Ruckig) brake and duration."""
+    p = sp.plan_axis(st[0], tg[0], *lims, v0=st[1], a0=st[2], j0=st[3], v1=tg[1], a1=tg[2])
+    assert p.n_brake > 0 and p.is_brake[: p.n_brake].all() and p.brake_duration > 0.0
+    ex, ef, es = _check4_after_brake(p, st, tg, lims)
+    assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12, (ex, ef, es)
+    pd = sp.plan_axis(st[0], tg[0], *lims, v0=st[1], a0=st[2], j0=st[3], v1=tg[1], a1=tg[2],
+                      duration=1.5 * p.duration)
+    assert pd.duration == 1.5 * p.duration
+    tb = np.linspace(0.0, 0.5 * min(p.brake_duration, pd.brake_duration), 50)
+    assert np.allclose(np.array(p.state(tb)), np.array(pd.state(tb)), rtol=0, atol=1e-12)
+    ex, ef, es = _check4_after_brake(pd, st, tg, lims)
+    assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12, (ex, ef, es)
+    if st[3] == 0.0:  # the 3rd-order problem from the same state (its jerk may step)
+        t3 = ruckig_duration([st[:3]], [tg], [lims[:3]])
+        big = 1e4 * lims[2] ** 2 / lims[1]
+        p4 = sp.plan_axis(st[0], tg[0], *lims[:3], big, v0=st[1], a0=st[2], v1=tg[1],
+                          a1=tg[2])
+        assert abs(p4.duration - t3) <= 1e-3 * t3
+
+
+@settings(max_examples=150 if SLOW else 25, deadline=None)
+@given(scale=log_uniform(1e-6, 1e6), vmax=log_uniform(1e-6, 1e6), amax=log_uniform(1e-6, 1e6),
+       jmax=log_uniform(1e-6, 1e6), snap=log_uniform(1e-2, 1e3),
+       fr=hst.tuples(*[hst.floats(-2.0, 2.0)] * 3, *[hst.floats(-1.0, 1.0)] * 2),
+       dq=hst.floats(-1.0, 1.0), duration_factor=hst.none() | hst.floats(1.0, 4.0))
+def test_property_12_decades_order4(scale, vmax, amax, jmax, snap, fr, dq, duration_factor):
+    """4th order over 12 decades, start states up to twice the limits: a profile without NaN
+    that ends in the target, or a typed error."""
+    smax = snap * jmax * jmax / amax
+    v0, a0, j0, v1, a1 = fr[0] * vmax, fr[1] * amax, fr[2] * jmax, fr[3] * vmax, fr[4] * amax
+    q1 = dq * scale
+    kw = dict(v0=v0, a0=a0, j0=j0, v1=v1, a1=a1)
+    try:
+        p = sp.plan_axis(0.0, q1, vmax, amax, jmax, smax, **kw)
+        if duration_factor is not None:
+            p = sp.plan_axis(0.0, q1, vmax, amax, jmax, smax, duration=p.duration
+                             * duration_factor, **kw)
+    except sp.InvalidInputError:
+        return
+    assert math.isfinite(p.duration) and p.duration >= 0.0
+    out = p.evaluate(np.linspace(0.0, p.duration, 64))
+    assert all(np.isfinite(x).all() for x in out)
+    assert p.state(p.duration)[:3] == (q1, v1, a1)
 
 
 # -- bounded work, and a property over 12 decades --

@@ -188,8 +188,8 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
             ignored for 3rd order (the jerk may step there).
         v1, a1: Target velocity and acceleration (the target jerk is 0); ``|v1| <= vmax``,
             ``|a1| <= amax`` and no forced velocity overshoot.
-        duration: A given duration [s] instead of the minimum (3rd order only); it must be
-            reachable: at least the minimum and outside the blocked intervals.
+        duration: A given duration [s] instead of the minimum; it must be reachable: at
+            least the minimum and outside the blocked intervals.
 
     Returns:
         With every boundary value zero and no ``duration``: the rest-to-rest
@@ -197,15 +197,15 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
         :class:`~scurve_ptp.core.state_to_state.StateProfile`: for 3rd order the
         time-optimal one (Ruckig's minimum duration, a brake pre-phase first when the start
         state is outside the limits); for 4th order the near-optimal ``plan4`` construction
-        (start jerk ``j0``).
+        (start jerk ``j0``; a brake pre-phase for a start state outside the limits).
 
     Raises:
         InvalidInputError: A position is not finite, a limit is not in (0, inf), or the move
             is too long for double precision at these limits (the duration would overflow,
             ~1e308 s; the error names the limit that makes it so); a boundary value not
-            finite or a target state outside the limits; with ``smax``: ``duration``, or a
-            start state that needs a 4th-order brake (not supported yet).
-        BlockedDurationError: ``duration`` is below the minimum or in a blocked interval.
+            finite or a target state outside the limits.
+        BlockedDurationError: ``duration`` is below the minimum or in a blocked interval (for
+            4th order: one the planner has no profile in, see :mod:`scurve_ptp.core.state4`).
     """
     if not (duration is None and v0 is _Z and a0 is _Z and j0 is _Z and v1 is _Z
             and a1 is _Z):
@@ -241,8 +241,5 @@ def _plan_state(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any, v0
     if order3:
         return state_to_state.plan3(q0, v0f, a0f, q1, v1f, a1f, vmax, amax, jmax,
                                     duration=duration)
-    if duration is not None:
-        val.positive_float("smax", smax)
-        raise InvalidInputError("duration", duration, "None with smax", detail="duration "
-                                "with smax: not supported yet for 4th order")
-    return state_to_state.plan4(q0, v0f, a0f, j0f, q1, v1f, a1f, vmax, amax, jmax, smax)
+    return state_to_state.plan4(q0, v0f, a0f, j0f, q1, v1f, a1f, vmax, amax, jmax, smax,
+                                duration=duration)

@@ -229,11 +229,10 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
     Raises:
         InvalidInputError: Non-finite positions, limits not in (0, inf), mismatched shapes,
             unknown ``sync``, or a move too long for double precision (~1e308); a boundary
-            value not finite or a target state outside the joint's limits; with ``smax``:
-            ``duration``, a ``sync`` other than ``"none"`` with boundary states, or a start
-            state that needs a 4th-order brake (not supported yet).
+            value not finite or a target state outside the joint's limits.
         BlockedDurationError: ``duration`` is below a joint's minimum or in one of its
-            blocked intervals (the error names the joint).
+            blocked intervals (the error names the joint; for 4th order the intervals are the
+            planner's gaps, see :mod:`scurve_ptp.core.state4`).
     """
     if not (duration is None and v0 is _Z and a0 is _Z and j0 is _Z and v1 is _Z
             and a1 is _Z):

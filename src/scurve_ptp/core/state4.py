@@ -1,4 +1,32 @@
-"""4th-order (snap-limited) state-to-state profiles of one joint (numpy only)."""
+"""4th-order (snap-limited) state-to-state profiles of one joint (numpy only).
+
+No closed form is known for this problem; :class:`Axis4` builds profiles exactly from the
+3rd-order solver of :mod:`.state3` with three constructions and keeps the fastest:
+
+* moving average: a 3rd-order trajectory x3 under the jerk limit j' <= jmax averaged over a
+  window tau = 2 j'/smax is a 4th-order one (snap <= 2 j'/tau = smax; v, a, j kept within what x3
+  holds). x3 starts with one constant-jerk segment whose average is the start state and ends
+  holding the target acceleration; j' is searched (bounded grid + golden section). This one
+  composes with everything the 3rd-order solver does: a *given duration* (the 3rd-order part
+  gets ``T - tau``), the *blocked intervals* and the *brake* (x3 brakes, the average follows
+  one window later).
+* ramped 3rd order: every jerk jump dJ of a 3rd-order profile replaced by a full-snap ramp of
+  length |dJ|/smax centred on it; the small velocity / position shifts removed by re-targeting
+  (bounded fixed point). Often the fastest when the jerk limit is reached.
+* snap cruise: (v, a, j) with snap control is a 3rd-order system: the time-optimal transitions
+  (v0, a0, j0) -> (Vc, 0, 0) -> (v1, a1, 0) with a cruise at Vc between them, Vc searched.
+  Good where the snap limit dominates.
+
+A start jerk may first be ramped (full snap) towards a smaller one. A start state that no
+construction can hold within the limits gets a brake: the jerk ramped inside ``jmax`` and the
+3rd-order brake of x3 (``n_brake`` marks the segments up to one window after it).
+
+Given durations and time synchronisation: each construction is re-solved at the duration
+(moving average over a grid of j', ramped at its j', cruise by bisection on Vc). The durations
+it cannot produce are reported as blocked (:class:`~scurve_ptp.BlockedDurationError`): unlike
+3rd order these are the planner's gaps, not proven physical ones — a physically reachable
+duration may be among them, never the reverse.
+"""
 
 from __future__ import annotations
 
@@ -7,24 +35,33 @@ import math
 import numpy as np
 
 from .. import _validate as val
-from ..errors import InvalidInputError
+from ..errors import BlockedDurationError, InvalidInputError
 from .search import golden_min
-from .state3 import EPS, LIM_ABS, LIM_REL, Axis3, check_target, integ3
+from .state3 import (
+    BISECT_MAX_ITER,
+    EPS,
+    LIM_ABS,
+    LIM_REL,
+    Axis3,
+    check_target,
+    integ3,
+    plan_duration3,
+)
 from .state_profile import StateProfile
 
+__all__ = ["Axis4", "plan4", "sync_duration4", "validated4", "zero_move4"]
 
-# =======================================================================================
-# 4th order (snap-limited): moving-average construction
-#
-# A feasible 3rd-order trajectory x3 (jerk limit j' <= jmax) averaged over a sliding window
-# of width tau = 2 j'/smax, x4(t) = (1/tau) * integral_{t-tau}^{t} x3(u) du, is a 4th-order
-# trajectory: its snap (j3(t) - j3(t-tau))/tau is bounded by 2 j'/tau = smax, and averaging
-# keeps |v|, |a|, |j| within the bounds x3 holds. The pre-history of x3 on [-tau, 0] is one
-# segment of constant jerk j0 chosen so that its average is the start state (q0, v0, a0, j0);
-# after its end x3 holds the constant acceleration a1 so that the average over the last window
-# is the target (q1, v1, a1, 0). The 3rd-order part from x3(0) to the shifted target is the
-# time-optimal one above; j' is chosen (bounded grid + golden-section search) to minimise the
-# total duration T3(j') + tau(j').
+_MA_GRID = 16  # j' grid points (geometric, |j0| or 1e-6 jmax .. jmax)
+_R4_GRID = 12
+_CRUISE_GRID = 20
+_LOG_TOL = 1e-7  # golden-section bracket in log(j') / relative Vc
+_R4_FIXED_POINT_ITER = 6
+
+
+
+# ---------------------------------------------------------------------------------------
+# exact pieces
+
 def _seg_window_integral(q, v, a, j, L):
     """Integrals over [0, L] of (q, v, a, j) along a constant-jerk segment from (q, v, a)."""
     return (
@@ -88,95 +125,6 @@ def _bisect_right(arr, x):
     return lo
 
 
-def _order4_attempt(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, jp):
-    """One moving-average plan with 3rd-order jerk limit jp; (duration, pieces) or None."""
-    tau = 2.0 * jp / smax
-    if abs(j0) > jp * (1 + 1e-15):
-        return None
-    # pre-segment on [-tau, 0]: constant jerk j0 from (qs, vs, as) with average = start state
-    as_ = a0 - j0 * tau / 2
-    vs = v0 - as_ * tau / 2 - j0 * tau * tau / 6
-    qs = q0 - vs * tau / 2 - as_ * tau * tau / 6 - j0 * tau**3 / 24
-    _, vz, az = integ3(tau, 0.0, vs, as_, j0)
-    qz = q0 + (integ3(tau, qs - q0, vs, as_, j0)[0])
-    tolv = max(LIM_ABS, LIM_REL * vmax)
-    tola = max(LIM_ABS, LIM_REL * amax)
-    if max(abs(as_), abs(az)) > amax + tola:
-        return None
-    for vv in (vs, vz):
-        if abs(vv) > vmax + tolv:
-            return None
-    if as_ * az < 0.0 and j0 != 0.0 and abs(vs - as_ * as_ / (2 * j0)) > vmax + tolv:
-        return None
-    # shifted target: x3 holds a1 after its end
-    v1s = v1 - a1 * tau / 2
-    q1s = q1 - v1s * tau / 2 - a1 * tau * tau / 6
-    if max(abs(v1s), abs(v1s + a1 * tau)) > vmax + tolv:
-        return None
-    try:
-        ax = Axis3(qz, vz, az, q1s, v1s, a1, vmax, amax, jp)
-    except InvalidInputError:
-        return None
-    if ax.brake:
-        return None
-    c = ax.block._profiles[ax.block.t_min]
-    T3 = ax.block.t_min
-    return T3 + tau, (tau, (qs, vs, as_, j0), ax, c)
-
-
-def _order4_build(q0, v0, a0, j0, q1, v1, a1, pieces, limits):
-    tau, (qs, vs, as_, j0_), ax, c = pieces
-    segs = [(tau, j0_)] + [(d, jk) for d, jk in zip(c.t, c.j, strict=False)]
-    T3 = math.fsum(d for d, _ in segs[1:])
-    segs.append((tau, 0.0))  # hold of the target acceleration a1 (jerk 0)
-    tr = _Traj3(-tau, qs, vs, as_, segs)
-    # 4th-order knots: x3 knots s and s + tau inside [0, T3 + tau]
-    T4 = T3 + tau
-    ks = sorted(
-        set(
-            [0.0, T4]
-            + [s for s in tr.s if 0.0 < s < T4]
-            + [s + tau for s in tr.s if 0.0 < s + tau < T4]
-        )
-    )
-    # merge knots closer than a few ulps
-    knots = [ks[0]]
-    for s in ks[1:]:
-        if s - knots[-1] > 4 * EPS * max(1.0, T4):
-            knots.append(s)
-    knots[-1] = T4
-    K = len(knots) - 1
-    t = np.array(knots)
-    q = np.empty(K + 1)
-    v = np.empty(K + 1)
-    a = np.empty(K + 1)
-    j = np.empty(K + 1)
-    u = np.empty(K)
-    for i, tk in enumerate(knots):
-        w = tr.window(tk - tau, tk)
-        q[i], v[i], a[i], j[i] = w[0] / tau, w[1] / tau, w[2] / tau, w[3] / tau
-    for i in range(K):
-        mid = 0.5 * (knots[i] + knots[i + 1])
-        u[i] = (tr.jerk_at(mid) - tr.jerk_at(mid - tau)) / tau
-    # exact boundary states
-    q[0], v[0], a[0], j[0] = q0, v0, a0, j0
-    q[K], v[K], a[K], j[K] = q1, v1, a1, 0.0
-    return StateProfile(
-        t=t,
-        q=q,
-        v=v,
-        a=a,
-        j=j,
-        u=u,
-        order=4,
-        n_brake=0,
-        limits=tuple(limits),
-        kind="moving-average",
-        direction=0,
-    )
-
-
-
 
 def _integ4(t, q, v, a, j, sn):
     return (
@@ -211,159 +159,107 @@ def _prefix_ok(q, v, a, j, sn, d, vmax, amax):
     return True
 
 
-def _plan4_from(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax):
-    """Moving-average plan with the pre-segment jerk j0: (duration, pieces) or None."""
-    lo = max(abs(j0), jmax * 1e-6)
-    if lo > jmax:
-        return None
-    xs = np.geomspace(lo, jmax, 24).tolist() if lo < jmax else [jmax]
-    best = None
-    for x in xs:
-        r = _order4_attempt(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, x)
-        if r and (best is None or r[0] < best[0]):
-            best = (r[0], x, r[1])
-    if best is None:
-        return None
-    # golden-section refinement around the best grid point (in log j')
-    k = xs.index(best[1])
-    a_, b_ = math.log(xs[max(k - 1, 0)]), math.log(xs[min(k + 1, len(xs) - 1)])
-
-    def f(lx):
-        r = _order4_attempt(
-            q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, min(jmax, max(lo, math.exp(lx)))
-        )
-        return (r[0], r) if r else (math.inf, None)
-
-    fc, fd = golden_min(f, a_, b_, 1e-10)
-    for cand in (fc, fd):
-        if cand[1] is not None and cand[0] < best[0]:
-            best = (cand[0], None, cand[1][1])
-    return best[0], best[2]
-
-
-_J0_FRACTIONS = (1.0, 0.5, 0.0)
-
-
-def plan4(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax) -> StateProfile:
-    """Snap-limited state-to-state profile (start jerk j0, target jerk 0).
-
-    Near time-optimal (moving-average construction, see the module notes); ``u`` holds the
-    snap of each segment, ``j`` the jerk at the knots.
-
-    Raises:
-        InvalidInputError: Bad input, or a start state that would need a 4th-order braking
-            phase (not supported yet).
-    """
-    q0, v0, a0, j0, q1, v1, a1 = (
-        val.as_float(name, x)
-        for name, x in (
-            ("q0", q0),
-            ("v0", v0),
-            ("a0", a0),
-            ("j0", j0),
-            ("q1", q1),
-            ("v1", v1),
-            ("a1", a1),
-        )
-    )
-    vmax, amax, jmax, smax = (
-        val.positive_float(name, x)
-        for name, x in (("vmax", vmax), ("amax", amax), ("jmax", jmax), ("smax", smax))
-    )
-    if abs(j0) > jmax:
-        raise InvalidInputError(
-            "j0",
-            j0,
-            f"|j0| <= jmax = {jmax!r}",
-            detail="j0 with smax: a start jerk beyond the limit needs a 4th-order brake, "
-            "not supported yet for 4th order",
-        )
-    check_target(v1, a1, vmax, amax, jmax)
-    if q0 == q1 and v0 == v1 and a0 == a1 and j0 == 0.0:
-        z = np.array([0.0])
-        return StateProfile(
-            t=z,
-            q=np.array([q0]),
-            v=np.array([v0]),
-            a=np.array([a0]),
-            j=np.array([0.0]),
-            u=np.zeros(0),
-            order=4,
-            limits=(vmax, amax, jmax, smax),
-            kind="zero",
-        )
-    # optional prefix: ramp the start jerk j0 towards jc = f*j0 with full snap, then the
-    # moving-average construction from there (its window must be >= 2|jc|/smax)
-    best = None
-    for f in _J0_FRACTIONS:
-        jc = f * j0
-        if f != 1.0 and j0 == 0.0:
-            continue
-        d = abs(j0 - jc) / smax
-        sn = -math.copysign(smax, j0 - jc) if d > 0 else 0.0
-        if d > 0 and not _prefix_ok(q0, v0, a0, j0, sn, d, vmax, amax):
-            continue
-        qs, vs, as_, js = _integ4(d, q0, v0, a0, j0, sn) if d > 0 else (q0, v0, a0, j0)
-        if d > 0:
-            js = jc
-        r = _plan4_from(qs, vs, as_, js, q1, v1, a1, vmax, amax, jmax, smax)
-        if r is not None and (best is None or d + r[0] < best[0]):
-            best = (d + r[0], d, sn, (qs, vs, as_, js), r[1])
-    # second construction: ramp j0 to 0, then the ramped 3rd-order profile
-    r4 = None
-    d0 = abs(j0) / smax
-    sn0 = -math.copysign(smax, j0) if d0 > 0 else 0.0
-    if d0 == 0.0 or _prefix_ok(q0, v0, a0, j0, sn0, d0, vmax, amax):
-        qs, vs, as_, _ = _integ4(d0, q0, v0, a0, j0, sn0) if d0 > 0 else (q0, v0, a0, 0.0)
-        rr = _r4_plan(qs, vs, as_, q1, v1, a1, vmax, amax, jmax, smax)
-        if rr is not None:
-            r4 = (d0 + rr[0], ([(d0, sn0)] if d0 > 0 else []) + rr[1])
-    c4 = _cruise4_plan(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax)
-    if c4 is not None and (r4 is None or c4[0] < r4[0]) and (best is None or c4[0] < best[0]):
-        return _profile4_from_segs(
-            q0, v0, a0, j0, q1, v1, a1, c4[1], (vmax, amax, jmax, smax), "snap-cruise"
-        )
-    if r4 is not None and (best is None or r4[0] < best[0]):
-        return _profile4_from_segs(
-            q0, v0, a0, j0, q1, v1, a1, r4[1], (vmax, amax, jmax, smax), "ramped-3rd-order"
-        )
-    if best is None:
-        raise InvalidInputError(
-            "v0/a0/j0",
-            (v0, a0, j0),
-            "a start state that needs no 4th-order brake",
-            detail="v0/a0/j0 with smax: a start state that needs a snap-limited braking "
-            "phase is not supported yet for 4th order",
-        )
-    _, d, sn, x1s, pieces = best
-    p = _order4_build(*x1s, q1, v1, a1, pieces, (vmax, amax, jmax, smax))
-    if d <= 0.0:
-        return p
-    # prepend the jerk ramp
-    t = np.concatenate([[0.0], d + p.t])
-    return StateProfile(
-        t=t,
-        q=np.concatenate([[q0], p.q]),
-        v=np.concatenate([[v0], p.v]),
-        a=np.concatenate([[a0], p.a]),
-        j=np.concatenate([[j0], p.j]),
-        u=np.concatenate([[sn], p.u]),
-        order=4,
-        n_brake=0,
-        limits=p.limits,
-        kind="jerk-ramp+moving-average",
-        direction=0,
-    )
-
 
 # ---------------------------------------------------------------------------------------
-# 4th order, second construction: the 3rd-order profile with every jerk jump replaced by a
-# full-snap ramp centred on the jump. A centred ramp leaves the acceleration after it
-# unchanged and only shifts the velocity by dJ*delta^2/24 (delta = |dJ|/smax); the small
-# velocity / position shifts are removed by re-planning the 3rd-order part towards a
-# corrected target (a fixed number of fixed-point steps). The first and last jumps are
-# centred by holding the boundary acceleration for delta/2 before / after the 3rd-order part.
-_R4_FIXED_POINT_ITER = 6
+# moving average
+def _ma_axis(st, tg, lims, jp, brake):
+    """The 3rd-order part of a moving-average plan under the jerk limit ``jp``.
+
+    ``st`` = (q0, v0, a0, j0), ``tg`` = (q1, v1, a1), ``lims`` = (vmax, amax, jmax, smax).
+    Returns ``(tau, pre, ax, pre_brake)`` — the window, the start ``(qs, vs, as)`` of the
+    constant-jerk pre-segment on [-tau, 0], the :class:`~.state3.Axis3` from its end to the
+    shifted target, whether the pre-segment leaves the limits — or None."""
+    q0, v0, a0, j0 = st
+    q1, v1, a1 = tg
+    vmax, amax, _, smax = lims
+    tau = 2.0 * jp / smax
+    if abs(j0) > jp * (1 + 1e-15):
+        return None
+    as_ = a0 - j0 * tau / 2
+    vs = v0 - as_ * tau / 2 - j0 * tau * tau / 6
+    qs = q0 - vs * tau / 2 - as_ * tau * tau / 6 - j0 * tau**3 / 24
+    _, vz, az = integ3(tau, 0.0, vs, as_, j0)
+    qz = q0 + integ3(tau, qs - q0, vs, as_, j0)[0]
+    tolv = max(LIM_ABS, LIM_REL * vmax)
+    tola = max(LIM_ABS, LIM_REL * amax)
+    inside = (
+        max(abs(as_), abs(az)) <= amax + tola
+        and max(abs(vs), abs(vz)) <= vmax + tolv
+        and not (as_ * az < 0.0 and j0 != 0.0 and abs(vs - as_ * as_ / (2 * j0)) > vmax + tolv)
+    )
+    if not (inside or brake):
+        return None
+    # shifted target: x3 holds a1 over the last window
+    v1s = v1 - a1 * tau / 2
+    q1s = q1 - v1s * tau / 2 - a1 * tau * tau / 6
+    if max(abs(v1s), abs(v1s + a1 * tau)) > vmax + tolv:
+        return None
+    try:
+        ax = Axis3(qz, vz, az, q1s, v1s, a1, vmax, amax, jp)
+    except InvalidInputError:
+        return None
+    if ax.brake and not brake:
+        return None
+    return tau, (qs, vs, as_), ax, not inside
+
+
+def _ma_profile(st, tg, lims, m, T=None):
+    """The moving-average profile of ``m`` (from :func:`_ma_axis`): time-optimal, or of
+    duration ``T`` (None when the 3rd-order part cannot take ``T - tau``)."""
+    tau, pre, ax, pre_brake = m
+    if T is None:
+        p3 = ax.profile_of(ax.block._profiles[ax.block.t_min])
+        T = tau + p3.duration
+    else:
+        T3 = T - tau
+        if not (T3 >= 0.0):
+            return None
+        try:
+            p3 = plan_duration3(ax, T3)
+        except InvalidInputError:
+            return None
+    segs = [(tau, st[3])]
+    segs += zip(np.diff(p3.t).tolist(), p3.u.tolist(), strict=True)
+    segs.append((tau, 0.0))  # hold of the target acceleration a1 (jerk 0)
+    brake_end = p3.brake_duration + tau if (p3.n_brake or pre_brake) else 0.0
+    return _average(st, tg, lims, tau, pre, segs, T, brake_end)
+
+
+def _average(st, tg, lims, tau, pre, segs, T4, brake_end):
+    """The average over the window ``tau`` of the constant-jerk trajectory ``segs`` (which
+    starts at -tau from ``pre``): knots at every x3 knot s and s + tau inside [0, T4]."""
+    q0, v0, a0, j0 = st
+    q1, v1, a1 = tg
+    tr = _Traj3(-tau, *pre, segs)
+    ks = sorted(
+        {0.0, T4}
+        | {s for s in tr.s if 0.0 < s < T4}
+        | {s + tau for s in tr.s if 0.0 < s + tau < T4}
+    )
+    knots = [ks[0]]
+    for s in ks[1:]:  # merge knots closer than a few ulps
+        if s - knots[-1] > 4 * EPS * max(1.0, T4):
+            knots.append(s)
+    knots[-1] = T4
+    K = len(knots) - 1
+    t = np.array(knots)
+    q, v, a, j = (np.empty(K + 1) for _ in range(4))
+    u = np.empty(K)
+    for i, tk in enumerate(knots):
+        w = tr.window(tk - tau, tk)
+        q[i], v[i], a[i], j[i] = w[0] / tau, w[1] / tau, w[2] / tau, w[3] / tau
+    for i in range(K):
+        mid = 0.5 * (knots[i] + knots[i + 1])
+        u[i] = (tr.jerk_at(mid) - tr.jerk_at(mid - tau)) / tau
+    q[0], v[0], a[0], j[0] = q0, v0, a0, j0  # exact boundary states
+    q[K], v[K], a[K], j[K] = q1, v1, a1, 0.0
+    n_brake = 0
+    if brake_end > 0.0:
+        lim = brake_end + 8 * EPS * max(1.0, T4)
+        n_brake = int(np.searchsorted(t[1:], lim, side="right"))
+    return StateProfile(t=t, q=q, v=v, a=a, j=j, u=u, order=4, n_brake=n_brake,
+                        limits=tuple(lims), kind="moving-average", direction=0)
+
 
 
 def _r4_segments(jerks3, durs3, h0, he, smax):
@@ -424,8 +320,20 @@ def _r4_check(q0, v0, a0, j0, segs, vmax, amax, jmax, smax):
     return q, v, a, j
 
 
-def _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, jp):
-    """Ramped 3rd-order plan (start jerk 0) with 3rd-order jerk limit jp: (T, segs) or None."""
+
+# ---------------------------------------------------------------------------------------
+# ramped 3rd order: the 3rd-order profile with every jerk jump replaced by a full-snap ramp
+# centred on the jump. A centred ramp leaves the acceleration after it unchanged and only
+# shifts the velocity by dJ*delta^2/24 (delta = |dJ|/smax); the small velocity / position
+# shifts are removed by re-planning the 3rd-order part towards a corrected target (a fixed
+# number of fixed-point steps). The first and last jumps are centred by holding the boundary
+# acceleration for delta/2 before / after the 3rd-order part.
+def _r4_attempt(st, tg, lims, jp):
+    """Time-optimal ramped plan (start jerk 0) under the 3rd-order jerk limit ``jp``:
+    ``(duration, [(d, snap), ...])`` or None."""
+    q0, v0, a0, _ = st
+    q1, v1, a1 = tg
+    vmax, amax, jmax, smax = lims
     d0 = de = jp / smax
     dv = dq = 0.0
     vlim3 = vmax
@@ -443,7 +351,8 @@ def _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, jp):
         if ax.brake:
             return None
         c = ax.block._profiles[ax.block.t_min]
-        js = [jk for d, jk in zip(c.t, c.j, strict=False) if d > 0.0]
+        durs, jerks = list(c.t), list(c.j)
+        js = [jk for d, jk in zip(durs, jerks, strict=True) if d > 0.0]
         if not js:
             return None
         nd0 = abs(js[0]) / smax
@@ -451,7 +360,7 @@ def _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, jp):
         if nd0 != d0 or nde != de:
             d0, de = nd0, nde
             continue
-        segs = _r4_segments(c.j, c.t, h0, he, smax)
+        segs = _r4_segments(jerks, durs, h0, he, smax)
         if segs is None:
             return None
         end = _r4_check(q0, v0, a0, 0.0, segs, vmax, amax, jmax, smax)
@@ -477,30 +386,23 @@ def _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, jp):
     return None
 
 
-def _r4_plan(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax):
-    xs = np.geomspace(jmax * 1e-3, jmax, 16).tolist()
-    best = None
-    for x in xs:
-        r = _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, x)
-        if r and (best is None or r[0] < best[0]):
-            best = (r[0], x, r[1])
-    if best is None:
-        return None
-    k = xs.index(best[1])
-    a_, b_ = math.log(xs[max(k - 1, 0)]), math.log(xs[min(k + 1, len(xs) - 1)])
-
-    def f(lx):
-        r = _r4_attempt(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, smax, min(jmax, math.exp(lx)))
-        return (r[0], r) if r else (math.inf, None)
-
-    fc, fd = golden_min(f, a_, b_, 1e-9)
-    for cand in (fc, fd):
-        if cand[1] is not None and cand[0] < best[0]:
-            best = (cand[0], None, cand[1][1])
-    return best[0], best[2]
+def _cruise4_ok(st, tg, lims, segs):
+    q0, v0, a0, j0 = st
+    q1, v1, a1 = tg
+    vmax, amax, jmax, smax = lims
+    end = _r4_check(q0, v0, a0, j0, segs, vmax, amax, jmax, smax)
+    if end is None:
+        return False
+    scale = max(1.0, abs(q1), abs(q0))
+    return (
+        abs(end[0] - q1) <= 1e-9 * scale
+        and abs(end[1] - v1) <= 1e-9 * max(1.0, vmax)
+        and abs(end[2] - a1) <= 1e-9 * max(1.0, amax)
+        and abs(end[3]) <= 1e-9 * max(1.0, jmax)
+    )
 
 
-def _profile4_from_segs(q0, v0, a0, j0, q1, v1, a1, segs, limits, kind):
+def _profile4_from_segs(q0, v0, a0, j0, q1, v1, a1, segs, limits, kind, T=None):
     segs = [(d, sn) for d, sn in segs if d > 0.0]
     K = len(segs)
     t, q, v, a, j = (np.empty(K + 1) for _ in range(5))
@@ -515,6 +417,8 @@ def _profile4_from_segs(q0, v0, a0, j0, q1, v1, a1, segs, limits, kind):
         q[i + 1], v[i + 1], a[i + 1], j[i + 1] = qq, vv, aa, jj
         u[i] = sn
     q[K], v[K], a[K], j[K] = q1, v1, a1, 0.0
+    if T is not None and K:
+        t[K] = T
     return StateProfile(
         t=t,
         q=q,
@@ -530,13 +434,7 @@ def _profile4_from_segs(q0, v0, a0, j0, q1, v1, a1, segs, limits, kind):
     )
 
 
-# ---------------------------------------------------------------------------------------
-# 4th order, third construction: cruise family one order up. Ignoring the position, (v, a, j)
-# with snap control is a 3rd-order system, so the time-optimal transition (v0, a0, j0) ->
-# (Vc, 0, 0) is the 3rd-order step-1 solution with (vmax, amax, jmax) -> (amax, jmax, smax);
-# then a cruise at Vc and the transition (Vc, 0, 0) -> (v1, a1, 0); the cruise length comes from
-# the position, Vc is optimised (grid + golden section). Bang-bang in snap: good where the snap
-# limit dominates.
+
 def _snap_transition(v0, a0, j0, v1, a1, amax, jmax, smax):
     """(duration, snap) list of the time-optimal (v, a, j) transition, or None."""
     try:
@@ -568,42 +466,471 @@ def _cruise4_eval(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, Vc):
     return T, segs
 
 
-def _cruise4_plan(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax):
-    sgn = 1.0 if q1 >= q0 else -1.0
+
+# ---------------------------------------------------------------------------------------
+# one axis
+def _prepend(st, d, sn, p, brake):
+    """The jerk-ramp prefix (duration d, snap sn) from the start state ``st`` before ``p``."""
+    if d <= 0.0:
+        return p
+    q0, v0, a0, j0 = st
+    n_brake = p.n_brake + 1 if brake or p.n_brake else 0
+    return StateProfile(
+        t=np.concatenate([[0.0], d + p.t]),
+        q=np.concatenate([[q0], p.q]),
+        v=np.concatenate([[v0], p.v]),
+        a=np.concatenate([[a0], p.a]),
+        j=np.concatenate([[j0], p.j]),
+        u=np.concatenate([[sn], p.u]),
+        order=4,
+        n_brake=n_brake,
+        limits=p.limits,
+        kind=("jerk-ramp+" + p.kind) if not p.kind.startswith("jerk-ramp") else p.kind,
+        direction=0,
+    )
+
+
+def _head(p, k):
+    """The first ``k`` segments of ``p``, all marked as the brake."""
+    return StateProfile(t=p.t[: k + 1].copy(), q=p.q[: k + 1].copy(), v=p.v[: k + 1].copy(),
+                        a=p.a[: k + 1].copy(), j=p.j[: k + 1].copy(), u=p.u[:k].copy(),
+                        order=4, n_brake=k, limits=p.limits, kind=p.kind, direction=0)
+
+
+def _join(b, p):
+    """The brake piece ``b`` followed by ``p`` (which starts in the state ``b`` ends in)."""
+    return StateProfile(
+        t=np.concatenate([b.t, b.duration + p.t[1:]]),
+        q=np.concatenate([b.q, p.q[1:]]),
+        v=np.concatenate([b.v, p.v[1:]]),
+        a=np.concatenate([b.a, p.a[1:]]),
+        j=np.concatenate([b.j, p.j[1:]]),
+        u=np.concatenate([b.u, p.u]),
+        order=4,
+        n_brake=len(b.u) + p.n_brake,
+        limits=p.limits,
+        kind="brake+" + p.kind,
+        direction=0,
+    )
+
+
+def _unsolved(argument, value):
+    return InvalidInputError(argument, value, "a state the solver can plan",
+                             detail="no valid 4th-order profile found (numerical failure); "
+                             "please report the input")
+
+
+def _curve_min(f, xs, log, tol):
+    """Grid + golden section over a construction's parameter x (``f(x)`` -> ``(T, how)`` or
+    None): ``(grid, best)`` with ``grid`` = [(x, T or None)] sorted by x (the optimum
+    included) and ``best`` = (T, how, x) or None."""
+    grid = []
     best = None
-    g = np.concatenate([np.geomspace(1e-6, 1e-2, 4), np.linspace(0.03, 1.0, 20)])
-    for s_ in (sgn, -sgn):
-        xs = (s_ * vmax * g).tolist()
-        vals = []
-        for x in xs:
-            r = _cruise4_eval(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, x)
-            vals.append(r)
-            if r is not None and (best is None or r[0] < best[0]):
-                best = (r[0], x, r[1], xs, len(vals) - 1)
+    for x in xs:
+        r = f(x)
+        grid.append((x, r[0] if r else None))
+        if r and (best is None or r[0] < best[0]):
+            best = (r[0], r[1], x)
     if best is None:
-        return None
-    _, x, segs, xs, k = best
-    # golden section between the neighbours of the best grid point
-    a_, b_ = xs[max(k - 1, 0)], xs[min(k + 1, len(xs) - 1)]
+        return grid, None
+    k = xs.index(best[2])
+    lo, hi = xs[max(k - 1, 0)], xs[min(k + 1, len(xs) - 1)]
+    if hi > lo:
+        fwd, inv = (math.log, math.exp) if log else (float, float)
 
-    def f(x):
-        r = _cruise4_eval(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, x)
-        return (r[0], r) if r else (math.inf, None)
+        def g(y):
+            x = min(xs[-1], max(xs[0], inv(y)))
+            r = f(x)
+            return (r[0], r, x) if r else (math.inf, None, x)
 
-    fc, fd = golden_min(f, a_, b_, 1e-12 * vmax)
-    for cand in (fc, fd):
-        if cand[1] is not None and cand[0] < best[0]:
-            best = (cand[0], None, cand[1][1], None, None)
-    segs = best[2]
-    end = _r4_check(q0, v0, a0, j0, segs, vmax, amax, jmax, smax)
-    if end is None:
+        for c in golden_min(g, fwd(lo), fwd(hi), tol):
+            if c[1] is not None and c[0] < best[0]:
+                best = (c[0], c[1][1], c[2])
+    grid.append((best[2], best[0]))
+    grid.sort()
+    return grid, best
+
+
+def _curve_at(f, grid, T, depth=2):
+    """The parameter along a construction whose duration is ``T``: bisection between two grid
+    points that bracket it (at most BISECT_MAX_ITER steps each); where the construction fails
+    inside the bracket, a finer grid there (``depth`` levels of 8 points). ``(T', how)`` with
+    ``|T' - T| <= 1e-12 max(1, T)``, or None."""
+    tol = 1e-12 * max(1.0, T)
+    for (xa0, ta), (xb0, tb) in zip(grid, grid[1:], strict=False):
+        if ta is None or tb is None or (ta - T) * (tb - T) > 0.0:
+            continue
+        xa, xb, fa = xa0, xb0, ta - T
+        for _ in range(BISECT_MAX_ITER):
+            xm = 0.5 * (xa + xb)
+            r = f(xm) if xm not in (xa, xb) else None
+            if r is None:
+                break
+            fm = r[0] - T
+            if abs(fm) <= 0.1 * tol:
+                return r
+            if (fm < 0.0) == (fa < 0.0):
+                xa, fa = xm, fm
+            else:
+                xb = xm
+        for x in (xa, xb):  # the bracket has shrunk to a point: accept it if close enough
+            r = f(x)
+            if r is not None and abs(r[0] - T) <= tol:
+                return r
+        if depth > 0:
+            fine = [(xa0, ta)]
+            for x in np.linspace(xa0, xb0, 10)[1:-1].tolist():
+                r = f(x)
+                fine.append((x, r[0] if r else None))
+            fine.append((xb0, tb))
+            r = _curve_at(f, fine, T, depth - 1)
+            if r is not None:
+                return r
+    return None
+
+
+def _with_duration(p, T):
+    """``p`` with its last knot moved to exactly ``T`` (a shift of at most ~1e-12 T)."""
+    if p.duration == T:
+        return p
+    t = p.t.copy()
+    t[-1] = T
+    return StateProfile(t=t, q=p.q, v=p.v, a=p.a, j=p.j, u=p.u, order=4, n_brake=p.n_brake,
+                        limits=p.limits, kind=p.kind, direction=p.direction)
+
+
+class Axis4:
+    """One joint of a 4th-order state-to-state move: its fastest profile (:attr:`profile`,
+    :attr:`t_min`) and profiles of other durations (:meth:`at`). Arguments validated floats;
+    see :func:`plan4`."""
+
+    def __init__(self, q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, allow_brake=True,
+                 force_brake=False):
+        self.start = (q0, v0, a0, j0)
+        self.target = (q1, v1, a1)
+        self.lims = (vmax, amax, jmax, smax)
+        self._ma_cache = {}
+        self.brake = force_brake
+        self._sub = None  # after a brake: the plan from the braked state
+        self._after_brake = False  # this is such a plan
+        self._alt = None
+        self._prefixes = self._make_prefixes(force_brake)
+        best = self._fastest()
+        if best is None and allow_brake and not force_brake:
+            self.brake = True
+            self._prefixes = self._make_prefixes(True)
+            best = self._fastest()
+            if best is not None and best[1].n_brake:
+                best = self._split_brake() or best
+        if best is None:
+            raise _unsolved("q1", q1)
+        self.t_min, self.profile = best
+
+    def _split_brake(self):
+        """The shortest brake of a moving-average brake plan at the full jerk, then a plan
+        without brake from the state where it ends: (t_min, profile) or None."""
+        plans = [self._build(("ma", i, self.lims[2]), None) for i in range(len(self._prefixes))]
+        plans = [p for p in plans if p is not None and p.n_brake]
+        if not plans:
+            return None
+        p = min(plans, key=lambda p: p.brake_duration)
+        nb = p.n_brake
+        self._brake_piece = _head(p, nb)
+        st = (float(p.q[nb]), float(p.v[nb]), float(p.a[nb]), float(p.j[nb]))
+        try:
+            sub = Axis4(*st, *self.target, *self.lims, allow_brake=False)
+            sub._after_brake = True
+        except InvalidInputError:
+            try:  # still on a limit: a (short) moving-average brake plan from there
+                sub = Axis4(*st, *self.target, *self.lims, force_brake=True)
+            except InvalidInputError:
+                return None
+        self._sub = sub
+        tb = self._brake_piece.duration
+        return tb + sub.t_min, _join(self._brake_piece, sub.profile)
+
+    # -- constructions ------------------------------------------------------------------
+    def _make_prefixes(self, brake):
+        """Jerk ramps (full snap) from j0 towards a smaller jerk: [(d, sn, state after)]."""
+        q0, v0, a0, j0 = self.start
+        vmax, amax, jmax, smax = self.lims
+        if abs(j0) <= jmax:
+            targets = [j0] + ([0.5 * j0, 0.0] if j0 != 0.0 else [])
+        elif brake:
+            targets = [math.copysign(jmax, j0), 0.0]
+        else:
+            return []
+        out = []
+        for jc in targets:
+            d = abs(j0 - jc) / smax
+            sn = -math.copysign(smax, j0 - jc) if d > 0.0 else 0.0
+            if d > 0.0 and not brake and not _prefix_ok(q0, v0, a0, j0, sn, d, vmax, amax):
+                continue
+            if d > 0.0:
+                q, v, a, _ = _integ4(d, q0, v0, a0, j0, sn)
+                out.append((d, sn, (q, v, a, jc)))
+            else:
+                out.append((0.0, 0.0, self.start))
+        return out
+
+    def _ma(self, i, jp):
+        key = (i, jp, self.brake)
+        if key not in self._ma_cache:
+            st1 = self._prefixes[i][2]
+            self._ma_cache[key] = _ma_axis(st1, self.target, self.lims, jp, self.brake)
+        return self._ma_cache[key]
+
+    def _ma_f(self, i):
+        d = self._prefixes[i][0]
+
+        def f(x):
+            m = self._ma(i, x)
+            return (d + m[0] + m[2].block.t_min, ("ma", i, x)) if m else None
+
+        return f
+
+    def _fastest(self):
+        """(t_min, profile) of the fastest construction, or None; keeps every construction's
+        duration curve (``self._curves``: [(f, grid)]) for other durations."""
+        st, tg, lims = self.start, self.target, self.lims
+        vmax, _, jmax, smax = lims
+        curves = []  # (T_best, f, grid, how_best)
+        for i in range(len(self._prefixes)):
+            lo = max(abs(self._prefixes[i][2][3]), jmax * 1e-6)
+            if lo > jmax:
+                continue
+            xs = np.geomspace(lo, jmax, _MA_GRID).tolist() if lo < jmax else [jmax]
+            f = self._ma_f(i)
+            grid, best = _curve_min(f, xs, True, _LOG_TOL)
+            curves.append((best[0] if best else math.inf, ("ma", i), f, grid, best and best[1]))
+        if not self.brake:
+            j0 = st[3]
+            d0 = abs(j0) / smax
+            sn0 = -math.copysign(smax, j0) if d0 > 0.0 else 0.0
+            if abs(j0) <= jmax and (d0 == 0.0 or _prefix_ok(*st, sn0, d0, vmax, lims[1])):
+                st0 = _integ4(d0, *st, sn0) if d0 > 0.0 else st
+                st0 = (st0[0], st0[1], st0[2], 0.0)
+
+                def f_r4(x, st0=st0, d0=d0, sn0=sn0):
+                    r = _r4_attempt(st0, tg, lims, x)
+                    return (d0 + r[0], ("r4", d0, sn0, r[1], x)) if r else None
+
+                xs = np.geomspace(jmax * 1e-3, jmax, _R4_GRID).tolist()
+                grid, best = _curve_min(f_r4, xs, True, _LOG_TOL)
+                curves.append((best[0] if best else math.inf, ("r4",), f_r4, grid,
+                               best and best[1]))
+
+            def f_cruise(x):
+                r = _cruise4_eval(*st, *tg, *lims, x)
+                return (r[0], ("cruise", r[1], x)) if r else None
+
+            g = np.concatenate([np.geomspace(1e-6, 1e-2, 4), np.linspace(0.03, 1.0, _CRUISE_GRID)])
+            xs = np.concatenate([-vmax * g[::-1], vmax * g]).tolist()
+            grid, best = _curve_min(f_cruise, xs, False, _LOG_TOL * vmax)
+            curves.append((best[0] if best else math.inf, ("cruise",), f_cruise, grid,
+                           best and best[1]))
+        curves.sort(key=lambda c: c[0])
+        self._curves = [(kind, f, grid) for _, kind, f, grid, _ in curves]
+        for T, _, _, _, how in curves:
+            if T == math.inf:
+                break
+            p = self._build(how, None)
+            if p is not None:
+                return p.duration, p
         return None
-    scale = max(1.0, abs(q1), abs(q0))
-    if (
-        abs(end[0] - q1) > 1e-9 * scale
-        or abs(end[1] - v1) > 1e-9 * max(1.0, vmax)
-        or abs(end[2] - a1) > 1e-9 * max(1.0, amax)
-        or abs(end[3]) > 1e-9 * max(1.0, jmax)
-    ):
+
+    def _build(self, how, T):
+        """The profile of construction ``how``: its own duration (T None) or, for a moving
+        average, the 3rd-order part re-planned to make it T."""
+        st, tg, lims = self.start, self.target, self.lims
+        if how[0] == "ma":
+            _, i, jp = how
+            m = self._ma(i, jp)
+            if m is None:
+                return None
+            d, sn, st1 = self._prefixes[i]
+            p = _ma_profile(st1, tg, lims, m, None if T is None else T - d)
+            if p is None:
+                return None
+            return _prepend(st, d, sn, p, self.brake and abs(st[3]) > lims[2])
+        if how[0] == "r4":
+            _, d0, sn0, segs, _ = how
+            pre = [(d0, sn0)] if d0 > 0.0 else []
+            p = _profile4_from_segs(*st, *tg, pre + segs, lims, "ramped-3rd-order")
+        else:
+            p = _profile4_from_segs(*st, *tg, how[1], lims, "snap-cruise")
+            if not _cruise4_ok(st, tg, lims, how[1]):
+                return None
+        return p
+
+    # -- other durations ----------------------------------------------------------------
+    def _ma_members(self):
+        """The moving-average plans on the grids: [(how, offset, Block of the 3rd order)]."""
+        out = []
+        for i in range(len(self._prefixes)):
+            for x in sorted({x for kind, _, grid in self._curves if kind == ("ma", i)
+                             for x, T in grid if T is not None}):
+                m = self._ma(i, x)
+                out.append((("ma", i, x), self._prefixes[i][0] + m[0], m[2].block))
+        return out
+
+    def reach_points(self):
+        """Durations at which a range this joint reaches begins (sorted)."""
+        if self._sub is not None:
+            tb = self._brake_piece.duration
+            return [tb + x for x in self._sub.reach_points()]
+        pts = {self.t_min}
+        for _, _, grid in self._curves:
+            pts.update(t for _, t in grid if t is not None)
+        for _, off, blk in self._ma_members():
+            pts.add(off + blk.t_min)
+            pts.update(off + iv.right for iv in blk.blocked)
+        alt = self._still_braking()
+        if alt is not None:
+            pts.update(alt.reach_points())
+        return sorted(p for p in pts if p >= self.t_min)
+
+    def at(self, T):
+        """A profile of duration ``T`` [s], or None where no construction reaches it."""
+        if abs(T - self.t_min) <= 1e-12 * max(1.0, T):
+            return _with_duration(self.profile, T)
+        if T < self.t_min:
+            return None
+        if self._sub is not None:
+            p = self._sub.at(T - self._brake_piece.duration)
+            return None if p is None else _with_duration(_join(self._brake_piece, p), T)
+        for _, f, grid in self._curves:
+            r = _curve_at(f, grid, T)
+            if r is not None:
+                p = self._build(r[1], None)
+                if p is not None:
+                    return _with_duration(p, T)
+        for how, off, blk in self._ma_members():
+            if not blk.is_blocked(T - off):
+                p = self._build(how, T)
+                if p is not None:
+                    return p
+        alt = self._still_braking()
+        return None if alt is None else alt.at(T)
+
+    def _still_braking(self):
+        """After a brake the state may sit on a limit where no construction without a brake
+        starts: the moving-average brake plan (which may leave the limits within its first
+        window) from there, for the durations the others miss. None otherwise."""
+        if not self._after_brake:
+            return None
+        if self._alt is None:
+            try:
+                self._alt = Axis4(*self.start, *self.target, *self.lims, force_brake=True)
+            except InvalidInputError:
+                self._after_brake = False
+                return None
+        return self._alt
+
+    def gap(self, T):
+        """An interval of durations around ``T`` (one :meth:`at` found no profile for) in which
+        the planner has none: between the nearest durations verified on the constructions'
+        grids and the exact blocked intervals of the moving averages' 3rd-order parts.
+        ``(T, T)`` when one of those should reach ``T``."""
+        if T < self.t_min:
+            return (0.0, self.t_min)
+        if self._sub is not None:
+            tb = self._brake_piece.duration
+            lo, hi = self._sub.gap(T - tb)
+            return (tb + lo, tb + hi)
+        lo, hi = self.t_min, math.inf
+        for _, _, grid in self._curves:  # durations verified on the constructions' grids
+            for _, t in grid:
+                if t is not None and t < T:
+                    lo = max(lo, t)
+                elif t is not None and t > T:
+                    hi = min(hi, t)
+        for _, off, blk in self._ma_members():
+            iv = blk.interval_of(T - off)
+            if iv is None:
+                return (T, T)
+            if iv[0] > 0.0:
+                lo = max(lo, off + iv[0])
+            hi = min(hi, off + iv[1])
+        alt = self._still_braking()
+        if alt is not None:
+            lo2, hi2 = alt.gap(T)
+            if lo2 == hi2:
+                return (T, T)
+            lo, hi = max(lo, lo2), min(hi, hi2)
+        return (lo, hi)
+
+    def blocked_error(self, T, index=None):
+        if T < self.t_min:
+            return BlockedDurationError(T, self.t_min, [], (0.0, self.t_min), index)
+        lo, hi = self.gap(T)
+        if not (lo < T < hi) or hi == math.inf:
+            return InvalidInputError(
+                "duration", T, f"a duration >= {self.t_min!r} s the planner reaches",
+                index, detail="reachable, but no 4th-order profile of this duration was "
+                "found; please report the input")
+        return BlockedDurationError(T, self.t_min, [(lo, hi)], (lo, hi), index)
+
+
+# ---------------------------------------------------------------------------------------
+# public
+def validated4(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax):
+    st = [val.as_float(name, x) for name, x in (("q0", q0), ("v0", v0), ("a0", a0),
+                                                  ("j0", j0), ("q1", q1), ("v1", v1), ("a1", a1))]
+    lims = [val.positive_float(name, x) for name, x in (("vmax", vmax), ("amax", amax),
+                                                          ("jmax", jmax), ("smax", smax))]
+    check_target(st[5], st[6], *lims[:3])
+    return st + lims
+
+
+def zero_move4(q0, v0, a0, j0, q1, v1, a1, *lims):
+    if not (q0 == q1 and v0 == v1 and a0 == a1 and j0 == 0.0):
         return None
-    return best[0], segs
+    z = np.array([0.0])
+    return StateProfile(t=z, q=np.array([q0]), v=np.array([v0]), a=np.array([a0]),
+                        j=np.array([0.0]), u=np.zeros(0), order=4, limits=tuple(lims),
+                        kind="zero")
+
+
+def plan4(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax,
+          duration: float | None = None) -> StateProfile:
+    """Snap-limited state-to-state profile (start jerk j0, target jerk 0) of one joint.
+
+    Near time-optimal (see the module notes), or exactly ``duration`` long. ``u`` holds the
+    snap of each segment, ``j`` the jerk at the knots; a start state outside the limits gets
+    a brake pre-phase (``n_brake``).
+
+    Raises:
+        InvalidInputError: Bad input, a target outside the limits.
+        BlockedDurationError: ``duration`` below the minimum or one the planner cannot reach
+            (see the module notes: the planner's gaps).
+    """
+    args = validated4(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax)
+    T = None if duration is None else val.as_float("duration", duration)
+    z = zero_move4(*args)
+    if z is not None and (T is None or T == 0.0):
+        return z
+    ax = Axis4(*args)
+    if T is None:
+        return ax.profile
+    p = ax.at(T)
+    if p is None:
+        raise ax.blocked_error(T)
+    return p
+
+
+def sync_duration4(axes, max_candidates: int = 4096):
+    """Earliest duration every :class:`Axis4` reaches, with the profiles: (T, [profile])."""
+    lower = max(ax.t_min for ax in axes)
+    profs = [ax.at(lower) for ax in axes]
+    if all(p is not None for p in profs):
+        return lower, profs
+    pts = sorted({p for ax in axes for p in ax.reach_points() if p > lower})
+    for T in pts[:max_candidates]:
+        profs = [ax.at(T) for ax in axes]
+        if all(p is not None for p in profs):
+            return T, profs
+    k = next(i for i, p in enumerate(profs) if p is None)
+    raise InvalidInputError("sync", "time", "boundary states the 4th-order planner can "
+                            "synchronise", k, "no common 4th-order duration found; please "
+                            "report the input")

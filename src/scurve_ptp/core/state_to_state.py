@@ -3,7 +3,6 @@
 The solvers live in :mod:`.state3` (3rd order) and :mod:`.state4` (4th order), the result of one
 joint in :mod:`.state_profile`; this module re-exports them and plans n joints.
 
-
 3rd order (jerk-limited): any start state ``(q0, v0, a0)`` to any target ``(q1, v1, a1)`` with
 ``|v1| <= vmax``, ``|a1| <= amax`` (and a target that does not force a velocity overshoot),
 under ``|v| <= vmax``, ``|a| <= amax``, ``|j| <= jmax``; the same minimum duration as Ruckig
@@ -23,9 +22,11 @@ under ``|v| <= vmax``, ``|a| <= amax``, ``|j| <= jmax``; the same minimum durati
 * Time synchronisation of n joints (:func:`sync_duration`): the earliest duration outside
   every joint's blocked intervals.
 
-4th order (snap-limited, start jerk ``j0``, target jerk 0): :func:`plan4`, *near* time-optimal,
-built exactly from the 3rd-order solver (moving average, ramped jumps, snap-level cruise).
-Not yet: a 4th-order brake, fixed duration or synchronisation (typed errors), and it is slow.
+4th order (snap-limited, start jerk ``j0``, target jerk 0): :func:`plan4` / :class:`Axis4`,
+*near* time-optimal, built exactly from the 3rd-order solver (moving average, ramped jumps,
+snap-level cruise), with a brake, given durations and time synchronisation
+(:func:`sync_duration4`: the earliest duration every joint's constructions reach). Slow (tens
+of ms per joint: searches over the 3rd-order solver).
 
 The result is a :class:`StateProfile`: knots with their full state and the constant highest
 derivative per segment, evaluated in the time relative to the knot. Entry points for users are
@@ -54,7 +55,7 @@ from .state3 import (
     plan_duration3,
     sync_duration,
 )
-from .state4 import plan4
+from .state4 import Axis4, plan4, sync_duration4, validated4, zero_move4
 from .state_profile import StateProfile
 
 __all__ = [
@@ -176,21 +177,7 @@ def plan_joints_state(
     n = len(q0)
     v0, a0, j0, v1, a1 = boundary
     if smax is not None:
-        if duration is not None:
-            raise InvalidInputError("duration", duration, "None with smax", detail="duration "
-                                    "with smax: not supported yet for 4th order")
-        if mode != "none":
-            raise InvalidInputError("sync", mode, "'none' with smax and boundary states",
-                                    detail=f"sync={mode!r} with smax: not supported yet for "
-                                    "4th order (no 4th-order fixed duration)")
-        profs = []
-        for k in range(n):
-            try:
-                profs.append(plan4(q0[k], v0[k], a0[k], j0[k], q1[k], v1[k], a1[k], vmax[k],
-                                   amax[k], jmax[k], smax[k]))
-            except InvalidInputError as e:
-                raise _indexed(e, k) from None
-        return StateTrajectory(tuple(profs), 4, "none", max(p.duration for p in profs))
+        return _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration)
     axes = []
     for k in range(n):
         try:
@@ -213,3 +200,40 @@ def plan_joints_state(
             raise _indexed(e, k) from None
     label = "time (phase not possible)" if mode == "phase" else "time"
     return StateTrajectory(tuple(profs), 3, label, t_sync)
+
+
+def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
+    """:func:`plan_joints_state` with snap limits."""
+    n = len(q0)
+    v0, a0, j0, v1, a1 = boundary
+    T = None if duration is None else val.as_float("duration", duration)
+    args = []
+    for k in range(n):
+        try:
+            args.append(validated4(q0[k], v0[k], a0[k], j0[k], q1[k], v1[k], a1[k], vmax[k],
+                                   amax[k], jmax[k], smax[k]))
+        except InvalidInputError as e:
+            raise _indexed(e, k) from None
+    zeros = [zero_move4(*a) for a in args]
+    if all(z is not None for z in zeros) and (T is None or T == 0.0):
+        return StateTrajectory(tuple(zeros), 4, "none" if mode == "none" else "time", 0.0)
+    axes = []
+    for k, a in enumerate(args):
+        try:
+            axes.append(Axis4(*a))
+        except InvalidInputError as e:
+            raise _indexed(e, k) from None
+    if mode == "none" and T is None:
+        profs = [z if z is not None else ax.profile for z, ax in zip(zeros, axes, strict=True)]
+        return StateTrajectory(tuple(profs), 4, "none", max(p.duration for p in profs))
+    if T is None:
+        T, profs = sync_duration4(axes)
+    else:
+        profs = []
+        for k, ax in enumerate(axes):
+            p = ax.at(T)
+            if p is None:
+                raise ax.blocked_error(T, k)
+            profs.append(p)
+    label = "time (phase not possible)" if mode == "phase" else "time"
+    return StateTrajectory(tuple(profs), 4, label, T)
