@@ -686,6 +686,41 @@ class _Problem:
                     break
         return self.cands
 
+    def no_cruise_possible(self, up):
+        """False when no candidate without a velocity plateau (NONE, ACC0, ACC1, ACC0_ACC1)
+        of this direction can pass :meth:`check`: they would all be rejected, so their
+        polynomials need not be solved. (A cheap, conservative bound, True when unsure.)
+
+        Such a candidate holds |v| <= vlim at every knot and velocity extremum, so
+        |pd| <= vlim * duration (+ the end tolerance). Its duration is bounded by its
+        structure: the jerk phases by the acceleration range they cross, the hold at aM
+        (ACC0) by the velocity at its end (a knot, <= vlim), the hold at am (ACC1) by the
+        velocity at its start (a knot), which the last ramp ties to vf."""
+        vtl, atl = self.vtol, self.atol
+        vhi, vlo = self.vmax + vtl, -self.vdn - vtl
+        ahi, alo = self.amax + atl, -self.adn - atl
+        v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
+        if not (vlo <= v0 <= vhi and alo <= a0 <= ahi and alo <= af <= ahi):
+            return True
+        J = self.jmax
+        if up:
+            aM, am = self.amax, -self.adn
+            ahi_, alo_, vhi_ = ahi, alo, vhi
+        else:  # mirrored: v -> -v, a -> -a
+            v0, a0, vf, af = -v0, -a0, -vf, -af
+            aM, am = self.adn, -self.amax
+            ahi_, alo_, vhi_ = -alo, -ahi, -vlo
+        t1 = (vhi_ - v0 - (aM * aM - a0 * a0) / (2.0 * J)) / aM
+        vc = vf - (af * af - am * am) / (2.0 * J)
+        t5 = (vhi_ - vc) / -am
+        tb = (
+            (ahi_ - a0) / J + (ahi_ - alo_) / J + (af - alo_) / J
+            + (t1 if t1 > 0.0 else 0.0) + (t5 if t5 > 0.0 else 0.0)
+        )
+        vlim = max(vhi, -vlo)
+        bound = vlim * tb * (1.0 + 1e-9) + self.end_tolerances(tb)[0] * 2.0 + 1e-300
+        return abs(self.pd) <= bound
+
     def solve(self):
         """Run the enumeration (same order and early exits as Ruckig's step 1)."""
         vf, af, pd = self.vf, self.af, self.pd
@@ -695,13 +730,22 @@ class _Problem:
                 self.fam_none_acc(up)
             else:
                 for u in (up, not up):
-                    if self.fam_vel(u) or self.fam_none_acc(u) or self.fam_acc0acc1(u):
+                    if self.fam_vel(u):
+                        break
+                    if self.no_cruise_possible(u) and (
+                        self.fam_none_acc(u) or self.fam_acc0acc1(u)
+                    ):
                         break
         else:
-            self.fam_none_acc(True)
-            self.fam_none_acc(False)
-            self.fam_acc0acc1(True)
-            self.fam_acc0acc1(False)
+            nc_up, nc_dn = self.no_cruise_possible(True), self.no_cruise_possible(False)
+            if nc_up:
+                self.fam_none_acc(True)
+            if nc_dn:
+                self.fam_none_acc(False)
+            if nc_up:
+                self.fam_acc0acc1(True)
+            if nc_dn:
+                self.fam_acc0acc1(False)
             self.fam_vel(True)
             self.fam_vel(False)
         if not self.cands:
