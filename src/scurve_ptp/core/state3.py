@@ -76,14 +76,28 @@ def _real_roots(coeffs, scale, lo=None):
     if n < 1:
         return []
     if n == 4:
-        r = _quartic_roots(c, scale)
         c0, c1, c2, c3, c4 = c
+        fr = _ferrari(c)
+        if fr is None:
+            r = _eig_roots(c, scale)
+            pxs = [(((c0 * x + c1) * x + c2) * x + c3) * x + c4 for x in r]
+        else:
+            r, verify = fr
+            pxs = [(((c0 * x + c1) * x + c2) * x + c3) * x + c4 for x in r]
+            if verify:
+                # relative residual of every root (as _quartic_roots)
+                e4, e1, e2, e3, e0 = abs(c0), abs(c1), abs(c2), abs(c3), abs(c4)
+                for x, px in zip(r, pxs, strict=True):
+                    ax = abs(x)
+                    if abs(px) > 1e-9 * ((((e4 * ax + e1) * ax + e2) * ax + e3) * ax + e0):
+                        r = _eig_roots(c, scale)
+                        pxs = [(((c0 * x + c1) * x + c2) * x + c3) * x + c4 for x in r]
+                        break
         d0, d1, d2 = 4.0 * c0, 3.0 * c1, 2.0 * c2
         out = []
-        for x in r:
+        for x, px in zip(r, pxs, strict=True):
             if lo is not None and x < lo:
                 continue
-            px = (((c0 * x + c1) * x + c2) * x + c3) * x + c4
             for _ in range(NEWTON_MAX_ITER):
                 d = ((d0 * x + d1) * x + d2) * x + c3
                 if d == 0.0 or px == 0.0:
@@ -174,7 +188,28 @@ def _cubic_max_root(b, c, d):
 
 def _quartic_roots(c, scale):
     """Real roots of a quartic (Ferrari's closed form); falls back to the companion-matrix
-    eigenvalues when a quadratic factor is too close to a double root to trust the form.
+    eigenvalues when a quadratic factor is too close to a double root to trust the form, or
+    when a root's relative residual is above 1e-9."""
+    fr = _ferrari(c)
+    if fr is None:
+        return _eig_roots(c, scale)
+    r, verify = fr
+    if not verify:
+        return r
+    a4, c1, c2, c3, c4 = c
+    e4, e1, e2, e3, e0 = abs(a4), abs(c1), abs(c2), abs(c3), abs(c4)
+    for x in r:
+        ax = abs(x)
+        den = (((e4 * ax + e1) * ax + e2) * ax + e3) * ax + e0
+        if abs((((a4 * x + c1) * x + c2) * x + c3) * x + c4) > 1e-9 * den:
+            return _eig_roots(c, scale)
+    return r
+
+
+def _ferrari(c):
+    """Ferrari's real roots of the quartic ``c`` (5 coefficients) and whether they still
+    need the residual check (not for a biquadratic); None where the closed form is not
+    trusted (a quadratic factor or the resolvent near a double root).
     (The resolvent's largest root as :func:`_cubic_max_root`, written inline.)"""
     a4, c1, c2, c3, c4 = c
     b, cc, d, e = c1 / a4, c2 / a4, c3 / a4, c4 / a4
@@ -189,16 +224,16 @@ def _quartic_roots(c, scale):
         # biquadratic
         disc = p * p - 4.0 * r
         if disc < -1e-10 * p * p:
-            return []
+            return [], False
         if disc < 1e-3 * (p * p + abs(4 * r)):
-            return _eig_roots(c, scale)
+            return None
         sq = math.sqrt(max(disc, 0.0))
         out = []
         for z in ((-p + sq) / 2.0, (-p - sq) / 2.0):
             if z >= 0.0:
                 w = math.sqrt(z)
                 out += [sh + w, sh - w]
-        return out
+        return out, False
     # resolvent: 8m^3 + 8p m^2 + (2p^2 - 8r) m - q^2 = 0, root m > 0: the largest real root
     # of m^3 + B m^2 + C m + D (closed form + 2 Newton steps; None near a double root)
     B_, C_, D_ = p, (p * p / 4.0 - r), -q * q / 8.0
@@ -206,7 +241,7 @@ def _quartic_roots(c, scale):
     qc = 2.0 * B_ * B_ * B_ / 27.0 - B_ * C_ / 3.0 + D_
     disc = qc * qc / 4.0 + pp * pp * pp / 27.0
     if abs(disc) <= 1e-6 * (qc * qc / 4.0 + abs(pp * pp * pp / 27.0)):
-        return _eig_roots(c, scale)
+        return None
     if disc > 0.0:
         sq = math.sqrt(disc)
         u = -qc / 2.0 + (sq if qc <= 0 else -sq)
@@ -227,7 +262,7 @@ def _quartic_roots(c, scale):
             break
         m -= f / df
     if not (m > 1e-6 * mag):
-        return _eig_roots(c, scale)
+        return None
     s2m = math.sqrt(2.0 * m)
     out = []
     for sg in (1.0, -1.0):
@@ -237,7 +272,7 @@ def _quartic_roots(c, scale):
         disc = B * B - 4.0 * C
         tol = 1e-3 * (B * B + abs(4.0 * C))
         if abs(disc) <= tol:
-            return _eig_roots(c, scale)
+            return None
         if disc < 0.0:
             continue
         sq = math.sqrt(disc)
@@ -245,14 +280,7 @@ def _quartic_roots(c, scale):
         out.append(sh + qq)
         if qq != 0.0:
             out.append(sh + C / qq)
-    # verify: relative residual of every root
-    e4, e1, e2, e3, e0 = abs(a4), abs(c1), abs(c2), abs(c3), abs(c4)
-    for x in out:
-        ax = abs(x)
-        den = (((e4 * ax + e1) * ax + e2) * ax + e3) * ax + e0
-        if abs((((a4 * x + c1) * x + c2) * x + c3) * x + c4) > 1e-9 * den:
-            return _eig_roots(c, scale)
-    return out
+    return out, True
 
 
 def _horner(c, x):
@@ -539,20 +567,41 @@ class _Problem:
         if r >= 0.0:
             tb = math.sqrt(r)
             hN1 = (tb, 0.0, tb + af / J, 0)
+        # the halves' positions (each computed once; integ3 written out)
+        hs = []
+        for h in (hA0, hN0):
+            if h is None or min(h[:3]) < 0.0:
+                hs.append(None)
+                continue
+            d0, d1, d2 = h[0], h[1], h[2]
+            p = 0.0 + d0 * (v0 + d0 * (a0 * 0.5 + d0 * J / 6.0))
+            v = v0 + d0 * (a0 + d0 * J * 0.5)
+            a = a0 + d0 * J
+            p, v = p + d1 * (v + d1 * (a * 0.5 + d1 * 0.0 / 6.0)), v + d1 * (a + d1 * 0.0 * 0.5)
+            p = p + d2 * (v + d2 * (a * 0.5 + d2 * -J / 6.0))
+            hs.append(p)
+        for h in (hA1, hN1):
+            if h is None or min(h[:3]) < 0.0:
+                hs.append(None)
+                continue
+            d0, d1, d2 = h[0], h[1], h[2]
+            q = 0.0 + d0 * (vM + d0 * (0.0 * 0.5 + d0 * -J / 6.0))
+            w = vM + d0 * (0.0 + d0 * -J * 0.5)
+            b = 0.0 + d0 * -J
+            q, w = q + d1 * (w + d1 * (b * 0.5 + d1 * 0.0 / 6.0)), w + d1 * (b + d1 * 0.0 * 0.5)
+            q = q + d2 * (w + d2 * (b * 0.5 + d2 * J / 6.0))
+            hs.append(q)
+        pd = self.pd
         # Ruckig's order: ACC0_ACC1_VEL, ACC1_VEL, ACC0_VEL, VEL
-        for h1, h2 in ((hA0, hA1), (hN0, hA1), (hA0, hN1), (hN0, hN1)):
-            if h1 is None or h2 is None:
+        for k1, k2 in ((0, 2), (1, 2), (0, 3), (1, 3)):
+            p, q = hs[k1], hs[k2]
+            if p is None or q is None:
                 continue
-            if min(h1[:3]) < 0.0 or min(h2[:3]) < 0.0:
+            h1 = hA0 if k1 == 0 else hN0
+            h2 = hA1 if k2 == 2 else hN1
+            t3 = (pd - p - q) / vM
+            if not (t3 >= EPS):  # check() rejects it (VEL needs t3 >= EPS)
                 continue
-            # ramps' positions
-            p, v, a = integ3(h1[0], 0.0, v0, a0, J)
-            p, v, a = integ3(h1[1], p, v, a, 0.0)
-            p, v, a = integ3(h1[2], p, v, a, -J)
-            q, w, b = integ3(h2[0], 0.0, vM, 0.0, -J)
-            q, w, b = integ3(h2[1], q, w, b, 0.0)
-            q, w, b = integ3(h2[2], q, w, b, J)
-            t3 = (self.pd - p - q) / vM
             t = (h1[0], h1[1], h1[2], t3, h2[0], h2[1], h2[2])
             if self.check(t, J, _VEL | h1[3] | h2[3], up):
                 return True
@@ -860,16 +909,16 @@ def _build(
                 x = arr[k]
                 if lim < abs(x) <= hi:
                     arr[k] = lim if x > 0.0 else -lim
-    u = np.array(j, dtype=float)
     j.append(0.0)
     tab = np.array([t, q, v, a, j], dtype=float)
+    jj = tab[4]
     return StateProfile(
         t=tab[0],
         q=tab[1],
         v=tab[2],
         a=tab[3],
-        j=tab[4],
-        u=u,
+        j=jj,
+        u=jj[:K],
         order=3,
         n_brake=nb,
         limits=tuple(limits),
@@ -1132,7 +1181,9 @@ def _validate_segments(prob, segs):
     for d, jk in segs:
         if not (d >= 0.0) or abs(jk) > jlim:
             return False
-        p2, v2, a2 = integ3(d, p, v, a, jk)
+        p2 = p + d * (v + d * (a * 0.5 + d * jk / 6.0))
+        v2 = v + d * (a + d * jk * 0.5)
+        a2 = a + d * jk
         if abs(a2) > alim:
             return False
         if entered:
