@@ -15,14 +15,11 @@ independently of Ruckig.
 Cases per random set: ``SCURVE_PTP_S2S_N`` (default 300); ``SCURVE_PTP_SLOW=1`` runs 2000 per set
 and the larger 4th-order LP sweep.
 
-4th order (``plan4``, near-optimal): measured against the LP oracle (piecewise-constant snap on
-100-150 steps, v/a/j constrained at the grid points, bisection on T to 1e-4; the LP resolution
-itself is ~0.5 %, so ratios slightly below 1 occur). Measured by the prototype (60 cases,
-smax = jmax * 10^U(-0.5, 1.5) /s): median 1.019, 90 % 1.088, max 1.28. Asserted here only what
-holds: <= 1.10 on moderate snap limits (smax = jmax * 10^U(0.7, 2) /s). Snap-dominated moves
-(smax ~ jmax per second) that do not pass through a = j = 0 are up to ~1.31x the LP optimum
-(the construction is not a true 4th-order step 1): there only feasibility, exactness and a
-ratio <= 1.5 are asserted — a documented gap, not a target met. 4th-order given durations, time
+4th order (``plan4``): measured against the LP oracle (piecewise-constant snap on 100-150 steps,
+v/a/j constrained at the grid points, bisection on T to 1e-4; the LP resolution itself is
+~0.5 %, so ratios slightly below 1 occur). Measured (random states within 0.6 of the limits, no
+brake): snap-dominated smax = jmax * 10^U(-0.5, 0.3) /s, 21 cases: median 0.9998, max 1.020;
+moderate 10^U(0.3, 2), 25 cases: median 0.9994, max 1.008. Asserted: <= 1.10 on both. 4th-order given durations, time
 sync (3 and 6 joints; within 10 % of the LP lower bound) and brakes (start states beyond each
 limit): exact durations (1e-12), limits (1e-9; after the brake for v, a, j, the snap always),
 exact ends; as smax -> inf the brake plan tends to Ruckig's 3rd-order duration.
@@ -690,15 +687,15 @@ def test_order4_moderate_snap_vs_lp(seed):
 
 @pytest.mark.parametrize("seed", range(6 if SLOW else 3))
 def test_order4_snap_dominated_vs_lp(seed):
-    """Snap-dominated moves (smax ~ jmax per second): feasible and exact, but NOT within 10 %
-    of the optimum (measured 1.00 ... 1.31): the documented gap, asserted only <= 1.5."""
+    """Snap-dominated moves (smax ~ jmax per second; the bang-bang construction with limit
+    plateaus): feasible, exact, within 10 % of the LP optimum (measured max 1.02)."""
     rng = np.random.default_rng(200 + seed)
     st, tg, lims, p = _random4(rng, (-0.5, 0.3))
     ex, ef, es = _check4(p, st, tg, lims)
     assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12
     ratio = p.duration / _lp_min_duration(st, tg, lims, p.duration, steps=100)
     print(f"snap-dominated seed {seed}: T4 / T_LP = {ratio:.4f}")
-    assert ratio <= 1.5
+    assert ratio <= 1.10
 
 
 def test_order4_smax_to_infinity():

@@ -56,6 +56,8 @@ _R4_GRID = 12
 _CRUISE_GRID = 20
 _LOG_TOL = 1e-7  # golden-section bracket in log(j') / relative Vc
 _R4_FIXED_POINT_ITER = 6
+_BB_STEPS = 12  # continuation steps of the stretched bang-bang plan
+_BB_GRID = 10  # snap magnitudes smax .. smax / 100 of the bang-bang curve
 
 
 
@@ -468,6 +470,265 @@ def _cruise4_eval(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, Vc):
 
 
 # ---------------------------------------------------------------------------------------
+# bang-bang snap: without an active limit the time-optimal control of the chain of four
+# integrators is bang-bang with at most three switches (Feldbaum: n - 1 for real eigenvalues):
+# snap +s, -s, +s, -s (or the mirror) on four arcs. The four durations that reach the target
+# state (q1, v1, a1, 0) solve four polynomial equations: damped Newton from a few starts (at
+# most _BB_NEWTON_ITER steps each), the Jacobian exact (d x_end / d t_k = Phi(rest) f(x_k)).
+# Kept where the limits hold: then it is the optimum the LP oracle approaches. A smaller snap
+# magnitude s' <= smax gives longer durations (the construction's curve for given durations).
+_BB_NEWTON_ITER = 40
+_BB_STARTS = ((0.25, 0.25, 0.25, 0.25), (0.15, 0.35, 0.35, 0.15), (0.35, 0.15, 0.15, 0.35),
+              (0.1, 0.4, 0.1, 0.4), (0.4, 0.1, 0.4, 0.1), (0.05, 0.45, 0.45, 0.05))
+
+
+def _bb_arcs(ts, st, s):
+    """States after each arc of snap s, -s, s, -s from ``st``."""
+    out = []
+    x = st
+    for k, t in enumerate(ts):
+        x = _integ4(t, *x, s if k % 2 == 0 else -s)
+        out.append(x)
+    return out
+
+
+def _solve_n(m, r):
+    """Gaussian elimination with partial pivoting (n x n, small); None when singular."""
+    a = [list(row) + [ri] for row, ri in zip(m, r, strict=True)]
+    n = len(a)
+    for c in range(n):
+        p = max(range(c, n), key=lambda i: abs(a[i][c]))
+        if abs(a[p][c]) < 1e-300:
+            return None
+        a[c], a[p] = a[p], a[c]
+        for i in range(c + 1, n):
+            f = a[i][c] / a[c][c]
+            for k in range(c, n + 1):
+                a[i][k] -= f * a[c][k]
+    x = [0.0] * n
+    for i in reversed(range(n)):
+        x[i] = (a[i][n] - sum(a[i][k] * x[k] for k in range(i + 1, n))) / a[i][i]
+    return x
+
+
+def _bb_newton(st, tg, s, ts):
+    """Arc durations reaching (q1, v1, a1, 0) from the guess ``ts``, or None."""
+    goal = (tg[0], tg[1], tg[2], 0.0)
+
+    def resid(ts):
+        x = _bb_arcs(ts, st, s)
+        T = max(sum(ts), 1e-300)
+        sc = (abs(s) * T**4, abs(s) * T**3, abs(s) * T * T, abs(s) * T)  # natural scales
+        return x, [(x[-1][i] - goal[i]) / sc[i] for i in range(4)]
+
+    ts = list(ts)
+    xs, f = resid(ts)
+    for _ in range(_BB_NEWTON_ITER):
+        err = max(abs(e) for e in f)
+        if err <= 1e-15:
+            return ts
+        T = sum(ts)
+        sc = (abs(s) * T**4, abs(s) * T**3, abs(s) * T * T, abs(s) * T)
+        cols = []
+        rest = 0.0
+        for k in reversed(range(4)):  # d x_end / d t_k = Phi(rest after k) f(x_k, u_k)
+            q, v, a, j = xs[k]
+            u = s if k % 2 == 0 else -s
+            cols.append((v + rest * (a + rest * (j / 2 + rest * u / 6)),
+                         a + rest * (j + rest * u / 2), j + rest * u, u))
+            rest += ts[k]
+        cols.reverse()
+        jac = [[cols[k][i] / sc[i] for k in range(4)] for i in range(4)]
+        dt = _solve_n(jac, [-e for e in f])
+        if dt is None:
+            return None
+        lam = 1.0
+        for _ in range(12):  # damping: the scaled residual must shrink
+            nt = [max(0.0, t + lam * d) for t, d in zip(ts, dt, strict=True)]
+            if sum(nt) > 0.0:
+                nxs, nf = resid(nt)
+                if max(abs(e) for e in nf) < err:
+                    break
+            lam *= 0.5
+        else:
+            return None
+        ts, xs, f = nt, nxs, nf
+    return ts if max(abs(e) for e in f) <= 1e-13 else None
+
+
+def _arc_newton(st, tg, arcs, s, T_fixed=None):
+    """Damped Newton on the durations of ``arcs`` ([u, t, events]: snap, duration, and
+    (component, value) conditions on the state at the arc's end) so that the end state is
+    (q1, v1, a1, 0) and every condition holds (a square system). Returns the arcs or None."""
+    goal = (tg[0], tg[1], tg[2], 0.0)
+    n = len(arcs)
+    us = [a[0] for a in arcs]
+    ev = [(k, c, val) for k, a in enumerate(arcs) for c, val in a[2]]
+    if len(ev) + 4 + (T_fixed is not None) != n:
+        return None
+
+    def states(ts):
+        out = []
+        x = st
+        for u, t in zip(us, ts, strict=True):
+            x = _integ4(t, *x, u)
+            out.append(x)
+        return out
+
+    def resid(ts):
+        xs = states(ts)
+        T = max(sum(ts), 1e-300)
+        sc = [abs(s) * T ** (4 - i) for i in range(4)]
+        f = [(xs[-1][i] - goal[i]) / sc[i] for i in range(4)]
+        f += [(xs[k][c] - val) / sc[c] for k, c, val in ev]
+        if T_fixed is not None:
+            f.append((math.fsum(ts) - T_fixed) / T_fixed)
+        return xs, f, sc
+
+    ts = [a[1] for a in arcs]
+    xs, f, sc = resid(ts)
+    for _ in range(_BB_NEWTON_ITER):
+        err = max(abs(e) for e in f)
+        if err <= 1e-15:
+            break
+        # d x_K / d t_m = Phi(t_{m+1} + ... + t_K) f(x_m, u_m) for m <= K
+        fx = [(x[1], x[2], x[3], u) for x, u in zip(xs, us, strict=True)]
+
+        def dstate(m, k, fx=fx, ts=ts):
+            if m > k:
+                return (0.0, 0.0, 0.0, 0.0)
+            r = math.fsum(ts[m + 1 : k + 1])
+            q, v, a, u = fx[m]
+            return (q + r * (v + r * (a / 2 + r * u / 6)), v + r * (a + r * u / 2), a + r * u, u)
+
+        rows = [[dstate(m, n - 1)[i] / sc[i] for m in range(n)] for i in range(4)]
+        rows += [[dstate(m, k)[c] / sc[c] for m in range(n)] for k, c, _ in ev]
+        if T_fixed is not None:
+            rows.append([1.0 / T_fixed] * n)
+        dt = _solve_n(rows, [-e for e in f])
+        if dt is None:
+            return None
+        lam = 1.0
+        for _ in range(12):
+            nt = [max(0.0, t + lam * d) for t, d in zip(ts, dt, strict=True)]
+            if sum(nt) > 0.0:
+                nxs, nf, nsc = resid(nt)
+                if max(abs(e) for e in nf) < err:
+                    break
+            lam *= 0.5
+        else:
+            return None
+        ts, xs, f, sc = nt, nxs, nf, nsc
+    if max(abs(e) for e in f) > 1e-13:
+        return None
+    return [[u, t, a[2]] for u, t, a in zip(us, ts, arcs, strict=True)]
+
+
+def _worst_violation(st, arcs, lims):
+    """(arc index, component, time in the arc, sign) of the largest relative limit excess of
+    a or j (v: None, left to the snap cruise), or None when the limits hold."""
+    vmax, amax, jmax, _ = lims
+    worst = None
+    x = st
+    for k, (u, t, _) in enumerate(arcs):
+        q, v, a, j = x
+        cand = [(0.0, 3), (t, 3)]  # j is linear on an arc: extremes at the ends
+        if u != 0.0 and 0.0 < -j / u < t:
+            cand.append((-j / u, 2))  # an extremum of a
+        else:
+            cand += [(0.0, 2), (t, 2)]
+        for tau, c in cand:
+            y = _integ4(tau, q, v, a, j, u)
+            lim = jmax if c == 3 else amax
+            ex = abs(y[c]) / lim - 1.0
+            if ex > 1e-12 and (worst is None or ex > worst[0]):
+                worst = (ex, k, c, tau, math.copysign(1.0, y[c]))
+        x = _integ4(t, q, v, a, j, u)
+    return None if worst is None else worst[1:]
+
+
+def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None):
+    """Active set: where the bang-bang plan exceeds a (j) a plateau at the limit is inserted
+    (for a: the arc split where j = 0) and the durations solved again; at most 4 times."""
+    vmax, amax, jmax, _ = lims
+    for _ in range(4):
+        w = _worst_violation(st, arcs, lims)
+        if w is None:
+            return arcs
+        k, c, tau, sg = w
+        arcs = [list(a) for a in arcs]
+        if c == 3:  # j plateau at the arc end (or start) where the excess is
+            at = k if tau > 0.0 else k - 1
+            if at < 0:
+                return None  # the start jerk itself is out: a brake case
+            arcs[at][2] = [*arcs[at][2], (3, sg * jmax)]
+            arcs.insert(at + 1, [0.0, 0.0, []])
+        else:  # a plateau inside arc k, where j = 0
+            u, t, evs = arcs[k]
+            arcs[k] = [u, tau, [(3, 0.0), (2, sg * amax)]]
+            arcs.insert(k + 1, [0.0, 0.0, []])
+            arcs.insert(k + 2, [u, t - tau, evs])
+        arcs = _arc_newton(st, tg, arcs, s, T_fixed)
+        if arcs is None:
+            return None
+    return arcs if _worst_violation(st, arcs, lims) is None else None
+
+
+def _bb_ok(st, tg, lims, s, ts):
+    segs = [(t, s if k % 2 == 0 else -s) for k, t in enumerate(ts)]
+    return _cruise4_ok(st, tg, lims, segs)
+
+
+def _bb_solve(st, tg, lims, s, T0, warm=None):
+    """The 4-arc bang-bang durations with snap s, -s, s, -s (``warm`` first, then starts
+    scaled by ``T0``): the shortest Newton finds, or None."""
+    best = None
+    starts = ([warm] if warm is not None else []) + [[T0 * c for c in f] for f in _BB_STARTS]
+    for g in starts:
+        ts = _bb_newton(st, tg, s, g)
+        if ts is not None and (best is None or sum(ts) < sum(best)):
+            best = ts
+            if warm is not None and g is warm:
+                break
+    return best
+
+
+def _bb_plan(st, tg, lims, ts, s):
+    """(duration, segs) of the bang-bang plan ``ts`` with the limit plateaus it needs, or
+    None."""
+    arcs = [[s if k % 2 == 0 else -s, t, []] for k, t in enumerate(ts)]
+    arcs = _with_limit_arcs(st, tg, lims, s, arcs)
+    return _bb_result(st, tg, lims, arcs)
+
+
+def _bb_result(st, tg, lims, arcs):
+    """(duration, segs, arcs) of solved arcs that reach the target within the limits."""
+    if arcs is None:
+        return None
+    segs = [(t, u) for u, t, _ in arcs if t > 0.0]
+    if not _cruise4_ok(st, tg, lims, segs):
+        return None
+    return math.fsum(t for t, _ in segs), segs, arcs
+
+
+def _bb_longer(st, tg, lims, s, arcs, T):
+    """The bang-bang plan ``arcs`` stretched to the duration ``T`` by one more arc (of the
+    opposite snap, appended or prepended; the limit plateaus kept and added as needed):
+    (duration, segs, arcs) or None. ``arcs`` may already have it (continuation)."""
+    tries = [arcs]
+    if len(arcs) - sum(len(a[2]) for a in arcs) == 4:  # not extended yet
+        tries = [[*arcs, [-arcs[-1][0], 0.0, []]], [[-arcs[0][0], 0.0, []], *arcs]]
+    for a in tries:
+        a = _arc_newton(st, tg, a, s, T)
+        if a is None:
+            continue
+        r = _bb_result(st, tg, lims, _with_limit_arcs(st, tg, lims, s, a, T))
+        if r is not None and abs(r[0] - T) <= 1e-12 * max(1.0, T):
+            return r
+    return None
+
+
+# ---------------------------------------------------------------------------------------
 # one axis
 def _prepend(st, d, sn, p, brake):
     """The jerk-ramp prefix (duration d, snap sn) from the start state ``st`` before ``p``."""
@@ -612,6 +873,8 @@ class Axis4:
         self._ma_cache = {}
         self.brake = force_brake
         self._sub = None  # after a brake: the plan from the braked state
+        self._bb = None  # the bang-bang optimum: (snap, arcs, {duration: arcs})
+        self._vc = None  # the snap cruise at +-vmax is the optimum: its velocity
         self._after_brake = False  # this is such a plan
         self._alt = None
         self._prefixes = self._make_prefixes(force_brake)
@@ -690,11 +953,56 @@ class Axis4:
         return f
 
     def _fastest(self):
-        """(t_min, profile) of the fastest construction, or None; keeps every construction's
-        duration curve (``self._curves``: [(f, grid)]) for other durations."""
+        """(t_min, profile), or None. First the bang-bang construction (fast, and at the
+        optimum wherever it holds: measured against the LP oracle), then the snap cruise at
+        +-vmax (where the bang-bang plan exceeds vmax); the others only when both fail, or
+        later (:meth:`_complete`) when a duration needs them. Every construction
+        keeps its duration curve (``self._curves``: [(kind, f, grid)]) for other durations."""
+        self._curves = []
+        self._done = False
+        if not self.brake:
+            c = self._bb_curve(self._t_ref())
+            if c is not None:
+                p = self._build(c[4], None)
+                if p is not None:
+                    self._curves = [c[1:4]]
+                    return p.duration, p
+            # the bang-bang plan exceeds vmax: the optimum cruises at the velocity limit
+            best = None  # (Vc, (T, segs))
+            for vc in (self.lims[0], -self.lims[0]):
+                r = _cruise4_eval(*self.start, *self.target, *self.lims, vc)
+                if r is not None and (best is None or r[0] < best[1][0]) and _cruise4_ok(
+                        self.start, self.target, self.lims, r[1]):
+                    best = (vc, r)
+            if best is not None:
+                p = self._build(("cruise", best[1][1], None), None)
+                self._vc = best[0]
+                return p.duration, p
+        return self._fastest_all()
+
+    def _t_ref(self):
+        """A duration of the right size for the bang-bang starts: the 3rd-order minimum (from
+        q0, v0, a0) plus the jerk ramp time, or a rough sum of the phase times."""
+        (q0, v0, a0, _), (q1, v1, a1), (vmax, amax, jmax, smax) = self.start, self.target, \
+            self.lims
+        try:
+            return Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax).block.t_min + 2 * jmax / smax
+        except InvalidInputError:
+            return abs(q1 - q0) / vmax + vmax / amax + amax / jmax + jmax / smax
+
+    def _complete(self):
+        """Add the other constructions' curves (for durations the first one misses)."""
+        if not self._done:
+            bb = self._curves
+            self._fastest_all()
+            self._curves = bb + [c for c in self._curves if c[0] != ("bb",)]
+
+    def _fastest_all(self):
+        """Every construction; (t_min, profile) of the fastest, or None."""
+        self._done = True
         st, tg, lims = self.start, self.target, self.lims
         vmax, _, jmax, smax = lims
-        curves = []  # (T_best, f, grid, how_best)
+        curves = []  # (T_best, kind, f, grid, how_best)
         for i in range(len(self._prefixes)):
             lo = max(abs(self._prefixes[i][2][3]), jmax * 1e-6)
             if lo > jmax:
@@ -729,6 +1037,11 @@ class Axis4:
             grid, best = _curve_min(f_cruise, xs, False, _LOG_TOL * vmax)
             curves.append((best[0] if best else math.inf, ("cruise",), f_cruise, grid,
                            best and best[1]))
+            t_ref = min([c[0] for c in curves if c[0] < math.inf], default=math.inf)
+            if t_ref < math.inf:
+                c = self._bb_curve(t_ref)
+                if c is not None:
+                    curves.append(c)
         curves.sort(key=lambda c: c[0])
         self._curves = [(kind, f, grid) for _, kind, f, grid, _ in curves]
         for T, _, _, _, how in curves:
@@ -738,6 +1051,39 @@ class Axis4:
             if p is not None:
                 return p.duration, p
         return None
+
+    def _bb_curve(self, t_ref):
+        """The bang-bang construction (with limit plateaus) at the full snap (both signs)
+        and, for longer durations, at smaller snap magnitudes: (T, kind, f, grid, how) or
+        None."""
+        st, tg, lims = self.start, self.target, self.lims
+        smax = lims[3]
+        best = None
+        for sg in (1.0, -1.0):
+            ts = _bb_solve(st, tg, lims, sg * smax, t_ref)
+            r = None if ts is None else _bb_plan(st, tg, lims, ts, sg * smax)
+            if r is not None and (best is None or r[0] < best[2][0]):
+                best = (sg, ts, r)
+        if best is None:
+            return None
+        sg, ts0, r0 = best
+        cache = {1.0: (ts0, r0)}
+
+        def f(x):
+            if x not in cache:
+                near = min(cache, key=lambda y: abs(math.log(y / x)))
+                warm = [t * (near / x) ** 0.25 for t in cache[near][0]]
+                ts = _bb_solve(st, tg, lims, sg * x * smax, sum(warm), warm)
+                r = None if ts is None else _bb_plan(st, tg, lims, ts, sg * x * smax)
+                if r is None:
+                    return None
+                cache[x] = (ts, r)
+            r = cache[x][1]
+            return r[0], ("bb", r[1], r[2], sg * x * smax)
+
+        grid = [(1.0, r0[0])]  # longer durations: _bb_at (one more arc) or the others
+        self._bb = (sg * smax, r0[2], {r0[0]: r0[2]})  # snap, arcs, continuation cache
+        return r0[0], ("bb",), f, grid, ("bb", r0[1], r0[2], sg * smax)
 
     def _build(self, how, T):
         """The profile of construction ``how``: its own duration (T None) or, for a moving
@@ -757,6 +1103,8 @@ class Axis4:
             _, d0, sn0, segs, _ = how
             pre = [(d0, sn0)] if d0 > 0.0 else []
             p = _profile4_from_segs(*st, *tg, pre + segs, lims, "ramped-3rd-order")
+        elif how[0] == "bb":
+            p = _profile4_from_segs(*st, *tg, how[1], lims, "bang-bang")
         else:
             p = _profile4_from_segs(*st, *tg, how[1], lims, "snap-cruise")
             if not _cruise4_ok(st, tg, lims, how[1]):
@@ -764,6 +1112,52 @@ class Axis4:
         return p
 
     # -- other durations ----------------------------------------------------------------
+    def _bb_at(self, T):
+        """The bang-bang optimum stretched to ``T`` by one more arc: continuation from the
+        nearest duration solved below T in steps of at most 10 % (at most _BB_STEPS)."""
+        if self._bb is None or self.profile.kind != "bang-bang":
+            return None
+        s, _, cache = self._bb
+        below = [d for d in cache if d <= T]
+        if not below:
+            return None
+        d = max(below)
+        arcs = cache[d]
+        n = min(_BB_STEPS, max(1, math.ceil(math.log(T / d) / math.log(1.1))))
+        for k in range(1, n + 1):
+            t_k = T if k == n else d * (T / d) ** (k / n)
+            r = _bb_longer(self.start, self.target, self.lims, s, arcs, t_k)
+            if r is None:
+                return None
+            arcs = r[2]
+            cache[t_k] = arcs
+        return _with_duration(_profile4_from_segs(*self.start, *self.target, r[1], self.lims,
+                                                  "bang-bang"), T)
+
+    def _cruise_at(self, T):
+        """The snap cruise of the optimum at a lower velocity so that it takes ``T``: a
+        bracket on |Vc| decreasing from vmax (at most 12 points), then bisection."""
+        st, tg, lims = self.start, self.target, self.lims
+
+        def f(x):
+            r = _cruise4_eval(*st, *tg, *lims, x)
+            return (r[0], ("cruise", r[1], x)) if r else None
+
+        prev = (self._vc, self.t_min)
+        for k in range(1, 13):
+            x = self._vc * 0.5**k
+            r = f(x)
+            if r is None:
+                continue
+            if r[0] >= T:
+                hit = _curve_at(f, sorted([prev, (x, r[0])]), T)
+                if hit is None:
+                    return None
+                p = self._build(hit[1], None)
+                return None if p is None else _with_duration(p, T)
+            prev = (x, r[0])
+        return None
+
     def _ma_members(self):
         """The moving-average plans on the grids: [(how, offset, Block of the 3rd order)]."""
         out = []
@@ -776,6 +1170,7 @@ class Axis4:
 
     def reach_points(self):
         """Durations at which a range this joint reaches begins (sorted)."""
+        self._complete()
         if self._sub is not None:
             tb = self._brake_piece.duration
             return [tb + x for x in self._sub.reach_points()]
@@ -799,12 +1194,24 @@ class Axis4:
         if self._sub is not None:
             p = self._sub.at(T - self._brake_piece.duration)
             return None if p is None else _with_duration(_join(self._brake_piece, p), T)
+        p = self._bb_at(T) if self._vc is None else self._cruise_at(T)
+        if p is not None:
+            return p
         for _, f, grid in self._curves:
             r = _curve_at(f, grid, T)
             if r is not None:
                 p = self._build(r[1], None)
                 if p is not None:
                     return _with_duration(p, T)
+        if not self._done:
+            n = len(self._curves)
+            self._complete()
+            for _, f, grid in self._curves[n:]:
+                r = _curve_at(f, grid, T)
+                if r is not None:
+                    p = self._build(r[1], None)
+                    if p is not None:
+                        return _with_duration(p, T)
         for how, off, blk in self._ma_members():
             if not blk.is_blocked(T - off):
                 p = self._build(how, T)
@@ -834,6 +1241,7 @@ class Axis4:
         ``(T, T)`` when one of those should reach ``T``."""
         if T < self.t_min:
             return (0.0, self.t_min)
+        self._complete()
         if self._sub is not None:
             tb = self._brake_piece.duration
             lo, hi = self._sub.gap(T - tb)
