@@ -620,7 +620,8 @@ class _Problem:
             found |= self.check(t, J, _ACC0 | _ACC1, up)
         return found
 
-    def fam_none_acc(self, up):
+    def fam_none_acc(self, up, allow=(True, True, True)):
+        """NONE, ACC0 and ACC1 (those ``allow`` lets through, see no_cruise_possible)."""
         v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
         J, aM, am, vM = self._dir(up)
         tsc = abs(aM / J)
@@ -628,14 +629,14 @@ class _Problem:
         found = False
         # NONE: t = duration of the (merged) middle segment
         h = (a0 * a0 - af * af) / (2 * J) + vf - v0
-        for t in _real_roots(_poly_none(pd, v0, a0, vf, af, J), tsc, lo):
+        for t in _real_roots(_poly_none(pd, v0, a0, vf, af, J), tsc, lo) if allow[0] else ():
             if not (t > 0.0):
                 continue
             h0 = h / (2 * J * t)
             tt = (h0 + t / 2 - a0 / J, 0.0, t, 0.0, 0.0, 0.0, -h0 + t / 2 + af / J)
             found |= self.check(tt, J, 0, up)
         # ACC0
-        for t in _real_roots(_poly_acc0(pd, v0, a0, vf, af, J, aM), tsc, lo):
+        for t in _real_roots(_poly_acc0(pd, v0, a0, vf, af, J, aM), tsc, lo) if allow[1] else ():
             t1 = (
                 0.5
                 * (-4 * J * aM * t + 2 * J * (J * t * t - v0 + vf) + a0 * a0 - af * af)
@@ -644,7 +645,7 @@ class _Problem:
             tt = ((aM - a0) / J, t1, t, 0.0, 0.0, 0.0, (af - aM) / J + t)
             found |= self.check(tt, J, _ACC0, up)
         # ACC1
-        for t in _real_roots(_poly_acc1(pd, v0, a0, vf, af, J, am), tsc, lo):
+        for t in _real_roots(_poly_acc1(pd, v0, a0, vf, af, J, am), tsc, lo) if allow[2] else ():
             t5 = (
                 -J * (J * t * t + 2 * a0 * t + v0 - vf) - 0.5 * a0 * a0 - 0.5 * af * af + am * am
             ) / (J * am)
@@ -736,21 +737,22 @@ class _Problem:
         return self.cands
 
     def no_cruise_possible(self, up):
-        """False when no candidate without a velocity plateau (NONE, ACC0, ACC1, ACC0_ACC1)
-        of this direction can pass :meth:`check`: they would all be rejected, so their
-        polynomials need not be solved. (A cheap, conservative bound, True when unsure.)
+        """Which candidates without a velocity plateau of this direction can pass
+        :meth:`check`: (NONE, ACC0, ACC1, ACC0_ACC1) as booleans; for a False one every root
+        would be rejected, so its polynomial need not be solved (a cheap, conservative
+        bound: True when unsure).
 
         Such a candidate holds |v| <= vlim at every knot and velocity extremum, so
         |pd| <= vlim * duration (+ the end tolerance). Its duration is bounded by its
-        structure: the jerk phases by the acceleration range they cross, the hold at aM
-        (ACC0) by the velocity at its end (a knot, <= vlim), the hold at am (ACC1) by the
-        velocity at its start (a knot), which the last ramp ties to vf."""
+        structure: the jerk phases by the acceleration range they cross (between checked
+        knots), the hold at aM (ACC0) by the velocity at its end (a knot, <= vlim), the hold
+        at am (ACC1) by the velocity at its start (a knot), which the last ramp ties to vf."""
         vtl, atl = self.vtol, self.atol
         vhi, vlo = self.vmax + vtl, -self.vdn - vtl
         ahi, alo = self.amax + atl, -self.adn - atl
         v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
         if not (vlo <= v0 <= vhi and alo <= a0 <= ahi and alo <= af <= ahi):
-            return True
+            return (True, True, True, True)
         J = self.jmax
         if up:
             aM, am = self.amax, -self.adn
@@ -759,16 +761,19 @@ class _Problem:
             v0, a0, vf, af = -v0, -a0, -vf, -af
             aM, am = self.adn, -self.amax
             ahi_, alo_, vhi_ = -alo, -ahi, -vlo
-        t1 = (vhi_ - v0 - (aM * aM - a0 * a0) / (2.0 * J)) / aM
-        vc = vf - (af * af - am * am) / (2.0 * J)
-        t5 = (vhi_ - vc) / -am
-        tb = (
-            (ahi_ - a0) / J + (ahi_ - alo_) / J + (af - alo_) / J
-            + (t1 if t1 > 0.0 else 0.0) + (t5 if t5 > 0.0 else 0.0)
-        )
         vlim = max(vhi, -vlo)
-        bound = vlim * tb * (1.0 + 1e-9) + self.end_tolerances(tb)[0] * 2.0 + 1e-300
-        return abs(self.pd) <= bound
+        # the end state is met to the end tolerances only (at most those of this duration)
+        tsc = (ahi_ - alo_) / J
+        t_e = 5.0 * tsc + 2.0 * (2.0 * vlim + abs(v0) + abs(vf)) / min(aM, -am)
+        ptl, vte, ate = self.end_tolerances(t_e)
+        base = (ahi_ - a0) / J + tsc + (af + 2.0 * ate - alo_) / J
+        t1 = (vhi_ - v0 - (aM * aM - a0 * a0) / (2.0 * J)) / aM
+        vc = vf - 2.0 * vte - ((abs(af) + 2.0 * ate) ** 2 - am * am) / (2.0 * J)
+        t5 = (vhi_ - vc) / -am
+        t1 = t1 if t1 > 0.0 else 0.0
+        t5 = t5 if t5 > 0.0 else 0.0
+        lim = (abs(self.pd) - 2.0 * ptl) / (vlim * (1.0 + 1e-6))
+        return (lim <= base, lim <= base + t1, lim <= base + t5, lim <= base + t1 + t5)
 
     def solve(self):
         """Run the enumeration (same order and early exits as Ruckig's step 1)."""
@@ -781,19 +786,20 @@ class _Problem:
                 for u in (up, not up):
                     if self.fam_vel(u):
                         break
-                    if self.no_cruise_possible(u) and (
-                        self.fam_none_acc(u) or self.fam_acc0acc1(u)
-                    ):
+                    ok = self.no_cruise_possible(u)
+                    if (ok[0] or ok[1] or ok[2]) and self.fam_none_acc(u, ok):
+                        break
+                    if ok[3] and self.fam_acc0acc1(u):
                         break
         else:
-            nc_up, nc_dn = self.no_cruise_possible(True), self.no_cruise_possible(False)
-            if nc_up:
-                self.fam_none_acc(True)
-            if nc_dn:
-                self.fam_none_acc(False)
-            if nc_up:
+            ok_up, ok_dn = self.no_cruise_possible(True), self.no_cruise_possible(False)
+            if ok_up[0] or ok_up[1] or ok_up[2]:
+                self.fam_none_acc(True, ok_up)
+            if ok_dn[0] or ok_dn[1] or ok_dn[2]:
+                self.fam_none_acc(False, ok_dn)
+            if ok_up[3]:
                 self.fam_acc0acc1(True)
-            if nc_dn:
+            if ok_dn[3]:
                 self.fam_acc0acc1(False)
             self.fam_vel(True)
             self.fam_vel(False)
