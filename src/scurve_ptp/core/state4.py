@@ -1,31 +1,37 @@
 """4th-order (snap-limited) state-to-state profiles of one joint (numpy only).
 
-No closed form is known for this problem; :class:`Axis4` builds profiles exactly from the
-3rd-order solver of :mod:`.state3` with three constructions and keeps the fastest:
+No closed form is known for this problem; :class:`Axis4` tries constructions, each exact (the
+profile is integrated from its knots and checked), in this order:
 
-* moving average: a 3rd-order trajectory x3 under the jerk limit j' <= jmax averaged over a
-  window tau = 2 j'/smax is a 4th-order one (snap <= 2 j'/tau = smax; v, a, j kept within what x3
-  holds). x3 starts with one constant-jerk segment whose average is the start state and ends
-  holding the target acceleration; j' is searched (bounded grid + golden section). This one
-  composes with everything the 3rd-order solver does: a *given duration* (the 3rd-order part
-  gets ``T - tau``), the *blocked intervals* and the *brake* (x3 brakes, the average follows
-  one window later).
-* ramped 3rd order: every jerk jump dJ of a 3rd-order profile replaced by a full-snap ramp of
-  length |dJ|/smax centred on it; the small velocity / position shifts removed by re-targeting
-  (bounded fixed point). Often the fastest when the jerk limit is reached.
-* snap cruise: (v, a, j) with snap control is a 3rd-order system: the time-optimal transitions
-  (v0, a0, j0) -> (Vc, 0, 0) -> (v1, a1, 0) with a cruise at Vc between them, Vc searched.
-  Good where the snap limit dominates.
+* bang-bang snap: without an active limit the time-optimal control of the chain of four
+  integrators switches the snap between +smax and -smax at most three times; the four arc
+  durations solve the end conditions by Newton (bounded). Where it exceeds a or j, plateaus at
+  the limit are inserted (active set) and the durations solved again. This is the optimum the
+  LP oracle of the tests approaches (measured: median 0.9998 of the LP bound, max 1.02).
+* snap cruise at +-vmax (where the bang-bang plan exceeds vmax): the time-optimal (v, a, j)
+  transitions (the 3rd-order solver one order up: (v, a, j) with snap control is a 3rd-order
+  system) into and out of a cruise at the velocity limit.
+* only when both fail, or for durations they do not reach: the moving average (a 3rd-order
+  trajectory under the jerk limit j' <= jmax averaged over tau = 2 j'/smax is a 4th-order one;
+  j' searched), the ramped 3rd order (every jerk jump of a 3rd-order profile replaced by a
+  full-snap ramp, re-targeted by a bounded fixed point) and the snap cruise at any velocity.
 
 A start jerk may first be ramped (full snap) towards a smaller one. A start state that no
-construction can hold within the limits gets a brake: the jerk ramped inside ``jmax`` and the
-3rd-order brake of x3 (``n_brake`` marks the segments up to one window after it).
+construction holds within the limits gets a brake: the brake part of a full-jerk moving-average
+brake plan (the 3rd-order brake of x3, the average one window later), then a plan from the
+state where it ends (``n_brake`` marks the brake segments).
 
-Given durations and time synchronisation: each construction is re-solved at the duration
-(moving average over a grid of j', ramped at its j', cruise by bisection on Vc). The durations
-it cannot produce are reported as blocked (:class:`~scurve_ptp.BlockedDurationError`): unlike
-3rd order these are the planner's gaps, not proven physical ones — a physically reachable
-duration may be among them, never the reverse.
+Given durations and time synchronisation: the bang-bang plan stretched by a fifth arc
+(continuation in steps of 10 %), the cruise at a lower velocity, the moving averages with the
+3rd-order part re-planned for ``T - tau`` (3rd-order step 2, blocked intervals exact), the other
+constructions along their parameter (bisection). A duration none of them reaches is reported
+as blocked (:class:`~scurve_ptp.BlockedDurationError`): unlike 3rd order these are the
+planner's gaps, not proven physical ones — a physically reachable duration may be among them,
+never the reverse.
+
+Every search is bounded (Newton: ``_BB_NEWTON_ITER`` steps, bisections ``BISECT_MAX_ITER``,
+golden sections ``GOLDEN_MAX_ITER``, fixed points ``_R4_FIXED_POINT_ITER``). Slow: milliseconds
+per joint, tens of milliseconds when the first two constructions fail.
 """
 
 from __future__ import annotations
@@ -626,20 +632,28 @@ def _arc_newton(st, tg, arcs, s, T_fixed=None):
 
 def _worst_violation(st, arcs, lims):
     """(arc index, component, time in the arc, sign) of the largest relative limit excess of
-    a or j (v: None, left to the snap cruise), or None when the limits hold."""
+    v (1), a (2) or j (3) along the arcs, or None when the limits hold."""
     vmax, amax, jmax, _ = lims
     worst = None
     x = st
     for k, (u, t, _) in enumerate(arcs):
         q, v, a, j = x
-        cand = [(0.0, 3), (t, 3)]  # j is linear on an arc: extremes at the ends
+        cand = [(0.0, 3), (t, 3), (0.0, 2), (t, 2), (0.0, 1), (t, 1)]
         if u != 0.0 and 0.0 < -j / u < t:
             cand.append((-j / u, 2))  # an extremum of a
-        else:
-            cand += [(0.0, 2), (t, 2)]
+        # extrema of v: a + j tau + u tau^2 / 2 = 0
+        if u != 0.0:
+            disc = j * j - 2.0 * u * a
+            if disc >= 0.0:
+                r = math.sqrt(disc)
+                cand += [((-j + r) / u, 1), ((-j - r) / u, 1)]
+        elif j != 0.0:
+            cand.append((-a / j, 1))
         for tau, c in cand:
+            if not (0.0 <= tau <= t):
+                continue
             y = _integ4(tau, q, v, a, j, u)
-            lim = jmax if c == 3 else amax
+            lim = (vmax, amax, jmax)[c - 1]
             ex = abs(y[c]) / lim - 1.0
             if ex > 1e-12 and (worst is None or ex > worst[0]):
                 worst = (ex, k, c, tau, math.copysign(1.0, y[c]))
@@ -647,31 +661,48 @@ def _worst_violation(st, arcs, lims):
     return None if worst is None else worst[1:]
 
 
-def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None):
-    """Active set: where the bang-bang plan exceeds a (j) a plateau at the limit is inserted
-    (for a: the arc split where j = 0) and the durations solved again; at most 4 times."""
+def _limit_options(arcs, w, lims):
+    """Arc structures that hold the limit ``w`` exceeds: a j plateau at the arc end, an a
+    plateau where j = 0, a v touch (v = vmax, a = 0) with one more switch (three places)."""
     vmax, amax, jmax, _ = lims
-    for _ in range(4):
-        w = _worst_violation(st, arcs, lims)
-        if w is None:
-            return arcs
-        k, c, tau, sg = w
-        arcs = [list(a) for a in arcs]
-        if c == 3:  # j plateau at the arc end (or start) where the excess is
-            at = k if tau > 0.0 else k - 1
-            if at < 0:
-                return None  # the start jerk itself is out: a brake case
-            arcs[at][2] = [*arcs[at][2], (3, sg * jmax)]
-            arcs.insert(at + 1, [0.0, 0.0, []])
-        else:  # a plateau inside arc k, where j = 0
-            u, t, evs = arcs[k]
-            arcs[k] = [u, tau, [(3, 0.0), (2, sg * amax)]]
-            arcs.insert(k + 1, [0.0, 0.0, []])
-            arcs.insert(k + 2, [u, t - tau, evs])
-        arcs = _arc_newton(st, tg, arcs, s, T_fixed)
-        if arcs is None:
-            return None
-    return arcs if _worst_violation(st, arcs, lims) is None else None
+    k, c, tau, sg = w
+    arcs = [list(a) for a in arcs]
+    if c == 3:  # j plateau at the arc end (or start) where the excess is
+        at = k if tau > 0.0 else k - 1
+        if at < 0:
+            return []  # the start jerk itself is out: a brake case
+        arcs[at][2] = [*arcs[at][2], (3, sg * jmax)]
+        arcs.insert(at + 1, [0.0, 0.0, []])
+        return [arcs]
+    u, t, evs = arcs[k]
+    if c == 2:  # a plateau inside arc k, where j = 0
+        return [arcs[:k] + [[u, tau, [(3, 0.0), (2, sg * amax)]], [0.0, 0.0, []],
+                            [u, t - tau, evs]] + arcs[k + 1:]]
+    split = arcs[:k] + [[u, tau, [(1, sg * vmax), (2, 0.0)]], [u, t - tau, evs]] + arcs[k + 1:]
+    ends = [a for a in split if a[0] != 0.0]
+    return [split[: k + 1] + [[-u, 0.0, []]] + split[k + 1:],
+            [*split, [-ends[-1][0], 0.0, []]],
+            [[-ends[0][0], 0.0, []], *split]]
+
+
+def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4):
+    """Active set: where the bang-bang plan exceeds a limit the structures of
+    :func:`_limit_options` are solved again (at most ``depth`` levels); the shortest that
+    holds every limit, or None."""
+    w = _worst_violation(st, arcs, lims)
+    if w is None:
+        return arcs
+    if depth == 0:
+        return None
+    best = None
+    for a in _limit_options(arcs, w, lims):
+        a = _arc_newton(st, tg, a, s, T_fixed)
+        if a is None:
+            continue
+        r = _with_limit_arcs(st, tg, lims, s, a, T_fixed, depth - 1)
+        if r is not None and (best is None or sum(x[1] for x in r) < sum(x[1] for x in best)):
+            best = r
+    return best
 
 
 def _bb_ok(st, tg, lims, s, ts):
@@ -953,31 +984,30 @@ class Axis4:
         return f
 
     def _fastest(self):
-        """(t_min, profile), or None. First the bang-bang construction (fast, and at the
-        optimum wherever it holds: measured against the LP oracle), then the snap cruise at
-        +-vmax (where the bang-bang plan exceeds vmax); the others only when both fail, or
-        later (:meth:`_complete`) when a duration needs them. Every construction
+        """(t_min, profile), or None. The faster of the bang-bang construction (at the
+        optimum wherever it holds: measured against the LP oracle) and the snap cruise at
+        +-vmax; the others only when both fail, or later (:meth:`_complete`) when a duration
+        needs them. Every construction
         keeps its duration curve (``self._curves``: [(kind, f, grid)]) for other durations."""
         self._curves = []
         self._done = False
         if not self.brake:
             c = self._bb_curve(self._t_ref())
-            if c is not None:
-                p = self._build(c[4], None)
-                if p is not None:
-                    self._curves = [c[1:4]]
-                    return p.duration, p
-            # the bang-bang plan exceeds vmax: the optimum cruises at the velocity limit
+            pb = None if c is None else self._build(c[4], None)
+            # where the velocity limit is reached for long: a cruise at +-vmax
             best = None  # (Vc, (T, segs))
             for vc in (self.lims[0], -self.lims[0]):
                 r = _cruise4_eval(*self.start, *self.target, *self.lims, vc)
                 if r is not None and (best is None or r[0] < best[1][0]) and _cruise4_ok(
                         self.start, self.target, self.lims, r[1]):
                     best = (vc, r)
-            if best is not None:
+            if best is not None and (pb is None or best[1][0] < pb.duration):
                 p = self._build(("cruise", best[1][1], None), None)
                 self._vc = best[0]
                 return p.duration, p
+            if pb is not None:
+                self._curves = [c[1:4]]
+                return pb.duration, pb
         return self._fastest_all()
 
     def _t_ref(self):
