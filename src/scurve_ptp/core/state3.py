@@ -1402,9 +1402,14 @@ def _cruise_solve_grid(prob, T, g):
 def _cruise_D(prob, Vc, T):
     """Displacement error of family A at cruise velocity ``Vc`` and total duration ``T``:
     p1 + p2 + Vc (T - T1 - T2) - pd (T1, p1: the time-optimal transition (v0, a0) -> (Vc, 0);
-    T2, p2: (Vc, 0) -> (vf, af)). Smooth in Vc (no 1/Vc), its sign is that of
-    Vc (T - T(Vc)); at the valid Vc (cruise time >= 0) it increases with Vc (a faster cruise
-    covers more in the same time), so the valid root is unique."""
+    T2, p2: (Vc, 0) -> (vf, af)), and its derivative in Vc. Smooth in Vc (no 1/Vc), its sign
+    is that of Vc (T - T(Vc)).
+
+    The derivative is the integral of dv(t)/dVc over the fixed duration: t3 on the cruise
+    and half the ramp next to it on each transition (the ramp from a = 0, or to it, is the
+    only part of a transition whose velocity at a fixed time moves with Vc, by 2 s dA/dVc,
+    with or without an acceleration hold): D' = t3 + tr1 / 2 + tr2 / 2 > 0 wherever the
+    profile is valid (t3 >= 0), so the valid root is unique."""
     jmax, amax = prob.jmax, prob.amax
     # transition 1: (v0, a0) -> (Vc, 0)
     v0, a0 = prob.v0, prob.a0
@@ -1435,6 +1440,7 @@ def _cruise_D(prob, Vc, T):
         v1 += th * A
         p += t2 * (v1 + t2 * (0.5 * A - t2 * J / 6.0))
         T1 = t0 + th + t2
+    ramps = t2
     # transition 2: (Vc, 0) -> (vf, af)
     vf, af = prob.vf, prob.af
     if af == 0.0:
@@ -1453,6 +1459,7 @@ def _cruise_D(prob, Vc, T):
         v1 = Vc + 0.5 * t0 * A
         p += t0 * (Vc + t0 * t0 * J / 6.0) + t2 * (v1 + t2 * (0.5 * A - t2 * J / 6.0))
         T2 = t0 + t2
+        ramps += t0
     else:
         A = amax if J > 0.0 else -amax
         t0 = A / J
@@ -1463,38 +1470,38 @@ def _cruise_D(prob, Vc, T):
         v1 += th * A
         p += t2 * (v1 + t2 * (0.5 * A - t2 * J / 6.0))
         T2 = t0 + th + t2
-    return p + Vc * (T - T1 - T2) - prob.pd
+        ramps += t0
+    t3 = T - T1 - T2
+    return p + Vc * t3 - prob.pd, t3 + 0.5 * ramps
 
 
 def _cruise_root(prob, T, lo, hi, dlo, dhi):
-    """Root of _cruise_D in [lo, hi] (dlo, dhi of opposite signs): Anderson-Bjorck regula
-    falsi with a bisection safeguard, at most BISECT_MAX_ITER evaluations."""
+    """Root of _cruise_D in [lo, hi] (dlo, dhi of opposite signs): Newton steps on D with
+    its derivative, kept inside the shrinking bracket (a bisection where a step leaves it or
+    shrinks it too little); at most BISECT_MAX_ITER evaluations."""
     tol = 1e-16 * (abs(prob.pd) + prob.vmax * T)
-    side = 0
-    for it in range(BISECT_MAX_ITER):
-        x = hi - dhi * (hi - lo) / (dhi - dlo)
-        if it % 4 == 3 or not (min(lo, hi) < x < max(lo, hi)):
-            x = 0.5 * (lo + hi)
-            if x == lo or x == hi:
-                break
-        dx = _cruise_D(prob, x, T)
+    if dlo > 0.0:
+        lo, hi, dlo, dhi = hi, lo, dhi, dlo  # D(lo) < 0 < D(hi)
+    x = hi - dhi * (hi - lo) / (dhi - dlo)  # regula falsi start
+    s1 = s2 = abs(hi - lo)  # the last two step lengths
+    for _ in range(BISECT_MAX_ITER):
+        dx, ddx = _cruise_D(prob, x, T)
         if abs(dx) <= tol:
             return x
-        if (dx < 0.0) == (dhi < 0.0):
-            m = 1.0 - dx / dhi
-            hi, dhi = x, dx
-            if side == -1:
-                dlo *= m if m > 0.0 else 0.5
-            side = -1
+        if dx < 0.0:
+            lo = x
         else:
-            m = 1.0 - dx / dlo
-            lo, dlo = x, dx
-            if side == 1:
-                dhi *= m if m > 0.0 else 0.5
-            side = 1
-        if dlo == dhi:
+            hi = x
+        xn = x - dx / ddx if ddx > 0.0 else lo
+        # outside the bracket, or not converging (a step over half the one before last):
+        # bisect
+        if not (min(lo, hi) < xn < max(lo, hi)) or abs(xn - x) > 0.5 * s2:
+            xn = 0.5 * (lo + hi)
+        s2, s1 = s1, abs(xn - x)
+        if xn == x or xn == lo or xn == hi:
             break
-    return lo if abs(dlo) <= abs(dhi) else hi
+        x = xn
+    return x
 
 
 def _cruise_fast(prob, T):
@@ -1502,13 +1509,13 @@ def _cruise_fast(prob, T):
     +-vmax (the side the sign of D(0) points to first); None when that bracket does not give
     a valid profile (the grid search then decides)."""
     vmax = prob.vmax
-    d0 = _cruise_D(prob, 0.0, T)
+    d0 = _cruise_D(prob, 0.0, T)[0]
     if d0 == 0.0:
         return None
     order = (1.0, -1.0) if d0 < 0.0 else (-1.0, 1.0)
     for sgn in order:
         xe = sgn * vmax
-        de = _cruise_D(prob, xe, T)
+        de = _cruise_D(prob, xe, T)[0]
         if de == 0.0:
             x = xe
         elif (de < 0.0) == (d0 < 0.0):
