@@ -65,7 +65,7 @@ def _real_roots(coeffs, scale, lo=None):
     reduces |p|. ``lo``: roots below it (before polishing) are dropped (a caller that needs
     a root >= 0 passes a small negative margin: a polish moves a root by far less).
     """
-    c = [float(x) for x in coeffs]
+    c = list(map(float, coeffs))
     # strip (numerically) vanishing leading coefficients
     mag = max(map(abs, c)) if c else 0.0
     if mag == 0.0 or not math.isfinite(mag):
@@ -77,39 +77,38 @@ def _real_roots(coeffs, scale, lo=None):
         return []
     if n == 4:
         c0, c1, c2, c3, c4 = c
+        d0, d1, d2 = 4.0 * c0, 3.0 * c1, 2.0 * c2
+        e4, e1, e2, e3, e0 = abs(c0), abs(c1), abs(c2), abs(c3), abs(c4)
         fr = _ferrari(c)
         if fr is None:
-            r = _eig_roots(c, scale)
-            pxs = [(((c0 * x + c1) * x + c2) * x + c3) * x + c4 for x in r]
+            r, verify = _eig_roots(c, scale), False
         else:
             r, verify = fr
-            pxs = [(((c0 * x + c1) * x + c2) * x + c3) * x + c4 for x in r]
-            if verify:
-                # relative residual of every root (as _quartic_roots)
-                e4, e1, e2, e3, e0 = abs(c0), abs(c1), abs(c2), abs(c3), abs(c4)
-                for x, px in zip(r, pxs, strict=True):
+        while True:
+            out = []
+            for x in r:
+                px = (((c0 * x + c1) * x + c2) * x + c3) * x + c4
+                if verify:
+                    # relative residual of every root (as _quartic_roots), else eigenvalues
                     ax = abs(x)
                     if abs(px) > 1e-9 * ((((e4 * ax + e1) * ax + e2) * ax + e3) * ax + e0):
-                        r = _eig_roots(c, scale)
-                        pxs = [(((c0 * x + c1) * x + c2) * x + c3) * x + c4 for x in r]
                         break
-        d0, d1, d2 = 4.0 * c0, 3.0 * c1, 2.0 * c2
-        out = []
-        for x, px in zip(r, pxs, strict=True):
-            if lo is not None and x < lo:
-                continue
-            for _ in range(NEWTON_MAX_ITER):
-                d = ((d0 * x + d1) * x + d2) * x + c3
-                if d == 0.0 or px == 0.0:
-                    break
-                xn = x - px / d
-                pn = (((c0 * xn + c1) * xn + c2) * xn + c3) * xn + c4
-                if abs(pn) < abs(px):
-                    x, px = xn, pn
-                else:
-                    break
-            out.append(x)
-        return out
+                if lo is not None and x < lo:
+                    continue
+                for _ in range(NEWTON_MAX_ITER):
+                    d = ((d0 * x + d1) * x + d2) * x + c3
+                    if d == 0.0 or px == 0.0:
+                        break
+                    xn = x - px / d
+                    pn = (((c0 * xn + c1) * xn + c2) * xn + c3) * xn + c4
+                    if abs(pn) < abs(px):
+                        x, px = xn, pn
+                    else:
+                        break
+                out.append(x)
+            else:
+                return out
+            r, verify = _eig_roots(c, scale), False
     if n == 1:
         r = [-c[1] / c[0]]
     elif n == 2:
@@ -427,6 +426,24 @@ def _poly_acc0acc1(pd, v0, a0, vf, af, J, aM, am):
 _VEL, _ACC0, _ACC1 = 1, 2, 4  # bit flags of the reached limits
 
 
+def _half_in(d0, d1, d2, v0, a0, J):
+    """Position after (d0, +J), (d1, 0), (d2, -J) from (0, v0, a0) (integ3 written out)."""
+    p = 0.0 + d0 * (v0 + d0 * (a0 * 0.5 + d0 * J / 6.0))
+    v = v0 + d0 * (a0 + d0 * J * 0.5)
+    a = a0 + d0 * J
+    p, v = p + d1 * (v + d1 * (a * 0.5 + d1 * 0.0 / 6.0)), v + d1 * (a + d1 * 0.0 * 0.5)
+    return p + d2 * (v + d2 * (a * 0.5 + d2 * -J / 6.0))
+
+
+def _half_out(d0, d1, d2, vM, J):
+    """Position after (d0, -J), (d1, 0), (d2, +J) from (0, vM, 0) (integ3 written out)."""
+    q = 0.0 + d0 * (vM + d0 * (0.0 * 0.5 + d0 * -J / 6.0))
+    w = vM + d0 * (0.0 + d0 * -J * 0.5)
+    b = 0.0 + d0 * -J
+    q, w = q + d1 * (w + d1 * (b * 0.5 + d1 * 0.0 / 6.0)), w + d1 * (b + d1 * 0.0 * 0.5)
+    return q + d2 * (w + d2 * (b * 0.5 + d2 * J / 6.0))
+
+
 class _Cand:
     __slots__ = ("t", "j", "p", "v", "a", "dur", "dirn", "lim")
 
@@ -452,7 +469,10 @@ class _Problem:
 
     # -- validation of a candidate ----------------------------------------------------
     def check(self, t, J, lim, up):
-        """Integrate the UDDU candidate ``t`` (7 durations) and keep it if valid."""
+        """Integrate the UDDU candidate ``t`` (7 durations) and keep it if valid.
+
+        (The seven segments written out: jerks J, 0, -J, 0, -J, 0, J, a zero one where its
+        duration is 0; the reached limits set exactly after segments 0, 2, 4.)"""
         t0, t1, t2, t3, t4, t5, t6 = t
         # also rejects NaN
         if not (t0 >= 0.0 and t1 >= 0.0 and t2 >= 0.0 and t3 >= 0.0 and t4 >= 0.0
@@ -464,15 +484,10 @@ class _Problem:
             return False
         if lim & _ACC1 and t5 < EPS:
             return False
-        js = (
-            J if t0 > 0 else 0.0,
-            0.0,
-            -J if t2 > 0 else 0.0,
-            0.0,
-            -J if t4 > 0 else 0.0,
-            0.0,
-            J if t6 > 0 else 0.0,
-        )
+        j0 = J if t0 > 0 else 0.0
+        j2 = -J if t2 > 0 else 0.0
+        j4 = -J if t4 > 0 else 0.0
+        j6 = J if t6 > 0 else 0.0
         if up:
             aM, am, vM = self.amax, -self.adn, self.vmax
         else:
@@ -481,51 +496,117 @@ class _Problem:
         vhi, vlo = self.vmax + self.vtol, -self.vdn - self.vtol
         ahi, alo = self.amax + self.atol, -self.adn - self.atol
         p, v, a = 0.0, self.v0, self.a0
+        v_, a_ = v, a
+        # a start velocity beyond the limit (left by the brake pre-phase, as Ruckig's) is
+        # only required to come back inside by the end of segment 2
         vout = not (vlo <= v <= vhi)
-        P, V, A = [p], [v], [a]
-        for i in range(7):
-            ti, ji = t[i], js[i]
-            vp, ap = v, a
-            p, v, a = (
-                p + ti * (v + ti * (a * 0.5 + ti * ji / 6.0)),
-                v + ti * (a + ti * ji * 0.5),
-                a + ti * ji,
-            )
-            # exact values of reached limits (as the structure defines them)
-            # (only rounding-level corrections; a structure that misses them is rejected)
-            if i == 0:
-                if lim & _ACC0:
-                    if abs(a - aM) > atl:
-                        return False
-                    a = aM
-            elif i == 2:
-                if lim & _VEL:
-                    if abs(a) > atl or abs(v - vM) > 1e-9 * max(1.0, abs(vM)):
-                        return False
-                    a = 0.0
-            elif i == 4 and lim & _ACC1:
-                if abs(a - am) > atl:
-                    return False
-                a = am
-            if not (alo <= a <= ahi):
+        # segment 0
+        vp, ap = v, a
+        p, v, a = (
+            p + t0 * (v + t0 * (a * 0.5 + t0 * j0 / 6.0)),
+            v + t0 * (a + t0 * j0 * 0.5),
+            a + t0 * j0,
+        )
+        if lim & _ACC0:
+            if abs(a - aM) > atl:
                 return False
-            # a start velocity beyond the limit (left by the brake pre-phase, as Ruckig's)
-            # is only required to come back inside by the end of segment 2
-            if not (vout and i < 2):
-                if not (vlo <= v <= vhi):
+            a = aM
+        if not (alo <= a <= ahi):
+            return False
+        if not vout:
+            if not (vlo <= v <= vhi):
+                return False
+            if j0 != 0.0 and ap * a < 0.0:
+                vz = vp - ap * ap / (2.0 * j0)
+                if not (vlo <= vz <= vhi):
                     return False
-                # velocity extremum inside the segment (acceleration crosses zero)
-                if ji != 0.0 and ap * a < 0.0:
-                    vz = vp - ap * ap / (2.0 * ji)
-                    if not (vlo <= vz <= vhi):
-                        return False
-            P.append(p)
-            V.append(v)
-            A.append(a)
+        p0, v0, a0 = p, v, a
+        # segment 1
+        p, v = p + t1 * (v + t1 * (a * 0.5)), v + t1 * a  # a unchanged (checked)
+        if not vout:
+            if not (vlo <= v <= vhi):
+                return False
+        p1, v1, a1 = p, v, a
+        # segment 2
+        vp, ap = v, a
+        p, v, a = (
+            p + t2 * (v + t2 * (a * 0.5 + t2 * j2 / 6.0)),
+            v + t2 * (a + t2 * j2 * 0.5),
+            a + t2 * j2,
+        )
+        if lim & _VEL:
+            if abs(a) > atl or abs(v - vM) > 1e-9 * max(1.0, abs(vM)):
+                return False
+            a = 0.0
+        if not (alo <= a <= ahi):
+            return False
+        if not (vlo <= v <= vhi):
+            return False
+        if j2 != 0.0 and ap * a < 0.0:
+            vz = vp - ap * ap / (2.0 * j2)
+            if not (vlo <= vz <= vhi):
+                return False
+        p2, v2, a2 = p, v, a
+        # segment 3
+        p, v = p + t3 * (v + t3 * (a * 0.5)), v + t3 * a  # a unchanged (checked)
+        if not (vlo <= v <= vhi):
+            return False
+        p3, v3, a3 = p, v, a
+        # segment 4
+        vp, ap = v, a
+        p, v, a = (
+            p + t4 * (v + t4 * (a * 0.5 + t4 * j4 / 6.0)),
+            v + t4 * (a + t4 * j4 * 0.5),
+            a + t4 * j4,
+        )
+        if lim & _ACC1:
+            if abs(a - am) > atl:
+                return False
+            a = am
+        if not (alo <= a <= ahi):
+            return False
+        if not (vlo <= v <= vhi):
+            return False
+        if j4 != 0.0 and ap * a < 0.0:
+            vz = vp - ap * ap / (2.0 * j4)
+            if not (vlo <= vz <= vhi):
+                return False
+        p4, v4, a4 = p, v, a
+        # segment 5
+        p, v = p + t5 * (v + t5 * (a * 0.5)), v + t5 * a  # a unchanged (checked)
+        if not (vlo <= v <= vhi):
+            return False
+        p5, v5, a5 = p, v, a
+        # segment 6
+        vp, ap = v, a
+        p, v, a = (
+            p + t6 * (v + t6 * (a * 0.5 + t6 * j6 / 6.0)),
+            v + t6 * (a + t6 * j6 * 0.5),
+            a + t6 * j6,
+        )
+        if not (alo <= a <= ahi):
+            return False
+        if not (vlo <= v <= vhi):
+            return False
+        if j6 != 0.0 and ap * a < 0.0:
+            vz = vp - ap * ap / (2.0 * j6)
+            if not (vlo <= vz <= vhi):
+                return False
+        p6, v6, a6 = p, v, a
         ptol, vtol, atol = self.end_tolerances(math.fsum(t))
         if abs(p - self.pd) >= ptol or abs(v - self.vf) >= vtol or abs(a - self.af) >= atol:
             return False
-        self.cands.append(_Cand(tuple(t), js, P, V, A, 1 if up else -1, lim))
+        self.cands.append(
+            _Cand(
+                tuple(t),
+                (j0, 0.0, j2, 0.0, j4, 0.0, j6),
+                [0.0, p0, p1, p2, p3, p4, p5, p6],
+                [v_, v0, v1, v2, v3, v4, v5, v6],
+                [a_, a0, a1, a2, a3, a4, a5, a6],
+                1 if up else -1,
+                lim,
+            )
+        )
         return True
 
     def end_tolerances(self, duration):
@@ -552,53 +633,51 @@ class _Problem:
             J, aM, am, vM = self.jmax, self.amax, -self.adn, self.vmax
         else:
             J, aM, am, vM = -self.jmax, -self.adn, self.amax, -self.vdn
-        # first half (v0, a0) -> (vM, 0)
+        jm, atl = self.jmax, self.atol
+        # first half (v0, a0) -> (vM, 0): with a hold at aM (A) or without (N); an N half
+        # whose peak acceleration (the knot after segment 0, up to rounding) is beyond the
+        # limit is one check() rejects: left out
         t1 = (a0 * a0 * 0.5 - aM * aM - J * (v0 - vM)) / (aM * J)
         hA0 = ((aM - a0) / J, t1, aM / J, _ACC0)
+        if min(hA0[:3]) < 0.0:
+            hA0 = None
         hN0 = None
         r = a0 * a0 / (2 * J * J) + (vM - v0) / J
         if r >= 0.0:
             ta = math.sqrt(r)
-            hN0 = (ta - a0 / J, 0.0, ta, 0)
+            if not (jm * ta > abs(aM) * (1.0 + 1e-9) + atl):
+                hN0 = (ta - a0 / J, 0.0, ta, 0)
+                if min(hN0[:3]) < 0.0:
+                    hN0 = None
+        if hA0 is None and hN0 is None:
+            return False
+        # second half (vM, 0) -> (vf, af)
         t5 = -(af * af * 0.5 - am * am - J * (vf - vM)) / (am * J)
         hA1 = (-am / J, t5, -am / J + af / J, _ACC1)
+        if min(hA1[:3]) < 0.0:
+            hA1 = None
         hN1 = None
         r = af * af / (2 * J * J) + (vM - vf) / J
         if r >= 0.0:
             tb = math.sqrt(r)
-            hN1 = (tb, 0.0, tb + af / J, 0)
-        # the halves' positions (each computed once; integ3 written out)
-        hs = []
-        for h in (hA0, hN0):
-            if h is None or min(h[:3]) < 0.0:
-                hs.append(None)
-                continue
-            d0, d1, d2 = h[0], h[1], h[2]
-            p = 0.0 + d0 * (v0 + d0 * (a0 * 0.5 + d0 * J / 6.0))
-            v = v0 + d0 * (a0 + d0 * J * 0.5)
-            a = a0 + d0 * J
-            p, v = p + d1 * (v + d1 * (a * 0.5 + d1 * 0.0 / 6.0)), v + d1 * (a + d1 * 0.0 * 0.5)
-            p = p + d2 * (v + d2 * (a * 0.5 + d2 * -J / 6.0))
-            hs.append(p)
-        for h in (hA1, hN1):
-            if h is None or min(h[:3]) < 0.0:
-                hs.append(None)
-                continue
-            d0, d1, d2 = h[0], h[1], h[2]
-            q = 0.0 + d0 * (vM + d0 * (0.0 * 0.5 + d0 * -J / 6.0))
-            w = vM + d0 * (0.0 + d0 * -J * 0.5)
-            b = 0.0 + d0 * -J
-            q, w = q + d1 * (w + d1 * (b * 0.5 + d1 * 0.0 / 6.0)), w + d1 * (b + d1 * 0.0 * 0.5)
-            q = q + d2 * (w + d2 * (b * 0.5 + d2 * J / 6.0))
-            hs.append(q)
+            if not (jm * tb > abs(am) * (1.0 + 1e-9) + atl):
+                hN1 = (tb, 0.0, tb + af / J, 0)
+                if min(hN1[:3]) < 0.0:
+                    hN1 = None
+        if hA1 is None and hN1 is None:
+            return False
         pd = self.pd
+        pos = {}  # the halves' positions, each computed once
         # Ruckig's order: ACC0_ACC1_VEL, ACC1_VEL, ACC0_VEL, VEL
-        for k1, k2 in ((0, 2), (1, 2), (0, 3), (1, 3)):
-            p, q = hs[k1], hs[k2]
-            if p is None or q is None:
+        for h1, h2 in ((hA0, hA1), (hN0, hA1), (hA0, hN1), (hN0, hN1)):
+            if h1 is None or h2 is None:
                 continue
-            h1 = hA0 if k1 == 0 else hN0
-            h2 = hA1 if k2 == 2 else hN1
+            p = pos.get(id(h1))
+            if p is None:
+                p = pos[id(h1)] = _half_in(h1[0], h1[1], h1[2], v0, a0, J)
+            q = pos.get(id(h2))
+            if q is None:
+                q = pos[id(h2)] = _half_out(h2[0], h2[1], h2[2], vM, J)
             t3 = (pd - p - q) / vM
             if not (t3 >= EPS):  # check() rejects it (VEL needs t3 >= EPS)
                 continue
@@ -874,42 +953,57 @@ def _build(
 
     ``states``: optional exact end states (p relative to the start of the main part, v, a) of
     the main segments (as the candidate check made them: reached limits exact)."""
-    segs = [(d, jk) for d, jk in brake if d > 0.0]
-    nb = len(segs)
-    if states is None:
-        segs += [(d, jk) for d, jk in zip(durs, jerks, strict=False) if d > 0.0]
-        sts = None
-    else:
-        sts = [st for d, st in zip(durs, states, strict=False) if d > 0.0]
-        segs += [(d, jk) for d, jk in zip(durs, jerks, strict=False) if d > 0.0]
-    K = len(segs)
+    bsegs = [(d, jk) for d, jk in brake if d > 0.0]
+    nb = len(bsegs)
+    msegs = [(d, jk) for d, jk in zip(durs, jerks, strict=False) if d > 0.0]
+    K = nb + len(msegs)
     t, q, v, a, j = [0.0], [q0], [v0], [a0], []
     p, vv, aa = 0.0, v0, a0
     # accumulate time with compensated summation
     ts = []
-    pb = 0.0
-    for i, (d, jk) in enumerate(segs):
+    for d, jk in bsegs:
         j.append(jk)
         p, vv, aa = (
             p + d * (vv + d * (aa * 0.5 + d * jk / 6.0)),
             vv + d * (aa + d * jk * 0.5),
             aa + d * jk,
         )
-        if i == nb - 1:
-            pb = p
-        if sts is not None and i >= nb:
-            sp, vv, aa = sts[i - nb]
-            p = pb + sp
         ts.append(d)
         t.append(math.fsum(ts))
         q.append(q0 + p)
         v.append(vv)
         a.append(aa)
+    if states is None:
+        for d, jk in msegs:
+            j.append(jk)
+            p, vv, aa = (
+                p + d * (vv + d * (aa * 0.5 + d * jk / 6.0)),
+                vv + d * (aa + d * jk * 0.5),
+                aa + d * jk,
+            )
+            ts.append(d)
+            t.append(math.fsum(ts))
+            q.append(q0 + p)
+            v.append(vv)
+            a.append(aa)
+    else:
+        pb = p
+        for (d, jk), (sp, vv, aa) in zip(
+            msegs, [st for d, st in zip(durs, states, strict=False) if d > 0.0], strict=True
+        ):
+            j.append(jk)
+            ts.append(d)
+            t.append(math.fsum(ts))
+            q.append(q0 + (pb + sp))
+            v.append(vv)
+            a.append(aa)
     if K:
         q[K], v[K], a[K] = q1, v1, a1
     # exact limit values on constant segments (remove rounding beyond the limits)
     if limits:
         for arr, lim in ((v, limits[0]), (a, limits[1])):
+            if max(map(abs, arr[nb:])) <= lim:
+                continue
             hi = lim + max(LIM_ABS, LIM_REL * lim)
             for k in range(nb, K + 1):
                 x = arr[k]
