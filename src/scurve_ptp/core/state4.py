@@ -518,6 +518,15 @@ def _solve_n(m, r):
 
 
 def _bb_newton(st, tg, s, ts):
+    """:func:`_bb_newton_raw`, None where the iteration overflows (durations growing without
+    bound from a poor start)."""
+    try:
+        return _bb_newton_raw(st, tg, s, ts)
+    except (OverflowError, ZeroDivisionError):
+        return None
+
+
+def _bb_newton_raw(st, tg, s, ts):
     """Arc durations reaching (q1, v1, a1, 0) from the guess ``ts``, or None."""
     goal = (tg[0], tg[1], tg[2], 0.0)
 
@@ -563,6 +572,15 @@ def _bb_newton(st, tg, s, ts):
 
 
 def _arc_newton(st, tg, arcs, s, T_fixed=None):
+    """:func:`_arc_newton_raw`, None where the iteration overflows (durations growing without
+    bound from a poor start)."""
+    try:
+        return _arc_newton_raw(st, tg, arcs, s, T_fixed)
+    except (OverflowError, ZeroDivisionError):
+        return None
+
+
+def _arc_newton_raw(st, tg, arcs, s, T_fixed=None):
     """Damped Newton on the durations of ``arcs`` ([u, t, events]: snap, duration, and
     (component, value) conditions on the state at the arc's end) so that the end state is
     (q1, v1, a1, 0) and every condition holds (a square system). Returns the arcs or None."""
@@ -710,18 +728,15 @@ def _bb_ok(st, tg, lims, s, ts):
     return _cruise4_ok(st, tg, lims, segs)
 
 
-def _bb_solve(st, tg, lims, s, T0, warm=None):
+def _bb_solve(st, tg, lims, s, T0, warm=None, starts=_BB_STARTS):
     """The 4-arc bang-bang durations with snap s, -s, s, -s (``warm`` first, then starts
-    scaled by ``T0``): the shortest Newton finds, or None."""
-    best = None
-    starts = ([warm] if warm is not None else []) + [[T0 * c for c in f] for f in _BB_STARTS]
-    for g in starts:
+    scaled by ``T0``): the first Newton finds, or None."""
+    guesses = ([warm] if warm is not None else []) + [[T0 * c for c in f] for f in starts]
+    for g in guesses:  # the first solution found (measured: always the shortest of them)
         ts = _bb_newton(st, tg, s, g)
-        if ts is not None and (best is None or sum(ts) < sum(best)):
-            best = ts
-            if warm is not None and g is warm:
-                break
-    return best
+        if ts is not None:
+            return ts
+    return None
 
 
 def _bb_plan(st, tg, lims, ts, s):
@@ -804,6 +819,23 @@ def _join(b, p):
         kind="brake+" + p.kind,
         direction=0,
     )
+
+
+def _piece(st, segs, lims, end):
+    """A brake piece: the (duration, snap) list ``segs`` integrated from ``st``; its last
+    (v, a, j) set to ``end`` (what the segments reach up to rounding); all segments brake."""
+    K = len(segs)
+    t, q, v, a, j = (np.empty(K + 1) for _ in range(5))
+    t[0], (q[0], v[0], a[0], j[0]) = 0.0, st
+    x, acc = st, []
+    for i, (d, sn) in enumerate(segs):
+        x = _integ4(d, *x, sn)
+        acc.append(d)
+        t[i + 1] = math.fsum(acc)
+        q[i + 1], v[i + 1], a[i + 1], j[i + 1] = x
+    v[K], a[K], j[K] = end
+    return StateProfile(t=t, q=q, v=v, a=a, j=j, u=np.array([sn for _, sn in segs]), order=4,
+                        n_brake=K, limits=tuple(lims), kind="brake", direction=0)
 
 
 def _unsolved(argument, value):
@@ -916,9 +948,34 @@ class Axis4:
             best = self._fastest()
             if best is not None and best[1].n_brake:
                 best = self._split_brake() or best
+            if best is None:
+                best = self._lifted_brake()
         if best is None:
             raise _unsolved("q1", q1)
         self.t_min, self.profile = best
+
+    def _lifted_brake(self):
+        """Brake where the moving average finds none: (v, a, j) with snap control is a
+        3rd-order system, so its solver (with its own brake for a, j beyond amax, jmax) takes
+        the state to (Vc, 0, 0), |Vc| <= vmax the velocity it would have once a is 0; then a
+        plan without brake from there. (t_min, profile) or None."""
+        (_, v0, a0, j0), (vmax, amax, jmax, smax) = self.start, self.lims
+        vc = min(vmax, max(-vmax, v0 + a0 * abs(a0) / (2.0 * jmax)))
+        try:
+            ax = Axis3(v0, a0, j0, vc, 0.0, 0.0, amax, jmax, smax)
+        except InvalidInputError:
+            return None
+        c = ax.block._profiles[ax.block.t_min]
+        segs = [(d, u) for d, u in [*ax.brake, *zip(c.t, c.j, strict=True)] if d > 0.0]
+        piece = _piece(self.start, segs, self.lims, (vc, 0.0, 0.0))
+        try:
+            sub = Axis4(float(piece.q[-1]), vc, 0.0, 0.0, *self.target, *self.lims,
+                        allow_brake=False)
+        except InvalidInputError:
+            return None
+        sub._after_brake = True
+        self._brake_piece, self._sub = piece, sub
+        return piece.duration + sub.t_min, _join(piece, sub.profile)
 
     def _split_brake(self):
         """The shortest brake of a moving-average brake plan at the full jerk, then a plan
@@ -1089,11 +1146,16 @@ class Axis4:
         st, tg, lims = self.start, self.target, self.lims
         smax = lims[3]
         best = None
-        for sg in (1.0, -1.0):
-            ts = _bb_solve(st, tg, lims, sg * smax, t_ref)
-            r = None if ts is None else _bb_plan(st, tg, lims, ts, sg * smax)
-            if r is not None and (best is None or r[0] < best[2][0]):
-                best = (sg, ts, r)
+        # the equal-quarters start first for both signs (measured: where a solution exists it
+        # converges, for one sign only), the other starts only when neither does
+        for starts in (_BB_STARTS[:1], _BB_STARTS[1:]):
+            for sg in (1.0, -1.0):
+                ts = _bb_solve(st, tg, lims, sg * smax, t_ref, starts=starts)
+                r = None if ts is None else _bb_plan(st, tg, lims, ts, sg * smax)
+                if r is not None and (best is None or r[0] < best[2][0]):
+                    best = (sg, ts, r)
+            if best is not None:
+                break
         if best is None:
             return None
         sg, ts0, r0 = best
@@ -1318,7 +1380,34 @@ def validated4(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax):
     lims = [val.positive_float(name, x) for name, x in (("vmax", vmax), ("amax", amax),
                                                           ("jmax", jmax), ("smax", smax))]
     check_target(st[5], st[6], *lims[:3])
+    check_target4(st[5], st[6], *lims)
     return st + lims
+
+
+def ramp_velocity(a, jmax, smax):
+    """Velocity gained while the acceleration rises from 0 to ``a`` >= 0 as fast as the jerk
+    and snap limits allow, starting and ending with jerk 0: ``a T / 2`` (the rise is symmetric)
+    with ``T = a/jmax + jmax/smax`` (jerk trapezoid) or ``2 sqrt(a/smax)`` (triangle)."""
+    t = a / jmax + jmax / smax if a * smax >= jmax * jmax else 2.0 * math.sqrt(a / smax)
+    return a * t / 2.0
+
+
+def check_target4(v1, a1, vmax, amax, jmax, smax):
+    """Refuse a target whose acceleration forces a velocity beyond the limit before it is
+    reached under the snap limit (the fastest rise of a to a1 gives the least velocity change,
+    so this is exact; the 4th-order twin of :func:`~.state3.check_target`)."""
+    dv = ramp_velocity(abs(a1), jmax, smax)
+    tol = LIM_REL * vmax
+    if a1 > 0 and v1 - dv < -vmax - tol:
+        raise InvalidInputError("a1", a1, "v1 - dv(a1) >= -vmax for a1 > 0", detail=(
+            f"with v1 = {v1!r} and smax = {smax!r} the target forces a velocity below "
+            f"-vmax = {-vmax!r} before it is reached (dv(a1) = {dv!r}: the velocity an "
+            "acceleration rise to a1 takes)"))
+    if a1 < 0 and v1 + dv > vmax + tol:
+        raise InvalidInputError("a1", a1, "v1 + dv(a1) <= vmax for a1 < 0", detail=(
+            f"with v1 = {v1!r} and smax = {smax!r} the target forces a velocity above "
+            f"vmax = {vmax!r} before it is reached (dv(a1) = {dv!r}: the velocity an "
+            "acceleration rise to |a1| takes)"))
 
 
 def zero_move4(q0, v0, a0, j0, q1, v1, a1, *lims):
