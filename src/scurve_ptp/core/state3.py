@@ -847,7 +847,8 @@ class _Problem:
         ptl, vte, ate = self.end_tolerances(t_e)
         base = (ahi_ - a0) / J + tsc + (af + 2.0 * ate - alo_) / J
         t1 = (vhi_ - v0 - (aM * aM - a0 * a0) / (2.0 * J)) / aM
-        vc = vf - 2.0 * vte - ((abs(af) + 2.0 * ate) ** 2 - am * am) / (2.0 * J)
+        afe = abs(af) + 2.0 * ate
+        vc = vf - 2.0 * vte - (afe * afe - am * am) / (2.0 * J)
         t5 = (vhi_ - vc) / -am
         t1 = t1 if t1 > 0.0 else 0.0
         t5 = t5 if t5 > 0.0 else 0.0
