@@ -466,6 +466,9 @@ class _Problem:
         self.atol = max(LIM_ABS, LIM_REL * amax)
         self.ptol = _P_PREC
         self.cands: list[_Cand] = []
+        # the scales of end_tolerances
+        self._vs = max(self.vmax, self.vdn, abs(v0), abs(vf))
+        self._as = max(self.amax, self.adn, abs(a0), abs(af))
 
     # -- validation of a candidate ----------------------------------------------------
     def check(self, t, J, lim, up):
@@ -613,8 +616,7 @@ class _Problem:
         """Accepted final errors (q, v, a) of a candidate of this duration: Ruckig's absolute
         1e-8 / 1e-8 / 1e-10, or :data:`_END_REL` of the scale the integration works at when
         that is larger (a long move at a high speed: positions of 1e8 cannot be met to 1e-8)."""
-        vs = max(self.vmax, self.vdn, abs(self.v0), abs(self.vf))
-        as_ = max(self.amax, self.adn, abs(self.a0), abs(self.af))
+        vs, as_ = self._vs, self._as
         return (max(self.ptol, _END_REL * (abs(self.pd) + vs * duration)),
                 max(_V_PREC, _END_REL * (vs + as_ * duration)),
                 max(_A_PREC, _END_REL * as_))
@@ -1263,7 +1265,7 @@ def _cruise_eval(prob, Vc):
     h2 = _vel_transition(Vc, 0.0, prob.vf, prob.af, prob.amax, prob.jmax)
     if h1 is None or h2 is None:
         return None
-    if min(d for d, _ in h1) < 0.0 or min(d for d, _ in h2) < 0.0:
+    if min(h1[0][0], h1[1][0], h1[2][0]) < 0.0 or min(h2[0][0], h2[1][0], h2[2][0]) < 0.0:
         return None
     T1, p1, _, _ = _run(h1, 0.0, prob.v0, prob.a0)
     T2, p2, _, _ = _run(h2, 0.0, Vc, 0.0)
@@ -1295,7 +1297,7 @@ def _validate_segments(prob, segs):
         elif abs(v2) <= vlim:
             entered = True
         p, v, a = p2, v2, a2
-    ptol, vtol, atol = prob.end_tolerances(math.fsum(d for d, _ in segs))
+    ptol, vtol, atol = prob.end_tolerances(math.fsum([d for d, _ in segs]))
     return abs(p - prob.pd) < ptol and abs(v - prob.vf) < vtol and abs(a - prob.af) < atol
 
 
@@ -1592,6 +1594,10 @@ def _cruise_root(prob, T, lo, hi, dlo, dhi):
         # bisect
         if not (min(lo, hi) < xn < max(lo, hi)) or abs(xn - x) > 0.5 * s2:
             xn = 0.5 * (lo + hi)
+        elif abs(xn - x) <= 1e-9 * abs(x):
+            # a Newton step this small: the next one would be below rounding (quadratic
+            # convergence on the smooth piece), so xn is the root to double precision
+            return xn
         s2, s1 = s1, abs(xn - x)
         if xn == x or xn == lo or xn == hi:
             break
