@@ -4,8 +4,7 @@ Expected values come from ``plan_joints`` called per move (the same trajectory: 
 exactly) and from Ruckig (3rd-order minimum durations, time-synchronised and per joint; a
 given duration is reachable exactly when Ruckig's ``minimum_duration`` gives it back). The
 4th-order planner is compared with ``plan_joints`` per move; with ``sync="time"`` or a
-duration only the outcome (the same trajectory or the same typed error) is compared, so the
-test holds whether or not 4th-order synchronisation is supported.
+duration the outcome (the same trajectory or the same typed error) is compared.
 """
 
 from __future__ import annotations
@@ -24,6 +23,7 @@ from scurve_ptp import (
 )
 
 ruckig = pytest.importorskip("ruckig")
+from test_state_to_state import ruckig_duration as ruckig_duration_states  # noqa: E402
 
 NAMES = ("v0", "a0", "j0", "v1", "a1")
 RTOL = 1e-12
@@ -31,23 +31,11 @@ RTOL = 1e-12
 
 # -- references -------------------------------------------------------------------------
 def ruckig_duration(q0, q1, v0, a0, v1, a1, lims, minimum_duration=None):
-    """Ruckig's time-synchronised duration of n DoF (``None`` if it refuses the input)."""
-    n = len(q0)
-    inp = ruckig.InputParameter(n)
-    inp.current_position, inp.target_position = list(q0), list(q1)
-    inp.current_velocity, inp.current_acceleration = list(v0), list(a0)
-    inp.target_velocity, inp.target_acceleration = list(v1), list(a1)
-    inp.max_velocity, inp.max_acceleration, inp.max_jerk = (list(x) for x in lims)
-    if minimum_duration is not None:
-        inp.minimum_duration = minimum_duration
-    traj = ruckig.Trajectory(n)
-    try:
-        res = ruckig.Ruckig(n).calculate(inp, traj)
-    except Exception:
-        return None
-    if res not in (ruckig.Result.Working, ruckig.Result.Finished):
-        return None
-    return traj.duration
+    """Ruckig's time-synchronised duration of n DoF (``None`` if it refuses the input);
+    ``lims`` = (vmax, amax, jmax) per joint (test_state_to_state's reference, rearranged)."""
+    return ruckig_duration_states(list(zip(q0, v0, a0, strict=True)),
+                                  list(zip(q1, v1, a1, strict=True)),
+                                  list(zip(*lims, strict=True)), minimum_duration)
 
 
 def random_batch(rng, n_moves, n, lims, dyn=0.5, rest_every=0):

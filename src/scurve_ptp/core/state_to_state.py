@@ -3,30 +3,15 @@
 The solvers live in :mod:`.state3` (3rd order) and :mod:`.state4` (4th order), the result of one
 joint in :mod:`.state_profile`; this module re-exports them and plans n joints.
 
-3rd order (jerk-limited): any start state ``(q0, v0, a0)`` to any target ``(q1, v1, a1)`` with
-``|v1| <= vmax``, ``|a1| <= amax`` (and a target that does not force a velocity overshoot),
-under ``|v| <= vmax``, ``|a| <= amax``, ``|j| <= jmax``; the same minimum duration as Ruckig
-(to ~1e-14 relative in the tests):
+3rd order (jerk-limited, :mod:`.state3`): Ruckig's minimum duration, its brake and blocked
+intervals, given durations; time synchronisation of n joints (:func:`sync_duration`) at the
+earliest duration outside every joint's blocked intervals.
 
-* Step 1 (minimum duration): a braking pre-phase brings an out-of-limit start state back
-  (Ruckig's rule); then every candidate of the UDDU family (jerk +J, 0, -J, 0, -J, 0, +J;
-  J = +-jmax) is solved for each combination of reached limits by closed forms or by the real
-  roots of a quartic / quadratic (Ferrari / companion matrix, at most :data:`NEWTON_MAX_ITER`
-  polishing steps); every candidate is integrated exactly and kept if it reaches the target
-  and holds the limits. The fastest is time-optimal; the set of valid ones gives the blocked
-  intervals (:class:`Block`, Ruckig's rule).
-* Step 2 (a given duration): one-parameter families (cruise at a lower velocity, UDUD without
-  plateaus, step-1 profiles under lowered limits) with bracketed, iteration-bounded searches
-  (:data:`BISECT_MAX_ITER`). Completeness is empirical: a duration no family covers raises an
-  :class:`~scurve_ptp.InvalidInputError` naming ``duration``, never a wrong profile.
-* Time synchronisation of n joints (:func:`sync_duration`): the earliest duration outside
-  every joint's blocked intervals.
-
-4th order (snap-limited, start jerk ``j0``, target jerk 0): :func:`plan4` / :class:`Axis4`,
-*near* time-optimal, built exactly from the 3rd-order solver (moving average, ramped jumps,
-snap-level cruise), with a brake, given durations and time synchronisation
-(:func:`sync_duration4`: the earliest duration every joint's constructions reach). Slow (tens
-of ms per joint: searches over the 3rd-order solver).
+4th order (snap-limited, start jerk ``j0``, target jerk 0, :mod:`.state4`): :func:`plan4` /
+:class:`Axis4`, bang-bang snap with limit plateaus (at the LP bound in the tests) and exact
+constructions over the 3rd-order solver, with a brake, given durations and time synchronisation
+(:func:`sync_duration4`: the earliest duration every joint's constructions reach). Slow:
+milliseconds per joint.
 
 The result is a :class:`StateProfile`: knots with their full state and the constant highest
 derivative per segment, evaluated in the time relative to the knot. Entry points for users are
