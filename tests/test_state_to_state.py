@@ -21,8 +21,9 @@ v/a/j constrained at the grid points, bisection on T to 1e-4; the LP resolution 
 brake), 94 cases: snap-dominated smax = jmax * 10^U(-0.5, 0.3) /s median 0.9998, max 1.026;
 moderate 10^U(0.3, 2) median 0.9994, max 1.008. Asserted: <= 1.10 on both. 4th-order given
 durations, time sync (3 and 6 joints; within 10 % of the LP lower bound) and brakes (start
-states beyond each limit): exact durations (1e-12), limits (1e-9; after the brake for v, a, j, the snap always),
-exact ends; as smax -> inf the brake plan tends to Ruckig's 3rd-order duration.
+states beyond each limit): exact durations (1e-12), limits (1e-9; after the brake for v, a,
+j, the snap always), exact ends; as smax -> inf the brake plan tends to Ruckig's 3rd-order
+duration.
 """
 
 from __future__ import annotations
