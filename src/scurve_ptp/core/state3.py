@@ -1605,24 +1605,53 @@ def _cruise_root(prob, T, lo, hi, dlo, dhi):
     return x
 
 
+def _cruise_newton0(prob, T, sgn, d0, dd0):
+    """Root of _cruise_D on the side ``sgn`` of Vc = 0: Newton from 0 while the iterates keep
+    the sign of D(0) (at most NEWTON_MAX_ITER steps, each inside (0, sgn vmax) and not
+    longer than the one before); at the first sign change (or when a step is refused) the
+    bracketed :func:`_cruise_root` takes over, bracketed by +-vmax if needed. None when D
+    has the sign of D(0) at sgn vmax too (no bracket on this side)."""
+    vmax = prob.vmax
+    tol = 1e-16 * (abs(prob.pd) + vmax * T)
+    x, dx, ddx = 0.0, d0, dd0
+    s_prev = vmax
+    for _ in range(NEWTON_MAX_ITER):
+        if not (ddx > 0.0):
+            break
+        xn = x - dx / ddx
+        step = abs(xn - x)
+        if not (0.0 < xn * sgn < vmax) or step > s_prev:
+            break
+        if step <= 1e-9 * abs(x):
+            return xn  # converged (see _cruise_root)
+        dn, ddn = _cruise_D(prob, xn, T)
+        if abs(dn) <= tol:
+            return xn
+        if (dn < 0.0) != (d0 < 0.0):
+            return _cruise_root(prob, T, x, xn, dx, dn)
+        x, dx, ddx, s_prev = xn, dn, ddn, step
+    xe = sgn * vmax
+    de = _cruise_D(prob, xe, T)[0]
+    if de == 0.0:
+        return xe
+    if (de < 0.0) == (d0 < 0.0):
+        return None
+    return _cruise_root(prob, T, x, xe, dx, de)
+
+
 def _cruise_fast(prob, T):
     """Family A through the unique valid root of _cruise_D: bracketed between Vc = 0 and
     +-vmax (the side the sign of D(0) points to first); None when that bracket does not give
     a valid profile (the grid search then decides)."""
     vmax = prob.vmax
-    d0 = _cruise_D(prob, 0.0, T)[0]
+    d0, dd0 = _cruise_D(prob, 0.0, T)
     if d0 == 0.0:
         return None
     order = (1.0, -1.0) if d0 < 0.0 else (-1.0, 1.0)
     for sgn in order:
-        xe = sgn * vmax
-        de = _cruise_D(prob, xe, T)[0]
-        if de == 0.0:
-            x = xe
-        elif (de < 0.0) == (d0 < 0.0):
+        x = _cruise_newton0(prob, T, sgn, d0, dd0)
+        if x is None:
             continue
-        else:
-            x = _cruise_root(prob, T, 0.0, xe, d0, de)
         if not (abs(x) >= 1e-9 * vmax):
             return None
         segs = _cruise_finish(prob, T, x)
