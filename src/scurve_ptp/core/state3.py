@@ -238,8 +238,9 @@ def _ferrari(c):
     B_, C_, D_ = p, (p * p / 4.0 - r), -q * q / 8.0
     pp = C_ - B_ * B_ / 3.0
     qc = 2.0 * B_ * B_ * B_ / 27.0 - B_ * C_ / 3.0 + D_
-    disc = qc * qc / 4.0 + pp * pp * pp / 27.0
-    if abs(disc) <= 1e-6 * (qc * qc / 4.0 + abs(pp * pp * pp / 27.0)):
+    q4, p27 = qc * qc / 4.0, pp * pp * pp / 27.0
+    disc = q4 + p27
+    if abs(disc) <= 1e-6 * (q4 + abs(p27)):
         return None
     if disc > 0.0:
         sq = math.sqrt(disc)
@@ -263,19 +264,26 @@ def _ferrari(c):
     if not (m > 1e-6 * mag):
         return None
     s2m = math.sqrt(2.0 * m)
+    # y^2 + sg*s2m*y + (p/2 + m - sg*q/(2 s2m)) = 0 for sg = +1, -1
+    BB = s2m * s2m
+    pm = p / 2.0 + m
+    h = q / (2.0 * s2m)
     out = []
-    for sg in (1.0, -1.0):
-        # y^2 + sg*s2m*y + (p/2 + m - sg*q/(2 s2m)) = 0
-        B = sg * s2m
-        C = p / 2.0 + m - sg * q / (2.0 * s2m)
-        disc = B * B - 4.0 * C
-        tol = 1e-3 * (B * B + abs(4.0 * C))
-        if abs(disc) <= tol:
-            return None
-        if disc < 0.0:
-            continue
-        sq = math.sqrt(disc)
-        qq = -0.5 * (B + math.copysign(sq, B))
+    C = pm - h
+    disc = BB - 4.0 * C
+    if abs(disc) <= 1e-3 * (BB + abs(4.0 * C)):
+        return None
+    if disc >= 0.0:
+        qq = -0.5 * (s2m + math.sqrt(disc))
+        out.append(sh + qq)
+        if qq != 0.0:
+            out.append(sh + C / qq)
+    C = pm + h
+    disc = BB - 4.0 * C
+    if abs(disc) <= 1e-3 * (BB + abs(4.0 * C)):
+        return None
+    if disc >= 0.0:
+        qq = 0.5 * (s2m + math.sqrt(disc))
         out.append(sh + qq)
         if qq != 0.0:
             out.append(sh + C / qq)
