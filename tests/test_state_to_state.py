@@ -541,6 +541,36 @@ def test_plan_joints_object_and_modes():
     assert four.order == 4 and four.evaluate(0.0)[3].tolist() == [0.1, 0.1, 0.1]
 
 
+@pytest.mark.parametrize("smax", [None, 200.0])
+def test_phase_sync_keeps_the_line(smax):
+    """Boundary vectors parallel to q1 - q0: sync="phase" moves on the straight line (every
+    sample within 1e-12 of it), each joint within its limits (1e-12 relative), exact ends, no
+    faster than time sync (the earliest common duration of independent profiles); a re-plan
+    from the middle of a phase-synchronised move keeps the line; a state off the line falls
+    back to time sync and says so."""
+    q0, q1 = np.array([0.0, 1.0, 2.0]), np.array([1.0, -1.0, 2.5])
+    d = q1 - q0
+    lim = ([1.0, 2.0, 1.5], [2.0, 3.0, 2.0], [10.0, 20.0, 15.0])
+    kw = dict(v0=0.3 * d, a0=-0.2 * d, v1=0.1 * d)
+    ph = sp.plan_joints(q0, q1, *lim, smax, sync="phase", **kw)
+    tm = sp.plan_joints(q0, q1, *lim, smax, **kw)
+    assert ph.sync == "phase" and ph.duration >= tm.duration * (1 - 1e-12)
+    ts = np.linspace(0.0, ph.duration, 2001)
+    q, v, a, j, _ = ph.evaluate(ts)
+    u = (q - q0) @ d / (d @ d)
+    assert np.abs(q - q0 - np.outer(u, d)).max() <= 1e-12
+    for k in range(3):
+        assert np.abs(v[:, k]).max() <= lim[0][k] * (1 + 1e-12)
+        assert np.abs(a[:, k]).max() <= lim[1][k] * (1 + 1e-12)
+    assert np.array_equal(ph.state(0.0)[1], kw["v0"])
+    assert np.abs(ph.state(ph.duration)[0] - q1).max() == 0.0
+    qm, vm, am, jm = ph.state(0.4 * ph.duration)
+    re = sp.plan_joints(qm, q1, *lim, smax, sync="phase", v0=vm, a0=am, j0=jm, v1=kw["v1"])
+    assert re.sync == "phase"
+    off = sp.plan_joints(q0, q1, *lim, smax, sync="phase", v0=[0.3, 0.0, 0.0])
+    assert off.sync == "time (phase not possible)"
+
+
 def test_plan_joints_rest_to_rest_unchanged():
     args = ([0.0, 0.5, -1.0], [1.0, 2.0, -1.0], 1.0, 1.5, 2.0)
     for smax in (None, 30.0):

@@ -32,7 +32,7 @@ class BatchPlan:
         q1: Goal positions, shape (N, n) [u].
         order: 4 or 3.
         sync: ``"time"``, ``"phase"`` or ``"none"`` (as asked; a state-to-state move's own
-            ``result[i].sync`` reads ``"time (phase not possible)"`` for ``"phase"``).
+            ``result[i].sync`` says what it got, e.g. ``"time (phase not possible)"``).
         duration: Per-move duration, shape (N,) [s].
         phases: Per-move, per-joint ``(Ts, Tj, Ta, Tv)`` as executed, shape (N, n, 4) [s]
             (like ``peaks`` and ``reached``, a transposed view of joint-major planes: use

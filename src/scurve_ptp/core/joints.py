@@ -214,11 +214,13 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
             default rest): start velocity, acceleration, jerk (``j0`` ignored for 3rd
             order), target velocity and acceleration. Any of them nonzero, or ``duration``,
             plans the state-to-state profiles of :mod:`scurve_ptp.core.state_to_state`
-            (3rd order: Ruckig's minimum durations; ``sync="time"`` takes the earliest
-            common duration outside every joint's blocked intervals; ``sync="phase"`` falls
-            back to that, and the result's ``sync`` reads ``"time (phase not possible)"``).
-            With ``smax`` only ``sync="none"`` (each joint its own near-optimal ``plan4``).
-        duration: A given common duration [s] (3rd order), reachable by every joint.
+            (3rd order: Ruckig's minimum durations; 4th order: at the LP bound in the
+            tests). ``sync="time"`` takes the earliest common duration outside every
+            joint's blocked intervals; ``sync="phase"`` keeps the straight line from q0 to q1
+            when every boundary vector is a multiple of ``q1 - q0`` (one profile along the
+            line, ``result.sync == "phase"``) and otherwise falls back to time sync (the
+            result's ``sync`` reads ``"time (phase not possible)"``).
+        duration: A given common duration [s], reachable by every joint.
 
     Returns:
         Rest to rest (every boundary value zero, no ``duration``): the

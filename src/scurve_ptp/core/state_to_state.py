@@ -20,6 +20,7 @@ derivative per segment, evaluated in the time relative to the knot. Entry points
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -68,10 +69,11 @@ class StateTrajectory:
         axes: Per joint its profile as executed.
         order: 3 or 4.
         sync: ``"time"`` (every joint takes ``duration``: the earliest common duration
-            outside every joint's blocked intervals, or the given one), ``"time (phase not
-            possible)"`` (``sync="phase"`` was asked: a straight line in joint space does not
-            exist between general boundary states, so it is time-synchronised) or ``"none"``
-            (each joint its own time-optimal profile, holding its target state afterwards).
+            outside every joint's blocked intervals, or the given one), ``"phase"`` (the
+            boundary vectors are multiples of ``q1 - q0``: one profile along the straight
+            line), ``"time (phase not possible)"`` (``sync="phase"`` was asked, but the
+            boundary states leave the line, so it is time-synchronised) or ``"none"`` (each
+            joint its own time-optimal profile, holding its target state afterwards).
         duration: Time at which the last joint arrives [s].
     """
 
@@ -161,6 +163,10 @@ def plan_joints_state(
     :func:`scurve_ptp.plan_joints`). ``boundary`` = (v0, a0, j0, v1, a1) per joint."""
     n = len(q0)
     v0, a0, j0, v1, a1 = boundary
+    if mode == "phase":
+        line = _phase_line(q0, q1, vmax, amax, jmax, smax, boundary, duration)
+        if line is not None:
+            return line
     if smax is not None:
         return _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration)
     axes = []
@@ -222,3 +228,54 @@ def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
             profs.append(p)
     label = "time (phase not possible)" if mode == "phase" else "time"
     return StateTrajectory(tuple(profs), 4, label, T)
+
+
+_COLLINEAR_REL = 1e-12  # boundary vectors parallel to q1 - q0 up to rounding
+
+
+def _phase_line(q0, q1, vmax, amax, jmax, smax, boundary, duration):
+    """Phase synchronisation between boundary states: where every boundary vector (v0, a0,
+    j0 for 4th order, v1, a1) is a multiple of d = q1 - q0, the joints move on the straight
+    line q0 + d s(t) with one state-to-state profile s(t) from (0, α...) to (1, γ...), under
+    the tightest of the joints' limits divided by |d_k|. None where the states do not allow
+    it (or the joints' inputs are invalid: the time-sync path names the joint)."""
+    order = 3 if smax is None else 4
+    d = [b - a for a, b in zip(q0, q1, strict=True)]
+    dd = math.fsum(x * x for x in d)
+    if not dd > 0.0:
+        return None
+    vecs = [boundary[i] for i in ((0, 1, 3, 4) if order == 3 else (0, 1, 2, 3, 4))]
+    coef = []
+    for b in vecs:
+        c = math.fsum(x * y for x, y in zip(b, d, strict=True)) / dd
+        scale = max(abs(x) for x in b)
+        if any(abs(x - c * y) > _COLLINEAR_REL * scale for x, y in zip(b, d, strict=True)):
+            return None
+        coef.append(c)
+    if order == 3:
+        coef.insert(2, 0.0)
+    al0, be0, ga0, al1, be1 = coef
+    moving = [k for k, x in enumerate(d) if x != 0.0]
+    lim = [min(lims[k] / abs(d[k]) for k in moving)
+           for lims in ((vmax, amax, jmax) if order == 3 else (vmax, amax, jmax, smax))]
+    try:
+        if order == 3:
+            sp = plan3(0.0, al0, be0, 1.0, al1, be1, *lim, duration=duration)
+        else:
+            sp = plan4(0.0, al0, be0, ga0, 1.0, al1, be1, *lim, duration=duration)
+    except InvalidInputError:
+        return None  # e.g. a duration the line cannot take: the time-sync path explains
+    axes = []
+    for k in range(len(d)):
+        dk = d[k]
+        q, v, a, j = (q0[k] + dk * sp.q, dk * sp.v, dk * sp.a, dk * sp.j)
+        q[0], v[0], a[0] = q0[k], boundary[0][k], boundary[1][k]
+        if order == 4:
+            j[0] = boundary[2][k]
+        q[-1], v[-1], a[-1] = q1[k], boundary[3][k], boundary[4][k]
+        limits = (vmax[k], amax[k], jmax[k]) if order == 3 else (vmax[k], amax[k], jmax[k],
+                                                                 smax[k])
+        axes.append(StateProfile(t=sp.t.copy(), q=q, v=v, a=a, j=j, u=dk * sp.u, order=order,
+                                 n_brake=sp.n_brake, limits=limits, kind="phase/" + sp.kind,
+                                 direction=sp.direction))
+    return StateTrajectory(tuple(axes), order, "phase", sp.duration)
