@@ -669,6 +669,16 @@ def _check4(p, start, target, lims, n=4000):
            p.a[k] + h * (p.j[k] + h * p.u[k] / 2), p.j[k] + h * p.u[k])
     ef = max(abs(x - y) for x, y in zip(end, (*target[:3], 0.0), strict=True))
     es = max(abs(x - y) for x, y in zip(p.state(0.0), start, strict=True))
+    # C3: each segment's polynomial ends in the next knot's (q, v, a, j)
+    h, t0 = np.diff(p.t)[:-1], slice(0, len(p.u) - 1)
+    q, v, a, j, u = p.q[t0], p.v[t0], p.a[t0], p.j[t0], p.u[:-1]
+    ends = (q + h * (v + h * (a / 2 + h * (j / 6 + h * u / 24))), v + h * (a + h * (j / 2 + h * u
+            / 6)), a + h * (j + h * u / 2), j + h * u)
+    nxt = (p.q[1:-1], p.v[1:-1], p.a[1:-1], p.j[1:-1])
+    scale = (max(1.0, float(np.abs(p.q).max())), vmax, amax, jmax)
+    gap = max([0.0] + [float(np.abs(e - x).max()) / sc for e, x, sc in zip(ends, nxt, scale,
+                                                                           strict=True)])
+    assert gap <= 1e-9, f"C3: a knot state differs from its segment's end by {gap:.2e}"
     return ex, ef, es
 
 
@@ -921,6 +931,25 @@ def test_property_12_decades_order4(scale, vmax, amax, jmax, snap, fr, dq, durat
     out = p.evaluate(np.linspace(0.0, p.duration, 64))
     assert all(np.isfinite(x).all() for x in out)
     assert p.state(p.duration)[:3] == (q1, v1, a1)
+
+
+def test_order4_newton_is_bounded(monkeypatch):
+    """The bang-bang Newton stops after _BB_NEWTON_ITER steps (each with at most 12 damping
+    trials) on a target it cannot reach: counted state integrations."""
+    from scurve_ptp.core import state4
+
+    calls = [0]
+    arcs = state4._bb_arcs
+
+    def counting(*args):
+        calls[0] += 1
+        return arcs(*args)
+
+    monkeypatch.setattr(state4, "_bb_arcs", counting)
+    # unreachable with snap +s, -s, +s, -s from rest: a target jerk 0, a1 > 0 but v1 < 0
+    r = state4._bb_newton((0.0, 0.0, 0.0, 0.0), (1.0, -5.0, 3.0), 1.0, [0.3, 0.3, 0.3, 0.3])
+    assert r is None
+    assert 1 <= calls[0] <= 1 + state4._BB_NEWTON_ITER * 12
 
 
 # -- bounded work, and a property over 12 decades --
