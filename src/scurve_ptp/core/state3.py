@@ -452,6 +452,34 @@ def _half_out(d0, d1, d2, vM, J):
     return q + d2 * (w + d2 * (b * 0.5 + d2 * J / 6.0))
 
 
+def _tent(v0, A, v1, B, vc, T):
+    """Integral over [0, T] of max(0, min(vc, v0 + A t, v1 + B (T - t))) (A, B > 0)."""
+    if T <= 0.0 or vc <= 0.0:
+        return 0.0
+    # where both lines are positive
+    ta = -v0 / A if v0 < 0.0 else 0.0
+    tb = T + v1 / B if v1 < 0.0 else T
+    if not (ta < tb):
+        return 0.0
+    tx = (v1 + B * T - v0) / (A + B)  # the lines cross
+    tx = ta if tx < ta else (tb if tx > tb else tx)
+    l1a, l1x = v0 + A * ta, v0 + A * tx
+    l2x, l2b = v1 + B * (T - tx), v1 + B * (T - tb)
+    area = 0.5 * (l1a + l1x) * (tx - ta) + 0.5 * (l2x + l2b) * (tb - tx)
+    # minus the part above vc
+    tc1 = (vc - v0) / A
+    tc2 = T - (vc - v1) / B
+    tc1 = ta if tc1 < ta else tc1
+    tc2 = tb if tc2 > tb else tc2
+    if tc1 < tc2:
+        ty = (v1 + B * T - v0) / (A + B)
+        ty = tc1 if ty < tc1 else (tc2 if ty > tc2 else ty)
+        e1a, e1y = v0 + A * tc1 - vc, v0 + A * ty - vc
+        e2y, e2b = v1 + B * (T - ty) - vc, v1 + B * (T - tc2) - vc
+        area -= 0.5 * (e1a + e1y) * (ty - tc1) + 0.5 * (e2y + e2b) * (tc2 - ty)
+    return area
+
+
 class _Cand:
     __slots__ = ("t", "j", "p", "v", "a", "dur", "dirn", "lim")
 
@@ -842,6 +870,7 @@ class _Problem:
         v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
         if not (vlo <= v0 <= vhi and alo <= a0 <= ahi and alo <= af <= ahi):
             return (True, True, True, True)
+        v0o, vfo = v0, vf
         J = self.jmax
         if up:
             aM, am = self.amax, -self.adn
@@ -862,8 +891,32 @@ class _Problem:
         t5 = (vhi_ - vc) / -am
         t1 = t1 if t1 > 0.0 else 0.0
         t5 = t5 if t5 > 0.0 else 0.0
-        lim = (abs(self.pd) - 2.0 * ptl) / (vlim * (1.0 + 1e-6))
-        return (lim <= base, lim <= base + t1, lim <= base + t5, lim <= base + t1 + t5)
+        apd = abs(self.pd) - 2.0 * ptl
+        lim = apd / (vlim * (1.0 + 1e-6))
+        tbs = (base, base + t1, base + t5, base + t1 + t5)
+        ok = [lim <= tb for tb in tbs]
+        if not ok[3]:
+            return (False, False, False, False)
+        # sharper: the velocity also ramps from v0 and to vf at a bounded acceleration
+        # (a <= ahi, >= alo at every knot, linear between; the rounding-level corrections
+        # of reached limits allowed for), so |pd| <= the area under
+        # min(vlim, v0 + ahi t, vf + |alo| (Tb - t)) (or its mirror for pd < 0), clipped at 0
+        e = 2e-9 * max(self.amax, self.adn)
+        if self.pd >= 0.0:
+            args = (v0o, ahi + e, vfo + 2.0 * vte, e - alo, vhi)
+        else:
+            args = (-v0o, e - alo, 2.0 * vte - vfo, ahi + e, -vlo)
+        # (the area grows with Tb: NONE's is the smallest, ACC0_ACC1's the largest)
+        if ok[0] and _tent(*args, tbs[0]) * (1.0 + 1e-6) >= apd:
+            return (True, True, True, True)
+        if _tent(*args, tbs[3]) * (1.0 + 1e-6) < apd:
+            return (False, False, False, False)
+        return (
+            False,
+            ok[1] and _tent(*args, tbs[1]) * (1.0 + 1e-6) >= apd,
+            ok[2] and _tent(*args, tbs[2]) * (1.0 + 1e-6) >= apd,
+            True,
+        )
 
     def solve(self):
         """Run the enumeration (same order and early exits as Ruckig's step 1)."""
