@@ -1251,7 +1251,7 @@ class Axis3:
     def profile_of(self, c: _Cand) -> StateProfile:
         q0, v0, a0 = self.start
         q1, v1, a1 = self.target
-        st = [(c.p[i + 1], c.v[i + 1], c.a[i + 1]) for i in range(7)]
+        st = list(zip(c.p[1:], c.v[1:], c.a[1:], strict=True))
         return _build(
             q0,
             v0,
@@ -1479,10 +1479,10 @@ def _cruise_finish(prob, T, x):
         return None
     _, t3, h1, h2 = r
     # make the total exactly T by the cruise duration
-    t3 = T - math.fsum([d for d, _ in h1] + [d for d, _ in h2])
+    t3 = T - math.fsum((h1[0][0], h1[1][0], h1[2][0], h2[0][0], h2[1][0], h2[2][0]))
     if t3 < 0.0:
         return None
-    segs = h1 + [(t3, 0.0)] + h2
+    segs = [h1[0], h1[1], h1[2], (t3, 0.0), h2[0], h2[1], h2[2]]
     return segs if _validate_segments(prob, segs) else None
 
 
