@@ -11,10 +11,14 @@ under ``|v| <= vmax``, ``|a| <= amax``, ``|j| <= jmax``; the same minimum durati
   roots of a quartic / quadratic (Ferrari / companion matrix, at most :data:`NEWTON_MAX_ITER`
   polishing steps); every candidate is integrated exactly and kept if it reaches the target
   and holds the limits. The fastest is time-optimal; the set of valid ones gives the blocked
-  intervals (:class:`Block`, Ruckig's rule).
+  intervals (:class:`Block`, Ruckig's rule). A structure without a velocity plateau is not
+  solved where a bound on its displacement (``_Problem.no_cruise_possible``) shows that no
+  root could pass the check.
 * Step 2 (a given duration): one-parameter families (cruise at a lower velocity, UDUD without
   plateaus, step-1 profiles under lowered limits) with bracketed, iteration-bounded searches
-  (:data:`BISECT_MAX_ITER`). Completeness is empirical: a duration no family covers raises an
+  (:data:`BISECT_MAX_ITER`); the cruise velocity is the unique valid root of the displacement
+  error, found by a safeguarded Newton iteration (the grid search only where that fails).
+  Completeness is empirical: a duration no family covers raises an
   :class:`~scurve_ptp.InvalidInputError` naming ``duration``, never a wrong profile.
 * Time synchronisation of n joints (:func:`sync_duration`): the earliest duration outside
   every joint's blocked intervals.
