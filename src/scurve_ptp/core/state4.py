@@ -253,13 +253,23 @@ def _average(st, tg, lims, tau, pre, segs, T4, brake_end):
     t = np.array(knots)
     q, v, a, j = (np.empty(K + 1) for _ in range(4))
     u = np.empty(K)
-    for i, tk in enumerate(knots):
-        w = tr.window(tk - tau, tk)
-        q[i], v[i], a[i], j[i] = w[0] / tau, w[1] / tau, w[2] / tau, w[3] / tau
     for i in range(K):
         mid = 0.5 * (knots[i] + knots[i + 1])
         u[i] = (tr.jerk_at(mid) - tr.jerk_at(mid - tau)) / tau
-    q[0], v[0], a[0], j[0] = q0, v0, a0, j0  # exact boundary states
+    # knot states: the window averages (each exact up to rounding), then the segment
+    # polynomials from the previous knot wherever they agree to rounding, so that each segment
+    # ends exactly in the next knot's state (C3 by construction; long segments would amplify
+    # a rounding difference of the averages)
+    x = (q0, v0, a0, j0)
+    q[0], v[0], a[0], j[0] = x
+    for i in range(1, K + 1):
+        x = _integ4(knots[i] - knots[i - 1], *x, u[i - 1])
+        q[i], v[i], a[i], j[i] = x
+    # the end the segments reach must be the target (the 3rd-order part is accurate to its
+    # solver's tolerances, which a long plan at a high speed can magnify): else no profile
+    scale = [max(1.0, float(np.abs(z).max())) for z in (q - q0, v, a, j)]
+    if any(abs(e - g) > 1e-9 * sc for e, g, sc in zip(x, (q1, v1, a1, 0.0), scale, strict=True)):
+        return None
     q[K], v[K], a[K], j[K] = q1, v1, a1, 0.0
     n_brake = 0
     if brake_end > 0.0:
@@ -838,6 +848,36 @@ def _piece(st, segs, lims, end):
                         n_brake=K, limits=tuple(lims), kind="brake", direction=0)
 
 
+def _post_brake_ok(p):
+    """After the brake of ``p``: |a|, |j| within their limits at the exact extremes, and a
+    velocity still beyond vmax only shrinking until it is inside, then inside."""
+    vmax, amax, jmax = p.limits[:3]
+    tv, ta, tj = (1 + 1e-9) * vmax, (1 + 1e-9) * amax, (1 + 1e-9) * jmax
+    inside, last = False, math.inf
+    for k in range(p.n_brake, len(p.u)):
+        x = (p.q[k], p.v[k], p.a[k], p.j[k])
+        sn, d = p.u[k], p.t[k + 1] - p.t[k]
+        ts = [0.0, d]
+        if sn != 0.0:
+            ts.append(-x[3] / sn)
+            disc = x[3] * x[3] - 2.0 * sn * x[2]
+            if disc >= 0.0:
+                r = math.sqrt(disc)
+                ts += [(-x[3] + r) / sn, (-x[3] - r) / sn]
+        elif x[3] != 0.0:
+            ts.append(-x[2] / x[3])
+        for t in sorted(t for t in ts if 0.0 <= t <= d):
+            _, v, a, j = _integ4(t, *x, sn)
+            if abs(a) > ta or abs(j) > tj:
+                return False
+            if abs(v) <= tv:
+                inside = True
+            elif inside or abs(v) > last * (1 + 1e-12):
+                return False
+            last = abs(v)
+    return True
+
+
 def _unsolved(argument, value):
     return InvalidInputError(argument, value, "a state the solver can plan",
                              detail="no valid 4th-order profile found (numerical failure); "
@@ -1278,7 +1318,14 @@ class Axis4:
         return sorted(p for p in pts if p >= self.t_min)
 
     def at(self, T):
-        """A profile of duration ``T`` [s], or None where no construction reaches it."""
+        """A profile of duration ``T`` [s], or None where no construction reaches it (a plan
+        with a brake also only where it holds the limits after its brake)."""
+        p = self._at(T)
+        if p is not None and p.n_brake and not _post_brake_ok(p):
+            return None
+        return p
+
+    def _at(self, T):
         if abs(T - self.t_min) <= 1e-12 * max(1.0, T):
             return _with_duration(self.profile, T)
         if T < self.t_min:
