@@ -159,36 +159,6 @@ def _eig_roots(c, scale):
     return [float(x.real) for x in z if abs(x.imag) <= 1e-5 * max(scale, abs(x.real))]
 
 
-def _cubic_max_root(b, c, d):
-    """Largest real root of x^3 + b x^2 + c x + d (closed form + 2 Newton steps)."""
-    # depressed: x = y - b/3, y^3 + p y + q
-    p = c - b * b / 3.0
-    q = 2.0 * b * b * b / 27.0 - b * c / 3.0 + d
-    disc = q * q / 4.0 + p * p * p / 27.0
-    if abs(disc) <= 1e-6 * (q * q / 4.0 + abs(p * p * p / 27.0)):
-        return None  # (nearly) a double root: not trusted here
-    if disc > 0.0:
-        sq = math.sqrt(disc)
-        u = -q / 2.0 + (sq if q <= 0 else -sq)
-        cu = math.copysign(abs(u) ** (1.0 / 3.0), u)
-        y = cu - p / (3.0 * cu) if cu != 0.0 else 0.0
-    elif p < 0.0:
-        m = 2.0 * math.sqrt(-p / 3.0)
-        arg = 3.0 * q / (p * m)
-        arg = min(1.0, max(-1.0, arg))
-        y = m * math.cos(math.acos(arg) / 3.0)
-    else:
-        y = 0.0
-    x = y - b / 3.0
-    for _ in range(2):
-        f = ((x + b) * x + c) * x + d
-        df = (3.0 * x + 2.0 * b) * x + c
-        if df == 0.0:
-            break
-        x -= f / df
-    return x
-
-
 def _quartic_roots(c, scale):
     """Real roots of a quartic (Ferrari's closed form); falls back to the companion-matrix
     eigenvalues when a quadratic factor is too close to a double root to trust the form, or
@@ -213,7 +183,7 @@ def _ferrari(c):
     """Ferrari's real roots of the quartic ``c`` (5 coefficients) and whether they still
     need the residual check (not for a biquadratic); None where the closed form is not
     trusted (a quadratic factor or the resolvent near a double root).
-    (The resolvent's largest root as :func:`_cubic_max_root`, written inline.)"""
+    (The resolvent's largest real root: closed form and two Newton steps.)"""
     a4, c1, c2, c3, c4 = c
     b, cc, d, e = c1 / a4, c2 / a4, c3 / a4, c4 / a4
     # depress x = y - b/4: y^4 + p y^2 + q y + r
