@@ -717,20 +717,22 @@ def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4):
     """Active set: where the bang-bang plan exceeds a limit the structures of
     :func:`_limit_options` are solved again (at most ``depth`` levels); the shortest that
     holds every limit, or None."""
-    w = _worst_violation(st, arcs, lims)
-    if w is None:
-        return arcs
-    if depth == 0:
-        return None
-    best = None
-    for a in _limit_options(arcs, w, lims):
-        a = _arc_newton(st, tg, a, s, T_fixed)
-        if a is None:
-            continue
-        r = _with_limit_arcs(st, tg, lims, s, a, T_fixed, depth - 1)
-        if r is not None and (best is None or sum(x[1] for x in r) < sum(x[1] for x in best)):
-            best = r
-    return best
+    for _ in range(depth):
+        w = _worst_violation(st, arcs, lims)
+        if w is None:
+            return arcs
+        # the options solved; the shortest one that holds the limits ends the search, else
+        # the search goes on from the shortest one solved (greedy: bounded work)
+        solved = [a for a in (_arc_newton(st, tg, o, s, T_fixed)
+                              for o in _limit_options(arcs, w, lims)) if a is not None]
+        if not solved:
+            return None
+        solved.sort(key=lambda a: math.fsum(x[1] for x in a))
+        ok = [a for a in solved if _worst_violation(st, a, lims) is None]
+        if ok:
+            return ok[0]
+        arcs = solved[0]
+    return arcs if _worst_violation(st, arcs, lims) is None else None
 
 
 def _bb_ok(st, tg, lims, s, ts):
