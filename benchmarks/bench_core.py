@@ -164,6 +164,18 @@ def main() -> None:
                  fmt_t(float(np.percentile(t_ours, 95))), f"{1 / med:12,.0f} plans/s",
                  f"{rks_med / med:5.3f}x"))
 
+    # 4th order state to state (no peer plans it: Ruckig's 3rd-order call is the reference;
+    # the target is 150 µs). Fewer moves: a call takes milliseconds.
+    def ours_state4(q0, q1, v0, a0, v1, a1):
+        return plan_joints(q0, q1, V, A, J, S, v0=v0, a0=a0, v1=v1, a1=a1).duration
+
+    n4 = 20 if opts.quick else 60
+    t_4 = per_call(ours_state4, s2s_cases[:n4], n4)
+    med4 = float(np.median(t_4))
+    rows.append(("plan_joints 6-DoF state to state, 4th order, time sync", fmt_t(med4),
+                 fmt_t(float(np.percentile(t_4, 95))), f"{1 / med4:12,.0f} plans/s",
+                 f"{rks_med / med4:5.4f}x"))
+
     # -- batch ------------------------------------------------------------------------
     rows.append((f"Ruckig in a Python loop over {n_moves:,} moves (peer)", fmt_t(rk_loop), "",
                  f"{rk_tput:12,.0f} moves/s", " 1.00x"))

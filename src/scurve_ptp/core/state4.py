@@ -7,7 +7,8 @@ profile is integrated from its knots and checked), in this order:
   integrators switches the snap between +smax and -smax at most three times; the four arc
   durations solve the end conditions by Newton (bounded). Where it exceeds a or j, plateaus at
   the limit are inserted (active set) and the durations solved again. This is the optimum the
-  LP oracle of the tests approaches (measured: median 0.9998 of the LP bound, max 1.02).
+  LP oracle of the tests approaches (measured on 166 random cases: median 0.999 of the LP
+  bound; where it does not converge, the fall-backs below are up to ~1.15).
 * snap cruise at +-vmax (where the bang-bang plan exceeds vmax): the time-optimal (v, a, j)
   transitions (the 3rd-order solver one order up: (v, a, j) with snap control is a 3rd-order
   system) into and out of a cruise at the velocity limit.
@@ -22,7 +23,7 @@ brake plan (the 3rd-order brake of x3, the average one window later), then a pla
 state where it ends (``n_brake`` marks the brake segments).
 
 Given durations and time synchronisation: the bang-bang plan stretched by a fifth arc
-(continuation in steps of 10 %), the cruise at a lower velocity, the moving averages with the
+(continuation in steps of 25 %), the cruise at a lower velocity, the moving averages with the
 3rd-order part re-planned for ``T - tau`` (3rd-order step 2, blocked intervals exact), the other
 constructions along their parameter (bisection). A duration none of them reaches is reported
 as blocked (:class:`~scurve_ptp.BlockedDurationError`): unlike 3rd order these are the
@@ -62,7 +63,8 @@ _R4_GRID = 12
 _CRUISE_GRID = 20
 _LOG_TOL = 1e-7  # golden-section bracket in log(j') / relative Vc
 _R4_FIXED_POINT_ITER = 6
-_BB_STEPS = 12  # continuation steps of the stretched bang-bang plan
+_HOMOTOPY_STEPS = 8  # limits lowered from the bang-bang plan's peaks to the real ones
+_BB_STEPS = 8  # continuation steps (of at most 25 %) of the stretched bang-bang plan
 _BB_GRID = 10  # snap magnitudes smax .. smax / 100 of the bang-bang curve
 
 
@@ -509,7 +511,14 @@ def _bb_arcs(ts, st, s):
 
 
 def _solve_n(m, r):
-    """Gaussian elimination with partial pivoting (n x n, small); None when singular."""
+    """Gaussian elimination with partial pivoting (n x n, small); None when singular. From
+    n = 6 on LAPACK (numpy) is faster than the Python loops."""
+    if len(r) >= 6:
+        try:
+            x = np.linalg.solve(np.array(m), np.array(r))
+        except np.linalg.LinAlgError:
+            return None
+        return x.tolist() if np.isfinite(x).all() else None
     a = [list(row) + [ri] for row, ri in zip(m, r, strict=True)]
     n = len(a)
     for c in range(n):
@@ -689,7 +698,14 @@ def _worst_violation(st, arcs, lims):
     return None if worst is None else worst[1:]
 
 
-def _limit_options(arcs, w, lims):
+def _state_after(st, arcs):
+    x = st
+    for u, t, _ in arcs:
+        x = _integ4(t, *x, u)
+    return x
+
+
+def _limit_options(st, arcs, w, lims):
     """Arc structures that hold the limit ``w`` exceeds: a j plateau at the arc end, an a
     plateau where j = 0, a v touch (v = vmax, a = 0) with one more switch (three places)."""
     vmax, amax, jmax, _ = lims
@@ -699,9 +715,19 @@ def _limit_options(arcs, w, lims):
         at = k if tau > 0.0 else k - 1
         if at < 0:
             return []  # the start jerk itself is out: a brake case
-        arcs[at][2] = [*arcs[at][2], (3, sg * jmax)]
-        arcs.insert(at + 1, [0.0, 0.0, []])
-        return [arcs]
+        # the jerk tip above the limit cut off: both ramps shortened by d, a plateau of d
+        j_end = _integ4(arcs[at][1], *_state_after(st, arcs[:at]), arcs[at][0])[3]
+        d = (abs(j_end) - jmax) / abs(arcs[at][0]) if arcs[at][0] != 0.0 else 0.0
+        plain = [list(a) for a in arcs]
+        plain[at][2] = [*plain[at][2], (3, sg * jmax)]
+        plain.insert(at + 1, [0.0, 0.0, []])
+        cut = [list(a) for a in plain]
+        if 0.0 < d < cut[at][1] and at + 2 < len(cut) and d < cut[at + 2][1]:
+            cut[at][1] -= d
+            cut[at + 2][1] -= d
+            cut[at + 1][1] = d
+            return [cut, plain]
+        return [plain]
     u, t, evs = arcs[k]
     if c == 2:  # a plateau inside arc k, where j = 0
         return [arcs[:k] + [[u, tau, [(3, 0.0), (2, sg * amax)]], [0.0, 0.0, []],
@@ -724,7 +750,7 @@ def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4):
         # the options solved; the shortest one that holds the limits ends the search, else
         # the search goes on from the shortest one solved (greedy: bounded work)
         solved = [a for a in (_arc_newton(st, tg, o, s, T_fixed)
-                              for o in _limit_options(arcs, w, lims)) if a is not None]
+                              for o in _limit_options(st, arcs, w, lims)) if a is not None]
         if not solved:
             return None
         solved.sort(key=lambda a: math.fsum(x[1] for x in a))
@@ -751,12 +777,84 @@ def _bb_solve(st, tg, lims, s, T0, warm=None, starts=_BB_STARTS):
     return None
 
 
-def _bb_plan(st, tg, lims, ts, s):
+def _bb_plan(st, tg, lims, ts, s, homotopy=True):
     """(duration, segs) of the bang-bang plan ``ts`` with the limit plateaus it needs, or
     None."""
     arcs = [[s if k % 2 == 0 else -s, t, []] for k, t in enumerate(ts)]
-    arcs = _with_limit_arcs(st, tg, lims, s, arcs)
-    return _bb_result(st, tg, lims, arcs)
+    r = _with_limit_arcs(st, tg, lims, s, arcs)
+    if r is None and homotopy:
+        r = _limit_homotopy(st, tg, lims, s, arcs)
+    return _bb_result(st, tg, lims, r)
+
+
+def _peaks(st, arcs):
+    """Largest |v|, |a|, |j| along the arcs (exact extremes)."""
+    out = [0.0, 0.0, 0.0]
+    x = st
+    for u, t, _ in arcs:
+        q, v, a, j = x
+        ts = [0.0, t]
+        if u != 0.0:
+            ts.append(-j / u)
+            disc = j * j - 2.0 * u * a
+            if disc >= 0.0:
+                r = math.sqrt(disc)
+                ts += [(-j + r) / u, (-j - r) / u]
+        elif j != 0.0:
+            ts.append(-a / j)
+        for tau in ts:
+            if 0.0 <= tau <= t:
+                y = _integ4(tau, q, v, a, j, u)
+                for c in range(3):
+                    out[c] = max(out[c], abs(y[c + 1]))
+        x = _integ4(t, q, v, a, j, u)
+    return out
+
+
+def _drop_options(arcs):
+    """The structure without one of its plateaus (shortest first): an a plateau merged back
+    into the arc it split, a j plateau and its condition removed."""
+    out = []
+    for i, (u, t, _) in enumerate(arcs):
+        if u != 0.0 or i == 0:
+            continue
+        pu, pt, pev = arcs[i - 1]
+        conds = dict(pev)
+        if conds.get(3) == 0.0 and 2 in conds and i + 1 < len(arcs) and arcs[i + 1][0] == pu:
+            nu, nt, nev = arcs[i + 1]
+            new = [*arcs[: i - 1], [pu, pt + nt, nev], *arcs[i + 2:]]
+        elif conds.get(3, 0.0) != 0.0:
+            new = [*arcs[: i - 1], [pu, pt, [e for e in pev if e[0] != 3]], *arcs[i + 1:]]
+        else:
+            continue
+        out.append((t, [list(a) for a in new]))
+    return [a for _, a in sorted(out, key=lambda x: x[0])]
+
+
+def _limit_homotopy(st, tg, lims, s, arcs, steps=_HOMOTOPY_STEPS):
+    """Where the bang-bang plan exceeds a limit by far, the active set from it does not
+    converge: the limits are lowered from the plan's own peaks to the real ones in ``steps``
+    geometric steps, the structure solved again at each (its plateau values moved along)."""
+    peaks = _peaks(st, arcs)
+    if all(p <= lim for p, lim in zip(peaks, lims[:3], strict=False)):
+        return None
+    for k in range(1, steps + 1):
+        f = k / steps
+        lk = tuple(lim if p <= lim else p ** (1.0 - f) * lim**f
+                   for p, lim in zip(peaks, lims[:3], strict=False)) + (lims[3],)
+        moved = [[u, t, [(c, math.copysign(lk[c - 1], val) if val != 0.0 else 0.0)
+                         for c, val in ev]] for u, t, ev in arcs]
+        solved = _arc_newton(st, tg, moved, s)
+        for fewer in [] if solved is not None else _drop_options(moved):
+            solved = _arc_newton(st, tg, fewer, s)  # a plateau that has run out, removed
+            if solved is not None:
+                break
+        if solved is None:
+            return None
+        arcs = _with_limit_arcs(st, tg, lk, s, solved)
+        if arcs is None:
+            return None
+    return arcs
 
 
 def _bb_result(st, tg, lims, arcs):
@@ -1091,8 +1189,6 @@ class Axis4:
         self._curves = []
         self._done = False
         if not self.brake:
-            c = self._bb_curve(self._t_ref())
-            pb = None if c is None else self._build(c[4], None)
             # where the velocity limit is reached for long: a cruise at +-vmax
             best = None  # (Vc, (T, segs))
             for vc in (self.lims[0], -self.lims[0]):
@@ -1100,6 +1196,9 @@ class Axis4:
                 if r is not None and (best is None or r[0] < best[1][0]) and _cruise4_ok(
                         self.start, self.target, self.lims, r[1]):
                     best = (vc, r)
+            # the bang-bang plan (its limit homotopy only where no such cruise exists)
+            c = self._bb_curve(self._t_ref(), homotopy=best is None)
+            pb = None if c is None else self._build(c[4], None)
             if best is not None and (pb is None or best[1][0] < pb.duration):
                 p = self._build(("cruise", best[1][1], None), None)
                 self._vc = best[0]
@@ -1181,7 +1280,7 @@ class Axis4:
                 return p.duration, p
         return None
 
-    def _bb_curve(self, t_ref):
+    def _bb_curve(self, t_ref, homotopy=True):
         """The bang-bang construction (with limit plateaus) at the full snap (both signs)
         and, for longer durations, at smaller snap magnitudes: (T, kind, f, grid, how) or
         None."""
@@ -1193,7 +1292,7 @@ class Axis4:
         for starts in (_BB_STARTS[:1], _BB_STARTS[1:]):
             for sg in (1.0, -1.0):
                 ts = _bb_solve(st, tg, lims, sg * smax, t_ref, starts=starts)
-                r = None if ts is None else _bb_plan(st, tg, lims, ts, sg * smax)
+                r = None if ts is None else _bb_plan(st, tg, lims, ts, sg * smax, homotopy)
                 if r is not None and (best is None or r[0] < best[2][0]):
                     best = (sg, ts, r)
             if best is not None:
@@ -1248,7 +1347,7 @@ class Axis4:
     # -- other durations ----------------------------------------------------------------
     def _bb_at(self, T):
         """The bang-bang optimum stretched to ``T`` by one more arc: continuation from the
-        nearest duration solved below T in steps of at most 10 % (at most _BB_STEPS)."""
+        nearest duration solved below T in steps of at most 25 % (at most _BB_STEPS)."""
         if self._bb is None or self.profile.kind != "bang-bang":
             return None
         s, _, cache = self._bb
@@ -1257,7 +1356,7 @@ class Axis4:
             return None
         d = max(below)
         arcs = cache[d]
-        n = min(_BB_STEPS, max(1, math.ceil(math.log(T / d) / math.log(1.1))))
+        n = min(_BB_STEPS, max(1, math.ceil(math.log(T / d) / math.log(1.25))))
         for k in range(1, n + 1):
             t_k = T if k == n else d * (T / d) ** (k / n)
             r = _bb_longer(self.start, self.target, self.lims, s, arcs, t_k)
