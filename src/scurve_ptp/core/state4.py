@@ -483,7 +483,7 @@ def _cruise4_eval(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, Vc):
         return None
     segs = h1 + [(t3, 0.0)] + h2
     T = math.fsum(d for d, _ in segs)
-    return T, segs
+    return T, segs, t3
 
 
 
@@ -1016,27 +1016,39 @@ def _curve_min(f, xs, log, tol):
 
 
 def _curve_at(f, grid, T, depth=2):
-    """The parameter along a construction whose duration is ``T``: bisection between two grid
-    points that bracket it (at most BISECT_MAX_ITER steps each); where the construction fails
-    inside the bracket, a finer grid there (``depth`` levels of 8 points). ``(T', how)`` with
-    ``|T' - T| <= 1e-12 max(1, T)``, or None."""
+    """The parameter along a construction whose duration is ``T``: Illinois regula falsi
+    between two grid points that bracket it (at most BISECT_MAX_ITER steps each); where the
+    construction fails inside the bracket, a finer grid there (``depth`` levels of 8 points).
+    ``(T', how)`` with ``|T' - T| <= 1e-12 max(1, T)``, or None."""
     tol = 1e-12 * max(1.0, T)
     for (xa0, ta), (xb0, tb) in zip(grid, grid[1:], strict=False):
         if ta is None or tb is None or (ta - T) * (tb - T) > 0.0:
             continue
-        xa, xb, fa = xa0, xb0, ta - T
-        for _ in range(BISECT_MAX_ITER):
-            xm = 0.5 * (xa + xb)
+        xa, xb, fa, fb = xa0, xb0, ta - T, tb - T
+        side = 0
+        for _ in range(BISECT_MAX_ITER):  # Illinois (regula falsi), midpoint as safeguard
+            xm = xb - fb * (xb - xa) / (fb - fa) if fb != fa else 0.5 * (xa + xb)
+            if not (min(xa, xb) < xm < max(xa, xb)):
+                xm = 0.5 * (xa + xb)
             r = f(xm) if xm not in (xa, xb) else None
             if r is None:
-                break
+                xm = 0.5 * (xa + xb)
+                r = f(xm) if xm not in (xa, xb) else None
+                if r is None:
+                    break
             fm = r[0] - T
             if abs(fm) <= 0.1 * tol:
                 return r
             if (fm < 0.0) == (fa < 0.0):
                 xa, fa = xm, fm
+                if side == -1:
+                    fb *= 0.5
+                side = -1
             else:
-                xb = xm
+                xb, fb = xm, fm
+                if side == 1:
+                    fa *= 0.5
+                side = 1
         for x in (xa, xb):  # the bracket has shrunk to a point: accept it if close enough
             r = f(x)
             if r is not None and abs(r[0] - T) <= tol:
@@ -1196,8 +1208,10 @@ class Axis4:
                 if r is not None and (best is None or r[0] < best[1][0]) and _cruise4_ok(
                         self.start, self.target, self.lims, r[1]):
                     best = (vc, r)
-            # the bang-bang plan (its limit homotopy only where no such cruise exists)
-            c = self._bb_curve(self._t_ref(), homotopy=best is None)
+            # the bang-bang plan (its limit homotopy only where no such cruise exists; none
+            # at all where it exceeds vmax and the cruise has a length: the optimum cruises)
+            cruising = best is not None and best[1][2] > 0.0
+            c = self._bb_curve(self._t_ref(), homotopy=best is None, v_cruise=cruising)
             pb = None if c is None else self._build(c[4], None)
             if best is not None and (pb is None or best[1][0] < pb.duration):
                 p = self._build(("cruise", best[1][1], None), None)
@@ -1280,7 +1294,7 @@ class Axis4:
                 return p.duration, p
         return None
 
-    def _bb_curve(self, t_ref, homotopy=True):
+    def _bb_curve(self, t_ref, homotopy=True, v_cruise=False):
         """The bang-bang construction (with limit plateaus) at the full snap (both signs)
         and, for longer durations, at smaller snap magnitudes: (T, kind, f, grid, how) or
         None."""
@@ -1292,6 +1306,11 @@ class Axis4:
         for starts in (_BB_STARTS[:1], _BB_STARTS[1:]):
             for sg in (1.0, -1.0):
                 ts = _bb_solve(st, tg, lims, sg * smax, t_ref, starts=starts)
+                if ts is not None and v_cruise:
+                    w = _worst_violation(st, [[sg * smax * (-1) ** k, t, []]
+                                              for k, t in enumerate(ts)], lims)
+                    if w is not None and w[1] == 1:
+                        ts = None
                 r = None if ts is None else _bb_plan(st, tg, lims, ts, sg * smax, homotopy)
                 if r is not None and (best is None or r[0] < best[2][0]):
                     best = (sg, ts, r)
@@ -1345,9 +1364,10 @@ class Axis4:
         return p
 
     # -- other durations ----------------------------------------------------------------
-    def _bb_at(self, T):
-        """The bang-bang optimum stretched to ``T`` by one more arc: continuation from the
-        nearest duration solved below T in steps of at most 25 % (at most _BB_STEPS)."""
+    def _bb_at(self, T, direct):
+        """The bang-bang optimum stretched to ``T`` by one more arc: in one step from the
+        nearest duration solved below T (``direct``), or by continuation from there in steps
+        of at most 25 % (at most _BB_STEPS)."""
         if self._bb is None or self.profile.kind != "bang-bang":
             return None
         s, _, cache = self._bb
@@ -1356,6 +1376,13 @@ class Axis4:
             return None
         d = max(below)
         arcs = cache[d]
+        if direct:
+            r = _bb_longer(self.start, self.target, self.lims, s, arcs, T)
+            if r is None:
+                return None
+            cache[T] = r[2]
+            return _with_duration(_profile4_from_segs(*self.start, *self.target, r[1],
+                                                      self.lims, "bang-bang"), T)
         n = min(_BB_STEPS, max(1, math.ceil(math.log(T / d) / math.log(1.25))))
         for k in range(1, n + 1):
             t_k = T if k == n else d * (T / d) ** (k / n)
@@ -1366,6 +1393,24 @@ class Axis4:
             cache[t_k] = arcs
         return _with_duration(_profile4_from_segs(*self.start, *self.target, r[1], self.lims,
                                                   "bang-bang"), T)
+
+    def _ma_at(self, T):
+        """A moving average at a few fixed j' (jmax, jmax/2, ... jmax/8) whose 3rd-order part
+        takes the rest of ``T`` (3rd-order step 2): cheap, and for any duration its part
+        reaches."""
+        jmax = self.lims[2]
+        for i in range(len(self._prefixes)):
+            for jp in (jmax, jmax / 2, jmax / 4, jmax / 8):
+                m = self._ma(i, jp)
+                if m is None:
+                    continue
+                T3 = T - self._prefixes[i][0] - m[0]
+                if T3 < m[2].block.t_min or m[2].block.is_blocked(T3):
+                    continue
+                p = self._build(("ma", i, jp), T)
+                if p is not None and (not p.n_brake or _post_brake_ok(p)):
+                    return p
+        return None
 
     def _cruise_at(self, T):
         """The snap cruise of the optimum at a lower velocity so that it takes ``T``: a
@@ -1434,7 +1479,11 @@ class Axis4:
         if self._sub is not None:
             p = self._sub.at(T - self._brake_piece.duration)
             return None if p is None else _with_duration(_join(self._brake_piece, p), T)
-        p = self._bb_at(T) if self._vc is None else self._cruise_at(T)
+        p = self._bb_at(T, True) if self._vc is None else self._cruise_at(T)
+        if p is None:
+            p = self._ma_at(T)
+        if p is None and self._vc is None:
+            p = self._bb_at(T, False)
         if p is not None:
             return p
         for _, f, grid in self._curves:
