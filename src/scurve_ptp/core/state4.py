@@ -636,15 +636,19 @@ def _arc_newton_raw(st, tg, arcs, s, T_fixed=None):
             break
         # d x_K / d t_m = Phi(t_{m+1} + ... + t_K) f(x_m, u_m) for m <= K
         fx = [(x[1], x[2], x[3], u) for x, u in zip(xs, us, strict=True)]
+        cum = [0.0]
+        for t in ts:
+            cum.append(cum[-1] + t)
 
-        def dstate(m, k, fx=fx, ts=ts):
+        def dstate(m, k, fx=fx, cum=cum):
             if m > k:
                 return (0.0, 0.0, 0.0, 0.0)
-            r = math.fsum(ts[m + 1 : k + 1])
+            r = cum[k + 1] - cum[m + 1]
             q, v, a, u = fx[m]
             return (q + r * (v + r * (a / 2 + r * u / 6)), v + r * (a + r * u / 2), a + r * u, u)
 
-        rows = [[dstate(m, n - 1)[i] / sc[i] for m in range(n)] for i in range(4)]
+        cols = [dstate(m, n - 1) for m in range(n)]
+        rows = [[cols[m][i] / sc[i] for m in range(n)] for i in range(4)]
         rows += [[dstate(m, k)[c] / sc[c] for m in range(n)] for k, c, _ in ev]
         if T_fixed is not None:
             rows.append([1.0 / T_fixed] * n)
