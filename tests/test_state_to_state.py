@@ -858,8 +858,9 @@ def test_order4_brake(st, tg, lims):
     pd = sp.plan_axis(st[0], tg[0], *lims, v0=st[1], a0=st[2], j0=st[3], v1=tg[1], a1=tg[2],
                       duration=1.5 * p.duration)
     assert pd.duration == 1.5 * p.duration
-    tb = np.linspace(0.0, 0.5 * min(p.brake_duration, pd.brake_duration), 50)
-    assert np.allclose(np.array(p.state(tb)), np.array(pd.state(tb)), rtol=0, atol=1e-12)
+    if p.kind.startswith("brake+"):  # a brake of its own (not one a moving average shapes)
+        tb = np.linspace(0.0, 0.5 * min(p.brake_duration, pd.brake_duration), 50)
+        assert np.allclose(np.array(p.state(tb)), np.array(pd.state(tb)), rtol=0, atol=1e-12)
     ex, ef, es = _check4_after_brake(pd, st, tg, lims)
     assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12, (ex, ef, es)
     if st[3] == 0.0:  # the 3rd-order problem from the same state (its jerk may step)

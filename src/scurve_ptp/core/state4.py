@@ -64,6 +64,7 @@ _CRUISE_GRID = 20
 _LOG_TOL = 1e-7  # golden-section bracket in log(j') / relative Vc
 _R4_FIXED_POINT_ITER = 6
 _HOMOTOPY_STEPS = 8  # limits lowered from the bang-bang plan's peaks to the real ones
+_SYNC_CANDIDATES = 256  # durations tried by sync_duration4 at most
 _BB_STEPS = 8  # continuation steps (of at most 25 %) of the stretched bang-bang plan
 _BB_GRID = 10  # snap magnitudes smax .. smax / 100 of the bang-bang curve
 
@@ -264,12 +265,18 @@ def _average(st, tg, lims, tau, pre, segs, T4, brake_end):
     # a rounding difference of the averages)
     x = (q0, v0, a0, j0)
     q[0], v[0], a[0], j[0] = x
+    jr, ar = 1e-12 * lims[2], 1e-12 * lims[1]
     for i in range(1, K + 1):
         x = _integ4(knots[i] - knots[i - 1], *x, u[i - 1])
+        if i < K and u[i] == 0.0 and abs(x[3]) <= jr:
+            # a hold of x3 averaged is a hold: its jerk is 0, and a cruise's acceleration
+            # too (rounding left there would grow quadratically over a long segment)
+            x = (x[0], x[1], 0.0 if abs(x[2]) <= ar else x[2], 0.0)
         q[i], v[i], a[i], j[i] = x
     # the end the segments reach must be the target (the 3rd-order part is accurate to its
     # solver's tolerances, which a long plan at a high speed can magnify): else no profile
     scale = [max(1.0, float(np.abs(z).max())) for z in (q - q0, v, a, j)]
+    scale[0] += 1e-3 * scale[1] * T4  # + the velocity's rounding (1e-12) over the duration
     if any(abs(e - g) > 1e-9 * sc for e, g, sc in zip(x, (q1, v1, a1, 0.0), scale, strict=True)):
         return None
     q[K], v[K], a[K], j[K] = q1, v1, a1, 0.0
@@ -1094,6 +1101,8 @@ class Axis4:
         self._sub = None  # after a brake: the plan from the braked state
         self._bb = None  # the bang-bang optimum: (snap, arcs, {duration: arcs})
         self._vc = None  # the snap cruise at +-vmax is the optimum: its velocity
+        self._alt_lifted = None  # brake: the lifted brake and its plan (lazily)
+        self._forced = force_brake  # a fall-back of a plan after a brake: no further ones
         self._after_brake = False  # this is such a plan
         self._alt = None
         self._prefixes = self._make_prefixes(force_brake)
@@ -1103,7 +1112,13 @@ class Axis4:
             self._prefixes = self._make_prefixes(True)
             best = self._fastest()
             if best is not None and best[1].n_brake:
-                best = self._split_brake() or best
+                # a brake that does not depend on the duration (at the full jerk, then a plan
+                # from where it ends), unless that is much slower
+                split = self._split_brake()
+                if split is not None and split[0] <= 1.05 * best[0]:
+                    best = split
+                else:
+                    self._sub = None
             if best is None:
                 best = self._lifted_brake()
         if best is None:
@@ -1111,10 +1126,20 @@ class Axis4:
         self.t_min, self.profile = best
 
     def _lifted_brake(self):
-        """Brake where the moving average finds none: (v, a, j) with snap control is a
-        3rd-order system, so its solver (with its own brake for a, j beyond amax, jmax) takes
-        the state to (Vc, 0, 0), |Vc| <= vmax the velocity it would have once a is 0; then a
-        plan without brake from there. (t_min, profile) or None."""
+        """Brake where the moving average finds none (see :meth:`_lifted_parts`), then a plan
+        without brake from there: (t_min, profile) or None."""
+        parts = self._lifted_parts()
+        if parts is None:
+            return None
+        self._brake_piece, self._sub = parts
+        self._alt_lifted = False  # this is it: no second one
+        return parts[0].duration + parts[1].t_min, _join(parts[0], parts[1].profile)
+
+    def _lifted_parts(self):
+        """(v, a, j) with snap control is a 3rd-order system, so its solver (with its own brake
+        for a, j beyond amax, jmax) takes the state to (Vc, 0, 0), |Vc| <= vmax the velocity it
+        would have once a is 0: (brake piece, Axis4 from its end) or None. From such a state
+        the moving averages reach every duration their 3rd-order parts reach."""
         (_, v0, a0, j0), (vmax, amax, jmax, smax) = self.start, self.lims
         vc = min(vmax, max(-vmax, v0 + a0 * abs(a0) / (2.0 * jmax)))
         try:
@@ -1130,8 +1155,17 @@ class Axis4:
         except InvalidInputError:
             return None
         sub._after_brake = True
-        self._brake_piece, self._sub = piece, sub
-        return piece.duration + sub.t_min, _join(piece, sub.profile)
+        return piece, sub
+
+    def _lifted_alt(self):
+        """For a joint that brakes: the lifted brake and its plan as a second way to reach
+        durations the first brake plan does not (lazily; None when there is none)."""
+        if not self.brake or self._forced:
+            return None
+        if self._alt_lifted is None:
+            parts = self._lifted_parts()
+            self._alt_lifted = False if parts is None else parts
+        return self._alt_lifted or None
 
     def _split_brake(self):
         """The shortest brake of a moving-average brake plan at the full jerk, then a plan
@@ -1418,7 +1452,7 @@ class Axis4:
 
     def _cruise_at(self, T):
         """The snap cruise of the optimum at a lower velocity so that it takes ``T``: a
-        bracket on |Vc| decreasing from vmax (at most 12 points), then bisection."""
+        bracket on |Vc| halving from vmax (at most 60 points), then regula falsi."""
         st, tg, lims = self.start, self.target, self.lims
 
         def f(x):
@@ -1426,7 +1460,7 @@ class Axis4:
             return (r[0], ("cruise", r[1], x)) if r else None
 
         prev = (self._vc, self.t_min)
-        for k in range(1, 13):
+        for k in range(1, 61):  # |Vc| down to vmax 2^-60: durations up to ~1e18 t_min
             x = self._vc * 0.5**k
             r = f(x)
             if r is None:
@@ -1455,7 +1489,11 @@ class Axis4:
         self._complete()
         if self._sub is not None:
             tb = self._brake_piece.duration
-            return [tb + x for x in self._sub.reach_points()]
+            pts = [tb + x for x in self._sub.reach_points()]
+            alt = self._lifted_alt()
+            if alt is not None:
+                pts += [alt[0].duration + x for x in alt[1].reach_points()]
+            return sorted(p for p in pts if p >= self.t_min)
         pts = {self.t_min}
         for _, _, grid in self._curves:
             pts.update(t for _, t in grid if t is not None)
@@ -1472,7 +1510,15 @@ class Axis4:
         with a brake also only where it holds the limits after its brake)."""
         p = self._at(T)
         if p is not None and p.n_brake and not _post_brake_ok(p):
-            return None
+            p = None
+        alt = self._lifted_alt() if p is None else None
+        if alt is not None:
+            piece, sub = alt
+            q = sub.at(T - piece.duration)
+            if q is not None:
+                p = _with_duration(_join(piece, q), T)
+                if not _post_brake_ok(p):
+                    p = None
         return p
 
     def _at(self, T):
@@ -1538,7 +1584,9 @@ class Axis4:
         if self._sub is not None:
             tb = self._brake_piece.duration
             lo, hi = self._sub.gap(T - tb)
-            return (tb + lo, tb + hi)
+            if lo == hi:
+                return (T, T)
+            return self._lifted_gap(T, tb + lo, tb + hi)
         lo, hi = self.t_min, math.inf
         for _, _, grid in self._curves:  # durations verified on the constructions' grids
             for _, t in grid:
@@ -1559,7 +1607,17 @@ class Axis4:
             if lo2 == hi2:
                 return (T, T)
             lo, hi = max(lo, lo2), min(hi, hi2)
-        return (lo, hi)
+        return self._lifted_gap(T, lo, hi)
+
+    def _lifted_gap(self, T, lo, hi):
+        alt = self._lifted_alt()
+        if alt is None:
+            return (lo, hi)
+        tb = alt[0].duration
+        lo2, hi2 = alt[1].gap(T - tb) if T - tb >= 0.0 else (0.0, alt[1].t_min)
+        if lo2 == hi2:
+            return (T, T)
+        return (max(lo, tb + lo2), min(hi, tb + hi2))
 
     def blocked_error(self, T, index=None):
         if T < self.t_min:
@@ -1647,18 +1705,32 @@ def plan4(q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax,
     return p
 
 
-def sync_duration4(axes, max_candidates: int = 4096):
-    """Earliest duration every :class:`Axis4` reaches, with the profiles: (T, [profile])."""
+def sync_duration4(axes, max_candidates: int = _SYNC_CANDIDATES):
+    """Earliest duration every :class:`Axis4` reaches, with the profiles: (T, [profile]).
+
+    The candidates: the largest minimum, then the durations where a joint's reachable ranges
+    begin (at most ``max_candidates``), each tried joint by joint, the joint that failed last
+    first."""
     lower = max(ax.t_min for ax in axes)
-    profs = [ax.at(lower) for ax in axes]
-    if all(p is not None for p in profs):
-        return lower, profs
-    pts = sorted({p for ax in axes for p in ax.reach_points() if p > lower})
-    for T in pts[:max_candidates]:
-        profs = [ax.at(T) for ax in axes]
-        if all(p is not None for p in profs):
+    order = list(range(len(axes)))
+    pts = [lower]
+    failed = 0
+    for T in pts:
+        profs = [None] * len(axes)
+        for i in list(order):
+            profs[i] = axes[i].at(T)
+            if profs[i] is None:
+                failed = i
+                order.remove(i)
+                order.insert(0, i)
+                break
+        else:
             return T, profs
-    k = next(i for i, p in enumerate(profs) if p is None)
-    raise InvalidInputError("sync", "time", "boundary states the 4th-order planner can "
-                            "synchronise", k, "no common 4th-order duration found; please "
-                            "report the input")
+        if len(pts) == 1:
+            pts += sorted({p for ax in axes for p in ax.reach_points() if p > lower})
+            del pts[max_candidates:]
+    raise InvalidInputError(
+        "sync", "time", "joints whose 4th-order plans reach a common duration", failed,
+        f"no duration >= {lower!r} s that every joint's 4th-order planner reaches was found "
+        f"among {len(pts)} candidates (joint {failed} last); sync='none' or a given "
+        "duration may work")
