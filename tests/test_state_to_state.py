@@ -592,9 +592,12 @@ def test_plan_joints_errors():
     with pytest.raises(sp.InvalidInputError) as ei:
         sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, v0=[0.1, 0.2])
     assert ei.value.argument == "v0"
-    with pytest.raises(sp.BlockedDurationError) as ei:  # 4th order: below joint 1's minimum
-        sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, 10.0, v0=0.1, duration=1.0)
-    assert ei.value.argument == "duration" and ei.value.index in (0, 1, 2)
+    for smax in (None, 10.0):  # below the minimum: the joint with the largest one is named
+        with pytest.raises(sp.BlockedDurationError) as ei:
+            sp.plan_joints(q0, q1, 1.0, 1.0, 1.0, smax, v0=0.1, duration=1.0)
+        t1 = sp.plan_axis(0.0, 2.0, 1.0, 1.0, 1.0, smax, v0=0.1).duration
+        assert ei.value.argument == "duration" and ei.value.index == 1
+        assert ei.value.t_min == pytest.approx(t1, rel=1e-12)
     st, tg, lim = BLOCKED
     b = sts.block3(*st, *tg, *lim)
     t = 0.5 * (b.blocked[0].left + b.blocked[0].right)

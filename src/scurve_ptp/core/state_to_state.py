@@ -183,6 +183,12 @@ def plan_joints_state(
         t_sync = sync_duration([ax.block for ax in axes])
     else:
         t_sync = val.as_float("duration", duration)
+        # below some joint's minimum: name the joint with the largest one (the binding one)
+        k = max(range(n), key=lambda i: axes[i].block.t_min)
+        if t_sync < axes[k].block.t_min * (1 - 1e-12):
+            raise BlockedDurationError(t_sync, axes[k].block.t_min,
+                                       [(b.left, b.right) for b in axes[k].block.blocked],
+                                       (0.0, axes[k].block.t_min), k)
     profs = []
     for k, ax in enumerate(axes):
         try:
@@ -220,6 +226,9 @@ def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
     if T is None:
         T, profs = sync_duration4(axes)
     else:
+        k = max(range(n), key=lambda i: axes[i].t_min)  # below it: name the binding joint
+        if T < axes[k].t_min * (1 - 1e-12):
+            raise axes[k].blocked_error(T, k)
         profs = []
         for k, ax in enumerate(axes):
             p = ax.at(T)
