@@ -1354,7 +1354,7 @@ def _bisect(f, lo, hi, flo, fhi):
     return lo if abs(flo) <= abs(fhi) else hi
 
 
-def _illinois(f, lo, hi, flo, fhi, ftol):
+def illinois(f, lo, hi, flo, fhi, ftol):
     """Bracketed root (Illinois regula falsi with a bisection safeguard): at most
     BISECT_MAX_ITER evaluations; stops when |f| <= ftol or the bracket is one ulp wide."""
     side = 0
@@ -1496,7 +1496,7 @@ def _cruise_solve_grid(prob, T, g):
                     else (
                         xs[k + 1]
                         if fb == 0.0
-                        else _illinois(f, xs[k], xs[k + 1], fa, fb, 1e-15 * T)
+                        else illinois(f, xs[k], xs[k + 1], fa, fb, 1e-15 * T)
                     )
                 )
                 if x is None:
@@ -1522,7 +1522,7 @@ def _cruise_solve_grid(prob, T, g):
         if xe == (xa_ if fa is not None else xb_) or (fe < 0.0) == (fg < 0.0):
             continue
         x0 = xa_ if fa is not None else xb_
-        x = _illinois(f, x0, xe, fg, fe, 1e-15 * T)
+        x = illinois(f, x0, xe, fg, fe, 1e-15 * T)
         if x is None:
             continue
         segs = _cruise_finish(prob, T, x)

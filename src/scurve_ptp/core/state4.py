@@ -45,12 +45,12 @@ from .. import _validate as val
 from ..errors import BlockedDurationError, InvalidInputError
 from .search import golden_min
 from .state3 import (
-    BISECT_MAX_ITER,
     EPS,
     LIM_ABS,
     LIM_REL,
     Axis3,
     check_target,
+    illinois,
     integ3,
     plan_duration3,
 )
@@ -1028,42 +1028,27 @@ def _curve_min(f, xs, log, tol):
 
 def _curve_at(f, grid, T, depth=2):
     """The parameter along a construction whose duration is ``T``: Illinois regula falsi
-    between two grid points that bracket it (at most BISECT_MAX_ITER steps each); where the
-    construction fails inside the bracket, a finer grid there (``depth`` levels of 8 points).
+    (:func:`~.state3.illinois`) between two grid points that bracket it (at most
+    BISECT_MAX_ITER steps each); where the construction fails inside the bracket, a finer grid
+    there (``depth`` levels of 8 points).
     ``(T', how)`` with ``|T' - T| <= 1e-12 max(1, T)``, or None."""
     tol = 1e-12 * max(1.0, T)
     for (xa0, ta), (xb0, tb) in zip(grid, grid[1:], strict=False):
         if ta is None or tb is None or (ta - T) * (tb - T) > 0.0:
             continue
-        xa, xb, fa, fb = xa0, xb0, ta - T, tb - T
-        side = 0
-        for _ in range(BISECT_MAX_ITER):  # Illinois (regula falsi), midpoint as safeguard
-            xm = xb - fb * (xb - xa) / (fb - fa) if fb != fa else 0.5 * (xa + xb)
-            if not (min(xa, xb) < xm < max(xa, xb)):
-                xm = 0.5 * (xa + xb)
-            r = f(xm) if xm not in (xa, xb) else None
-            if r is None:
-                xm = 0.5 * (xa + xb)
-                r = f(xm) if xm not in (xa, xb) else None
-                if r is None:
-                    break
-            fm = r[0] - T
-            if abs(fm) <= 0.1 * tol:
-                return r
-            if (fm < 0.0) == (fa < 0.0):
-                xa, fa = xm, fm
-                if side == -1:
-                    fb *= 0.5
-                side = -1
-            else:
-                xb, fb = xm, fm
-                if side == 1:
-                    fa *= 0.5
-                side = 1
-        for x in (xa, xb):  # the bracket has shrunk to a point: accept it if close enough
+        seen = {}
+
+        def g(x, seen=seen):
             r = f(x)
-            if r is not None and abs(r[0] - T) <= tol:
-                return r
+            if r is None:
+                return None
+            seen[x] = r
+            return r[0] - T
+
+        x = illinois(g, xa0, xb0, ta - T, tb - T, 0.1 * tol)
+        r = None if x is None else seen.get(x) or f(x)
+        if r is not None and abs(r[0] - T) <= tol:
+            return r
         if depth > 0:
             fine = [(xa0, ta)]
             for x in np.linspace(xa0, xb0, 10)[1:-1].tolist():
