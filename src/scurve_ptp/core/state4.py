@@ -989,6 +989,11 @@ def _post_brake_ok(p):
     return True
 
 
+def _alt_t_min(alt):
+    """Shortest duration of a (brake piece, plan) pair."""
+    return alt[0].duration + alt[1].t_min
+
+
 def _unsolved(argument, value):
     return InvalidInputError(argument, value, "a state the solver can plan",
                              detail="no valid 4th-order profile found (numerical failure); "
@@ -1111,22 +1116,20 @@ class Axis4:
         self.t_min, self.profile = best
 
     def _lifted_brake(self):
-        """Brake where the moving average finds none (see :meth:`_lifted_parts`), then a plan
-        without brake from there: (t_min, profile) or None."""
-        parts = self._lifted_parts()
-        if parts is None:
+        """Brake where the moving average finds none (the fastest of :meth:`_lifted_alts`),
+        then a plan without brake from there: (t_min, profile) or None."""
+        alts = self._lifted_alts()
+        if not alts:
             return None
-        self._brake_piece, self._sub = parts
-        self._alt_lifted = False  # this is it: no second one
-        return parts[0].duration + parts[1].t_min, _join(parts[0], parts[1].profile)
+        self._brake_piece, self._sub = alts[0]
+        return _alt_t_min(alts[0]), _join(alts[0][0], alts[0][1].profile)
 
-    def _lifted_parts(self):
+    def _lifted_parts(self, vc):
         """(v, a, j) with snap control is a 3rd-order system, so its solver (with its own brake
-        for a, j beyond amax, jmax) takes the state to (Vc, 0, 0), |Vc| <= vmax the velocity it
-        would have once a is 0: (brake piece, Axis4 from its end) or None. From such a state
-        the moving averages reach every duration their 3rd-order parts reach."""
-        (_, v0, a0, j0), (vmax, amax, jmax, smax) = self.start, self.lims
-        vc = min(vmax, max(-vmax, v0 + a0 * abs(a0) / (2.0 * jmax)))
+        for a, j beyond amax, jmax) takes the state to (vc, 0, 0): (brake piece, Axis4 from its
+        end) or None. From such a state the moving averages reach every duration their
+        3rd-order parts reach."""
+        (_, v0, a0, j0), (_, amax, jmax, smax) = self.start, self.lims
         try:
             ax = Axis3(v0, a0, j0, vc, 0.0, 0.0, amax, jmax, smax)
         except InvalidInputError:
@@ -1142,15 +1145,21 @@ class Axis4:
         sub._after_brake = True
         return piece, sub
 
-    def _lifted_alt(self):
-        """For a joint that brakes: the lifted brake and its plan as a second way to reach
-        durations the first brake plan does not (lazily; None when there is none)."""
+    def _lifted_alts(self):
+        """For a joint that brakes: lifted brakes to a few cruise velocities (the one the
+        state would reach once a is 0, the target's, between them, 0, +-vmax/2), each with its
+        plan, fastest first — more ways to reach the durations the first brake plan does not
+        (lazily; [] when there are none)."""
         if not self.brake or self._forced:
-            return None
+            return []
         if self._alt_lifted is None:
-            parts = self._lifted_parts()
-            self._alt_lifted = False if parts is None else parts
-        return self._alt_lifted or None
+            (_, v0, a0, _), (_, v1, _), vmax = self.start, self.target, self.lims[0]
+            nat = v0 + a0 * abs(a0) / (2.0 * self.lims[2])
+            vcs = {min(vmax, max(-vmax, x)) for x in (nat, v1, 0.5 * (nat + v1), 0.0,
+                                                     0.5 * vmax, -0.5 * vmax)}
+            alts = [a for a in (self._lifted_parts(vc) for vc in sorted(vcs)) if a is not None]
+            self._alt_lifted = sorted(alts, key=_alt_t_min)
+        return self._alt_lifted
 
     def _split_brake(self):
         """The shortest brake of a moving-average brake plan at the full jerk, then a plan
@@ -1475,9 +1484,8 @@ class Axis4:
         if self._sub is not None:
             tb = self._brake_piece.duration
             pts = [tb + x for x in self._sub.reach_points()]
-            alt = self._lifted_alt()
-            if alt is not None:
-                pts += [alt[0].duration + x for x in alt[1].reach_points()]
+            for piece, sub in self._lifted_alts():
+                pts += [piece.duration + x for x in sub.reach_points()]
             return sorted(p for p in pts if p >= self.t_min)
         pts = {self.t_min}
         for _, _, grid in self._curves:
@@ -1496,14 +1504,15 @@ class Axis4:
         p = self._at(T)
         if p is not None and p.n_brake and not _post_brake_ok(p):
             p = None
-        alt = self._lifted_alt() if p is None else None
-        if alt is not None:
-            piece, sub = alt
+        for piece, sub in self._lifted_alts() if p is None else []:
+            if T < _alt_t_min((piece, sub)):
+                continue
             q = sub.at(T - piece.duration)
             if q is not None:
                 p = _with_duration(_join(piece, q), T)
-                if not _post_brake_ok(p):
-                    p = None
+                if _post_brake_ok(p):
+                    return p
+                p = None
         return p
 
     def _at(self, T):
@@ -1595,14 +1604,13 @@ class Axis4:
         return self._lifted_gap(T, lo, hi)
 
     def _lifted_gap(self, T, lo, hi):
-        alt = self._lifted_alt()
-        if alt is None:
-            return (lo, hi)
-        tb = alt[0].duration
-        lo2, hi2 = alt[1].gap(T - tb) if T - tb >= 0.0 else (0.0, alt[1].t_min)
-        if lo2 == hi2:
-            return (T, T)
-        return (max(lo, tb + lo2), min(hi, tb + hi2))
+        for piece, sub in self._lifted_alts():
+            tb = piece.duration
+            lo2, hi2 = sub.gap(T - tb) if T - tb >= sub.t_min else (-tb, sub.t_min)
+            if lo2 == hi2:
+                return (T, T)
+            lo, hi = max(lo, tb + lo2), min(hi, tb + hi2)
+        return (lo, hi)
 
     def blocked_error(self, T, index=None):
         if T < self.t_min:
