@@ -66,7 +66,6 @@ _R4_FIXED_POINT_ITER = 6
 _HOMOTOPY_STEPS = 8  # limits lowered from the bang-bang plan's peaks to the real ones
 _SYNC_CANDIDATES = 256  # durations tried by sync_duration4 at most
 _BB_STEPS = 8  # continuation steps (of at most 25 %) of the stretched bang-bang plan
-_BB_GRID = 10  # snap magnitudes smax .. smax / 100 of the bang-bang curve
 
 
 
@@ -772,16 +771,10 @@ def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4):
     return arcs if _worst_violation(st, arcs, lims) is None else None
 
 
-def _bb_ok(st, tg, lims, s, ts):
-    segs = [(t, s if k % 2 == 0 else -s) for k, t in enumerate(ts)]
-    return _cruise4_ok(st, tg, lims, segs)
-
-
-def _bb_solve(st, tg, lims, s, T0, warm=None, starts=_BB_STARTS):
-    """The 4-arc bang-bang durations with snap s, -s, s, -s (``warm`` first, then starts
+def _bb_solve(st, tg, lims, s, T0, starts=_BB_STARTS):
+    """The 4-arc bang-bang durations with snap s, -s, s, -s (Newton from the ``starts``
     scaled by ``T0``): the first Newton finds, or None."""
-    guesses = ([warm] if warm is not None else []) + [[T0 * c for c in f] for f in starts]
-    for g in guesses:  # the first solution found (measured: always the shortest of them)
+    for g in ([T0 * c for c in f] for f in starts):  # the first found (measured: shortest)
         ts = _bb_newton(st, tg, s, g)
         if ts is not None:
             return ts
@@ -1244,13 +1237,12 @@ class Axis4:
             # at all where it exceeds vmax and the cruise has a length: the optimum cruises)
             cruising = best is not None and best[1][2] > 0.0
             c = self._bb_curve(self._t_ref(), homotopy=best is None, v_cruise=cruising)
-            pb = None if c is None else self._build(c[4], None)
+            pb = None if c is None else self._build(c[1], None)
             if best is not None and (pb is None or best[1][0] < pb.duration):
                 p = self._build(("cruise", best[1][1], None), None)
                 self._vc = best[0]
                 return p.duration, p
             if pb is not None:
-                self._curves = [c[1:4]]
                 return pb.duration, pb
         return self._fastest_all()
 
@@ -1315,9 +1307,9 @@ class Axis4:
             if t_ref < math.inf:
                 c = self._bb_curve(t_ref)
                 if c is not None:
-                    curves.append(c)
+                    curves.append((c[0], ("bb",), None, [], c[1]))
         curves.sort(key=lambda c: c[0])
-        self._curves = [(kind, f, grid) for _, kind, f, grid, _ in curves]
+        self._curves = [(kind, f, grid) for _, kind, f, grid, _ in curves if f is not None]
         for T, _, _, _, how in curves:
             if T == math.inf:
                 break
@@ -1327,9 +1319,8 @@ class Axis4:
         return None
 
     def _bb_curve(self, t_ref, homotopy=True, v_cruise=False):
-        """The bang-bang construction (with limit plateaus) at the full snap (both signs)
-        and, for longer durations, at smaller snap magnitudes: (T, kind, f, grid, how) or
-        None."""
+        """The bang-bang construction with limit plateaus (both signs): (T, how) or None;
+        longer durations come from :meth:`_bb_at` (one more arc)."""
         st, tg, lims = self.start, self.target, self.lims
         smax = lims[3]
         best = None
@@ -1350,24 +1341,9 @@ class Axis4:
                 break
         if best is None:
             return None
-        sg, ts0, r0 = best
-        cache = {1.0: (ts0, r0)}
-
-        def f(x):
-            if x not in cache:
-                near = min(cache, key=lambda y: abs(math.log(y / x)))
-                warm = [t * (near / x) ** 0.25 for t in cache[near][0]]
-                ts = _bb_solve(st, tg, lims, sg * x * smax, sum(warm), warm)
-                r = None if ts is None else _bb_plan(st, tg, lims, ts, sg * x * smax)
-                if r is None:
-                    return None
-                cache[x] = (ts, r)
-            r = cache[x][1]
-            return r[0], ("bb", r[1], r[2], sg * x * smax)
-
-        grid = [(1.0, r0[0])]  # longer durations: _bb_at (one more arc) or the others
+        sg, _, r0 = best
         self._bb = (sg * smax, r0[2], {r0[0]: r0[2]})  # snap, arcs, continuation cache
-        return r0[0], ("bb",), f, grid, ("bb", r0[1], r0[2], sg * smax)
+        return r0[0], ("bb", r0[1], r0[2], sg * smax)
 
     def _build(self, how, T):
         """The profile of construction ``how``: its own duration (T None) or, for a moving
