@@ -145,23 +145,25 @@ def _integ4(t, q, v, a, j, sn):
     )
 
 
+def _extremum_times(a, j, sn):
+    """Where a and v may have an interior extremum on a segment of constant snap ``sn`` that
+    starts with acceleration ``a`` and jerk ``j`` (times not yet limited to the segment):
+    ``(ta, tv)``, ta where j(t) = 0, tv where a(t) = a + j t + sn t^2 / 2 = 0."""
+    if sn == 0.0:
+        return [], ([-a / j] if j != 0.0 else [])
+    disc = j * j - 2.0 * sn * a
+    if disc < 0.0:
+        return [-j / sn], []
+    r = math.sqrt(disc)
+    return [-j / sn], [(-j + r) / sn, (-j - r) / sn]
+
+
 def _prefix_ok(q, v, a, j, sn, d, vmax, amax):
     """Limits along a constant-snap segment (exact extremes)."""
     tolv = max(LIM_ABS, LIM_REL * vmax)
     tola = max(LIM_ABS, LIM_REL * amax)
-    ts = [0.0, d]
-    if sn != 0.0 and 0.0 < -j / sn < d:
-        ts.append(-j / sn)  # extremum of a
-    # extrema of v: a(t) = a + j t + sn t^2 / 2 = 0
-    A2, B2, C2 = sn / 2, j, a
-    if A2 != 0.0:
-        disc = B2 * B2 - 4 * A2 * C2
-        if disc >= 0.0:
-            r = math.sqrt(disc)
-            ts += [(-B2 + r) / (2 * A2), (-B2 - r) / (2 * A2)]
-    elif B2 != 0.0:
-        ts.append(-C2 / B2)
-    for t in ts:
+    ta, tv = _extremum_times(a, j, sn)
+    for t in [0.0, d, *ta, *tv]:
         if 0.0 <= t <= d:
             _, vv, aa, _ = _integ4(t, q, v, a, j, sn)
             if abs(vv) > vmax + tolv or abs(aa) > amax + tola:
@@ -685,17 +687,9 @@ def _worst_violation(st, arcs, lims):
     x = st
     for k, (u, t, _) in enumerate(arcs):
         q, v, a, j = x
+        ta, tv = _extremum_times(a, j, u)
         cand = [(0.0, 3), (t, 3), (0.0, 2), (t, 2), (0.0, 1), (t, 1)]
-        if u != 0.0 and 0.0 < -j / u < t:
-            cand.append((-j / u, 2))  # an extremum of a
-        # extrema of v: a + j tau + u tau^2 / 2 = 0
-        if u != 0.0:
-            disc = j * j - 2.0 * u * a
-            if disc >= 0.0:
-                r = math.sqrt(disc)
-                cand += [((-j + r) / u, 1), ((-j - r) / u, 1)]
-        elif j != 0.0:
-            cand.append((-a / j, 1))
+        cand += [(tt, 2) for tt in ta] + [(tt, 1) for tt in tv]
         for tau, c in cand:
             if not (0.0 <= tau <= t):
                 continue
@@ -797,16 +791,8 @@ def _peaks(st, arcs):
     x = st
     for u, t, _ in arcs:
         q, v, a, j = x
-        ts = [0.0, t]
-        if u != 0.0:
-            ts.append(-j / u)
-            disc = j * j - 2.0 * u * a
-            if disc >= 0.0:
-                r = math.sqrt(disc)
-                ts += [(-j + r) / u, (-j - r) / u]
-        elif j != 0.0:
-            ts.append(-a / j)
-        for tau in ts:
+        ta, tv = _extremum_times(a, j, u)
+        for tau in [0.0, t, *ta, *tv]:
             if 0.0 <= tau <= t:
                 y = _integ4(tau, q, v, a, j, u)
                 for c in range(3):
@@ -961,16 +947,8 @@ def _post_brake_ok(p):
     for k in range(p.n_brake, len(p.u)):
         x = (p.q[k], p.v[k], p.a[k], p.j[k])
         sn, d = p.u[k], p.t[k + 1] - p.t[k]
-        ts = [0.0, d]
-        if sn != 0.0:
-            ts.append(-x[3] / sn)
-            disc = x[3] * x[3] - 2.0 * sn * x[2]
-            if disc >= 0.0:
-                r = math.sqrt(disc)
-                ts += [(-x[3] + r) / sn, (-x[3] - r) / sn]
-        elif x[3] != 0.0:
-            ts.append(-x[2] / x[3])
-        for t in sorted(t for t in ts if 0.0 <= t <= d):
+        ea, ev = _extremum_times(x[2], x[3], sn)
+        for t in sorted(t for t in [0.0, d, *ea, *ev] if 0.0 <= t <= d):
             _, v, a, j = _integ4(t, *x, sn)
             if abs(a) > ta or abs(j) > tj:
                 return False
@@ -1304,8 +1282,8 @@ class Axis4:
             curves.append((best[0] if best else math.inf, ("cruise",), f_cruise, grid,
                            best and best[1]))
             t_ref = min([c[0] for c in curves if c[0] < math.inf], default=math.inf)
-            if t_ref < math.inf:
-                c = self._bb_curve(t_ref)
+            if t_ref < math.inf and self._bb is None:  # (not again after a success: the
+                c = self._bb_curve(t_ref)  # profile and self._bb stay the same solution)
                 if c is not None:
                     curves.append((c[0], ("bb",), None, [], c[1]))
         curves.sort(key=lambda c: c[0])
