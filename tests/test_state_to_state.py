@@ -18,10 +18,11 @@ and the larger 4th-order LP sweep.
 4th order (``plan4``): measured against the LP oracle (piecewise-constant snap on 100-150 steps,
 v/a/j constrained at the grid points, bisection on T to 1e-4; the LP resolution itself is
 ~0.5 %, so ratios slightly below 1 occur). Measured (random states within 0.6 of the limits, no
-brake), 166 cases: snap-dominated smax = jmax * 10^U(-0.5, 0.3) /s (66) median 0.9998, max
-1.026; moderate 10^U(0.3, 2) (100) median 0.999, max 1.147 — 2 cases above 1.10 (1.118, 1.147:
-jerk-dominated moves where the bang-bang active set does not converge and the moving average is
-the best fall-back). Asserted: <= 1.10 on the seeds below (a known gap remains). 4th-order given
+brake; ``benchmarks/lp_ratio4.py``), 184 cases: snap-dominated smax = jmax * 10^U(-0.5, 0.3) /s
+(84) median 0.9998, max 1.036; moderate 10^U(0.3, 2) (100) median 0.999, max 1.147 — 2 cases
+above 1.10 (1.118, 1.147: jerk-dominated moves where the bang-bang active set does not converge
+and the moving average is the best fall-back). Asserted: <= 1.10 on the seeds below (a known
+gap remains). 4th-order given
 durations, time sync (3 and 6 joints; within 10 % of the LP lower bound) and brakes (start
 states beyond each limit): exact durations (1e-12), limits (1e-9; after the brake for v, a,
 j, the snap always), exact ends; as smax -> inf the brake plan tends to Ruckig's 3rd-order

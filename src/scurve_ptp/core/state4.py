@@ -7,8 +7,8 @@ profile is integrated from its knots and checked), in this order:
   integrators switches the snap between +smax and -smax at most three times; the four arc
   durations solve the end conditions by Newton (bounded). Where it exceeds a or j, plateaus at
   the limit are inserted (active set) and the durations solved again. This is the optimum the
-  LP oracle of the tests approaches (measured on 166 random cases: median 0.999 of the LP
-  bound; where it does not converge, the fall-backs below are up to ~1.15).
+  LP oracle of the tests approaches (``benchmarks/lp_ratio4.py``, 184 random cases: median
+  0.999 of the LP bound; where it does not converge, the fall-backs below are up to ~1.15).
 * snap cruise at +-vmax (where the bang-bang plan exceeds vmax): the time-optimal (v, a, j)
   transitions (the 3rd-order solver one order up: (v, a, j) with snap control is a 3rd-order
   system) into and out of a cruise at the velocity limit.
