@@ -19,10 +19,10 @@ and the larger 4th-order LP sweep.
 v/a/j constrained at the grid points, bisection on T to 1e-4; the LP resolution itself is
 ~0.5 %, so ratios slightly below 1 occur). Measured (random states within 0.6 of the limits, no
 brake; ``benchmarks/lp_ratio4.py``), 184 cases: snap-dominated smax = jmax * 10^U(-0.5, 0.3) /s
-(84) median 0.9998, max 1.036; moderate 10^U(0.3, 2) (100) median 0.999, max 1.147 — 2 cases
-above 1.10 (1.118, 1.147: jerk-dominated moves where the bang-bang active set does not converge
-and the moving average is the best fall-back). Asserted: <= 1.10 on the seeds below (a known
-gap remains). 4th-order given
+(84) median 0.9998, max 1.036; moderate 10^U(0.3, 2) (100) median 0.999, max 1.016 — none
+above 1.10 (the two jerk-dominated moves that were, 1.118 and 1.147, are at 1.000 with the
+ramped 3rd-order structure; test_order4_structure_vs_lp). Asserted: <= 1.10 on the seeds
+below. 4th-order given
 durations, time sync (3 and 6 joints; within 10 % of the LP lower bound) and brakes (start
 states beyond each limit): exact durations (1e-12), limits (1e-9; after the brake for v, a,
 j, the snap always), exact ends; as smax -> inf the brake plan tends to Ruckig's 3rd-order
@@ -743,6 +743,28 @@ def test_order4_snap_dominated_vs_lp(seed):
     ratio = p.duration / _lp_min_duration(st, tg, lims, p.duration, steps=100)
     print(f"snap-dominated seed {seed}: T4 / T_LP = {ratio:.4f}")
     assert ratio <= 1.10
+
+
+@pytest.mark.parametrize(("seed", "snap_range", "index", "before"), [
+    (32, (0.3, 2.0), 22, 1.118), (32, (0.3, 2.0), 24, 1.147),
+    (103, (0.3, 2.0), 15, 1.756), (111, (-0.5, 0.3), 12, 1.170)])
+def test_order4_structure_vs_lp(seed, snap_range, index, before):
+    """Moves where bang-bang with the greedy active set misses the optimum's structure (found
+    in LP sweeps; ``before``: the ratio to the LP bound before the fix). 32/22, 32/24 (from
+    ``benchmarks/lp_ratio4.py``): no bang-bang plan converges; the LP's snap sequence shows
+    the 3rd-order optimum's jerk plateaus ramped one order up with a free snap arc first,
+    which ``_ramped_solve`` builds. 103/15: bang-bang holds the limits but by a detour
+    through a velocity touch; the ramped structure is at the LP bound. 111/12: the velocity
+    touch belongs on the snap arc after a jerk plateau, not inside it (an active-set option).
+    Measured now: 1.000 in all four (LP, 150 steps; its resolution is ~0.5 %)."""
+    rng = np.random.default_rng(seed)
+    for _ in range(index + 1):
+        st, tg, lims, p = _random4(rng, snap_range)
+    assert p.n_brake == 0
+    ex, ef, es = _check4(p, st, tg, lims)
+    assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12, (ex, ef, es)
+    ratio = p.duration / _lp_min_duration(st, tg, lims, p.duration, steps=150)
+    assert ratio <= 1.01, (ratio, before)
 
 
 def test_order4_smax_to_infinity():

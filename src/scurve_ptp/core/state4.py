@@ -7,8 +7,13 @@ profile is integrated from its knots and checked), in this order:
   integrators switches the snap between +smax and -smax at most three times; the four arc
   durations solve the end conditions by Newton (bounded). Where it exceeds a or j, plateaus at
   the limit are inserted (active set) and the durations solved again. This is the optimum the
-  LP oracle of the tests approaches (``benchmarks/lp_ratio4.py``, 184 random cases: median
-  0.999 of the LP bound; where it does not converge, the fall-backs below are up to ~1.15).
+  LP oracle of the tests approaches (``benchmarks/lp_ratio4.py``: median 0.999 of the LP
+  bound).
+* ramped 3rd-order structure (where bang-bang does not converge, or ends far above the
+  3rd-order minimum): the jerk plateaus of the 3rd-order optimum, reached by full-snap ramps,
+  with a free snap arc first or last where the structure needs one more duration; solved by
+  Newton and the active set. In jerk-dominated moves the LP optimum has this structure (the
+  greedy active set from bang-bang can miss it: up to 1.75x the LP bound before).
 * snap cruise at +-vmax (where the bang-bang plan exceeds vmax): the time-optimal (v, a, j)
   transitions (the 3rd-order solver one order up: (v, a, j) with snap control is a 3rd-order
   system) into and out of a cruise at the velocity limit.
@@ -66,6 +71,8 @@ _R4_FIXED_POINT_ITER = 6
 _HOMOTOPY_STEPS = 8  # limits lowered from the bang-bang plan's peaks to the real ones
 _SYNC_CANDIDATES = 256  # durations tried by sync_duration4 at most
 _BB_STEPS = 8  # continuation steps (of at most 25 %) of the stretched bang-bang plan
+# no ramped 3rd-order structure where bang-bang is within T3 + max(3 jmax/smax, 2 % T3)
+_RAMPED_SKIP = (3.0, 0.02)
 
 
 
@@ -738,9 +745,19 @@ def _limit_options(st, arcs, w, lims):
                             [u, t - tau, evs]] + arcs[k + 1:]]
     split = arcs[:k] + [[u, tau, [(1, sg * vmax), (2, 0.0)]], [u, t - tau, evs]] + arcs[k + 1:]
     ends = [a for a in split if a[0] != 0.0]
-    return [split[: k + 1] + [[-u, 0.0, []]] + split[k + 1:],
-            [*split, [-ends[-1][0], 0.0, []]],
-            [[-ends[0][0], 0.0, []], *split]]
+    out = [split[: k + 1] + [[-u, 0.0, []]] + split[k + 1:],
+           [*split, [-ends[-1][0], 0.0, []]],
+           [[-ends[0][0], 0.0, []], *split]]
+    if u == 0.0:
+        # the excess inside a j plateau: the touch may also belong on a snap arc next to it,
+        # the plateau shortened (measured: the LP optimum touches vmax on the arc after it)
+        for nb, f in ((k + 1, 0.1), (k - 1, 0.9)):
+            if 0 <= nb < len(arcs) and arcs[nb][0] != 0.0:
+                un, tn, evn = arcs[nb]
+                out.append(arcs[:nb] + [[un, f * tn, [(1, sg * vmax), (2, 0.0)]],
+                                        [-un, 0.0, []], [un, (1.0 - f) * tn, evn]]
+                           + arcs[nb + 1:])
+    return out
 
 
 def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4):
@@ -855,6 +872,121 @@ def _bb_result(st, tg, lims, arcs):
     if not _cruise4_ok(st, tg, lims, segs):
         return None
     return math.fsum(t for t, _ in segs), segs, arcs
+
+
+def _phases3(durs3, jerks3, v0, a0, lims):
+    """The 3rd-order jerk sequence as phases [duration, jerk, conditions on its plateau]:
+    equal jerks merged; a zero-jerk phase at +-amax holds a, one at +-vmax also v (a = 0)."""
+    vmax, amax = lims[0], lims[1]
+    phases = []
+    v, a = v0, a0
+    for d, jk in zip(durs3, jerks3, strict=True):
+        if d > 0.0:
+            if phases and phases[-1][1] == jk:
+                phases[-1][0] += d
+            else:
+                phases.append([d, jk, [(3, jk)]])
+            if jk == 0.0 and len(phases[-1][2]) == 1:
+                if abs(a) >= amax * (1 - 1e-9):
+                    phases[-1][2].append((2, math.copysign(amax, a)))
+                elif abs(v) >= vmax * (1 - 1e-9):
+                    phases[-1][2] += [(2, 0.0), (1, math.copysign(vmax, v))]
+            v, a = v + d * (a + 0.5 * d * jk), a + d * jk
+    return phases
+
+
+def _ramped_variants(phases, smax, j0):
+    """Phase lists to try one order up: as they are, and with the zero-jerk a plateaus
+    dropped (the active set adds them back where a is exceeded); each also with the phases
+    shorter than the ramp to their jerk left unreached (a free snap arc towards it, no
+    plateau)."""
+    out = [phases]
+    merged = []
+    for ph in phases:
+        if ph[1] == 0.0 and len(ph[2]) == 2:
+            continue  # an a plateau
+        if merged and merged[-1][1] == ph[1]:
+            merged[-1] = [merged[-1][0] + ph[0], ph[1], merged[-1][2]]
+        else:
+            merged.append(list(ph))
+    if len(merged) < len(phases):
+        out.append(merged)
+    for base in list(out):
+        prev, short = j0, []
+        for d, jk, _ in base:
+            short.append(d < abs(jk - prev) / smax)
+            prev = jk
+        if any(short):
+            out.append([[d, jk, None if sh else ev]
+                        for (d, jk, ev), sh in zip(base, short, strict=True)])
+    return out
+
+
+def _ramped_arcs(st, smax, phases, extra):
+    """The arc structure of 3rd-order phases one order up (unsolved): a phase with
+    conditions is reached by a full-snap ramp (the conditions at its end) then held (a
+    plateau, its guess the phase minus half of both ramps); one without (None) is a free
+    snap arc towards its jerk; then a last ramp to j = 0. ``extra``: "lead" / "trail" adds an
+    arc of the opposite snap before the first / after the last arc (the freedom a structure
+    with fewer conditions than durations needs)."""
+    arcs = []
+    prev = st[3]
+    for k, (d, jk, ev) in enumerate(phases):
+        dl = abs(jk - prev) / smax
+        u = math.copysign(smax, jk - prev)
+        nxt = phases[k + 1][1] if k + 1 < len(phases) else 0.0
+        if ev is None:
+            arcs.append([u, min(d, dl) if d > 0.0 else dl, []])
+            prev = prev + u * arcs[-1][1]
+            continue
+        if dl > 0.0:
+            arcs.append([u, dl, list(ev)])
+        elif ev[1:]:
+            return None  # conditions with no ramp to carry them
+        arcs.append([0.0, max(d - 0.5 * (dl + abs(nxt - jk) / smax), 0.1 * d), []])
+        prev = jk
+    if prev != 0.0:
+        arcs.append([-math.copysign(smax, prev), abs(prev) / smax, []])
+    joined = []
+    for x in arcs:  # a free arc and the next of the same snap are one arc
+        if joined and x[0] != 0.0 and joined[-1][0] == x[0] and not joined[-1][2]:
+            joined[-1] = [x[0], joined[-1][1] + x[1], x[2]]
+        else:
+            joined.append(x)
+    arcs = joined
+    span = math.fsum(d for d, _, _ in phases)
+    ramps = [x for x in arcs if x[0] != 0.0]
+    if not ramps:
+        return None
+    if extra == "lead":
+        arcs.insert(0, [-ramps[0][0], 0.01 * span, []])
+    elif extra == "trail":
+        arcs.append([-ramps[-1][0], 0.01 * span, []])
+    return arcs
+
+
+def _ramped_solve(st, tg, lims, durs3, jerks3):
+    """Where the bang-bang plan does not converge to a structure holding the limits: the
+    structure of the 3rd-order optimum ramped one order up (:func:`_ramped_variants`,
+    :func:`_ramped_arcs`), squared with a lead or trail arc where it has more conditions than
+    durations, solved by Newton and the active set. Measured: in jerk-dominated moves the LP
+    optimum has such a structure (a free snap arc first, then the jerk plateaus of the
+    3rd-order profile), which the bang-bang plan's homotopy does not reach. The shortest
+    (duration, segs, arcs) that holds the limits, or None."""
+    smax = lims[3]
+    best = None
+    for phases in _ramped_variants(_phases3(durs3, jerks3, st[1], st[2], lims), smax, st[3]):
+        for extra in (None, "lead", "trail"):
+            arcs = _ramped_arcs(st, smax, phases, extra)
+            if arcs is None or len(arcs) != 4 + sum(len(x[2]) for x in arcs):
+                continue  # not square
+            solved = _arc_newton(st, tg, arcs, smax)
+            if solved is None:
+                continue
+            r = _bb_result(st, tg, lims, _with_limit_arcs(st, tg, lims, smax, solved))
+            if r is not None and (best is None or r[0] < best[0]):
+                best = r
+    return best
 
 
 def _bb_longer(st, tg, lims, s, arcs, T):
@@ -1066,6 +1198,7 @@ class Axis4:
         self._forced = force_brake  # a fall-back of a plan after a brake: no further ones
         self._after_brake = False  # this is such a plan
         self._alt = None
+        self._ax3 = None  # the 3rd-order plan of the same states (from _t_ref)
         self._prefixes = self._make_prefixes(force_brake)
         best = self._fastest()
         if best is None and allow_brake and not force_brake:
@@ -1230,7 +1363,8 @@ class Axis4:
         (q0, v0, a0, _), (q1, v1, a1), (vmax, amax, jmax, smax) = self.start, self.target, \
             self.lims
         try:
-            return Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax).block.t_min + 2 * jmax / smax
+            self._ax3 = Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax)
+            return self._ax3.block.t_min + 2 * jmax / smax
         except InvalidInputError:
             return abs(q1 - q0) / vmax + vmax / amax + amax / jmax + jmax / smax
 
@@ -1283,7 +1417,10 @@ class Axis4:
                            best and best[1]))
             t_ref = min([c[0] for c in curves if c[0] < math.inf], default=math.inf)
             if t_ref < math.inf and self._bb is None:  # (not again after a success: the
-                c = self._bb_curve(t_ref)  # profile and self._bb stay the same solution)
+                # profile and self._bb stay the same solution). A start scale from the other
+                # constructions; without the homotopy, which measured (33 calls) never
+                # succeeded here where the plain active set did not
+                c = self._bb_curve(t_ref, homotopy=False)
                 if c is not None:
                     curves.append((c[0], ("bb",), None, [], c[1]))
         curves.sort(key=lambda c: c[0])
@@ -1297,8 +1434,10 @@ class Axis4:
         return None
 
     def _bb_curve(self, t_ref, homotopy=True, v_cruise=False):
-        """The bang-bang construction with limit plateaus (both signs): (T, how) or None;
-        longer durations come from :meth:`_bb_at` (one more arc)."""
+        """The bang-bang construction with limit plateaus (both signs), and where it does
+        not converge the ramped 3rd-order structure (:func:`_ramped_solve`; with ``homotopy``
+        only, i.e. where no cruise at +-vmax exists): (T, how) or None; longer durations come
+        from :meth:`_bb_at` (one more arc)."""
         st, tg, lims = self.start, self.target, self.lims
         smax = lims[3]
         best = None
@@ -1317,6 +1456,21 @@ class Axis4:
                     best = (sg, ts, r)
             if best is not None:
                 break
+        ax3 = self._ax3
+        if homotopy and ax3 is not None and not ax3.brake and (
+                best is None or best[2][0] > ax3.block.t_min + max(
+                    _RAMPED_SKIP[0] * lims[2] / smax, _RAMPED_SKIP[1] * ax3.block.t_min)):
+            # also where the bang-bang plan holds: its greedy active set can end in a longer
+            # structure (measured: up to 1.75x the LP bound where this one is at it). Not
+            # where it is near the 3rd-order minimum T3 (a lower bound of any 4th-order
+            # duration): measured, where both hold, bang-bang is at T3 + 0.5 ... 1.5 jmax/smax
+            # and never longer than the ramped one; where bang-bang was longer, by 70 and 400
+            # jmax/smax
+            self._ax3 = None  # (tried once)
+            c = ax3.block._profiles[ax3.block.t_min]
+            r = _ramped_solve(st, tg, lims, list(c.t), list(c.j))
+            if r is not None and (best is None or r[0] < best[2][0]):
+                best = (1.0, None, r)
         if best is None:
             return None
         sg, _, r0 = best
