@@ -748,15 +748,14 @@ def _limit_options(st, arcs, w, lims):
     out = [split[: k + 1] + [[-u, 0.0, []]] + split[k + 1:],
            [*split, [-ends[-1][0], 0.0, []]],
            [[-ends[0][0], 0.0, []], *split]]
-    if u == 0.0:
-        # the excess inside a j plateau: the touch may also belong on a snap arc next to it,
-        # the plateau shortened (measured: the LP optimum touches vmax on the arc after it)
-        for nb, f in ((k + 1, 0.1), (k - 1, 0.9)):
-            if 0 <= nb < len(arcs) and arcs[nb][0] != 0.0:
-                un, tn, evn = arcs[nb]
-                out.append(arcs[:nb] + [[un, f * tn, [(1, sg * vmax), (2, 0.0)]],
-                                        [-un, 0.0, []], [un, (1.0 - f) * tn, evn]]
-                           + arcs[nb + 1:])
+    # the touch may also belong on a snap arc next to the one with the excess (measured: the
+    # LP optimum touches vmax on the arc after a j plateau with the excess, or at the end of
+    # the arc before one of opposite snap)
+    for nb, f in ((k + 1, 0.1), (k - 1, 0.9)):
+        if 0 <= nb < len(arcs) and arcs[nb][0] != 0.0:
+            un, tn, evn = arcs[nb]
+            out.append(arcs[:nb] + [[un, f * tn, [(1, sg * vmax), (2, 0.0)]], [-un, 0.0, []],
+                                    [un, (1.0 - f) * tn, evn]] + arcs[nb + 1:])
     return out
 
 
