@@ -1,12 +1,14 @@
 """The shortcuts of the fast 3rd-order state-to-state solver (``core/state3.py``) change no
-result: the skipped plateau-free families would have had no valid candidate, the Newton
-root of the cruise family is the grid search's root, and every search is bounded."""
+result: the skipped plateau-free families would have had no valid candidate (the
+displacement bound and the root window), the Newton root of the cruise family is the grid
+search's root, and every search is bounded."""
 
 from __future__ import annotations
 
 import math
 import random
 
+import numpy as np
 import pytest
 
 from scurve_ptp import InvalidInputError
@@ -44,7 +46,8 @@ def test_skipped_families_have_no_candidate():
         n += 1
         fast = st3._Problem(*args)
         full = st3._Problem(*args)
-        full.no_cruise_possible = lambda up: (True, True, True, True)
+        full.no_cruise_pair = lambda dirs=(True, False): tuple((True,) * 4 for _ in dirs)
+        full.root_window = lambda up: None
         assert _key(fast.solve()) == _key(full.solve())
         skipped += not all(fast.no_cruise_possible(True) + fast.no_cruise_possible(False))
     assert skipped > n // 4  # the bound does skip work
@@ -139,3 +142,136 @@ def test_tent_area():
             num += max(0.0, min(vc, v0 + a * t, v1 + b * (T - t))) * T / n
         assert st3._tent(v0, a, v1, b, vc, T) == pytest.approx(num, abs=1e-5 * (1 + vc * T))
     assert math.isfinite(st3._tent(0.0, 1.0, 0.0, 1.0, 1.0, 0.0))
+
+
+def _family_durations(kind, pr, up, t):
+    """The 7 durations of the plateau-free family ``kind`` at parameter t (as fam_none_acc
+    builds them) and its signed jerk."""
+    v0, a0, vf, af = pr.v0, pr.a0, pr.vf, pr.af
+    J, aM, am = (pr.jmax, pr.amax, -pr.adn) if up else (-pr.jmax, -pr.adn, pr.amax)
+    if kind == "NONE":
+        h0 = ((a0 * a0 - af * af) / (2 * J) + vf - v0) / (2 * J * t)
+        return (h0 + t / 2 - a0 / J, 0.0, t, 0.0, 0.0, 0.0, -h0 + t / 2 + af / J), J
+    if kind == "ACC0":
+        t1 = 0.5 * (-4 * J * aM * t + 2 * J * (J * t * t - v0 + vf) + a0 * a0 - af * af) / (
+            J * aM)
+        return ((aM - a0) / J, t1, t, 0.0, 0.0, 0.0, (af - aM) / J + t), J
+    t5 = (-J * (J * t * t + 2 * a0 * t + v0 - vf) - 0.5 * a0 * a0 - 0.5 * af * af + am * am) / (
+        J * am)
+    return (t, 0.0, (a0 - am) / J + t, 0.0, 0.0, t5, (af - am) / J), J
+
+
+def _family_poly(kind, pr, up):
+    J, aM, am = (pr.jmax, pr.amax, -pr.adn) if up else (-pr.jmax, -pr.adn, pr.amax)
+    args = (pr.pd, pr.v0, pr.a0, pr.vf, pr.af, J)
+    if kind == "NONE":
+        return st3._poly_none(*args), 48 * J**3, J
+    if kind == "ACC0":
+        return st3._poly_acc0(*args, aM), 24 * J**2 * aM, J
+    return st3._poly_acc1(*args, am), 24 * J**2 * am, J
+
+
+def test_plateau_free_quartic_is_the_position_error():
+    """What the root window rests on: on each plateau-free family (final v and a met by
+    construction) the quartic is K (P(t) - pd), K = 48 J^3 t (NONE), 24 J^2 aM (ACC0),
+    24 J^2 am (ACC1), P the final position."""
+    rnd = random.Random(17)
+    n = 0
+    while n < 1500:
+        args = _random_problem(rnd)
+        if args is None:
+            continue
+        pr = st3._Problem(*args)
+        up = rnd.random() < 0.5
+        kind = rnd.choice(["NONE", "ACC0", "ACC1"])
+        c, k, J = _family_poly(kind, pr, up)
+        t = rnd.uniform(0.01, 3.0) * pr.amax / pr.jmax
+        ts, _ = _family_durations(kind, pr, up, t)
+        p, v, a = 0.0, pr.v0, pr.a0
+        for d, jk in zip(ts, (J, 0.0, -J, 0.0, -J, 0.0, J), strict=True):
+            p, v, a = st3.integ3(d, p, v, a, jk)
+        f = st3._horner(c, t)
+        mag = sum(abs(ci) * t ** (4 - i) for i, ci in enumerate(c))
+        kt = k * t if kind == "NONE" else k
+        assert abs(f - kt * (p - pr.pd)) <= 1e-9 * mag, (kind, args, up, t)
+        n += 1
+
+
+def _asymmetric_problem(rnd):
+    """A random problem, sometimes with the lowered asymmetric limits of step 2's
+    families (vdn, adn) and boundary accelerations at a limit."""
+    args = _random_problem(rnd, rnd.choice([0.3, 1.5, 4.0]))
+    if args is None:
+        return None
+    pd, v0, a0, vf, af, vmax, amax, jmax = args
+    vdn, adn = vmax, amax
+    if rnd.random() < 0.3:
+        vdn, adn = vmax * rnd.uniform(0.3, 1.0), amax * rnd.uniform(0.3, 1.0)
+        if not (-vdn <= vf <= vmax and -adn <= af <= amax and -vdn <= v0 and -adn <= a0):
+            return None
+    if rnd.random() < 0.1:
+        a0 = rnd.choice([amax, -adn])
+    if rnd.random() < 0.1:
+        af = rnd.choice([amax, -adn])
+    return pd, v0, a0, vf, af, vmax, amax, jmax, vdn, adn
+
+
+def test_root_window_never_hides_a_candidate():
+    """Every valid NONE / ACC0 / ACC1 candidate (all roots enumerated, nothing skipped)
+    passes its root-window test, and the test does skip most of the fruitless quartics."""
+    rnd = random.Random(23)
+    fn = {"NONE": st3._no_root_none, "ACC0": st3._no_root_acc0, "ACC1": st3._no_root_acc1}
+    found = fruitless = skipped = 0
+    n = 0
+    while n < 4000:
+        args = _asymmetric_problem(rnd)
+        if args is None:
+            continue
+        n += 1
+        pd, v0, a0, vf, af, vmax, amax, jmax, vdn, adn = args
+        pr = st3._Problem(pd, v0, a0, vf, af, vmax, amax, jmax, vdn=vdn, adn=adn)
+        for up in (True, False):
+            win = pr.root_window(up)
+            J = pr.jmax if up else -pr.jmax
+            h = (a0 * a0 - af * af) / (2 * J) + vf - v0
+            for i, kind in enumerate(("NONE", "ACC0", "ACC1")):
+                pr.cands = []
+                allow = [False] * 3
+                allow[i] = True
+                pr.root_window = lambda up: None
+                pr.fam_none_acc(up, tuple(allow))
+                del pr.root_window
+                if win is None:
+                    continue
+                c = _family_poly(kind, pr, up)[0]
+                no_root = fn[kind](c, h if up else -h, win) if kind == "NONE" else \
+                    fn[kind](c, win)
+                if pr.cands:
+                    found += 1
+                    assert not no_root, (args, up, kind)
+                else:
+                    fruitless += 1
+                    skipped += no_root
+    assert found > 300
+    assert skipped > 0.6 * fruitless
+
+
+def test_one_sign_beyond():
+    """A quartic said to keep one sign beyond theta on an interval does (dense samples, no
+    real root there); on random quartics and intervals it is often decided."""
+    rnd = random.Random(29)
+    said = 0
+    for _ in range(3000):
+        c = [rnd.uniform(-1, 1) * 10 ** rnd.uniform(-3, 3) for _ in range(5)]
+        lo = rnd.uniform(-2, 2)
+        hi = lo + 10 ** rnd.uniform(-3, 0.5)
+        theta = 10 ** rnd.uniform(-6, 0) * max(map(abs, c))
+        if not st3._one_sign_beyond(c, lo, hi, theta):
+            continue
+        said += 1
+        xs = [lo + (hi - lo) * i / 2000 for i in range(2001)]
+        vals = [st3._horner(c, x) for x in xs]
+        assert all(v > theta for v in vals) or all(v < -theta for v in vals)
+        for z in np.roots(c):
+            assert not (abs(z.imag) <= 1e-9 * max(1.0, abs(z)) and lo <= z.real <= hi)
+    assert said > 500

@@ -13,7 +13,9 @@ under ``|v| <= vmax``, ``|a| <= amax``, ``|j| <= jmax``; the same minimum durati
   and holds the limits. The fastest is time-optimal; the set of valid ones gives the blocked
   intervals (:class:`Block`, Ruckig's rule). A structure without a velocity plateau is not
   solved where a bound on its displacement (``_Problem.no_cruise_possible``) shows that no
-  root could pass the check.
+  root could pass the check, nor where its quartic (the final position error times a known
+  factor) keeps one sign beyond the accepted error over the durations its acceleration
+  limits allow (``_Problem.root_window``: Bernstein coefficients on that interval).
 * Step 2 (a given duration): one-parameter families (cruise at a lower velocity, UDUD without
   plateaus, step-1 profiles under lowered limits) with bracketed, iteration-bounded searches
   (:data:`BISECT_MAX_ITER`); the cruise velocity is the unique valid root of the displacement
@@ -69,7 +71,29 @@ def _real_roots(coeffs, scale, lo=None):
     reduces |p|. ``lo``: roots below it (before polishing) are dropped (a caller that needs
     a root >= 0 passes a small negative margin: a polish moves a root by far less).
     """
-    c = list(map(float, coeffs))
+    if len(coeffs) == 5:
+        # the quartics of step 1: the same as the general path below, without the list
+        c0, c1, c2, c3, c4 = c = (float(coeffs[0]), float(coeffs[1]), float(coeffs[2]),
+                                  float(coeffs[3]), float(coeffs[4]))
+        e4, e1, e2, e3, e0 = abs(c0), abs(c1), abs(c2), abs(c3), abs(c4)
+        mag = max(e4, e1, e2, e3, e0)
+        if mag == 0.0 or not math.isfinite(mag):
+            return []
+        if e4 <= 1e-14 * mag:
+            c = list(c)
+        else:
+            return _quartic_polished(c, scale, lo)
+    elif len(coeffs) == 3:
+        # the quadratics of step 1 (ACC0_ACC1): the general path below, written out
+        a, b, cc = float(coeffs[0]), float(coeffs[1]), float(coeffs[2])
+        mag = max(abs(a), abs(b), abs(cc))
+        if mag == 0.0 or not math.isfinite(mag):
+            return []
+        if abs(a) > 1e-14 * mag:
+            return _quadratic_polished(a, b, cc, lo)
+        c = [a, b, cc]
+    else:
+        c = list(map(float, coeffs))
     # strip (numerically) vanishing leading coefficients
     mag = max(map(abs, c)) if c else 0.0
     if mag == 0.0 or not math.isfinite(mag):
@@ -80,39 +104,7 @@ def _real_roots(coeffs, scale, lo=None):
     if n < 1:
         return []
     if n == 4:
-        c0, c1, c2, c3, c4 = c
-        d0, d1, d2 = 4.0 * c0, 3.0 * c1, 2.0 * c2
-        e4, e1, e2, e3, e0 = abs(c0), abs(c1), abs(c2), abs(c3), abs(c4)
-        fr = _ferrari(c)
-        if fr is None:
-            r, verify = _eig_roots(c, scale), False
-        else:
-            r, verify = fr
-        while True:
-            out = []
-            for x in r:
-                px = (((c0 * x + c1) * x + c2) * x + c3) * x + c4
-                if verify:
-                    # relative residual of every root (as _quartic_roots), else eigenvalues
-                    ax = abs(x)
-                    if abs(px) > 1e-9 * ((((e4 * ax + e1) * ax + e2) * ax + e3) * ax + e0):
-                        break
-                if lo is not None and x < lo:
-                    continue
-                for _ in range(NEWTON_MAX_ITER):
-                    d = ((d0 * x + d1) * x + d2) * x + c3
-                    if d == 0.0 or px == 0.0:
-                        break
-                    xn = x - px / d
-                    pn = (((c0 * xn + c1) * xn + c2) * xn + c3) * xn + c4
-                    if abs(pn) < abs(px):
-                        x, px = xn, pn
-                    else:
-                        break
-                out.append(x)
-            else:
-                return out
-            r, verify = _eig_roots(c, scale), False
+        return _quartic_polished(c, scale, lo)
     if n == 1:
         r = [-c[1] / c[0]]
     elif n == 2:
@@ -151,6 +143,76 @@ def _real_roots(coeffs, scale, lo=None):
                 break
         out.append(x)
     return out
+
+
+def _quadratic_polished(a, b, cc, lo):
+    """The real roots of a x^2 + b x + cc (a not vanishing) for :func:`_real_roots`, the
+    general path written out (the same operations)."""
+    disc = b * b - 4 * a * cc
+    if disc < 0:
+        if disc > -1e-12 * (b * b + abs(4 * a * cc)):
+            disc = 0.0
+        else:
+            return []
+    qq = -0.5 * (b + math.copysign(math.sqrt(disc), b))
+    r = (qq / a, cc / qq) if qq != 0.0 else (0.0,)
+    out = []
+    a2 = a * 2
+    for x in r:
+        if lo is not None and x < lo:
+            continue
+        px = (a * x + b) * x + cc
+        for _ in range(NEWTON_MAX_ITER):
+            d = a2 * x + b
+            if d == 0.0 or px == 0.0:
+                break
+            xn = x - px / d
+            pn = (a * xn + b) * xn + cc
+            if abs(pn) < abs(px):
+                x, px = xn, pn
+            else:
+                break
+        out.append(x)
+    return out
+
+
+def _quartic_polished(c, scale, lo):
+    """The real roots of the quartic ``c`` (5 floats, leading one not vanishing) for
+    :func:`_real_roots`: Ferrari's (eigenvalues where it is not trusted or a residual is
+    too large), polished."""
+    c0, c1, c2, c3, c4 = c
+    d0, d1, d2 = 4.0 * c0, 3.0 * c1, 2.0 * c2
+    e4, e1, e2, e3, e0 = abs(c0), abs(c1), abs(c2), abs(c3), abs(c4)
+    fr = _ferrari(c)
+    if fr is None:
+        r, verify = _eig_roots(c, scale), False
+    else:
+        r, verify = fr
+    while True:
+        out = []
+        for x in r:
+            px = (((c0 * x + c1) * x + c2) * x + c3) * x + c4
+            if verify:
+                # relative residual of every root (as _quartic_roots), else eigenvalues
+                ax = abs(x)
+                if abs(px) > 1e-9 * ((((e4 * ax + e1) * ax + e2) * ax + e3) * ax + e0):
+                    break
+            if lo is not None and x < lo:
+                continue
+            for _ in range(NEWTON_MAX_ITER):
+                d = ((d0 * x + d1) * x + d2) * x + c3
+                if d == 0.0 or px == 0.0:
+                    break
+                xn = x - px / d
+                pn = (((c0 * xn + c1) * xn + c2) * xn + c3) * xn + c4
+                if abs(pn) < abs(px):
+                    x, px = xn, pn
+                else:
+                    break
+            out.append(x)
+        else:
+            return out
+        r, verify = _eig_roots(c, scale), False
 
 
 def _eig_roots(c, scale):
@@ -454,13 +516,97 @@ def _tent(v0, A, v1, B, vc, T):
     return area
 
 
+def _one_sign_beyond(c, lo, hi, theta):
+    """True when the quartic ``c`` (5 coefficients, highest first) keeps one sign on
+    [lo, hi] with |value| > theta there: its Bernstein coefficients on the interval (its
+    values there are convex combinations of them) all beyond +-theta, theta raised by 1e-9
+    of the magnitude of its terms (far above the rounding of this computation)."""
+    c0, c1, c2, c3, c4 = c
+    # Taylor coefficients at lo (synthetic division): g(s) = f(lo + s)
+    b1 = c1 + lo * c0
+    b2 = c2 + lo * b1
+    b3 = c3 + lo * b2
+    g0 = c4 + lo * b3
+    b1 += lo * c0
+    b2 += lo * b1
+    g1 = b3 + lo * b2
+    b1 += lo * c0
+    g2 = b2 + lo * b1
+    g3 = b1 + lo * c0
+    w = hi - lo
+    f1 = g1 * w
+    w2 = w * w
+    f2 = g2 * w2
+    f3 = g3 * w2 * w
+    f4 = c0 * w2 * w2
+    # the Bernstein coefficients of g(w x), x in [0, 1]
+    x = abs(lo) if abs(lo) > abs(hi) else abs(hi)
+    theta += 1e-9 * ((((abs(c0) * x + abs(c1)) * x + abs(c2)) * x + abs(c3)) * x + abs(c4))
+    if g0 > theta:
+        return (g0 + 0.25 * f1 > theta and g0 + 0.5 * f1 + f2 / 6.0 > theta
+                and g0 + 0.75 * f1 + 0.5 * f2 + 0.25 * f3 > theta
+                and g0 + f1 + f2 + f3 + f4 > theta)
+    if g0 < -theta:
+        return (g0 + 0.25 * f1 < -theta and g0 + 0.5 * f1 + f2 / 6.0 < -theta
+                and g0 + 0.75 * f1 + 0.5 * f2 + 0.25 * f3 < -theta
+                and g0 + f1 + f2 + f3 + f4 < -theta)
+    return False
+
+
+# Which roots of the plateau-free quartics check() can accept (see _Problem.root_window).
+# On each family (the final velocity and acceleration met by construction) the quartic is
+# K (P(t) - pd), P the final position: K = 48 J^3 t (NONE), 24 J^2 aM (ACC0), 24 J^2 am
+# (ACC1). check() bounds the accelerations at the knots, so an acceptable root lies in an
+# interval [lo, hi]; where the quartic keeps one sign there with |value| > |K| tol, every
+# point of it misses pd by more than the position error check() accepts: no root (neither
+# an exact one nor a nearly-real one of the eigenvalue fall-back) would be kept.
+def _no_root_none(c, H, win):
+    """NONE (jerks +J, -J, +J; t the middle one): the peak acceleration
+    aP = H / (2 t) + jm t / 2 <= ahi and the trough aP - jm t >= alo (mirrored frame, H
+    the mirrored h of fam_none_acc): t between the roots of jm t^2 - 2 ahi t + H and of
+    jm t^2 + 2 alo t - H."""
+    jm, ahi, alo, _, _, _, _, _, tol = win
+    d1 = ahi * ahi - jm * H
+    d2 = alo * alo + jm * H
+    if d1 < 0.0 or d2 < 0.0:
+        return True
+    r1, r2 = math.sqrt(d1), math.sqrt(d2)
+    lo = max((ahi - r1) / jm, (-alo - r2) / jm, 0.0)
+    hi = min((ahi + r1) / jm, (r2 - alo) / jm)
+    if lo > hi:
+        return True
+    return _one_sign_beyond(c, lo, hi, 48.0 * jm * jm * jm * hi * tol)
+
+
+def _no_root_acc0(c, win):
+    """ACC0 (t: the ramp down from aM): t6 = (af - aM) / J + t >= 0 and the acceleration
+    after it, aM - jm t >= alo (mirrored frame)."""
+    jm, ahi, alo, a0, af, aM, am, dt, tol = win
+    lo = (aM - af) / jm - dt
+    return _one_sign_beyond(c, lo if lo > 0.0 else 0.0, (aM - alo) / jm,
+                            24.0 * jm * jm * aM * tol)
+
+
+def _no_root_acc1(c, win):
+    """ACC1 (t: the first ramp up from a0): the acceleration after it a0 + jm t <= ahi and
+    the ramp down to am, t2 = (a0 - am) / J + t >= 0 (mirrored frame)."""
+    jm, ahi, alo, a0, af, aM, am, dt, tol = win
+    lo = (am - a0) / jm - dt
+    return _one_sign_beyond(c, lo if lo > 0.0 else 0.0, (ahi - a0) / jm,
+                            -24.0 * jm * jm * am * tol)
+
+
 class _Cand:
     __slots__ = ("t", "j", "p", "v", "a", "dur", "dirn", "lim")
 
-    def __init__(self, t, j, p, v, a, dirn, lim):
+    def __init__(self, t, j, p, v, a, dirn, lim, dur=None):
         self.t, self.j, self.p, self.v, self.a = t, j, p, v, a
-        self.dur = math.fsum(t)
+        self.dur = math.fsum(t) if dur is None else dur  # dur: fsum(t) when known
         self.dirn, self.lim = dirn, lim
+
+
+_ALL_POSSIBLE = (True, True, True, True)
+_NONE_POSSIBLE = (False, False, False, False)
 
 
 class _Problem:
@@ -476,6 +622,7 @@ class _Problem:
         self.atol = max(LIM_ABS, LIM_REL * amax)
         self.ptol = _P_PREC
         self.cands: list[_Cand] = []
+        self._tol2 = None  # cached by root_window
         # the scales of end_tolerances
         self._vs = max(self.vmax, self.vdn, abs(v0), abs(vf))
         self._as = max(self.amax, self.adn, abs(a0), abs(af))
@@ -606,18 +753,20 @@ class _Problem:
             if not (vlo <= vz <= vhi):
                 return False
         p6, v6, a6 = p, v, a
-        ptol, vtol, atol = self.end_tolerances(math.fsum(t))
+        dur = math.fsum(t)
+        ptol, vtol, atol = self.end_tolerances(dur)
         if abs(p - self.pd) >= ptol or abs(v - self.vf) >= vtol or abs(a - self.af) >= atol:
             return False
         self.cands.append(
             _Cand(
                 tuple(t),
                 (j0, 0.0, j2, 0.0, j4, 0.0, j6),
-                [0.0, p0, p1, p2, p3, p4, p5, p6],
-                [v_, v0, v1, v2, v3, v4, v5, v6],
-                [a_, a0, a1, a2, a3, a4, a5, a6],
+                (0.0, p0, p1, p2, p3, p4, p5, p6),
+                (v_, v0, v1, v2, v3, v4, v5, v6),
+                (a_, a0, a1, a2, a3, a4, a5, a6),
                 1 if up else -1,
                 lim,
+                dur,
             )
         )
         return True
@@ -650,57 +799,70 @@ class _Problem:
         # whose peak acceleration (the knot after segment 0, up to rounding) is beyond the
         # limit is one check() rejects: left out
         t1 = (a0 * a0 * 0.5 - aM * aM - J * (v0 - vM)) / (aM * J)
-        hA0 = ((aM - a0) / J, t1, aM / J, _ACC0)
-        if min(hA0[:3]) < 0.0:
-            hA0 = None
-        hN0 = None
+        x0, x2 = (aM - a0) / J, aM / J
+        okA0 = not (min(x0, t1, x2) < 0.0)
+        okN0 = False
         r = a0 * a0 / (2 * J * J) + (vM - v0) / J
         if r >= 0.0:
             ta = math.sqrt(r)
             if not (jm * ta > abs(aM) * (1.0 + 1e-9) + atl):
-                hN0 = (ta - a0 / J, 0.0, ta, 0)
-                if min(hN0[:3]) < 0.0:
-                    hN0 = None
-        if hA0 is None and hN0 is None:
+                n0 = ta - a0 / J
+                okN0 = not (min(n0, 0.0, ta) < 0.0)
+        if not (okA0 or okN0):
             return False
         # second half (vM, 0) -> (vf, af)
         t5 = -(af * af * 0.5 - am * am - J * (vf - vM)) / (am * J)
-        hA1 = (-am / J, t5, -am / J + af / J, _ACC1)
-        if min(hA1[:3]) < 0.0:
-            hA1 = None
-        hN1 = None
+        y0 = -am / J
+        y2 = y0 + af / J
+        okA1 = not (min(y0, t5, y2) < 0.0)
+        okN1 = False
         r = af * af / (2 * J * J) + (vM - vf) / J
         if r >= 0.0:
             tb = math.sqrt(r)
             if not (jm * tb > abs(am) * (1.0 + 1e-9) + atl):
-                hN1 = (tb, 0.0, tb + af / J, 0)
-                if min(hN1[:3]) < 0.0:
-                    hN1 = None
-        if hA1 is None and hN1 is None:
+                n2 = tb + af / J
+                okN1 = not (min(tb, 0.0, n2) < 0.0)
+        if not (okA1 or okN1):
             return False
         pd = self.pd
-        pos = {}  # the halves' positions, each computed once
-        # Ruckig's order: ACC0_ACC1_VEL, ACC1_VEL, ACC0_VEL, VEL
-        for h1, h2 in ((hA0, hA1), (hN0, hA1), (hA0, hN1), (hN0, hN1)):
-            if h1 is None or h2 is None:
-                continue
-            p = pos.get(id(h1))
-            if p is None:
-                p = pos[id(h1)] = _half_in(h1[0], h1[1], h1[2], v0, a0, J)
-            q = pos.get(id(h2))
-            if q is None:
-                q = pos[id(h2)] = _half_out(h2[0], h2[1], h2[2], vM, J)
-            t3 = (pd - p - q) / vM
-            if not (t3 >= EPS):  # check() rejects it (VEL needs t3 >= EPS)
-                continue
-            t = (h1[0], h1[1], h1[2], t3, h2[0], h2[1], h2[2])
-            if self.check(t, J, _VEL | h1[3] | h2[3], up):
-                return True
+        # Ruckig's order: ACC0_ACC1_VEL, ACC1_VEL, ACC0_VEL, VEL (each half's position
+        # computed once)
+        pA0 = pN0 = None
+        if okA1:
+            qA1 = _half_out(y0, t5, y2, vM, J)
+            if okA0:
+                pA0 = _half_in(x0, t1, x2, v0, a0, J)
+                t3 = (pd - pA0 - qA1) / vM
+                if t3 >= EPS and self.check(  # (check() rejects VEL with t3 < EPS)
+                        (x0, t1, x2, t3, y0, t5, y2), J, _VEL | _ACC0 | _ACC1, up):
+                    return True
+            if okN0:
+                pN0 = _half_in(n0, 0.0, ta, v0, a0, J)
+                t3 = (pd - pN0 - qA1) / vM
+                if t3 >= EPS and self.check((n0, 0.0, ta, t3, y0, t5, y2), J, _VEL | _ACC1, up):
+                    return True
+        if okN1:
+            qN1 = _half_out(tb, 0.0, n2, vM, J)
+            if okA0:
+                if pA0 is None:
+                    pA0 = _half_in(x0, t1, x2, v0, a0, J)
+                t3 = (pd - pA0 - qN1) / vM
+                if t3 >= EPS and self.check((x0, t1, x2, t3, tb, 0.0, n2), J, _VEL | _ACC0, up):
+                    return True
+            if okN0:
+                if pN0 is None:
+                    pN0 = _half_in(n0, 0.0, ta, v0, a0, J)
+                t3 = (pd - pN0 - qN1) / vM
+                if t3 >= EPS and self.check((n0, 0.0, ta, t3, tb, 0.0, n2), J, _VEL, up):
+                    return True
         return False
 
     def fam_acc0acc1(self, up):
         v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
-        J, aM, am, vM = self._dir(up)
+        if up:
+            J, aM, am = self.jmax, self.amax, -self.adn
+        else:
+            J, aM, am = -self.jmax, -self.adn, self.amax
         c = _poly_acc0acc1(pd, v0, a0, vf, af, J, aM, am)
         found = False
         for x in _real_roots(c, abs(aM / J), -1e-3 * abs(aM / J)):
@@ -712,37 +874,83 @@ class _Problem:
         return found
 
     def fam_none_acc(self, up, allow=(True, True, True)):
-        """NONE, ACC0 and ACC1 (those ``allow`` lets through, see no_cruise_possible)."""
+        """NONE, ACC0 and ACC1 (those ``allow`` lets through, see no_cruise_possible); a
+        quartic :meth:`root_window` shows to have no acceptable root is not solved."""
         v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
-        J, aM, am, vM = self._dir(up)
+        if up:
+            J, aM, am = self.jmax, self.amax, -self.adn
+        else:
+            J, aM, am = -self.jmax, -self.adn, self.amax
         tsc = abs(aM / J)
         lo = -1e-3 * tsc  # every root here is a duration (>= 0): far negative ones dropped
         found = False
+        win = self.root_window(up)
         # NONE: t = duration of the (merged) middle segment
         h = (a0 * a0 - af * af) / (2 * J) + vf - v0
-        for t in _real_roots(_poly_none(pd, v0, a0, vf, af, J), tsc, lo) if allow[0] else ():
-            if not (t > 0.0):
-                continue
-            h0 = h / (2 * J * t)
-            tt = (h0 + t / 2 - a0 / J, 0.0, t, 0.0, 0.0, 0.0, -h0 + t / 2 + af / J)
-            found |= self.check(tt, J, 0, up)
+        if allow[0]:
+            c = _poly_none(pd, v0, a0, vf, af, J)
+            if win is None or not _no_root_none(c, h if up else -h, win):
+                for t in _real_roots(c, tsc, lo):
+                    if not (t > 0.0):
+                        continue
+                    h0 = h / (2 * J * t)
+                    tt = (h0 + t / 2 - a0 / J, 0.0, t, 0.0, 0.0, 0.0, -h0 + t / 2 + af / J)
+                    found |= self.check(tt, J, 0, up)
         # ACC0
-        for t in _real_roots(_poly_acc0(pd, v0, a0, vf, af, J, aM), tsc, lo) if allow[1] else ():
-            t1 = (
-                0.5
-                * (-4 * J * aM * t + 2 * J * (J * t * t - v0 + vf) + a0 * a0 - af * af)
-                / (J * aM)
-            )
-            tt = ((aM - a0) / J, t1, t, 0.0, 0.0, 0.0, (af - aM) / J + t)
-            found |= self.check(tt, J, _ACC0, up)
+        if allow[1]:
+            c = _poly_acc0(pd, v0, a0, vf, af, J, aM)
+            if win is None or not _no_root_acc0(c, win):
+                for t in _real_roots(c, tsc, lo):
+                    t1 = (
+                        0.5
+                        * (-4 * J * aM * t + 2 * J * (J * t * t - v0 + vf) + a0 * a0 - af * af)
+                        / (J * aM)
+                    )
+                    tt = ((aM - a0) / J, t1, t, 0.0, 0.0, 0.0, (af - aM) / J + t)
+                    found |= self.check(tt, J, _ACC0, up)
         # ACC1
-        for t in _real_roots(_poly_acc1(pd, v0, a0, vf, af, J, am), tsc, lo) if allow[2] else ():
-            t5 = (
-                -J * (J * t * t + 2 * a0 * t + v0 - vf) - 0.5 * a0 * a0 - 0.5 * af * af + am * am
-            ) / (J * am)
-            tt = (t, 0.0, (a0 - am) / J + t, 0.0, 0.0, t5, (af - am) / J)
-            found |= self.check(tt, J, _ACC1, up)
+        if allow[2]:
+            c = _poly_acc1(pd, v0, a0, vf, af, J, am)
+            if win is None or not _no_root_acc1(c, win):
+                for t in _real_roots(c, tsc, lo):
+                    t5 = (
+                        -J * (J * t * t + 2 * a0 * t + v0 - vf)
+                        - 0.5 * a0 * a0
+                        - 0.5 * af * af
+                        + am * am
+                    ) / (J * am)
+                    tt = (t, 0.0, (a0 - am) / J + t, 0.0, 0.0, t5, (af - am) / J)
+                    found |= self.check(tt, J, _ACC1, up)
         return found
+
+    def root_window(self, up):
+        """What bounds the durations of an acceptable NONE / ACC0 / ACC1 candidate of this
+        direction, for the :func:`_no_root_none` family of tests: ``(jm, ahi, alo, a0, af,
+        aM, am, dt, tol)`` in the mirrored frame (direction up: +jm first), the acceleration
+        limits widened by 1e-6 of the limit (far beyond check()'s tolerances and rounding),
+        ``dt`` the same margin in time, ``tol`` twice the largest final position error
+        check() accepts; None (no test) where a start velocity or a boundary acceleration is
+        outside the limits (the duration bound of :meth:`no_cruise_pair` needs them inside).
+        """
+        vtl, atl = self.vtol, self.atol
+        vhi, vlo = self.vmax + vtl, -self.vdn - vtl
+        ahi, alo = self.amax + atl, -self.adn - atl
+        v0, a0, af = self.v0, self.a0, self.af
+        if not (vlo <= v0 <= vhi and alo <= a0 <= ahi and alo <= af <= ahi):
+            return None
+        jm = self.jmax
+        tol = self._tol2
+        if tol is None:
+            # the largest duration of such a candidate (see no_cruise_pair)
+            vlim = max(vhi, -vlo)
+            t_e = 5.0 * (ahi - alo) / jm + 2.0 * (2.0 * vlim + abs(v0) + abs(self.vf)) / min(
+                self.amax, self.adn)
+            tol = self._tol2 = 2.0 * self.end_tolerances(t_e)[0]
+        da = 1e-6 * max(self.amax, self.adn)
+        dt = 1e-6 * (self.amax + self.adn) / jm
+        if up:
+            return (jm, ahi + da, alo - da, a0, af, self.amax, -self.adn, dt, tol)
+        return (jm, da - alo, -ahi - da, -a0, -af, self.adn, -self.amax, dt, tol)
 
     def fam_fallbacks(self, up):
         """Degenerate structures (numerical edge cases: zero-length phases)."""
@@ -756,7 +964,7 @@ class _Problem:
                 return True
         if self.check(((af - a0) / J, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), J, 0, up):
             return True
-        if a0 != 0.0:
+        if 2 * a0 * J != 0.0:  # (a0 != 0, and the product not below the float range)
             t = (
                 0.0,
                 (af * af - a0 * a0 + 2 * J * (vf - v0)) / (2 * a0 * J),
@@ -838,59 +1046,70 @@ class _Problem:
         structure: the jerk phases by the acceleration range they cross (between checked
         knots), the hold at aM (ACC0) by the velocity at its end (a knot, <= vlim), the hold
         at am (ACC1) by the velocity at its start (a knot), which the last ramp ties to vf."""
+        return self.no_cruise_pair((up,))[0]
+
+    def no_cruise_pair(self, dirs=(True, False)):
+        """:meth:`no_cruise_possible` of each direction in ``dirs`` (the part they share
+        computed once)."""
         vtl, atl = self.vtol, self.atol
         vhi, vlo = self.vmax + vtl, -self.vdn - vtl
         ahi, alo = self.amax + atl, -self.adn - atl
         v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
         if not (vlo <= v0 <= vhi and alo <= a0 <= ahi and alo <= af <= ahi):
-            return (True, True, True, True)
-        v0o, vfo = v0, vf
+            return tuple(_ALL_POSSIBLE for _ in dirs)
         J = self.jmax
-        if up:
-            aM, am = self.amax, -self.adn
-            ahi_, alo_, vhi_ = ahi, alo, vhi
-        else:  # mirrored: v -> -v, a -> -a
-            v0, a0, vf, af = -v0, -a0, -vf, -af
-            aM, am = self.adn, -self.amax
-            ahi_, alo_, vhi_ = -alo, -ahi, -vlo
         vlim = max(vhi, -vlo)
         # the end state is met to the end tolerances only (at most those of this duration)
-        tsc = (ahi_ - alo_) / J
-        t_e = 5.0 * tsc + 2.0 * (2.0 * vlim + abs(v0) + abs(vf)) / min(aM, -am)
+        tsc = (ahi - alo) / J  # (the same in both directions)
+        t_e = 5.0 * tsc + 2.0 * (2.0 * vlim + abs(v0) + abs(vf)) / min(self.amax, self.adn)
         ptl, vte, ate = self.end_tolerances(t_e)
-        base = (ahi_ - a0) / J + tsc + (af + 2.0 * ate - alo_) / J
-        t1 = (vhi_ - v0 - (aM * aM - a0 * a0) / (2.0 * J)) / aM
-        afe = abs(af) + 2.0 * ate
-        vc = vf - 2.0 * vte - (afe * afe - am * am) / (2.0 * J)
-        t5 = (vhi_ - vc) / -am
-        t1 = t1 if t1 > 0.0 else 0.0
-        t5 = t5 if t5 > 0.0 else 0.0
         apd = abs(self.pd) - 2.0 * ptl
         lim = apd / (vlim * (1.0 + 1e-6))
-        tbs = (base, base + t1, base + t5, base + t1 + t5)
-        ok = [lim <= tb for tb in tbs]
-        if not ok[3]:
-            return (False, False, False, False)
         # sharper: the velocity also ramps from v0 and to vf at a bounded acceleration
         # (a <= ahi, >= alo at every knot, linear between; the rounding-level corrections
         # of reached limits allowed for), so |pd| <= the area under
         # min(vlim, v0 + ahi t, vf + |alo| (Tb - t)) (or its mirror for pd < 0), clipped at 0
         e = 2e-9 * max(self.amax, self.adn)
         if self.pd >= 0.0:
-            args = (v0o, ahi + e, vfo + 2.0 * vte, e - alo, vhi)
+            args = (v0, ahi + e, vf + 2.0 * vte, e - alo, vhi)
         else:
-            args = (-v0o, e - alo, 2.0 * vte - vfo, ahi + e, -vlo)
-        # (the area grows with Tb: NONE's is the smallest, ACC0_ACC1's the largest)
-        if ok[0] and _tent(*args, tbs[0]) * (1.0 + 1e-6) >= apd:
-            return (True, True, True, True)
-        if _tent(*args, tbs[3]) * (1.0 + 1e-6) < apd:
-            return (False, False, False, False)
-        return (
-            False,
-            ok[1] and _tent(*args, tbs[1]) * (1.0 + 1e-6) >= apd,
-            ok[2] and _tent(*args, tbs[2]) * (1.0 + 1e-6) >= apd,
-            True,
-        )
+            args = (-v0, e - alo, 2.0 * vte - vf, ahi + e, -vlo)
+        out = []
+        for up in dirs:
+            if up:
+                a0_, af_, v0_, vf_ = a0, af, v0, vf
+                aM, am = self.amax, -self.adn
+                ahi_, alo_, vhi_ = ahi, alo, vhi
+            else:  # mirrored: v -> -v, a -> -a
+                a0_, af_, v0_, vf_ = -a0, -af, -v0, -vf
+                aM, am = self.adn, -self.amax
+                ahi_, alo_, vhi_ = -alo, -ahi, -vlo
+            base = (ahi_ - a0_) / J + tsc + (af_ + 2.0 * ate - alo_) / J
+            t1 = (vhi_ - v0_ - (aM * aM - a0_ * a0_) / (2.0 * J)) / aM
+            afe = abs(af_) + 2.0 * ate
+            vc = vf_ - 2.0 * vte - (afe * afe - am * am) / (2.0 * J)
+            t5 = (vhi_ - vc) / -am
+            t1 = t1 if t1 > 0.0 else 0.0
+            t5 = t5 if t5 > 0.0 else 0.0
+            tb3 = base + t1 + t5
+            if not (lim <= tb3):
+                out.append(_NONE_POSSIBLE)
+                continue
+            # (the area grows with Tb: NONE's is the smallest, ACC0_ACC1's the largest)
+            if lim <= base and _tent(*args, base) * (1.0 + 1e-6) >= apd:
+                out.append(_ALL_POSSIBLE)
+                continue
+            if _tent(*args, tb3) * (1.0 + 1e-6) < apd:
+                out.append(_NONE_POSSIBLE)
+                continue
+            tb1, tb2 = base + t1, base + t5
+            out.append((
+                False,
+                lim <= tb1 and _tent(*args, tb1) * (1.0 + 1e-6) >= apd,
+                lim <= tb2 and _tent(*args, tb2) * (1.0 + 1e-6) >= apd,
+                True,
+            ))
+        return tuple(out)
 
     def solve(self):
         """Run the enumeration (same order and early exits as Ruckig's step 1)."""
@@ -909,7 +1128,7 @@ class _Problem:
                     if ok[3] and self.fam_acc0acc1(u):
                         break
         else:
-            ok_up, ok_dn = self.no_cruise_possible(True), self.no_cruise_possible(False)
+            ok_up, ok_dn = self.no_cruise_pair()
             if ok_up[0] or ok_up[1] or ok_up[2]:
                 self.fam_none_acc(True, ok_up)
             if ok_dn[0] or ok_dn[1] or ok_dn[2]:
@@ -989,30 +1208,15 @@ def _build(
 ):
     """Profile from the brake segments and the main segments (zero durations dropped).
 
-    ``states``: optional exact end states (p relative to the start of the main part, v, a) of
-    the main segments (as the candidate check made them: reached limits exact)."""
-    bsegs = [(d, jk) for d, jk in brake if d > 0.0]
-    nb = len(bsegs)
-    msegs = [(d, jk) for d, jk in zip(durs, jerks, strict=False) if d > 0.0]
-    K = nb + len(msegs)
+    ``states``: optional exact states ``(p, v, a)`` of the main part, three sequences with the
+    state after segment k at index k + 1 (p relative to the start of the main part; as the
+    candidate check made them: reached limits exact)."""
+    fsum = math.fsum
     t, q, v, a, j = [0.0], [q0], [v0], [a0], []
     p, vv, aa = 0.0, v0, a0
-    # accumulate time with compensated summation
-    ts = []
-    for d, jk in bsegs:
-        j.append(jk)
-        p, vv, aa = (
-            p + d * (vv + d * (aa * 0.5 + d * jk / 6.0)),
-            vv + d * (aa + d * jk * 0.5),
-            aa + d * jk,
-        )
-        ts.append(d)
-        t.append(math.fsum(ts))
-        q.append(q0 + p)
-        v.append(vv)
-        a.append(aa)
-    if states is None:
-        for d, jk in msegs:
+    ts = []  # the durations so far: knot times by compensated summation
+    for d, jk in brake:
+        if d > 0.0:
             j.append(jk)
             p, vv, aa = (
                 p + d * (vv + d * (aa * 0.5 + d * jk / 6.0)),
@@ -1020,27 +1224,43 @@ def _build(
                 aa + d * jk,
             )
             ts.append(d)
-            t.append(math.fsum(ts))
+            t.append(fsum(ts))
             q.append(q0 + p)
             v.append(vv)
             a.append(aa)
+    nb = len(j)
+    if states is None:
+        for d, jk in zip(durs, jerks, strict=False):
+            if d > 0.0:
+                j.append(jk)
+                p, vv, aa = (
+                    p + d * (vv + d * (aa * 0.5 + d * jk / 6.0)),
+                    vv + d * (aa + d * jk * 0.5),
+                    aa + d * jk,
+                )
+                ts.append(d)
+                t.append(fsum(ts))
+                q.append(q0 + p)
+                v.append(vv)
+                a.append(aa)
     else:
-        pb = p
-        for (d, jk), (sp, vv, aa) in zip(
-            msegs, [st for d, st in zip(durs, states, strict=False) if d > 0.0], strict=True
-        ):
-            j.append(jk)
-            ts.append(d)
-            t.append(math.fsum(ts))
-            q.append(q0 + (pb + sp))
-            v.append(vv)
-            a.append(aa)
+        sp, sv, sa = states
+        for i, d in enumerate(durs):
+            if d > 0.0:
+                j.append(jerks[i])
+                ts.append(d)
+                t.append(fsum(ts))
+                q.append(q0 + (p + sp[i + 1]))
+                v.append(sv[i + 1])
+                a.append(sa[i + 1])
+    K = len(j)
     if K:
         q[K], v[K], a[K] = q1, v1, a1
     # exact limit values on constant segments (remove rounding beyond the limits)
     if limits:
         for arr, lim in ((v, limits[0]), (a, limits[1])):
-            if max(map(abs, arr[nb:])) <= lim:
+            part = arr[nb:]
+            if max(part) <= lim and min(part) >= -lim:
                 continue
             hi = lim + max(LIM_ABS, LIM_REL * lim)
             for k in range(nb, K + 1):
@@ -1048,21 +1268,7 @@ def _build(
                 if lim < abs(x) <= hi:
                     arr[k] = lim if x > 0.0 else -lim
     j.append(0.0)
-    tab = np.array([t, q, v, a, j], dtype=float)
-    jj = tab[4]
-    return StateProfile(
-        t=tab[0],
-        q=tab[1],
-        v=tab[2],
-        a=tab[3],
-        j=jj,
-        u=jj[:K],
-        order=3,
-        n_brake=nb,
-        limits=tuple(limits),
-        kind=kind,
-        direction=direction,
-    )
+    return StateProfile.from_rows(t + q + v + a + j, K, 3, nb, tuple(limits), kind, direction)
 
 
 _LIM_NAMES = {
@@ -1112,6 +1318,10 @@ class Block:
 def _block_from_cands(cands, tb):
     """Ruckig's rule: 1 profile -> [tmin, inf); 3 -> min + one interval between the other
     two; 5 -> two intervals; 2 -> an interval between them; duplicates removed."""
+    if len(cands) == 1:  # (the common case: what the general rule below gives)
+        blk = Block(t_min=cands[0].dur + tb)
+        blk._profiles[blk.t_min] = cands[0]
+        return blk
     cs = sorted(cands, key=lambda c: c.dur)
     # remove numerical duplicates (same duration within a few ulp, or same structure)
     uniq = []
@@ -1212,7 +1422,7 @@ class Axis3:
                 brake.append((tb1, 0.0))
                 p, v, a = integ3(tb1, p, v, a, 0.0)
         self.brake = brake
-        self.tb = math.fsum(d for d, _ in brake)
+        self.tb = math.fsum([d for d, _ in brake]) if brake else 0.0
         self.s = (p, v, a)  # state after braking, position relative to q0
         self.prob = _Problem((q1 - q0) - p, v, a, v1, a1, vmax, amax, jmax)
         cands = self.prob.solve()
@@ -1225,7 +1435,6 @@ class Axis3:
     def profile_of(self, c: _Cand) -> StateProfile:
         q0, v0, a0 = self.start
         q1, v1, a1 = self.target
-        st = list(zip(c.p[1:], c.v[1:], c.a[1:], strict=True))
         return _build(
             q0,
             v0,
@@ -1239,7 +1448,7 @@ class Axis3:
             self.lims,
             kind=f"UDDU/{_LIM_NAMES[c.lim]}",
             direction=c.dirn,
-            states=st,
+            states=(c.p, c.v, c.a),
         )
 
 
@@ -1314,16 +1523,15 @@ def _validate_segments(prob, segs):
     alim = prob.amax + prob.atol
     jlim = prob.jmax * (1 + 1e-12)
     p, v, a = 0.0, prob.v0, prob.a0
-    vout = abs(v) > vlim
-    entered = not vout
+    entered = not (abs(v) > vlim)
+    ds = []
     for d, jk in segs:
         if not (d >= 0.0) or abs(jk) > jlim:
             return False
-        p2 = p + d * (v + d * (a * 0.5 + d * jk / 6.0))
-        v2 = v + d * (a + d * jk * 0.5)
         a2 = a + d * jk
         if abs(a2) > alim:
             return False
+        v2 = v + d * (a + d * jk * 0.5)
         if entered:
             if abs(v2) > vlim:
                 return False
@@ -1331,8 +1539,9 @@ def _validate_segments(prob, segs):
                 return False
         elif abs(v2) <= vlim:
             entered = True
-        p, v, a = p2, v2, a2
-    ptol, vtol, atol = prob.end_tolerances(math.fsum([d for d, _ in segs]))
+        p, v, a = p + d * (v + d * (a * 0.5 + d * jk / 6.0)), v2, a2
+        ds.append(d)
+    ptol, vtol, atol = prob.end_tolerances(math.fsum(ds))
     return abs(p - prob.pd) < ptol and abs(v - prob.vf) < vtol and abs(a - prob.af) < atol
 
 
@@ -1448,15 +1657,42 @@ def _cruise_grid_vec(prob, Vc):
 
 
 def _cruise_finish(prob, T, x):
-    r = _cruise_eval(prob, x)
-    if r is None or r[1] < 0.0:
+    """The validated segments of family A at cruise velocity x and total duration T (the
+    cruise takes what the transitions leave), or None (:func:`_cruise_eval` and
+    :func:`_run` written out)."""
+    v0, a0 = prob.v0, prob.a0
+    h1 = _vel_transition(v0, a0, x, 0.0, prob.amax, prob.jmax)
+    h2 = _vel_transition(x, 0.0, prob.vf, prob.af, prob.amax, prob.jmax)
+    if h1 is None or h2 is None:
         return None
-    _, t3, h1, h2 = r
+    s0, s1, s2 = h1
+    s4, s5, s6 = h2
+    d0, j0 = s0
+    d1, j1 = s1
+    d2, j2 = s2
+    d4, j4 = s4
+    d5, j5 = s5
+    d6, j6 = s6
+    if min(d0, d1, d2) < 0.0 or min(d4, d5, d6) < 0.0:
+        return None
+    # the transitions' displacements: the sign of the cruise they leave
+    p = 0.0 + d0 * (v0 + d0 * (a0 * 0.5 + d0 * j0 / 6.0))
+    v, a = v0 + d0 * (a0 + d0 * j0 * 0.5), a0 + d0 * j0
+    p, v, a = (p + d1 * (v + d1 * (a * 0.5 + d1 * j1 / 6.0)), v + d1 * (a + d1 * j1 * 0.5),
+               a + d1 * j1)
+    p1 = p + d2 * (v + d2 * (a * 0.5 + d2 * j2 / 6.0))
+    p = 0.0 + d4 * (x + d4 * (0.0 * 0.5 + d4 * j4 / 6.0))
+    v, a = x + d4 * (0.0 + d4 * j4 * 0.5), 0.0 + d4 * j4
+    p, v, a = (p + d5 * (v + d5 * (a * 0.5 + d5 * j5 / 6.0)), v + d5 * (a + d5 * j5 * 0.5),
+               a + d5 * j5)
+    p2 = p + d6 * (v + d6 * (a * 0.5 + d6 * j6 / 6.0))
+    if (prob.pd - p1 - p2) / x < 0.0:
+        return None
     # make the total exactly T by the cruise duration
-    t3 = T - math.fsum((h1[0][0], h1[1][0], h1[2][0], h2[0][0], h2[1][0], h2[2][0]))
+    t3 = T - math.fsum((d0, d1, d2, d4, d5, d6))
     if t3 < 0.0:
         return None
-    segs = [h1[0], h1[1], h1[2], (t3, 0.0), h2[0], h2[1], h2[2]]
+    segs = [s0, s1, s2, (t3, 0.0), s4, s5, s6]
     return segs if _validate_segments(prob, segs) else None
 
 
@@ -2043,8 +2279,10 @@ def plan_duration3(ax, T, index=None):
 # time synchronisation of several axes
 def sync_duration(blocks: Sequence[Block]) -> float:
     """Earliest duration reachable by every axis (outside every blocked interval)."""
+    lower = max([b.t_min for b in blocks])
+    if not any([b.blocked for b in blocks]):
+        return lower  # (what the search below gives without blocked intervals)
     cands = [b.t_min for b in blocks] + [iv.right for b in blocks for iv in b.blocked]
-    lower = max(b.t_min for b in blocks)
     for T in sorted(cands):
         if T < lower:
             continue

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from array import array
 from dataclasses import dataclass
 from typing import Any
 
@@ -49,6 +50,23 @@ class StateProfile:
     def __post_init__(self) -> None:
         for name in ("t", "q", "v", "a", "j", "u"):
             getattr(self, name).flags.writeable = False
+
+    @classmethod
+    def from_rows(cls, rows: list[float], n: int, order: int, n_brake: int,
+                  limits: tuple[float, ...], kind: str, direction: int) -> StateProfile:
+        """The profile of ``n`` segments from its knot table written row after row: t, q, v,
+        a, j (``n + 1`` floats each, ``j[n] = 0``); ``u`` is ``j[:n]`` (order 3) — the
+        solvers' constructor: one read-only array whose slices are the fields, the same
+        profile as the keyword form."""
+        flat = np.frombuffer(array("d", rows))
+        flat.flags.writeable = False
+        m = n + 1
+        self = object.__new__(cls)
+        self.__dict__.update(t=flat[:m], q=flat[m:2 * m], v=flat[2 * m:3 * m],
+                             a=flat[3 * m:4 * m], j=flat[4 * m:5 * m], u=flat[4 * m:4 * m + n],
+                             order=order, n_brake=n_brake, limits=limits, kind=kind,
+                             direction=direction)
+        return self
 
     @property
     def duration(self) -> float:
