@@ -137,7 +137,7 @@ def _fast_floats(value: Any) -> list[float] | None:
     plain int/float elements take it (:data:`_PLAIN_TYPES`); a bool, a string or anything
     else goes the slow path, which rejects bools and strings.
     """
-    if isinstance(value, list | tuple):
+    if isinstance(value, (list, tuple)):
         if not _PLAIN_TYPES.issuperset(map(type, value)):
             return None
         return list(map(float, value))
@@ -149,7 +149,11 @@ def _fast_floats(value: Any) -> list[float] | None:
 
 def position_vector(name: str, value: Any, n: int | None = None) -> list[float]:
     """Validate a 1-D vector of finite positions; return it as a list of floats."""
-    vals = _fast_floats(value)
+    vals: list[float] | None
+    if isinstance(value, (list, tuple)) and _PLAIN_TYPES.issuperset(map(type, value)):
+        vals = list(map(float, value))  # (the list case of _fast_floats, written out)
+    else:
+        vals = _fast_floats(value)
     if vals is None:
         for i, x in enumerate(value if isinstance(value, list | tuple) else ()):
             what = _not_a_number(x)
@@ -167,7 +171,7 @@ def position_vector(name: str, value: Any, n: int | None = None) -> list[float]:
         raise InvalidInputError(
             name, value, f"a vector of {n} joints (like q0)", detail=f"got {len(vals)}"
         )
-    if not all(map(math.isfinite, vals)):
+    if not math.isfinite(sum(vals)):  # (finite values can only overflow the sum)
         for i, x in enumerate(vals):
             if not math.isfinite(x):
                 raise InvalidInputError(name, x, "a finite real number", i)
@@ -199,7 +203,7 @@ def limit_vector(name: str, value: Any, n: int) -> list[float]:
             name, value, f"a positive scalar or a vector of {n} joints",
             detail=f"got {len(vals)} values",
         )
-    if not (all(map(math.isfinite, vals)) and min(vals) > 0.0):
+    if not (math.isfinite(sum(vals)) and min(vals) > 0.0):
         for i, x in enumerate(vals):
             positive_float(name, x, i)
     return vals

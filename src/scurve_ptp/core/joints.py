@@ -287,7 +287,7 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
 
 def _boundary_vector(name: str, value: Any, n: int) -> list[float]:
     """A boundary value: a scalar broadcast to n joints, or n finite values."""
-    if np.ndim(value) == 0 and not isinstance(value, list | tuple):
+    if not isinstance(value, (list, tuple)) and np.ndim(value) == 0:
         return [val.as_float(name, value)] * n
     return val.position_vector(name, value, n)
 
@@ -308,7 +308,7 @@ def _plan_state(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any, sy
     bnd = [_boundary_vector(name, x, n) for name, x in zip(names, boundary, strict=True)]
     if ss is None:
         bnd[2] = [0.0] * n  # the jerk may step at the start of a 3rd-order profile
-    if duration is None and not any(x != 0.0 for b in bnd for x in b):
+    if duration is None and not any(map(any, bnd)):  # (every boundary value 0.0)
         return None
     return plan_joints_state(p0, p1, vs, as_, js, ss, mode,
                              (bnd[0], bnd[1], bnd[2], bnd[3], bnd[4]), duration)
