@@ -761,24 +761,32 @@ def _limit_options(st, arcs, w, lims):
 
 def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4):
     """Active set: where the bang-bang plan exceeds a limit the structures of
-    :func:`_limit_options` are solved again (at most ``depth`` levels); the shortest that
-    holds every limit, or None."""
+    :func:`_limit_options` are solved again (at most ``depth`` levels, one path); the
+    shortest found that holds every limit, or None."""
+    best, t_best = None, math.inf
     for _ in range(depth):
         w = _worst_violation(st, arcs, lims)
         if w is None:
-            return arcs
-        # the options solved; the shortest one that holds the limits ends the search, else
-        # the search goes on from the shortest one solved (greedy: bounded work)
-        solved = [a for a in (_arc_newton(st, tg, o, s, T_fixed)
-                              for o in _limit_options(st, arcs, w, lims)) if a is not None]
-        if not solved:
-            return None
-        solved.sort(key=lambda a: math.fsum(x[1] for x in a))
-        ok = [a for a in solved if _worst_violation(st, a, lims) is None]
-        if ok:
-            return ok[0]
-        arcs = solved[0]
-    return arcs if _worst_violation(st, arcs, lims) is None else None
+            return arcs if math.fsum(x[1] for x in arcs) < t_best else best
+        # the options solved; the shortest one that holds the limits is kept, and the search
+        # goes on from the shortest one that does not while that is shorter (a structure
+        # with one more limit active is not shorter; measured: the option that holds at once
+        # can be a detour, e.g. a velocity touch inside a j plateau) — one path, bounded work
+        solved = [(math.fsum(x[1] for x in a), a) for a in (
+            _arc_newton(st, tg, o, s, T_fixed) for o in _limit_options(st, arcs, w, lims))
+            if a is not None]
+        solved.sort(key=lambda x: x[0])
+        for t, a in solved:
+            if t < t_best and _worst_violation(st, a, lims) is None:
+                best, t_best = a, t
+                break
+        shorter = [a for t, a in solved if t < t_best and a is not best]
+        if not shorter or (best is not None and T_fixed is not None):
+            return best  # (with T fixed every option has that duration)
+        arcs = shorter[0]
+    if _worst_violation(st, arcs, lims) is None and math.fsum(x[1] for x in arcs) < t_best:
+        return arcs
+    return best
 
 
 def _bb_solve(st, tg, lims, s, T0, starts=_BB_STARTS):
