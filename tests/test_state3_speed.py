@@ -275,3 +275,77 @@ def test_one_sign_beyond():
         for z in np.roots(c):
             assert not (abs(z.imag) <= 1e-9 * max(1.0, abs(z)) and lo <= z.real <= hi)
     assert said > 500
+
+
+def test_duration_bound_holds_for_every_candidate():
+    """No candidate of any family (the degenerate fall-backs too, all of them enumerated)
+    is longer than _Problem.duration_bound, and the bound is finite wherever the start
+    state is inside the limits."""
+    rnd = random.Random(31)
+    n = cands = 0
+    while n < 3000:
+        args = _random_problem(rnd, rnd.choice([0.3, 1.5, 4.0]))
+        if args is None:
+            continue
+        pd, v0, a0, vf, af, vmax, amax, jmax = args
+        if rnd.random() < 0.2:  # boundary states at a limit: the fall-backs' ground
+            a0, v0 = rnd.choice([amax, -amax, 0.0]), rnd.choice([vmax, -vmax, v0])
+        pr = st3._Problem(pd, v0, a0, vf, af, vmax, amax, jmax)
+        bound = pr.duration_bound()
+        if bound is None:
+            continue
+        n += 1
+        pr.root_window = lambda up: None
+        for up in (True, False):
+            pr.fam_none_acc(up)
+            pr.fam_acc0acc1(up)
+            pr.fam_vel(up)
+            pr.fam_fallbacks(up)
+        pr.solve()
+        for c in pr.cands:
+            cands += 1
+            assert c.dur <= bound * (1 + 1e-12) + 1e-15, (args, c.lim, c.dur, bound)
+    assert cands > 3000
+
+
+def test_time_sync_solves_only_what_matters():
+    """The time sync of plan_joints_state (joints whose every candidate is shorter than a
+    solved joint's minimum left unsolved) gives the duration of the sync over every joint's
+    block, and step 2 of an unsolved joint the profile of a solved one."""
+    from scurve_ptp.core import state_to_state as sts
+
+    rnd = random.Random(37)
+    skipped = 0
+    for _ in range(300):
+        n = rnd.randint(1, 6)
+        joints = []
+        while len(joints) < n:
+            args = _random_problem(rnd, rnd.choice([0.3, 1.5, 4.0]))
+            if args is None:
+                continue
+            pd, v0, a0, vf, af, vmax, amax, jmax = args
+            if rnd.random() < 0.2:  # a start beyond the limits: a brake, no bound
+                v0 *= 1.5
+            joints.append((0.1, v0, a0, 0.1 + pd, vf, af, vmax, amax, jmax))
+        try:
+            full = [st3.Axis3(*j) for j in joints]
+        except InvalidInputError:
+            continue
+        lazy = [st3.Axis3(*j, solve=False) for j in joints]
+        T = st3.sync_duration([ax.block for ax in full])
+        assert sts._sync_time3(lazy) == T
+        for a, b in zip(full, lazy, strict=True):
+            skipped += b.block is None
+            try:
+                pa = st3.plan_duration3(a, T)
+            except InvalidInputError as e:
+                with pytest.raises(InvalidInputError) as info:
+                    st3.plan_duration3(b, T)
+                assert str(info.value) == str(e)
+                continue
+            pb = st3.plan_duration3(b, T)
+            for x, y in zip((pa.t, pa.q, pa.v, pa.a, pa.u), (pb.t, pb.q, pb.v, pb.a, pb.u),
+                            strict=True):
+                assert np.array_equal(x, y)
+            assert pa.kind == pb.kind
+    assert skipped > 200

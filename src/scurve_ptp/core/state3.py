@@ -23,7 +23,10 @@ under ``|v| <= vmax``, ``|a| <= amax``, ``|j| <= jmax``; the same minimum durati
   Completeness is empirical: a duration no family covers raises an
   :class:`~scurve_ptp.InvalidInputError` naming ``duration``, never a wrong profile.
 * Time synchronisation of n joints (:func:`sync_duration`): the earliest duration outside
-  every joint's blocked intervals.
+  every joint's blocked intervals. A joint whose every candidate is shorter than another
+  joint's minimum (:meth:`Axis3.duration_bound`: closed forms, no polynomial) can neither be
+  the slowest nor block that duration: its candidates are not enumerated at all
+  (``Axis3(..., solve=False)``; step 2 needs only its problem).
 
 
 The result is a :class:`~.state_profile.StateProfile` with ``order=3``. :class:`Axis3` (step 1 of
@@ -1014,14 +1017,19 @@ class _Problem:
         return False
 
     def check_cruise(self, h1, h2, J, vM, up, lim):
+        t3 = self._cruise_t3(h1, h2, J, vM)
+        return self.check((h1[0], h1[1], h1[2], t3, h2[0], h2[1], h2[2]), J, lim, up)
+
+    def _cruise_t3(self, h1, h2, J, vM):
+        """The cruise at vM between the halves h1 (jerks J, 0, -J from the start state) and
+        h2 (-J, 0, J to the target) that fills the displacement."""
         p, v, a = integ3(h1[0], 0.0, self.v0, self.a0, J)
         p, v, a = integ3(h1[1], p, v, a, 0.0)
         p, v, a = integ3(h1[2], p, v, a, -J)
         q, w, b = integ3(h2[0], 0.0, vM, 0.0, -J)
         q, w, b = integ3(h2[1], q, w, b, 0.0)
         q, w, b = integ3(h2[2], q, w, b, J)
-        t3 = (self.pd - p - q) / vM
-        return self.check((h1[0], h1[1], h1[2], t3, h2[0], h2[1], h2[2]), J, lim, up)
+        return (self.pd - p - q) / vM
 
     def solve_all(self):
         """All structures of both directions (no early exits), then the fallbacks."""
@@ -1051,12 +1059,22 @@ class _Problem:
     def no_cruise_pair(self, dirs=(True, False)):
         """:meth:`no_cruise_possible` of each direction in ``dirs`` (the part they share
         computed once)."""
+        core = self._no_cruise(dirs)
+        if core is None:
+            return tuple(_ALL_POSSIBLE for _ in dirs)
+        return tuple(ok for ok, _ in core)
+
+    def _no_cruise(self, dirs, verdicts=True):
+        """Per direction in ``dirs``: (the verdict of :meth:`no_cruise_possible` or None
+        without ``verdicts``, the bound on the duration of a plateau-free candidate of that
+        direction: the largest of the structures' bounds); None where a start velocity or a
+        boundary acceleration is outside the limits (no bound)."""
         vtl, atl = self.vtol, self.atol
         vhi, vlo = self.vmax + vtl, -self.vdn - vtl
         ahi, alo = self.amax + atl, -self.adn - atl
         v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
         if not (vlo <= v0 <= vhi and alo <= a0 <= ahi and alo <= af <= ahi):
-            return tuple(_ALL_POSSIBLE for _ in dirs)
+            return None
         J = self.jmax
         vlim = max(vhi, -vlo)
         # the end state is met to the end tolerances only (at most those of this duration)
@@ -1074,7 +1092,7 @@ class _Problem:
             args = (v0, ahi + e, vf + 2.0 * vte, e - alo, vhi)
         else:
             args = (-v0, e - alo, 2.0 * vte - vf, ahi + e, -vlo)
-        out = []
+        out: list = []
         for up in dirs:
             if up:
                 a0_, af_, v0_, vf_ = a0, af, v0, vf
@@ -1092,24 +1110,113 @@ class _Problem:
             t1 = t1 if t1 > 0.0 else 0.0
             t5 = t5 if t5 > 0.0 else 0.0
             tb3 = base + t1 + t5
+            if not verdicts:
+                out.append((None, tb3))
+                continue
             if not (lim <= tb3):
-                out.append(_NONE_POSSIBLE)
+                out.append((_NONE_POSSIBLE, tb3))
                 continue
             # (the area grows with Tb: NONE's is the smallest, ACC0_ACC1's the largest)
             if lim <= base and _tent(*args, base) * (1.0 + 1e-6) >= apd:
-                out.append(_ALL_POSSIBLE)
+                out.append((_ALL_POSSIBLE, tb3))
                 continue
             if _tent(*args, tb3) * (1.0 + 1e-6) < apd:
-                out.append(_NONE_POSSIBLE)
+                out.append((_NONE_POSSIBLE, tb3))
                 continue
             tb1, tb2 = base + t1, base + t5
-            out.append((
+            out.append(((
                 False,
                 lim <= tb1 and _tent(*args, tb1) * (1.0 + 1e-6) >= apd,
                 lim <= tb2 and _tent(*args, tb2) * (1.0 + 1e-6) >= apd,
                 True,
-            ))
-        return tuple(out)
+            ), tb3))
+        return out
+
+    def duration_bound(self):
+        """An upper bound [s] on the duration of every candidate :meth:`solve` can keep
+        (any family, the degenerate fall-backs too), or None where a start velocity or a
+        boundary acceleration is outside the limits.
+
+        A candidate without a velocity plateau: its structure's bound (the jerk phases by
+        the acceleration range they cross, the holds by the velocity range; see
+        :meth:`no_cruise_possible`). A candidate with a cruise at +-vmax: its halves are
+        closed forms and the cruise fills the displacement, so the duration of every such
+        structure whose durations check() could accept (all >= 0, the cruise >= EPS) is
+        computed."""
+        core = self._no_cruise((True, False), False)
+        if core is None:
+            return None
+        bound = 0.0
+        for _, tb3 in core:
+            if tb3 > bound:
+                bound = tb3
+        for up in (True, False):
+            d = self._cruise_durations(up)
+            if d > bound:
+                bound = d
+        return bound
+
+    def _cruise_durations(self, up):
+        """The longest duration (0 if none) of the structures with a cruise at +-vmax of
+        this direction that check() could accept: fam_vel's four and the fall-backs'."""
+        v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
+        if up:
+            J, aM, am, vM = self.jmax, self.amax, -self.adn, self.vmax
+        else:
+            J, aM, am, vM = -self.jmax, -self.adn, self.amax, -self.vdn
+        jm, atl = self.jmax, self.atol
+        firsts, seconds = [], []  # (durations, position)
+        # fam_vel's halves (the same expressions)
+        t1 = (a0 * a0 * 0.5 - aM * aM - J * (v0 - vM)) / (aM * J)
+        x0, x2 = (aM - a0) / J, aM / J
+        if not (min(x0, t1, x2) < 0.0):
+            firsts.append((x0 + t1 + x2, _half_in(x0, t1, x2, v0, a0, J)))
+        r = a0 * a0 / (2 * J * J) + (vM - v0) / J
+        if r >= 0.0:
+            ta = math.sqrt(r)
+            n0 = ta - a0 / J
+            if not (jm * ta > abs(aM) * (1.0 + 1e-9) + atl) and not (min(n0, 0.0, ta) < 0.0):
+                firsts.append((n0 + ta, _half_in(n0, 0.0, ta, v0, a0, J)))
+        t5 = -(af * af * 0.5 - am * am - J * (vf - vM)) / (am * J)
+        y0 = -am / J
+        y2 = y0 + af / J
+        if not (min(y0, t5, y2) < 0.0):
+            seconds.append((y0 + t5 + y2, _half_out(y0, t5, y2, vM, J)))
+        r = af * af / (2 * J * J) + (vM - vf) / J
+        tb = math.sqrt(r) if r >= 0.0 else -1.0
+        n2 = tb + af / J
+        if tb >= 0.0 and not (min(tb, 0.0, n2) < 0.0):
+            # (fam_vel leaves out the one beyond the acceleration limit, the fall-backs not)
+            seconds.append((tb + n2, _half_out(tb, 0.0, n2, vM, J)))
+        out = 0.0
+        for d1, p in firsts:
+            for d2, q in seconds:
+                t3 = (pd - p - q) / vM
+                if t3 >= EPS and d1 + t3 + d2 > out:
+                    out = d1 + t3 + d2
+        # the fall-backs' cruises (fam_fallbacks, check_cruise): a first ramp only, which
+        # check() keeps only where it ends at vM (to 1e-9; here to twice that)
+        vt = 2e-9 * max(1.0, abs(vM))
+        d = -a0 / J
+        cut = d >= 0.0 and abs(v0 + d * (a0 + d * J * 0.5) - vM) <= vt
+        d = a0 / J
+        ramp = d >= 0.0 and abs(v0 + d * (a0 + d * -J * 0.5) - vM) <= vt
+        fb = []
+        if tb >= 0.0:
+            if cut:
+                fb.append(((-a0 / J, 0.0, 0.0), (tb, 0.0, n2)))
+            if ramp:
+                fb.append(((0.0, 0.0, a0 / J), (tb, 0.0, n2)))
+        if ramp:
+            fb.append(((0.0, 0.0, a0 / J), (y0, t5, y2)))
+        for h1, h2 in fb:
+            if min(h2) < 0.0:
+                continue
+            t3 = self._cruise_t3(h1, h2, J, vM)
+            d = h1[0] + h1[1] + h1[2] + t3 + h2[0] + h2[1] + h2[2]
+            if t3 >= EPS and d > out:
+                out = d
+        return out
 
     def solve(self):
         """Run the enumeration (same order and early exits as Ruckig's step 1)."""
@@ -1403,9 +1510,13 @@ def _check_inputs(q0, v0, a0, q1, v1, a1, vmax, amax, jmax):
 
 
 class Axis3:
-    """Step 1 of one axis: brake, candidates, block."""
+    """Step 1 of one axis: brake, candidates, block.
 
-    def __init__(self, q0, v0, a0, q1, v1, a1, vmax, amax, jmax):
+    With ``solve=False`` only the brake and the problem after it; :meth:`solve` enumerates
+    the candidates when they are needed (``block`` is None until then), and
+    :meth:`below` tells without them whether a duration lies above every candidate."""
+
+    def __init__(self, q0, v0, a0, q1, v1, a1, vmax, amax, jmax, solve=True):
         q0, v0, a0, q1, v1, a1, vmax, amax, jmax = _check_inputs(
             q0, v0, a0, q1, v1, a1, vmax, amax, jmax
         )
@@ -1425,12 +1536,35 @@ class Axis3:
         self.tb = math.fsum([d for d, _ in brake]) if brake else 0.0
         self.s = (p, v, a)  # state after braking, position relative to q0
         self.prob = _Problem((q1 - q0) - p, v, a, v1, a1, vmax, amax, jmax)
-        cands = self.prob.solve()
-        self.block = _block_from_cands(cands, self.tb)
+        self.block: Block | None = None
+        self._bound: float | None = -1.0  # duration_bound, once computed
+        if solve:
+            self.solve()
+
+    def solve(self) -> Block:
+        """The candidates and their :class:`Block` (enumerated once)."""
         if self.block is None:
-            raise _unsolved(
-                "q1", q1, "no valid profile found (numerical failure); please report the input"
-            )
+            blk = _block_from_cands(self.prob.solve(), self.tb)
+            if blk is None:
+                raise _unsolved("q1", self.target[0], "no valid profile found (numerical "
+                                "failure); please report the input")
+            self.block = blk
+        return self.block
+
+    def duration_bound(self) -> float | None:
+        """An upper bound [s] on the duration of every candidate, brake included
+        (:meth:`_Problem.duration_bound`; None: no bound)."""
+        if self._bound is not None and self._bound < 0.0:
+            d = self.prob.duration_bound()
+            self._bound = None if d is None else self.tb + d
+        return self._bound
+
+    def below(self, T: float) -> bool:
+        """Whether every candidate is shorter than T [s], by more than the tolerances of
+        :func:`plan_duration3` (then T is reachable, in no blocked interval and no
+        candidate's duration): known from :meth:`duration_bound`, without solving."""
+        b = self.duration_bound()
+        return b is not None and b < T * (1.0 - 1e-11) - 1e-11
 
     def profile_of(self, c: _Cand) -> StateProfile:
         q0, v0, a0 = self.start
@@ -1454,14 +1588,15 @@ class Axis3:
 
 def block3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax) -> Block:
     """Minimum duration and blocked intervals of one axis (durations include the brake)."""
-    return Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax).block
+    return Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax).solve()
 
 
 def plan3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax, duration: float | None = None) -> StateProfile:
     """Time-optimal (or, with ``duration``, exactly that long) 3rd-order profile of one axis."""
     ax = Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax)
     if duration is None:
-        return ax.profile_of(ax.block._profiles[ax.block.t_min])
+        blk = ax.solve()
+        return ax.profile_of(blk._profiles[blk.t_min])
     return plan_duration3(ax, val.as_float("duration", duration))
 
 
@@ -2222,16 +2357,19 @@ def _udud_solve(prob, T):
 
 def plan_duration3(ax, T, index=None):
     blk = ax.block
-    tol = 1e-12 * max(1.0, T)
-    iv = blk.interval_of(T)
-    if iv is not None and not (abs(T - blk.t_min) <= tol):
-        raise BlockedDurationError(
-            T, blk.t_min, [(b.left, b.right) for b in blk.blocked], iv, index
-        )
-    # a step-1 candidate of (nearly) that duration
-    for d, c in blk._profiles.items():
-        if abs(d - T) <= tol:
-            return ax.profile_of(c)
+    if blk is None and not ax.below(T):
+        blk = ax.solve()
+    if blk is not None:  # (else T lies above every candidate: reachable, none of them)
+        tol = 1e-12 * max(1.0, T)
+        iv = blk.interval_of(T)
+        if iv is not None and not (abs(T - blk.t_min) <= tol):
+            raise BlockedDurationError(
+                T, blk.t_min, [(b.left, b.right) for b in blk.blocked], iv, index
+            )
+        # a step-1 candidate of (nearly) that duration
+        for d, c in blk._profiles.items():
+            if abs(d - T) <= tol:
+                return ax.profile_of(c)
     Tm = T - ax.tb
     pr = ax.prob
     if pr.pd == 0.0 and pr.v0 == 0.0 and pr.a0 == 0.0 and pr.vf == 0.0 and pr.af == 0.0:
@@ -2250,6 +2388,7 @@ def plan_duration3(ax, T, index=None):
             if segs is not None:
                 break
     if segs is None:
+        blk = ax.solve()
         raise InvalidInputError(
             "duration",
             T,

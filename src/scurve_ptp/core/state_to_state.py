@@ -173,22 +173,24 @@ def plan_joints_state(
     for k in range(n):
         try:
             axes.append(Axis3(q0[k], v0[k], a0[k], q1[k], v1[k], a1[k], vmax[k], amax[k],
-                              jmax[k]))
+                              jmax[k], solve=False))
         except InvalidInputError as e:
             raise _indexed(e, k) from None
-    if mode == "none" and duration is None:
-        profs = [ax.profile_of(ax.block._profiles[ax.block.t_min]) for ax in axes]
-        return StateTrajectory(tuple(profs), 3, "none", max(p.duration for p in profs))
-    if duration is None:
-        t_sync = sync_duration([ax.block for ax in axes])
+    if duration is None and mode != "none":
+        t_sync = _sync_time3(axes)
     else:
+        blocks = [_solved(ax, k) for k, ax in enumerate(axes)]
+        if duration is None:
+            profs = [ax.profile_of(b._profiles[b.t_min]) for ax, b in zip(axes, blocks,
+                                                                           strict=True)]
+            return StateTrajectory(tuple(profs), 3, "none", max(p.duration for p in profs))
         t_sync = val.as_float("duration", duration)
         # below some joint's minimum: name the joint with the largest one (the binding one)
-        k = max(range(n), key=lambda i: axes[i].block.t_min)
-        if t_sync < axes[k].block.t_min * (1 - 1e-12):
-            raise BlockedDurationError(t_sync, axes[k].block.t_min,
-                                       [(b.left, b.right) for b in axes[k].block.blocked],
-                                       (0.0, axes[k].block.t_min), k)
+        k = max(range(n), key=lambda i: blocks[i].t_min)
+        if t_sync < blocks[k].t_min * (1 - 1e-12):
+            raise BlockedDurationError(t_sync, blocks[k].t_min,
+                                       [(b.left, b.right) for b in blocks[k].blocked],
+                                       (0.0, blocks[k].t_min), k)
     profs = []
     for k, ax in enumerate(axes):
         try:
@@ -197,6 +199,33 @@ def plan_joints_state(
             raise _indexed(e, k) from None
     label = "time (phase not possible)" if mode == "phase" else "time"
     return StateTrajectory(tuple(profs), 3, label, t_sync)
+
+
+def _solved(ax: Axis3, k: int) -> Block:
+    """The block of joint k (its candidates enumerated), errors naming the joint."""
+    try:
+        return ax.solve()
+    except InvalidInputError as e:
+        raise _indexed(e, k) from None
+
+
+def _sync_time3(axes: Sequence[Axis3]) -> float:
+    """:func:`sync_duration` of the joints' blocks, solving only the joints that can matter:
+    the one with the longest duration bound first, then every one not :meth:`Axis3.below`
+    the largest minimum found so far (all of its candidates shorter: it can neither be the
+    slowest joint nor block a duration above it). The same duration as over all blocks."""
+    keys = [math.inf if b is None else b for b in (ax.duration_bound() for ax in axes)]
+    order = sorted(range(len(axes)), key=keys.__getitem__, reverse=True)
+    t0 = -math.inf
+    blocks = []
+    for k in order:
+        if axes[k].below(t0):
+            continue
+        blk = _solved(axes[k], k)
+        blocks.append(blk)
+        if blk.t_min > t0:
+            t0 = blk.t_min
+    return sync_duration(blocks)
 
 
 def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
