@@ -73,6 +73,7 @@ _SYNC_CANDIDATES = 256  # durations tried by sync_duration4 at most
 _BB_STEPS = 8  # continuation steps (of at most 25 %) of the stretched bang-bang plan
 # no ramped 3rd-order structure where bang-bang is within T3 + max(3 jmax/smax, 2 % T3)
 _RAMPED_SKIP = (3.0, 0.02)
+_RAMPED_PHASES = 4  # phase lists up to this long also tried with one phase unreached
 
 
 
@@ -686,11 +687,12 @@ def _arc_newton_raw(st, tg, arcs, s, T_fixed=None):
     return [[u, t, a[2]] for u, t, a in zip(us, ts, arcs, strict=True)]
 
 
-def _worst_violation(st, arcs, lims):
-    """(arc index, component, time in the arc, sign) of the largest relative limit excess of
-    v (1), a (2) or j (3) along the arcs, or None when the limits hold."""
+def _violations(st, arcs, lims):
+    """Per violated component, largest excess first: (arc index, component, time in the arc,
+    sign) of the largest relative limit excess of v (1), a (2) or j (3) along the arcs; []
+    when the limits hold."""
     vmax, amax, jmax, _ = lims
-    worst = None
+    worst = {}
     x = st
     for k, (u, t, _) in enumerate(arcs):
         q, v, a, j = x
@@ -703,10 +705,16 @@ def _worst_violation(st, arcs, lims):
             y = _integ4(tau, q, v, a, j, u)
             lim = (vmax, amax, jmax)[c - 1]
             ex = abs(y[c]) / lim - 1.0
-            if ex > 1e-12 and (worst is None or ex > worst[0]):
-                worst = (ex, k, c, tau, math.copysign(1.0, y[c]))
+            if ex > 1e-12 and (c not in worst or ex > worst[c][0]):
+                worst[c] = (ex, k, c, tau, math.copysign(1.0, y[c]))
         x = _integ4(t, q, v, a, j, u)
-    return None if worst is None else worst[1:]
+    return [w[1:] for w in sorted(worst.values(), reverse=True)]
+
+
+def _worst_violation(st, arcs, lims):
+    """The largest of :func:`_violations`, or None when the limits hold."""
+    ws = _violations(st, arcs, lims)
+    return ws[0] if ws else None
 
 
 def _state_after(st, arcs):
@@ -759,19 +767,32 @@ def _limit_options(st, arcs, w, lims):
     return out
 
 
-def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4):
+def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4, each=False):
     """Active set: where the bang-bang plan exceeds a limit the structures of
-    :func:`_limit_options` are solved again (at most ``depth`` levels, one path); the
+    :func:`_limit_options` are solved again (at most ``depth`` levels, one path from the
+    largest excess); with ``each``, where that finds nothing, one path from each other
+    violated component (measured: a j excess that the optimum's v touch removes). The
     shortest found that holds every limit, or None."""
+    ws = _violations(st, arcs, lims)
+    if not ws:
+        return arcs
+    for w in ws if each else ws[:1]:
+        r = _limit_path(st, tg, lims, s, arcs, w, T_fixed, depth)
+        if r is not None:
+            return r
+    return None
+
+
+def _limit_path(st, tg, lims, s, arcs, w, T_fixed, depth):
+    """One path of :func:`_with_limit_arcs`, its first step the options of violation ``w``."""
     best, t_best = None, math.inf
     for _ in range(depth):
-        w = _worst_violation(st, arcs, lims)
         if w is None:
             return arcs if math.fsum(x[1] for x in arcs) < t_best else best
         # the options solved; the shortest one that holds the limits is kept, and the search
         # goes on from the shortest one that does not while that is shorter (a structure
         # with one more limit active is not shorter; measured: the option that holds at once
-        # can be a detour, e.g. a velocity touch inside a j plateau) — one path, bounded work
+        # can be a detour, e.g. a velocity touch inside a j plateau) — bounded work
         solved = [(math.fsum(x[1] for x in a), a) for a in (
             _arc_newton(st, tg, o, s, T_fixed) for o in _limit_options(st, arcs, w, lims))
             if a is not None]
@@ -784,7 +805,8 @@ def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4):
         if not shorter or (best is not None and T_fixed is not None):
             return best  # (with T fixed every option has that duration)
         arcs = shorter[0]
-    if _worst_violation(st, arcs, lims) is None and math.fsum(x[1] for x in arcs) < t_best:
+        w = _worst_violation(st, arcs, lims)
+    if w is None and math.fsum(x[1] for x in arcs) < t_best:
         return arcs
     return best
 
@@ -803,7 +825,7 @@ def _bb_plan(st, tg, lims, ts, s, homotopy=True):
     """(duration, segs) of the bang-bang plan ``ts`` with the limit plateaus it needs, or
     None."""
     arcs = [[s if k % 2 == 0 else -s, t, []] for k, t in enumerate(ts)]
-    r = _with_limit_arcs(st, tg, lims, s, arcs)
+    r = _with_limit_arcs(st, tg, lims, s, arcs, each=homotopy)
     if r is None and homotopy:
         r = _limit_homotopy(st, tg, lims, s, arcs)
     return _bb_result(st, tg, lims, r)
@@ -906,7 +928,7 @@ def _ramped_variants(phases, smax, j0):
     """Phase lists to try one order up: as they are, and with the zero-jerk a plateaus
     dropped (the active set adds them back where a is exceeded); each also with the phases
     shorter than the ramp to their jerk left unreached (a free snap arc towards it, no
-    plateau)."""
+    plateau), and with one more phase unreached."""
     out = [phases]
     merged = []
     for ph in phases:
@@ -926,6 +948,16 @@ def _ramped_variants(phases, smax, j0):
         if any(short):
             out.append([[d, jk, None if sh else ev]
                         for (d, jk, ev), sh in zip(base, short, strict=True)])
+    # one more phase unreached (measured: a phase longer than its ramp whose plateau the
+    # optimum does not reach); at most _RAMPED_PHASES phases
+    for base in list(out):
+        if len(base) <= _RAMPED_PHASES:
+            for i, (_, jk, ev) in enumerate(base):
+                if ev is not None and jk != 0.0:
+                    var = [list(ph) for ph in base]
+                    var[i][2] = None
+                    if var not in out:
+                        out.append(var)
     return out
 
 
