@@ -1313,7 +1313,8 @@ def _brake(v0, a0, vmax, amax, jmax):
 def _build(
     q0, v0, a0, q1, v1, a1, brake, durs, jerks, limits=(), kind="", direction=0, states=None
 ):
-    """Profile from the brake segments and the main segments (zero durations dropped).
+    """Profile from the brake segments and the main segments (zero durations dropped;
+    ``jerks`` None: ``durs`` holds the (duration, jerk) pairs).
 
     ``states``: optional exact states ``(p, v, a)`` of the main part, three sequences with the
     state after segment k at index k + 1 (p relative to the start of the main part; as the
@@ -1337,7 +1338,7 @@ def _build(
             a.append(aa)
     nb = len(j)
     if states is None:
-        for d, jk in zip(durs, jerks, strict=False):
+        for d, jk in durs if jerks is None else zip(durs, jerks, strict=False):
             if d > 0.0:
                 j.append(jk)
                 p, vv, aa = (
@@ -2406,8 +2407,8 @@ def plan_duration3(ax, T, index=None):
         v1,
         a1,
         ax.brake,
-        [d for d, _ in segs],
-        [j for _, j in segs],
+        segs,
+        None,
         ax.lims,
         kind=kind,
         direction=0,

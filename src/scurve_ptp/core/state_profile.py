@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from array import array
 from dataclasses import dataclass
 from typing import Any
 
@@ -58,14 +57,13 @@ class StateProfile:
         a, j (``n + 1`` floats each, ``j[n] = 0``); ``u`` is ``j[:n]`` (order 3) — the
         solvers' constructor: one read-only array whose slices are the fields, the same
         profile as the keyword form."""
-        flat = np.frombuffer(array("d", rows))
-        flat.flags.writeable = False
-        m = n + 1
+        tab = np.array(rows, dtype=float).reshape(5, n + 1)
+        tab.flags.writeable = False
+        t, q, v, a, j = tab
         self = object.__new__(cls)
-        self.__dict__.update(t=flat[:m], q=flat[m:2 * m], v=flat[2 * m:3 * m],
-                             a=flat[3 * m:4 * m], j=flat[4 * m:5 * m], u=flat[4 * m:4 * m + n],
-                             order=order, n_brake=n_brake, limits=limits, kind=kind,
-                             direction=direction)
+        object.__setattr__(self, "__dict__", {
+            "t": t, "q": q, "v": v, "a": a, "j": j, "u": j[:n], "order": order,
+            "n_brake": n_brake, "limits": limits, "kind": kind, "direction": direction})
         return self
 
     @property
