@@ -287,7 +287,8 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
 
 def _boundary_vector(name: str, value: Any, n: int) -> list[float]:
     """A boundary value: a scalar broadcast to n joints, or n finite values."""
-    if not isinstance(value, (list, tuple)) and np.ndim(value) == 0:
+    if type(value) is float or type(value) is int or (
+            not isinstance(value, (list, tuple)) and np.ndim(value) == 0):
         return [val.as_float(name, value)] * n
     return val.position_vector(name, value, n)
 

@@ -626,6 +626,7 @@ class _Problem:
         self.ptol = _P_PREC
         self.cands: list[_Cand] = []
         self._tol2 = None  # cached by root_window
+        self._dk = None  # cached by _cruise_D
         # the scales of end_tolerances
         self._vs = max(self.vmax, self.vdn, abs(v0), abs(vf))
         self._as = max(self.amax, self.adn, abs(a0), abs(af))
@@ -1081,17 +1082,19 @@ class _Problem:
         tsc = (ahi - alo) / J  # (the same in both directions)
         t_e = 5.0 * tsc + 2.0 * (2.0 * vlim + abs(v0) + abs(vf)) / min(self.amax, self.adn)
         ptl, vte, ate = self.end_tolerances(t_e)
-        apd = abs(self.pd) - 2.0 * ptl
-        lim = apd / (vlim * (1.0 + 1e-6))
-        # sharper: the velocity also ramps from v0 and to vf at a bounded acceleration
-        # (a <= ahi, >= alo at every knot, linear between; the rounding-level corrections
-        # of reached limits allowed for), so |pd| <= the area under
-        # min(vlim, v0 + ahi t, vf + |alo| (Tb - t)) (or its mirror for pd < 0), clipped at 0
-        e = 2e-9 * max(self.amax, self.adn)
-        if self.pd >= 0.0:
-            args = (v0, ahi + e, vf + 2.0 * vte, e - alo, vhi)
-        else:
-            args = (-v0, e - alo, 2.0 * vte - vf, ahi + e, -vlo)
+        if verdicts:
+            apd = abs(self.pd) - 2.0 * ptl
+            lim = apd / (vlim * (1.0 + 1e-6))
+            # sharper: the velocity also ramps from v0 and to vf at a bounded acceleration
+            # (a <= ahi, >= alo at every knot, linear between; the rounding-level
+            # corrections of reached limits allowed for), so |pd| <= the area under
+            # min(vlim, v0 + ahi t, vf + |alo| (Tb - t)) (or its mirror for pd < 0),
+            # clipped at 0
+            e = 2e-9 * max(self.amax, self.adn)
+            if self.pd >= 0.0:
+                args = (v0, ahi + e, vf + 2.0 * vte, e - alo, vhi)
+            else:
+                args = (-v0, e - alo, 2.0 * vte - vf, ahi + e, -vlo)
         out: list = []
         for up in dirs:
             if up:
@@ -1150,72 +1153,85 @@ class _Problem:
         for _, tb3 in core:
             if tb3 > bound:
                 bound = tb3
-        for up in (True, False):
-            d = self._cruise_durations(up)
-            if d > bound:
-                bound = d
-        return bound
+        d = self._cruise_bound()
+        return d if d > bound else bound
 
-    def _cruise_durations(self, up):
-        """The longest duration (0 if none) of the structures with a cruise at +-vmax of
-        this direction that check() could accept: fam_vel's four and the fall-backs'."""
+    def _cruise_bound(self):
+        """The longest duration (0 if none) of the structures with a cruise at +-vmax that
+        check() could accept (halves with durations >= 0, a cruise >= EPS), both
+        directions: fam_vel's four and the fall-backs'."""
         v0, a0, vf, af, pd = self.v0, self.a0, self.vf, self.af, self.pd
-        if up:
-            J, aM, am, vM = self.jmax, self.amax, -self.adn, self.vmax
-        else:
-            J, aM, am, vM = -self.jmax, -self.adn, self.amax, -self.vdn
         jm, atl = self.jmax, self.atol
-        firsts, seconds = [], []  # (durations, position)
-        # fam_vel's halves (the same expressions)
-        t1 = (a0 * a0 * 0.5 - aM * aM - J * (v0 - vM)) / (aM * J)
-        x0, x2 = (aM - a0) / J, aM / J
-        if not (min(x0, t1, x2) < 0.0):
-            firsts.append((x0 + t1 + x2, _half_in(x0, t1, x2, v0, a0, J)))
-        r = a0 * a0 / (2 * J * J) + (vM - v0) / J
-        if r >= 0.0:
-            ta = math.sqrt(r)
-            n0 = ta - a0 / J
-            if not (jm * ta > abs(aM) * (1.0 + 1e-9) + atl) and not (min(n0, 0.0, ta) < 0.0):
-                firsts.append((n0 + ta, _half_in(n0, 0.0, ta, v0, a0, J)))
-        t5 = -(af * af * 0.5 - am * am - J * (vf - vM)) / (am * J)
-        y0 = -am / J
-        y2 = y0 + af / J
-        if not (min(y0, t5, y2) < 0.0):
-            seconds.append((y0 + t5 + y2, _half_out(y0, t5, y2, vM, J)))
-        r = af * af / (2 * J * J) + (vM - vf) / J
-        tb = math.sqrt(r) if r >= 0.0 else -1.0
-        n2 = tb + af / J
-        if tb >= 0.0 and not (min(tb, 0.0, n2) < 0.0):
-            # (fam_vel leaves out the one beyond the acceleration limit, the fall-backs not)
-            seconds.append((tb + n2, _half_out(tb, 0.0, n2, vM, J)))
         out = 0.0
-        for d1, p in firsts:
-            for d2, q in seconds:
-                t3 = (pd - p - q) / vM
-                if t3 >= EPS and d1 + t3 + d2 > out:
-                    out = d1 + t3 + d2
-        # the fall-backs' cruises (fam_fallbacks, check_cruise): a first ramp only, which
-        # check() keeps only where it ends at vM (to 1e-9; here to twice that)
-        vt = 2e-9 * max(1.0, abs(vM))
-        d = -a0 / J
-        cut = d >= 0.0 and abs(v0 + d * (a0 + d * J * 0.5) - vM) <= vt
-        d = a0 / J
-        ramp = d >= 0.0 and abs(v0 + d * (a0 + d * -J * 0.5) - vM) <= vt
-        fb = []
-        if tb >= 0.0:
-            if cut:
-                fb.append(((-a0 / J, 0.0, 0.0), (tb, 0.0, n2)))
-            if ramp:
-                fb.append(((0.0, 0.0, a0 / J), (tb, 0.0, n2)))
-        if ramp:
-            fb.append(((0.0, 0.0, a0 / J), (y0, t5, y2)))
-        for h1, h2 in fb:
-            if min(h2) < 0.0:
-                continue
-            t3 = self._cruise_t3(h1, h2, J, vM)
-            d = h1[0] + h1[1] + h1[2] + t3 + h2[0] + h2[1] + h2[2]
-            if t3 >= EPS and d > out:
-                out = d
+        for J, aM, am, vM in ((jm, self.amax, -self.adn, self.vmax),
+                              (-jm, -self.adn, self.amax, -self.vdn)):
+            # fam_vel's halves: (v0, a0) -> (vM, 0) with a hold at aM (A) or without (N)
+            h1 = []  # the halves: (duration, displacement)
+            h2 = []
+            t1 = (a0 * a0 * 0.5 - aM * aM - J * (v0 - vM)) / (aM * J)
+            x0, x2 = (aM - a0) / J, aM / J
+            if not (min(x0, t1, x2) < 0.0):
+                a = aM
+                v = v0 + x0 * (a0 + x0 * J * 0.5)
+                p = x0 * (v0 + x0 * (a0 * 0.5 + x0 * J / 6.0)) + t1 * (v + t1 * a * 0.5)
+                v += t1 * a
+                p += x2 * (v + x2 * (a * 0.5 - x2 * J / 6.0))
+                h1.append((x0 + t1 + x2, p))
+            r = a0 * a0 / (2 * J * J) + (vM - v0) / J
+            if r >= 0.0:
+                ta = math.sqrt(r)
+                n0 = ta - a0 / J
+                if not (jm * ta > abs(aM) * (1.0 + 1e-9) + atl) and not (min(n0, 0.0, ta) < 0.0):
+                    a = a0 + n0 * J
+                    v = v0 + n0 * (a0 + n0 * J * 0.5)
+                    p = n0 * (v0 + n0 * (a0 * 0.5 + n0 * J / 6.0)) + ta * (
+                        v + ta * (a * 0.5 - ta * J / 6.0))
+                    h1.append((n0 + ta, p))
+            # (vM, 0) -> (vf, af)
+            t5 = -(af * af * 0.5 - am * am - J * (vf - vM)) / (am * J)
+            y0 = -am / J
+            y2 = y0 + af / J
+            okA1 = not (min(y0, t5, y2) < 0.0)
+            if okA1:
+                a = -y0 * J
+                v = vM - y0 * y0 * J * 0.5
+                q = y0 * (vM - y0 * y0 * J / 6.0) + t5 * (v + t5 * a * 0.5)
+                v += t5 * a
+                q += y2 * (v + y2 * (a * 0.5 + y2 * J / 6.0))
+                qA1 = q
+                h2.append((y0 + t5 + y2, q))
+            r = af * af / (2 * J * J) + (vM - vf) / J
+            tb = math.sqrt(r) if r >= 0.0 else -1.0
+            n2 = tb + af / J
+            okN1 = tb >= 0.0 and not (min(tb, 0.0, n2) < 0.0)
+            if okN1:
+                # (fam_vel leaves out the one beyond the acceleration limit, the fall-backs
+                # not)
+                a = -tb * J
+                v = vM - tb * tb * J * 0.5
+                q = tb * (vM - tb * tb * J / 6.0) + n2 * (v + n2 * (a * 0.5 + n2 * J / 6.0))
+                qN1 = q
+                h2.append((tb + n2, q))
+            for d1, p in h1:
+                for d2, q in h2:
+                    t3 = (pd - p - q) / vM
+                    if t3 >= EPS and d1 + t3 + d2 > out:
+                        out = d1 + t3 + d2
+            # the fall-backs' cruises (fam_fallbacks, check_cruise): a first ramp only, which
+            # check() keeps only where it ends at vM (to 1e-9; here to twice that)
+            vt = 2e-9 * max(1.0, abs(vM))
+            for d, jk, then_a1 in ((-a0 / J, J, False), (a0 / J, -J, True)):
+                if not (d >= 0.0 and abs(v0 + d * (a0 + d * jk * 0.5) - vM) <= vt):
+                    continue
+                p = d * (v0 + d * (a0 * 0.5 + d * jk / 6.0))
+                if okN1:
+                    t3 = (pd - p - qN1) / vM
+                    if t3 >= EPS and d + tb + n2 + t3 > out:
+                        out = d + tb + n2 + t3
+                if then_a1 and okA1:
+                    t3 = (pd - p - qA1) / vM
+                    if t3 >= EPS and d + y0 + t5 + y2 + t3 > out:
+                        out = d + y0 + t5 + y2 + t3
         return out
 
     def solve(self):
@@ -1496,9 +1512,13 @@ def _check_inputs(q0, v0, a0, q1, v1, a1, vmax, amax, jmax):
             and type(amax) is float and type(jmax) is float
             and math.isfinite(q0 + v0 + a0 + q1 + v1 + a1)
             and 0.0 < vmax < math.inf and 0.0 < amax < math.inf and 0.0 < jmax < math.inf):
-        # plain finite floats: what the checks below return unchanged
-        check_target(v1, a1, vmax, amax, jmax)
-        return [q0, v0, a0, q1, v1, a1, vmax, amax, jmax]
+        # plain finite floats: what the checks below return unchanged (check_target's
+        # conditions written out; it raises where one fails)
+        if not (abs(v1) <= vmax and abs(a1) <= amax
+                and not (a1 < 0 and v1 + (a1 * a1) / (2 * jmax) > vmax)
+                and not (a1 > 0 and v1 + (a1 * a1) / (2 * -jmax) < -vmax)):
+            check_target(v1, a1, vmax, amax, jmax)
+        return q0, v0, a0, q1, v1, a1, vmax, amax, jmax
     vals = [
         val.as_float(name, x)
         for name, x in (("q0", q0), ("v0", v0), ("a0", a0), ("q1", q1), ("v1", v1), ("a1", a1))
@@ -1559,6 +1579,16 @@ class Axis3:
             d = self.prob.duration_bound()
             self._bound = None if d is None else self.tb + d
         return self._bound
+
+    def duration_estimate(self) -> float:
+        """A rough guess [s] of the minimum duration, to order joints by (no bound): the
+        brake, then a cruise at vmax reached and left at amax with infinite jerk, plus one
+        jerk ramp."""
+        pr = self.prob
+        vm, am = pr.vmax, pr.amax
+        vc = vm if pr.pd >= 0.0 else -vm
+        return (self.tb + abs(pr.pd) / vm
+                + ((vc - pr.v0) ** 2 + (vc - pr.vf) ** 2) / (2.0 * am * vm) + am / pr.jmax)
 
     def below(self, T: float) -> bool:
         """Whether every candidate is shorter than T [s], by more than the tolerances of
@@ -1915,15 +1945,23 @@ def _cruise_D(prob, Vc, T):
     with or without an acceleration hold): D' = t3 + tr1 / 2 + tr2 / 2 > 0 wherever the
     profile is valid (t3 >= 0), so the valid root is unique."""
     jmax, amax = prob.jmax, prob.amax
-    # transition 1: (v0, a0) -> (Vc, 0)
     v0, a0 = prob.v0, prob.a0
-    if a0 == 0.0:
-        J = jmax if Vc >= v0 else -jmax
-    elif a0 < 0.0:
-        J = jmax if Vc >= v0 - a0 * a0 / (2.0 * jmax) else -jmax
-    else:
-        J = jmax if Vc >= v0 + a0 * a0 / (2.0 * jmax) else -jmax
-    r = J * (Vc - v0) + 0.5 * a0 * a0
+    vf, af = prob.vf, prob.af
+    k = prob._dk
+    if k is None:
+        # what does not depend on Vc: where each transition's first jerk changes sign, and
+        # a^2 / 2 of its boundary
+        k = prob._dk = (
+            v0 if a0 == 0.0 else (
+                v0 - a0 * a0 / (2.0 * jmax) if a0 < 0.0 else v0 + a0 * a0 / (2.0 * jmax)),
+            0.5 * a0 * a0,
+            af * af / (2.0 * jmax) if af != 0.0 else 0.0,
+            0.5 * af * af,
+        )
+    v_sw, h0, d_sw, hf = k
+    # transition 1: (v0, a0) -> (Vc, 0)
+    J = jmax if Vc >= v_sw else -jmax
+    r = J * (Vc - v0) + h0
     A = math.sqrt(r) if r > 0.0 else 0.0
     if J < 0.0:
         A = -A
@@ -1946,14 +1984,13 @@ def _cruise_D(prob, Vc, T):
         T1 = t0 + th + t2
     ramps = t2
     # transition 2: (Vc, 0) -> (vf, af)
-    vf, af = prob.vf, prob.af
     if af == 0.0:
         J = jmax if vf >= Vc else -jmax
     elif af > 0.0:
-        J = jmax if vf >= Vc + af * af / (2.0 * jmax) else -jmax
+        J = jmax if vf >= Vc + d_sw else -jmax
     else:
-        J = jmax if vf >= Vc - af * af / (2.0 * jmax) else -jmax
-    r = J * (vf - Vc) + 0.5 * af * af
+        J = jmax if vf >= Vc - d_sw else -jmax
+    r = J * (vf - Vc) + hf
     A = math.sqrt(r) if r > 0.0 else 0.0
     if J < 0.0:
         A = -A

@@ -57,13 +57,17 @@ class StateProfile:
         a, j (``n + 1`` floats each, ``j[n] = 0``); ``u`` is ``j[:n]`` (order 3) — the
         solvers' constructor: one read-only array whose slices are the fields, the same
         profile as the keyword form."""
-        tab = np.array(rows, dtype=float).reshape(5, n + 1)
-        tab.flags.writeable = False
-        t, q, v, a, j = tab
+        f = np.array(rows, dtype=float)
+        f.flags.writeable = False
+        m = n + 1
+        m2 = m + m
+        m3 = m2 + m
+        m4 = m3 + m
         self = object.__new__(cls)
         object.__setattr__(self, "__dict__", {
-            "t": t, "q": q, "v": v, "a": a, "j": j, "u": j[:n], "order": order,
-            "n_brake": n_brake, "limits": limits, "kind": kind, "direction": direction})
+            "t": f[:m], "q": f[m:m2], "v": f[m2:m3], "a": f[m3:m4], "j": f[m4:],
+            "u": f[m4:m4 + n], "order": order, "n_brake": n_brake, "limits": limits,
+            "kind": kind, "direction": direction})
         return self
 
     @property

@@ -211,14 +211,21 @@ def _solved(ax: Axis3, k: int) -> Block:
 
 def _sync_time3(axes: Sequence[Axis3]) -> float:
     """:func:`sync_duration` of the joints' blocks, solving only the joints that can matter:
-    the one with the longest duration bound first, then every one not :meth:`Axis3.below`
-    the largest minimum found so far (all of its candidates shorter: it can neither be the
-    slowest joint nor block a duration above it). The same duration as over all blocks."""
-    keys = [math.inf if b is None else b for b in (ax.duration_bound() for ax in axes)]
-    order = sorted(range(len(axes)), key=keys.__getitem__, reverse=True)
-    t0 = -math.inf
-    blocks = []
-    for k in order:
+    the one likely the slowest (:meth:`Axis3.duration_estimate`) first, then every one not
+    :meth:`Axis3.below` the largest minimum found so far, the longest duration bound first
+    (all of a joint's candidates shorter: it can neither be the slowest joint nor block a
+    duration above it). The same duration as over all blocks."""
+    n = len(axes)
+    est = [ax.duration_estimate() for ax in axes]
+    k0 = max(range(n), key=est.__getitem__)
+    blk = _solved(axes[k0], k0)
+    t0 = blk.t_min
+    blocks = [blk]
+    rest = [k for k in range(n) if k != k0]
+    if len(rest) > 1:
+        keys = [math.inf if b is None else b for b in (axes[k].duration_bound() for k in rest)]
+        rest = [rest[i] for i in sorted(range(len(rest)), key=keys.__getitem__, reverse=True)]
+    for k in rest:
         if axes[k].below(t0):
             continue
         blk = _solved(axes[k], k)
