@@ -618,55 +618,76 @@ def _arc_newton(st, tg, arcs, s, T_fixed=None):
 def _arc_newton_raw(st, tg, arcs, s, T_fixed=None):
     """Damped Newton on the durations of ``arcs`` ([u, t, events]: snap, duration, and
     (component, value) conditions on the state at the arc's end) so that the end state is
-    (q1, v1, a1, 0) and every condition holds (a square system). Returns the arcs or None."""
-    goal = (tg[0], tg[1], tg[2], 0.0)
+    (q1, v1, a1, 0) and every condition holds (a square system). Returns the arcs or None.
+    (The hot loop of the 4th-order planner: the integration of :func:`_integ4` and the
+    Jacobian columns written out, the same expressions.)"""
+    g = (tg[0], tg[1], tg[2], 0.0)
     n = len(arcs)
     us = [a[0] for a in arcs]
     ev = [(k, c, val) for k, a in enumerate(arcs) for c, val in a[2]]
     if len(ev) + 4 + (T_fixed is not None) != n:
         return None
-
-    def states(ts):
-        out = []
-        x = st
-        for u, t in zip(us, ts, strict=True):
-            x = _integ4(t, *x, u)
-            out.append(x)
-        return out
+    sa = abs(s)
+    q0, v0, a0, j0 = st
+    fixed = T_fixed is not None
 
     def resid(ts):
-        xs = states(ts)
+        xs = []
+        q, v, a, j = q0, v0, a0, j0
+        for u, t in zip(us, ts, strict=True):
+            q, v, a, j = (q + t * (v + t * (a / 2 + t * (j / 6 + t * u / 24))),
+                          v + t * (a + t * (j / 2 + t * u / 6)), a + t * (j + t * u / 2),
+                          j + t * u)
+            xs.append((q, v, a, j))
         T = max(sum(ts), 1e-300)
-        sc = [abs(s) * T ** (4 - i) for i in range(4)]
-        f = [(xs[-1][i] - goal[i]) / sc[i] for i in range(4)]
+        sc = (sa * T ** 4, sa * T ** 3, sa * T ** 2, sa * T ** 1)
+        f = [(q - g[0]) / sc[0], (v - g[1]) / sc[1], (a - g[2]) / sc[2], (j - g[3]) / sc[3]]
         f += [(xs[k][c] - val) / sc[c] for k, c, val in ev]
-        if T_fixed is not None:
+        if fixed:
             f.append((math.fsum(ts) - T_fixed) / T_fixed)
         return xs, f, sc
 
     ts = [a[1] for a in arcs]
     xs, f, sc = resid(ts)
     for _ in range(_BB_NEWTON_ITER):
-        err = max(abs(e) for e in f)
+        err = max(map(abs, f))
         if err <= 1e-15:
             break
         # d x_K / d t_m = Phi(t_{m+1} + ... + t_K) f(x_m, u_m) for m <= K
-        fx = [(x[1], x[2], x[3], u) for x, u in zip(xs, us, strict=True)]
         cum = [0.0]
         for t in ts:
             cum.append(cum[-1] + t)
-
-        def dstate(m, k, fx=fx, cum=cum):
-            if m > k:
-                return (0.0, 0.0, 0.0, 0.0)
-            r = cum[k + 1] - cum[m + 1]
-            q, v, a, u = fx[m]
-            return (q + r * (v + r * (a / 2 + r * u / 6)), v + r * (a + r * u / 2), a + r * u, u)
-
-        cols = [dstate(m, n - 1) for m in range(n)]
-        rows = [[cols[m][i] / sc[i] for m in range(n)] for i in range(4)]
-        rows += [[dstate(m, k)[c] / sc[c] for m in range(n)] for k, c, _ in ev]
-        if T_fixed is not None:
+        r0, r1, r2, r3 = [], [], [], []
+        end = cum[n]
+        for m in range(n):
+            x = xs[m]
+            q, v, a, u = x[1], x[2], x[3], us[m]  # (v, a, j) after arc m and its snap
+            r = end - cum[m + 1]
+            r0.append((q + r * (v + r * (a / 2 + r * u / 6))) / sc[0])
+            r1.append((v + r * (a + r * u / 2)) / sc[1])
+            r2.append((a + r * u) / sc[2])
+            r3.append(u / sc[3])
+        rows = [r0, r1, r2, r3]
+        for k, c, _ in ev:
+            row = []
+            ck = cum[k + 1]
+            for m in range(n):
+                if m > k:
+                    row.append(0.0)
+                    continue
+                q, v, a, u = xs[m][1], xs[m][2], xs[m][3], us[m]
+                r = ck - cum[m + 1]
+                if c == 1:
+                    d = v + r * (a + r * u / 2)
+                elif c == 2:
+                    d = a + r * u
+                elif c == 3:
+                    d = u
+                else:
+                    d = q + r * (v + r * (a / 2 + r * u / 6))
+                row.append(d / sc[c])
+            rows.append(row)
+        if fixed:
             rows.append([1.0 / T_fixed] * n)
         dt = _solve_n(rows, [-e for e in f])
         if dt is None:
@@ -676,13 +697,13 @@ def _arc_newton_raw(st, tg, arcs, s, T_fixed=None):
             nt = [max(0.0, t + lam * d) for t, d in zip(ts, dt, strict=True)]
             if sum(nt) > 0.0:
                 nxs, nf, nsc = resid(nt)
-                if max(abs(e) for e in nf) < err:
+                if max(map(abs, nf)) < err:
                     break
             lam *= 0.5
         else:
             return None
         ts, xs, f, sc = nt, nxs, nf, nsc
-    if max(abs(e) for e in f) > 1e-13:
+    if max(map(abs, f)) > 1e-13:
         return None
     return [[u, t, a[2]] for u, t, a in zip(us, ts, arcs, strict=True)]
 
