@@ -949,7 +949,8 @@ def _ramped_variants(phases, smax, j0):
     """Phase lists to try one order up: as they are, and with the zero-jerk a plateaus
     dropped (the active set adds them back where a is exceeded); each also with the phases
     shorter than the ramp to their jerk left unreached (a free snap arc towards it, no
-    plateau), and with one more phase unreached."""
+    plateau) and an unreached first or last phase left out, and with one more phase
+    unreached."""
     out = [phases]
     merged = []
     for ph in phases:
@@ -969,6 +970,13 @@ def _ramped_variants(phases, smax, j0):
         if any(short):
             out.append([[d, jk, None if sh else ev]
                         for (d, jk, ev), sh in zip(base, short, strict=True)])
+    # an unreached first or last phase left out (the lead or trail arc takes its place:
+    # measured, the 3rd order's short first jerk step the optimum does not take)
+    for base in list(out):
+        for cut in ((base[1:],) if base[0][2] is None else ()) + (
+                (base[:-1],) if base[-1][2] is None else ()):
+            if cut and cut not in out:
+                out.append(cut)
     # one more phase unreached (measured: a phase longer than its ramp whose plateau the
     # optimum does not reach); at most _RAMPED_PHASES phases
     for base in list(out):
