@@ -349,3 +349,35 @@ def test_time_sync_solves_only_what_matters():
                 assert np.array_equal(x, y)
             assert pa.kind == pb.kind
     assert skipped > 200
+
+
+def test_cruise_bound_fast_covers_the_enumerated_one():
+    """The cruise structures' duration bound from the family-A displacement error is never
+    below the one enumerating fam_vel's halves (and the fall-backs'), also where a start
+    state sits on a switching point (the first jerk's sign, the hold's existence)."""
+    rnd = random.Random(41)
+    n = 0
+    while n < 20000:
+        args = _random_problem(rnd, rnd.choice([0.01, 0.3, 1.5, 4.0]))
+        if args is None:
+            continue
+        pd, v0, a0, vf, af, vmax, amax, jmax = args
+        u = rnd.random()
+        if u < 0.1:
+            a0 = rnd.choice([amax, -amax, 0.0])
+        elif u < 0.2:
+            v0 = rnd.choice([vmax, -vmax, 0.0])
+        elif u < 0.3:
+            vf, af = rnd.choice([vmax, -vmax, 0.0]), 0.0
+        elif u < 0.4:  # zeroing a0 ends at vmax: the first jerk's sign switches here
+            a0 = rnd.uniform(0.0, 1.0) * amax
+            v0 = vmax - a0 * a0 / (2 * jmax)
+        elif u < 0.5:  # the half without a hold peaks at amax: the hold appears here
+            a0 = rnd.uniform(-1.0, 1.0) * amax
+            v0 = vmax - (amax * amax / jmax**2 - a0 * a0 / (2 * jmax**2)) * jmax
+        pr = st3._Problem(pd, v0, a0, vf, af, vmax, amax, jmax)
+        if pr.duration_bound() is None:
+            continue
+        n += 1
+        exact, fast = pr._cruise_bound(), pr._cruise_bound_fast()
+        assert fast >= exact * (1 - 1e-12), (args, exact, fast)

@@ -1143,9 +1143,8 @@ class _Problem:
         A candidate without a velocity plateau: its structure's bound (the jerk phases by
         the acceleration range they cross, the holds by the velocity range; see
         :meth:`no_cruise_possible`). A candidate with a cruise at +-vmax: its halves are
-        closed forms and the cruise fills the displacement, so the duration of every such
-        structure whose durations check() could accept (all >= 0, the cruise >= EPS) is
-        computed."""
+        closed forms and the cruise fills the displacement (:meth:`_cruise_bound`; with
+        symmetric limits :meth:`_cruise_bound_fast`, the same to 1e-9)."""
         core = self._no_cruise((True, False), False)
         if core is None:
             return None
@@ -1153,8 +1152,39 @@ class _Problem:
         for _, tb3 in core:
             if tb3 > bound:
                 bound = tb3
-        d = self._cruise_bound()
+        if self.vdn == self.vmax and self.adn == self.amax:
+            d = self._cruise_bound_fast()
+        else:
+            d = self._cruise_bound()
         return d if d > bound else bound
+
+    def _cruise_bound_fast(self):
+        """:meth:`_cruise_bound` from the family-A displacement error (symmetric limits):
+        fam_vel's halves that check() can accept are the time-optimal transitions to and
+        from vM that :func:`_cruise_D` integrates (a half with the other first jerk would
+        pass vM; the variants with and without the hold that both hold the limits, to
+        check()'s tolerance, differ in duration and displacement at second order), and a
+        cruise at vM filling the displacement makes a duration of T - D(vM, T) / vM for any
+        T, here 0 (one that check() rejects for a cruise below EPS, counted too, is shorter
+        than its halves). Raised by 1e-9 of its terms for those second-order and rounding
+        differences; the fall-backs' as in :meth:`_cruise_bound`."""
+        pd = self.pd
+        out = 0.0
+        for vM in (self.vmax, -self.vmax):
+            u = -_cruise_D(self, vM, 0.0)[0] / vM
+            u += 1e-9 * (abs(u) + abs(pd / vM))
+            if u > out:
+                out = u
+        jm, a0 = self.jmax, self.a0
+        vt = 2e-9 * max(1.0, self.vmax)
+        v0 = self.v0
+        for vM in (self.vmax, -self.vmax):
+            # a fall-back's first ramp must end at vM (see _cruise_bound)
+            if abs(v0 + a0 * a0 / (2.0 * jm) - vM) <= 2.0 * vt or abs(
+                    v0 - a0 * a0 / (2.0 * jm) - vM) <= 2.0 * vt:
+                d = self._cruise_bound()
+                return d if d > out else out
+        return out
 
     def _cruise_bound(self):
         """The longest duration (0 if none) of the structures with a cruise at +-vmax that
@@ -1377,13 +1407,20 @@ def _build(
                 q.append(q0 + (p + sp[i + 1]))
                 v.append(sv[i + 1])
                 a.append(sa[i + 1])
+    return _knot_profile(t, q, v, a, j, nb, q1, v1, a1, limits, kind, direction)
+
+
+def _knot_profile(t, q, v, a, j, nb, q1, v1, a1, limits, kind, direction):
+    """The profile of the knot lists t, q, v, a (K + 1 each) and the segments' jerks j (K;
+    the first nb the brake's): the last knot set to the target exactly, the knots' v and a
+    rounded onto a limit they exceed by rounding only (lists reused)."""
     K = len(j)
     if K:
         q[K], v[K], a[K] = q1, v1, a1
     # exact limit values on constant segments (remove rounding beyond the limits)
     if limits:
         for arr, lim in ((v, limits[0]), (a, limits[1])):
-            part = arr[nb:]
+            part = arr[nb:] if nb else arr
             if max(part) <= lim and min(part) >= -lim:
                 continue
             hi = lim + max(LIM_ABS, LIM_REL * lim)
@@ -1392,7 +1429,11 @@ def _build(
                 if lim < abs(x) <= hi:
                     arr[k] = lim if x > 0.0 else -lim
     j.append(0.0)
-    return StateProfile.from_rows(t + q + v + a + j, K, 3, nb, tuple(limits), kind, direction)
+    t += q
+    t += v
+    t += a
+    t += j
+    return StateProfile.from_rows(t, K, 3, nb, tuple(limits), kind, direction)
 
 
 _LIM_NAMES = {
@@ -1544,7 +1585,12 @@ class Axis3:
         self.start = (q0, v0, a0)
         self.target = (q1, v1, a1)
         self.lims = (vmax, amax, jmax)
-        (tb0, tb1), jb = _brake(v0, a0, vmax, amax, jmax)
+        if (-vmax <= v0 <= vmax and -amax <= a0 <= amax
+                and not (a0 > 0 and v0 + (a0 * a0) / (2 * jmax) > vmax)
+                and not (a0 < 0 and v0 + (a0 * a0) / (2 * -jmax) < -vmax)):
+            tb0 = tb1 = jb = 0.0  # inside the limits: what _brake decides, written out
+        else:
+            (tb0, tb1), jb = _brake(v0, a0, vmax, amax, jmax)
         brake = []
         p, v, a = 0.0, v0, a0
         if tb0 > 0.0 or tb1 > 0.0:
@@ -1766,10 +1812,11 @@ _GRID_COARSE = np.concatenate([np.geomspace(1e-9, 1e-2, 4), np.linspace(0.03, 1.
 _GRID_FINE = np.concatenate([np.geomspace(1e-9, 1e-2, 12), np.linspace(0.02, 1.0, _N_GRID - 12)])
 
 
-def _cruise_solve(prob, T):
+def _cruise_solve(prob, T, knots=None):
     """Find Vc with T(Vc) = T in family A; returns the segment list or None. The bracketed
-    root of :func:`_cruise_D` first; the grid search only when that gives no valid profile."""
-    segs = _cruise_fast(prob, T)
+    root of :func:`_cruise_D` first; the grid search only when that gives no valid profile.
+    (``knots``: see :func:`_cruise_finish`, from the first.)"""
+    segs = _cruise_fast(prob, T, knots)
     if segs is not None:
         return segs
     return _cruise_solve_grid(prob, T, _GRID_FINE)
@@ -1822,10 +1869,14 @@ def _cruise_grid_vec(prob, Vc):
     return Tt, ok
 
 
-def _cruise_finish(prob, T, x):
+def _cruise_finish(prob, T, x, knots=None):
     """The validated segments of family A at cruise velocity x and total duration T (the
     cruise takes what the transitions leave), or None (:func:`_cruise_eval` and
-    :func:`_run` written out)."""
+    :func:`_validate_segments` written out: the first transition's integration is the
+    validation's; a segment of duration 0 changes nothing there and is passed over, as in
+    :func:`_build`). ``knots``: a list that gets, on success, the knot lists of the
+    segments of duration > 0 as _build integrates them from the start state (t, relative
+    positions, v, a; the jerks)."""
     v0, a0 = prob.v0, prob.a0
     h1 = _vel_transition(v0, a0, x, 0.0, prob.amax, prob.jmax)
     h2 = _vel_transition(x, 0.0, prob.vf, prob.af, prob.amax, prob.jmax)
@@ -1833,33 +1884,89 @@ def _cruise_finish(prob, T, x):
         return None
     s0, s1, s2 = h1
     s4, s5, s6 = h2
-    d0, j0 = s0
-    d1, j1 = s1
-    d2, j2 = s2
+    d0, d1, d2 = s0[0], s1[0], s2[0]
     d4, j4 = s4
     d5, j5 = s5
     d6, j6 = s6
     if min(d0, d1, d2) < 0.0 or min(d4, d5, d6) < 0.0:
         return None
-    # the transitions' displacements: the sign of the cruise they leave
-    p = 0.0 + d0 * (v0 + d0 * (a0 * 0.5 + d0 * j0 / 6.0))
-    v, a = v0 + d0 * (a0 + d0 * j0 * 0.5), a0 + d0 * j0
-    p, v, a = (p + d1 * (v + d1 * (a * 0.5 + d1 * j1 / 6.0)), v + d1 * (a + d1 * j1 * 0.5),
-               a + d1 * j1)
-    p1 = p + d2 * (v + d2 * (a * 0.5 + d2 * j2 / 6.0))
-    p = 0.0 + d4 * (x + d4 * (0.0 * 0.5 + d4 * j4 / 6.0))
-    v, a = x + d4 * (0.0 + d4 * j4 * 0.5), 0.0 + d4 * j4
-    p, v, a = (p + d5 * (v + d5 * (a * 0.5 + d5 * j5 / 6.0)), v + d5 * (a + d5 * j5 * 0.5),
-               a + d5 * j5)
-    p2 = p + d6 * (v + d6 * (a * 0.5 + d6 * j6 / 6.0))
-    if (prob.pd - p1 - p2) / x < 0.0:
+    vlim = prob.vmax + prob.vtol
+    alim = prob.amax + prob.atol
+    jlim = prob.jmax * (1 + 1e-12)
+    fsum = math.fsum
+    p, v, a = 0.0, v0, a0
+    entered = not (abs(v) > vlim)
+    ds, kt, kp, kv, ka, kj = [], [0.0], [0.0], [v0], [a0], []
+    for d, jk in h1:
+        if not (d > 0.0):
+            if d == 0.0:
+                continue
+            return None
+        if abs(jk) > jlim:
+            return None
+        a2 = a + d * jk
+        if abs(a2) > alim:
+            return None
+        v2 = v + d * (a + d * jk * 0.5)
+        if entered:
+            if abs(v2) > vlim:
+                return None
+            if jk != 0.0 and a * a2 < 0.0 and abs(v - a * a / (2 * jk)) > vlim:
+                return None
+        elif abs(v2) <= vlim:
+            entered = True
+        p, v, a = p + d * (v + d * (a * 0.5 + d * jk / 6.0)), v2, a2
+        ds.append(d)
+        kt.append(fsum(ds))
+        kp.append(p)
+        kv.append(v)
+        ka.append(a)
+        kj.append(jk)
+    # the second transition's displacement (from (0, x, 0)): with the first one's, the sign
+    # of the cruise they leave
+    q = 0.0 + d4 * (x + d4 * (0.0 * 0.5 + d4 * j4 / 6.0))
+    w, b = x + d4 * (0.0 + d4 * j4 * 0.5), 0.0 + d4 * j4
+    q, w, b = (q + d5 * (w + d5 * (b * 0.5 + d5 * j5 / 6.0)), w + d5 * (b + d5 * j5 * 0.5),
+               b + d5 * j5)
+    q += d6 * (w + d6 * (b * 0.5 + d6 * j6 / 6.0))
+    if (prob.pd - p - q) / x < 0.0:
         return None
     # make the total exactly T by the cruise duration
-    t3 = T - math.fsum((d0, d1, d2, d4, d5, d6))
+    t3 = T - fsum((d0, d1, d2, d4, d5, d6))
     if t3 < 0.0:
         return None
     segs = [s0, s1, s2, (t3, 0.0), s4, s5, s6]
-    return segs if _validate_segments(prob, segs) else None
+    for d, jk in segs[3:]:
+        if not (d > 0.0):
+            if d == 0.0:
+                continue
+            return None
+        if abs(jk) > jlim:
+            return None
+        a2 = a + d * jk
+        if abs(a2) > alim:
+            return None
+        v2 = v + d * (a + d * jk * 0.5)
+        if entered:
+            if abs(v2) > vlim:
+                return None
+            if jk != 0.0 and a * a2 < 0.0 and abs(v - a * a / (2 * jk)) > vlim:
+                return None
+        elif abs(v2) <= vlim:
+            entered = True
+        p, v, a = p + d * (v + d * (a * 0.5 + d * jk / 6.0)), v2, a2
+        ds.append(d)
+        kt.append(fsum(ds))
+        kp.append(p)
+        kv.append(v)
+        ka.append(a)
+        kj.append(jk)
+    ptol, vtol, atol = prob.end_tolerances(fsum(ds))
+    if abs(p - prob.pd) < ptol and abs(v - prob.vf) < vtol and abs(a - prob.af) < atol:
+        if knots is not None:
+            knots.append((kt, kp, kv, ka, kj))
+        return segs
+    return None
 
 
 def _cruise_valid(prob, x):
@@ -2083,7 +2190,7 @@ def _cruise_newton0(prob, T, sgn, d0, dd0):
     return _cruise_root(prob, T, x, xe, dx, de)
 
 
-def _cruise_fast(prob, T):
+def _cruise_fast(prob, T, knots=None):
     """Family A through the unique valid root of _cruise_D: bracketed between Vc = 0 and
     +-vmax (the side the sign of D(0) points to first); None when that bracket does not give
     a valid profile (the grid search then decides)."""
@@ -2098,7 +2205,7 @@ def _cruise_fast(prob, T):
             continue
         if not (abs(x) >= 1e-9 * vmax):
             return None
-        segs = _cruise_finish(prob, T, x)
+        segs = _cruise_finish(prob, T, x, knots)
         if segs is not None:
             return segs
     return None
@@ -2415,8 +2522,17 @@ def plan_duration3(ax, T, index=None):
         q0, v0, a0 = ax.start
         q1, v1, a1 = ax.target
         return _build(q0, v0, a0, q1, v1, a1, ax.brake, [Tm], [0.0], ax.lims, kind="stand-still")
-    segs = _cruise_solve(ax.prob, Tm)
+    kn: list | None = None if ax.brake else []  # (with a brake _build integrates after it)
+    segs = _cruise_solve(ax.prob, Tm, kn)
     kind = "cruise"
+    if kn:
+        # the knots the cruise's validation integrated, as _build would
+        t, ps, v, a, j = kn[0]
+        q0 = ax.start[0]
+        q1, v1, a1 = ax.target
+        q = [q0]
+        q += [q0 + x for x in ps[1:]]
+        return _knot_profile(t, q, v, a, j, 0, q1, v1, a1, ax.lims, kind, 0)
     if segs is None:
         segs = _udud_solve(ax.prob, Tm)
         kind = "UDUD/NONE"
