@@ -147,6 +147,66 @@ def _fast_floats(value: Any) -> list[float] | None:
     return None
 
 
+def state_inputs(q0: Any, q1: Any, limits: Sequence[Any], boundary: Sequence[Any]
+                 ) -> tuple[list[float], list[float], list[list[float]], list[list[float]]] | None:
+    """The common case of the state-to-state inputs, checked at once: ``q0``, ``q1`` lists or
+    tuples of one length n > 0 of finite plain reals (:data:`_PLAIN_TYPES`: no bool, no
+    text), each of ``limits`` a positive finite float or n positive finite plain reals, each
+    of ``boundary`` a finite float or small int or n finite plain reals. Returns them as
+    lists of floats, what :func:`position_vector`, :func:`limit_vector` and a broadcast
+    :func:`as_float` return for each; None where anything differs (then those validators
+    raise the error)."""
+    try:
+        p0 = _plain_list(q0)
+        p1 = _plain_list(q1)
+        if p0 is None or p1 is None:
+            return None
+        n = len(p0)
+        if n == 0 or len(p1) != n or not math.isfinite(sum(p0) + sum(p1)):
+            return None
+        lims: list[list[float]] = []
+        for x in limits:
+            if type(x) is float:
+                if not (0.0 < x < math.inf):
+                    return None
+                lims.append([x] * n)
+                continue
+            f = _plain_list(x)
+            if f is None or len(f) != n or not (math.isfinite(sum(f)) and min(f) > 0.0):
+                return None
+            lims.append(f)
+        bnd: list[list[float]] = []
+        for x in boundary:
+            t = type(x)
+            if t is float or (t is int and -(2**53) <= x <= 2**53):
+                y = float(x)
+                if not math.isfinite(y):
+                    return None
+                bnd.append([y] * n)
+                continue
+            f = _plain_list(x)
+            if f is None or len(f) != n or not math.isfinite(sum(f)):
+                return None
+            bnd.append(f)
+    except OverflowError:  # an int beyond the float range: the validators say so
+        return None
+    return p0, p1, lims, bnd
+
+
+_FLOAT = frozenset({float})
+
+
+def _plain_list(value: Any) -> list[float] | None:
+    """A list or tuple (exactly) of plain reals as a list of floats (a copy), else None."""
+    if type(value) is not list and type(value) is not tuple:
+        return None
+    if _FLOAT.issuperset(map(type, value)):
+        return list(value)
+    if _PLAIN_TYPES.issuperset(map(type, value)):
+        return list(map(float, value))
+    return None
+
+
 def position_vector(name: str, value: Any, n: int | None = None) -> list[float]:
     """Validate a 1-D vector of finite positions; return it as a list of floats."""
     vals: list[float] | None

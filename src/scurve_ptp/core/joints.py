@@ -297,6 +297,15 @@ def _plan_state(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any, sy
                 boundary: tuple[Any, ...], duration: Any) -> StateTrajectory | None:
     """:func:`plan_joints` with boundary values or a duration; ``None`` when they are all
     zero and ``duration`` is ``None`` (then the rest-to-rest path plans it)."""
+    fast = val.state_inputs(q0, q1, (vmax, amax, jmax), boundary) if smax is None else None
+    if fast is not None and sync in val.SYNC_MODES and type(sync) is str:
+        # (lists of plain finite floats: what the validators below return)
+        p0, p1, (vs, as_, js), bnd = fast
+        bnd[2] = [0.0] * len(p0)  # the jerk may step at the start of a 3rd-order profile
+        if duration is None and not any(map(any, bnd)):  # (every boundary value 0.0)
+            return None
+        return plan_joints_state(p0, p1, vs, as_, js, None, str(sync),
+                                 (bnd[0], bnd[1], bnd[2], bnd[3], bnd[4]), duration)
     p0 = val.position_vector("q0", q0)
     n = len(p0)
     p1 = val.position_vector("q1", q1, n)

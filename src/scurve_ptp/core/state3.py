@@ -47,6 +47,7 @@ from ..errors import BlockedDurationError, InvalidInputError
 from .state_profile import StateProfile
 
 EPS = 2.220446049250313e-16
+_sqrt = math.sqrt
 _BRAKE_EPS = 2.2e-14  # small overshoot of the brake pre-phase (Ruckig uses the same)
 _P_PREC = 1e-8  # acceptance of a candidate: final position error
 _V_PREC = 1e-8  # final velocity error
@@ -2069,10 +2070,10 @@ def _cruise_D(prob, Vc, T):
     # transition 1: (v0, a0) -> (Vc, 0)
     J = jmax if Vc >= v_sw else -jmax
     r = J * (Vc - v0) + h0
-    A = math.sqrt(r) if r > 0.0 else 0.0
+    A = _sqrt(r) if r > 0.0 else 0.0
     if J < 0.0:
         A = -A
-    if abs(A) <= amax:
+    if -amax <= A <= amax:
         t0 = (A - a0) / J
         t2 = A / J
         # p over (t0, +J), (t2, -J)
@@ -2098,10 +2099,10 @@ def _cruise_D(prob, Vc, T):
     else:
         J = jmax if vf >= Vc - d_sw else -jmax
     r = J * (vf - Vc) + hf
-    A = math.sqrt(r) if r > 0.0 else 0.0
+    A = _sqrt(r) if r > 0.0 else 0.0
     if J < 0.0:
         A = -A
-    if abs(A) <= amax:
+    if -amax <= A <= amax:
         t0 = A / J
         t2 = (A - af) / J
         v1 = Vc + 0.5 * t0 * A

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import struct
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -11,6 +13,8 @@ from .. import _validate as val
 from .profile import state_of
 
 __all__ = ["StateProfile"]
+
+_PACKERS: dict[int, Callable[..., bytes]] = {}  # knots -> packer of a from_rows table
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,9 +61,11 @@ class StateProfile:
         a, j (``n + 1`` floats each, ``j[n] = 0``); ``u`` is ``j[:n]`` (order 3) — the
         solvers' constructor: one read-only array whose slices are the fields, the same
         profile as the keyword form."""
-        f = np.array(rows, dtype=float)
-        f.flags.writeable = False
         m = n + 1
+        pack = _PACKERS.get(m)
+        if pack is None:
+            pack = _PACKERS[m] = struct.Struct(f"{5 * m}d").pack
+        f = np.frombuffer(pack(*rows))  # (float64 over immutable bytes: read-only)
         m2 = m + m
         m3 = m2 + m
         m4 = m3 + m
