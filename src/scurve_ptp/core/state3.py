@@ -622,8 +622,10 @@ class _Problem:
         self.vmax, self.amax, self.jmax = vmax, amax, jmax
         self.vdn = vmax if vdn is None else vdn
         self.adn = amax if adn is None else adn
-        self.vtol = max(LIM_ABS, LIM_REL * vmax)
-        self.atol = max(LIM_ABS, LIM_REL * amax)
+        vtol = LIM_REL * vmax  # (max(LIM_ABS, LIM_REL * vmax), written out)
+        self.vtol = vtol if vtol > LIM_ABS else LIM_ABS
+        atol = LIM_REL * amax
+        self.atol = atol if atol > LIM_ABS else LIM_ABS
         self.ptol = _P_PREC
         self.cands: list[_Cand] = []
         self._tol2 = None  # cached by root_window
@@ -1577,12 +1579,19 @@ class Axis3:
 
     With ``solve=False`` only the brake and the problem after it; :meth:`solve` enumerates
     the candidates when they are needed (``block`` is None until then), and
-    :meth:`below` tells without them whether a duration lies above every candidate."""
+    :meth:`below` tells without them whether a duration lies above every candidate.
+    ``checked``: the arguments are floats already validated (finite, the limits > 0), only
+    the target is checked against the limits."""
 
-    def __init__(self, q0, v0, a0, q1, v1, a1, vmax, amax, jmax, solve=True):
-        q0, v0, a0, q1, v1, a1, vmax, amax, jmax = _check_inputs(
-            q0, v0, a0, q1, v1, a1, vmax, amax, jmax
-        )
+    def __init__(self, q0, v0, a0, q1, v1, a1, vmax, amax, jmax, solve=True, checked=False):
+        if not checked:
+            q0, v0, a0, q1, v1, a1, vmax, amax, jmax = _check_inputs(
+                q0, v0, a0, q1, v1, a1, vmax, amax, jmax
+            )
+        elif not (abs(v1) <= vmax and abs(a1) <= amax
+                  and not (a1 < 0 and v1 + (a1 * a1) / (2 * jmax) > vmax)
+                  and not (a1 > 0 and v1 + (a1 * a1) / (2 * -jmax) < -vmax)):
+            check_target(v1, a1, vmax, amax, jmax)  # (raises: see _check_inputs)
         self.start = (q0, v0, a0)
         self.target = (q1, v1, a1)
         self.lims = (vmax, amax, jmax)

@@ -173,7 +173,7 @@ def plan_joints_state(
     for k in range(n):
         try:
             axes.append(Axis3(q0[k], v0[k], a0[k], q1[k], v1[k], a1[k], vmax[k], amax[k],
-                              jmax[k], solve=False))
+                              jmax[k], solve=False, checked=True))
         except InvalidInputError as e:
             raise _indexed(e, k) from None
     if duration is None and mode != "none":
