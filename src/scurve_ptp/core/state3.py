@@ -1148,18 +1148,48 @@ class _Problem:
         :meth:`no_cruise_possible`). A candidate with a cruise at +-vmax: its halves are
         closed forms and the cruise fills the displacement (:meth:`_cruise_bound`; with
         symmetric limits :meth:`_cruise_bound_fast`, the same to 1e-9)."""
-        core = self._no_cruise((True, False), False)
-        if core is None:
+        bound = self._plateau_free_bound()
+        if bound is None:
             return None
-        bound = 0.0
-        for _, tb3 in core:
-            if tb3 > bound:
-                bound = tb3
         if self.vdn == self.vmax and self.adn == self.amax:
             d = self._cruise_bound_fast()
         else:
             d = self._cruise_bound()
         return d if d > bound else bound
+
+    def _plateau_free_bound(self):
+        """The larger of the two directions' plateau-free duration bounds of
+        :meth:`_no_cruise` (0 at least), or None outside the limits: the same expressions,
+        written out for :meth:`duration_bound`."""
+        vtl, atl = self.vtol, self.atol
+        vmax, vdn, amax, adn, J = self.vmax, self.vdn, self.amax, self.adn, self.jmax
+        vhi, vlo = vmax + vtl, -vdn - vtl
+        ahi, alo = amax + atl, -adn - atl
+        v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
+        if not (vlo <= v0 <= vhi and alo <= a0 <= ahi and alo <= af <= ahi):
+            return None
+        vlim = -vlo if -vlo > vhi else vhi  # max(vhi, -vlo)
+        tsc = (ahi - alo) / J
+        t_e = 5.0 * tsc + 2.0 * (2.0 * vlim + abs(v0) + abs(vf)) / (
+            adn if adn < amax else amax)
+        as_ = self._as
+        vte = _END_REL * (self._vs + as_ * t_e)  # end_tolerances(t_e)[1:]
+        vte = vte if vte > _V_PREC else _V_PREC
+        ate = _END_REL * as_
+        ate = ate if ate > _A_PREC else _A_PREC
+        J2 = 2.0 * J
+        out = 0.0
+        for a0_, af_, v0_, vf_, aM, am, ahi_, alo_, vhi_ in (
+                (a0, af, v0, vf, amax, -adn, ahi, alo, vhi),
+                (-a0, -af, -v0, -vf, adn, -amax, -alo, -ahi, -vlo)):
+            base = (ahi_ - a0_) / J + tsc + (af_ + 2.0 * ate - alo_) / J
+            t1 = (vhi_ - v0_ - (aM * aM - a0_ * a0_) / J2) / aM
+            afe = abs(af_) + 2.0 * ate
+            t5 = (vhi_ - (vf_ - 2.0 * vte - (afe * afe - am * am) / J2)) / -am
+            tb3 = base + (t1 if t1 > 0.0 else 0.0) + (t5 if t5 > 0.0 else 0.0)
+            if tb3 > out:
+                out = tb3
+        return out
 
     def _cruise_bound_fast(self):
         """:meth:`_cruise_bound` from the family-A displacement error (symmetric limits):
