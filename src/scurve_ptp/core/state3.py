@@ -1680,7 +1680,9 @@ class Axis3:
         """Whether every candidate is shorter than T [s], by more than the tolerances of
         :func:`plan_duration3` (then T is reachable, in no blocked interval and no
         candidate's duration): known from :meth:`duration_bound`, without solving."""
-        b = self.duration_bound()
+        b = self._bound
+        if b is not None and b < 0.0:
+            b = self.duration_bound()
         return b is not None and b < T * (1.0 - 1e-11) - 1e-11
 
     def profile_of(self, c: _Cand) -> StateProfile:
