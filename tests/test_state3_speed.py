@@ -381,3 +381,63 @@ def test_cruise_bound_fast_covers_the_enumerated_one():
         n += 1
         exact, fast = pr._cruise_bound(), pr._cruise_bound_fast()
         assert fast >= exact * (1 - 1e-12), (args, exact, fast)
+
+
+def test_from_rows_is_the_keyword_profile():
+    """StateProfile.from_rows (the solvers' constructor) makes the profile the keyword form
+    makes: the same arrays, every one read-only."""
+    from scurve_ptp.core.state_profile import StateProfile
+
+    rnd = random.Random(43)
+    for n in range(0, 10):
+        rows = [rnd.uniform(-2, 2) for _ in range(5 * (n + 1))]
+        rows[5 * (n + 1) - 1] = 0.0
+        p = StateProfile.from_rows(list(rows), n, 3, min(n, 1), (1.0, 2.0, 3.0), "x", 1)
+        m = n + 1
+        tab = np.array(rows).reshape(5, m)
+        ref = StateProfile(t=tab[0].copy(), q=tab[1].copy(), v=tab[2].copy(), a=tab[3].copy(),
+                           j=tab[4].copy(), u=tab[4][:n].copy(), order=3, n_brake=min(n, 1),
+                           limits=(1.0, 2.0, 3.0), kind="x", direction=1)
+        for name in ("t", "q", "v", "a", "j", "u"):
+            x, y = getattr(p, name), getattr(ref, name)
+            assert x.dtype == y.dtype and np.array_equal(x, y) and not x.flags.writeable
+            with pytest.raises(ValueError):
+                x[...] = 0.0
+        assert (p.order, p.n_brake, p.limits, p.kind, p.direction, p.duration) == (
+            ref.order, ref.n_brake, ref.limits, ref.kind, ref.direction, ref.duration)
+
+
+def test_state_inputs_is_the_validators():
+    """The one-pass check of plan_joints' state inputs returns what the per-argument
+    validators return, and None (so that they raise) for anything else."""
+    from scurve_ptp import _validate as val
+
+    rnd = random.Random(47)
+    for _ in range(300):
+        n = rnd.randint(1, 7)
+
+        def vec(lo, hi, n=n):
+            v = [rnd.uniform(lo, hi) for _ in range(n)]
+            return tuple(v) if rnd.random() < 0.3 else v
+
+        q0, q1 = vec(-3, 3), vec(-3, 3)
+        lims = [vec(0.1, 5) if rnd.random() < 0.7 else rnd.uniform(0.1, 5) for _ in range(3)]
+        bnd = [vec(-1, 1) if rnd.random() < 0.7 else rnd.choice([0, 0.0, rnd.uniform(-1, 1)])
+               for _ in range(5)]
+        got = val.state_inputs(q0, q1, lims, bnd)
+        assert got is not None
+        assert got[0] == val.position_vector("q0", q0)
+        assert got[1] == val.position_vector("q1", q1, n)
+        assert got[2] == [val.limit_vector("v", x, n) for x in lims]
+        assert got[3] == [[float(x)] * n if not isinstance(x, list | tuple)
+                          else val.position_vector("b", x, n) for x in bnd]
+    ok = ([0.0, 1.0], [1.0, 2.0], [1.0, 1.0, 1.0], [0.0] * 5)
+    bad = [([0.0, True], ok[1], ok[2], ok[3]), (ok[0], [1.0], ok[2], ok[3]),
+           (ok[0], ok[1], [1.0, -1.0, 1.0], ok[3]), (ok[0], ok[1], [1.0, 1.0, 0.0], ok[3]),
+           (ok[0], ok[1], [1.0, 1.0, math.inf], ok[3]), (ok[0], ok[1], ok[2], [math.nan] * 5),
+           (ok[0], ok[1], ok[2], ["1", 0.0, 0.0, 0.0, 0.0]), (np.zeros(2), ok[1], ok[2], ok[3]),
+           (ok[0], ok[1], ok[2], [[0.0, 0.0, 0.0], 0.0, 0.0, 0.0, 0.0]),
+           (ok[0], ok[1], ok[2], [10**400, 0.0, 0.0, 0.0, 0.0]), ([], [], ok[2], ok[3])]
+    assert val.state_inputs(*ok) is not None
+    for args in bad:
+        assert val.state_inputs(*args) is None, args
