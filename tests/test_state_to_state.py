@@ -18,11 +18,12 @@ and the larger 4th-order LP sweep.
 4th order (``plan4``): measured against the LP oracle (piecewise-constant snap on 100-150 steps,
 v/a/j constrained at the grid points, bisection on T to 1e-4; the LP resolution itself is
 ~0.5 %, so ratios slightly below 1 occur). Measured (random states within 0.6 of the limits, no
-brake; ``benchmarks/lp_ratio4.py``), 184 cases: snap-dominated smax = jmax * 10^U(-0.5, 0.3) /s
-(84) median 0.9998, max 1.036; moderate 10^U(0.3, 2) (100) median 0.999, max 1.016 — none
-above 1.10 (the two jerk-dominated moves that were, 1.118 and 1.147, are at 1.000 with the
-ramped 3rd-order structure; test_order4_structure_vs_lp). Asserted: <= 1.10 on the seeds
-below. 4th-order given
+brake; ``benchmarks/lp_ratio4.py``), 370 cases: snap-dominated smax = jmax * 10^U(-0.5, 0.3) /s
+(84) median 0.9998, max 1.036; moderate 10^U(0.3, 2) (100) median 0.999, max 1.016; wide
+10^U(-1, 3) (186) median 0.999, max 1.002 — none above 1.10 (moves that were, in these and in
+wider sweeps, are test_order4_structure_vs_lp; ``lp_ratio4.py --sweep 260 330``, seeds not
+used for fixing: 2 of 1,311 above 1.10, max 1.106). Asserted: <= 1.10 on the seeds below.
+4th-order given
 durations, time sync (3 and 6 joints; within 10 % of the LP lower bound) and brakes (start
 states beyond each limit): exact durations (1e-12), limits (1e-9; after the brake for v, a,
 j, the snap always), exact ends; as smax -> inf the brake plan tends to Ruckig's 3rd-order
