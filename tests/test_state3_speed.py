@@ -441,3 +441,22 @@ def test_state_inputs_is_the_validators():
     assert val.state_inputs(*ok) is not None
     for args in bad:
         assert val.state_inputs(*args) is None, args
+
+
+def test_coarse_cruise_bound():
+    """The coarse bound that lets _cruise_bound_fast skip the direction against the move is
+    above the cruise duration it stands for (T - D(vM, T) / vM), over random states."""
+    rnd = random.Random(53)
+    n = 0
+    while n < 20000:
+        args = _random_problem(rnd, rnd.choice([0.01, 0.3, 1.5, 4.0]))
+        if args is None:
+            continue
+        pr = st3._Problem(*args)
+        if pr.duration_bound() is None:
+            continue
+        n += 1
+        for vM in (pr.vmax, -pr.vmax):
+            u = -st3._cruise_D(pr, vM, 0.0)[0] / vM
+            ub, mag = pr._coarse_cruise(vM)
+            assert ub + 1e-12 * mag >= u, (args, vM, u, ub)

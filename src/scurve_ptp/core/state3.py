@@ -1152,9 +1152,8 @@ class _Problem:
         if bound is None:
             return None
         if self.vdn == self.vmax and self.adn == self.amax:
-            d = self._cruise_bound_fast()
-        else:
-            d = self._cruise_bound()
+            return self._cruise_bound_fast(bound)
+        d = self._cruise_bound()
         return d if d > bound else bound
 
     def _plateau_free_bound(self):
@@ -1191,33 +1190,60 @@ class _Problem:
                 out = tb3
         return out
 
-    def _cruise_bound_fast(self):
-        """:meth:`_cruise_bound` from the family-A displacement error (symmetric limits):
-        fam_vel's halves that check() can accept are the time-optimal transitions to and
-        from vM that :func:`_cruise_D` integrates (a half with the other first jerk would
-        pass vM; the variants with and without the hold that both hold the limits, to
-        check()'s tolerance, differ in duration and displacement at second order), and a
-        cruise at vM filling the displacement makes a duration of T - D(vM, T) / vM for any
-        T, here 0 (one that check() rejects for a cruise below EPS, counted too, is shorter
-        than its halves). Raised by 1e-9 of its terms for those second-order and rounding
-        differences; the fall-backs' as in :meth:`_cruise_bound`."""
-        pd = self.pd
-        out = 0.0
-        for vM in (self.vmax, -self.vmax):
-            u = -_cruise_D(self, vM, 0.0)[0] / vM
-            u += 1e-9 * (abs(u) + abs(pd / vM))
-            if u > out:
-                out = u
-        jm, a0 = self.jmax, self.a0
-        vt = 2e-9 * max(1.0, self.vmax)
-        v0 = self.v0
-        for vM in (self.vmax, -self.vmax):
-            # a fall-back's first ramp must end at vM (see _cruise_bound)
-            if abs(v0 + a0 * a0 / (2.0 * jm) - vM) <= 2.0 * vt or abs(
-                    v0 - a0 * a0 / (2.0 * jm) - vM) <= 2.0 * vt:
-                d = self._cruise_bound()
-                return d if d > out else out
-        return out
+    def _cruise_bound_fast(self, floor=0.0):
+        """:meth:`_cruise_bound` from the family-A displacement error (symmetric limits), or
+        ``floor`` if that is larger: fam_vel's halves that check() can accept are the
+        time-optimal transitions to and from vM that :func:`_cruise_D` integrates (a half
+        with the other first jerk would pass vM; the variants with and without the hold
+        that both hold the limits, to check()'s tolerance, differ in duration and
+        displacement at second order), and a cruise at vM filling the displacement makes a
+        duration of T - D(vM, T) / vM for any T, here 0 (one that check() rejects for a
+        cruise below EPS, counted too, is shorter than its halves). Raised by 1e-9 of its
+        terms for those second-order and rounding differences; where a fall-back's first
+        ramp ends at +-vmax, :meth:`_cruise_bound` itself.
+
+        The direction against pd is computed only where a coarse bound does not keep it
+        below the rest: each transition lasts at most Tk = (2 amax + |a|) / jmax +
+        (|vM - v| + a^2 / (2 jmax)) / amax (ramps, and a hold of the velocity change left),
+        its velocity times sign(vM) is at least mk = sign(vM) v - a^2 / (2 jmax), so its
+        displacement times sign(vM) at least min(0, Tk mk), and T1 + T2 + (pd - p1 - p2) / vM
+        at most T1 + T2 + (sign(vM) pd - min(0, T1 m1) - min(0, T2 m2)) / vmax."""
+        pd, vmax, jm = self.pd, self.vmax, self.jmax
+        v0, a0 = self.v0, self.a0
+        r0 = a0 * a0 / (2.0 * jm)
+        e = 4e-9 * (vmax if vmax > 1.0 else 1.0)
+        if abs(abs(v0 + r0) - vmax) <= e or abs(abs(v0 - r0) - vmax) <= e:
+            d = self._cruise_bound()  # (the fall-backs' ramp may end at vM)
+            return d if d > floor else floor
+        vM = vmax if pd >= 0.0 else -vmax
+        u = -_cruise_D(self, vM, 0.0)[0] / vM
+        u += 1e-9 * (abs(u) + abs(pd / vM))
+        out = u if u > floor else floor
+        vM = -vM
+        ub, mag = self._coarse_cruise(vM)
+        if ub + 1e-8 * mag < out:
+            return out
+        u = -_cruise_D(self, vM, 0.0)[0] / vM
+        u += 1e-9 * (abs(u) + abs(pd / vM))
+        return u if u > out else out
+
+    def _coarse_cruise(self, vM):
+        """(An upper bound on T1 + T2 + (pd - p1 - p2) / vM for the time-optimal transitions
+        to and from a cruise at vM = +-vmax, the magnitude of its terms): see
+        :meth:`_cruise_bound_fast` (symmetric limits)."""
+        pd, vmax, jm, amax = self.pd, self.vmax, self.jmax, self.amax
+        v0, a0, vf, af = self.v0, self.a0, self.vf, self.af
+        r0 = a0 * a0 / (2.0 * jm)
+        rf = af * af / (2.0 * jm)
+        t1 = (2.0 * amax + abs(a0)) / jm + (abs(vM - v0) + r0) / amax
+        t2 = (2.0 * amax + abs(af)) / jm + (abs(vM - vf) + rf) / amax
+        if vM > 0.0:
+            m1, m2, spd = v0 - r0, vf - rf, pd
+        else:
+            m1, m2, spd = -v0 - r0, -vf - rf, -pd
+        e1 = t1 * m1 if m1 < 0.0 else 0.0
+        e2 = t2 * m2 if m2 < 0.0 else 0.0
+        return t1 + t2 + (spd - e1 - e2) / vmax, t1 + t2 + (abs(pd) - e1 - e2) / vmax
 
     def _cruise_bound(self):
         """The longest duration (0 if none) of the structures with a cruise at +-vmax that
