@@ -631,8 +631,17 @@ class _Problem:
         self._tol2 = None  # cached by root_window
         self._dk = None  # cached by _cruise_D
         # the scales of end_tolerances
-        self._vs = max(self.vmax, self.vdn, abs(v0), abs(vf))
-        self._as = max(self.amax, self.adn, abs(a0), abs(af))
+        # (max(vmax, vdn, |v0|, |vf|) and max(amax, adn, |a0|, |af|), written out)
+        m = self.vdn if self.vdn > vmax else vmax
+        x = abs(v0)
+        m = x if x > m else m
+        x = abs(vf)
+        self._vs = x if x > m else m
+        m = self.adn if self.adn > amax else amax
+        x = abs(a0)
+        m = x if x > m else m
+        x = abs(af)
+        self._as = x if x > m else m
 
     # -- validation of a candidate ----------------------------------------------------
     def check(self, t, J, lim, up):
@@ -1960,7 +1969,7 @@ def _cruise_finish(prob, T, x, knots=None):
         return None
     vlim = prob.vmax + prob.vtol
     alim = prob.amax + prob.atol
-    jlim = prob.jmax * (1 + 1e-12)
+    # (the jerks are +-jmax or 0: _validate_segments' jerk test cannot fail here)
     fsum = math.fsum
     p, v, a = 0.0, v0, a0
     entered = not (abs(v) > vlim)
@@ -1969,8 +1978,6 @@ def _cruise_finish(prob, T, x, knots=None):
         if not (d > 0.0):
             if d == 0.0:
                 continue
-            return None
-        if abs(jk) > jlim:
             return None
         a2 = a + d * jk
         if abs(a2) > alim:
@@ -2008,8 +2015,6 @@ def _cruise_finish(prob, T, x, knots=None):
         if not (d > 0.0):
             if d == 0.0:
                 continue
-            return None
-        if abs(jk) > jlim:
             return None
         a2 = a + d * jk
         if abs(a2) > alim:
