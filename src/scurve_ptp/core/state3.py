@@ -1708,8 +1708,8 @@ class Axis3:
         pr = self.prob
         vm, am = pr.vmax, pr.amax
         vc = vm if pr.pd >= 0.0 else -vm
-        return (self.tb + abs(pr.pd) / vm
-                + ((vc - pr.v0) ** 2 + (vc - pr.vf) ** 2) / (2.0 * am * vm) + am / pr.jmax)
+        e0, ef = vc - pr.v0, vc - pr.vf
+        return self.tb + abs(pr.pd) / vm + (e0 * e0 + ef * ef) / (2.0 * am * vm) + am / pr.jmax
 
     def below(self, T: float) -> bool:
         """Whether every candidate is shorter than T [s], by more than the tolerances of
@@ -2596,7 +2596,9 @@ def plan_duration3(ax, T, index=None):
         q1, v1, a1 = ax.target
         return _build(q0, v0, a0, q1, v1, a1, ax.brake, [Tm], [0.0], ax.lims, kind="stand-still")
     kn: list | None = None if ax.brake else []  # (with a brake _build integrates after it)
-    segs = _cruise_solve(ax.prob, Tm, kn)
+    segs = _cruise_fast(pr, Tm, kn)  # (_cruise_solve, written out)
+    if segs is None:
+        segs = _cruise_solve_grid(pr, Tm, _GRID_FINE)
     kind = "cruise"
     if kn:
         # the knots the cruise's validation integrated, as _build would
