@@ -1806,31 +1806,53 @@ def _cruise_eval(prob, Vc):
     return T1 + T2 + t3, t3, h1, h2
 
 
-def _validate_segments(prob, segs):
-    """Exact integration + limit / target check of a general segment list (after brake)."""
-    vlim = prob.vmax + prob.vtol
-    alim = prob.amax + prob.atol
-    jlim = prob.jmax * (1 + 1e-12)
-    p, v, a = 0.0, prob.v0, prob.a0
-    entered = not (abs(v) > vlim)
-    ds = []
+def _advance(segs, p, v, a, entered, vlim, alim, rec):
+    """The exact state (p, v, a, entered) after constant-jerk segments [(d, jerk)] with
+    |a| <= alim held at every end and |v| <= vlim at every end and extremum once inside
+    (``entered``: a start outside the velocity limit may brake back in), or None where a
+    limit is exceeded or a duration is negative (a duration of 0 changes nothing and is
+    passed over). ``rec``: None, or lists (ds, t, p, v, a, jerk) that get each segment's
+    duration and its end knot. The jerks are not checked."""
     for d, jk in segs:
-        if not (d >= 0.0) or abs(jk) > jlim:
-            return False
+        if not (d > 0.0):
+            if d == 0.0:
+                continue
+            return None
         a2 = a + d * jk
         if abs(a2) > alim:
-            return False
+            return None
         v2 = v + d * (a + d * jk * 0.5)
         if entered:
             if abs(v2) > vlim:
-                return False
+                return None
             if jk != 0.0 and a * a2 < 0.0 and abs(v - a * a / (2 * jk)) > vlim:
-                return False
+                return None
         elif abs(v2) <= vlim:
             entered = True
         p, v, a = p + d * (v + d * (a * 0.5 + d * jk / 6.0)), v2, a2
-        ds.append(d)
-    ptol, vtol, atol = prob.end_tolerances(math.fsum(ds))
+        if rec is not None:
+            ds, kt, kp, kv, ka, kj = rec
+            ds.append(d)
+            kt.append(math.fsum(ds))
+            kp.append(p)
+            kv.append(v)
+            ka.append(a)
+            kj.append(jk)
+    return p, v, a, entered
+
+
+def _validate_segments(prob, segs):
+    """Exact integration + limit / target check of a general segment list (after brake)."""
+    jlim = prob.jmax * (1 + 1e-12)
+    if any(abs(jk) > jlim for _, jk in segs):
+        return False
+    vlim = prob.vmax + prob.vtol
+    r = _advance(segs, 0.0, prob.v0, prob.a0, not (abs(prob.v0) > vlim), vlim,
+                 prob.amax + prob.atol, None)
+    if r is None:
+        return False
+    p, v, a, _ = r
+    ptol, vtol, atol = prob.end_tolerances(math.fsum(d for d, _ in segs))
     return abs(p - prob.pd) < ptol and abs(v - prob.vf) < vtol and abs(a - prob.af) < atol
 
 
@@ -1949,9 +1971,9 @@ def _cruise_grid_vec(prob, Vc):
 def _cruise_finish(prob, T, x, knots=None):
     """The validated segments of family A at cruise velocity x and total duration T (the
     cruise takes what the transitions leave), or None (:func:`_cruise_eval` and
-    :func:`_validate_segments` written out: the first transition's integration is the
-    validation's; a segment of duration 0 changes nothing there and is passed over, as in
-    :func:`_build`). ``knots``: a list that gets, on success, the knot lists of the
+    :func:`_validate_segments` in one: the first transition's integration by :func:`_advance`
+    is the validation's; a segment of duration 0 changes nothing there and is passed over,
+    as in :func:`_build`). ``knots``: a list that gets, on success, the knot lists of the
     segments of duration > 0 as _build integrates them from the start state (t, relative
     positions, v, a; the jerks)."""
     v0, a0 = prob.v0, prob.a0
@@ -1973,30 +1995,11 @@ def _cruise_finish(prob, T, x, knots=None):
     fsum = math.fsum
     p, v, a = 0.0, v0, a0
     entered = not (abs(v) > vlim)
-    ds, kt, kp, kv, ka, kj = [], [0.0], [0.0], [v0], [a0], []
-    for d, jk in h1:
-        if not (d > 0.0):
-            if d == 0.0:
-                continue
-            return None
-        a2 = a + d * jk
-        if abs(a2) > alim:
-            return None
-        v2 = v + d * (a + d * jk * 0.5)
-        if entered:
-            if abs(v2) > vlim:
-                return None
-            if jk != 0.0 and a * a2 < 0.0 and abs(v - a * a / (2 * jk)) > vlim:
-                return None
-        elif abs(v2) <= vlim:
-            entered = True
-        p, v, a = p + d * (v + d * (a * 0.5 + d * jk / 6.0)), v2, a2
-        ds.append(d)
-        kt.append(fsum(ds))
-        kp.append(p)
-        kv.append(v)
-        ka.append(a)
-        kj.append(jk)
+    rec = ds, kt, kp, kv, ka, kj = [], [0.0], [0.0], [v0], [a0], []
+    r = _advance(h1, p, v, a, entered, vlim, alim, rec)
+    if r is None:
+        return None
+    p, v, a, entered = r
     # the second transition's displacement (from (0, x, 0)): with the first one's, the sign
     # of the cruise they leave
     q = 0.0 + d4 * (x + d4 * (0.0 * 0.5 + d4 * j4 / 6.0))
@@ -2011,29 +2014,10 @@ def _cruise_finish(prob, T, x, knots=None):
     if t3 < 0.0:
         return None
     segs = [s0, s1, s2, (t3, 0.0), s4, s5, s6]
-    for d, jk in segs[3:]:
-        if not (d > 0.0):
-            if d == 0.0:
-                continue
-            return None
-        a2 = a + d * jk
-        if abs(a2) > alim:
-            return None
-        v2 = v + d * (a + d * jk * 0.5)
-        if entered:
-            if abs(v2) > vlim:
-                return None
-            if jk != 0.0 and a * a2 < 0.0 and abs(v - a * a / (2 * jk)) > vlim:
-                return None
-        elif abs(v2) <= vlim:
-            entered = True
-        p, v, a = p + d * (v + d * (a * 0.5 + d * jk / 6.0)), v2, a2
-        ds.append(d)
-        kt.append(fsum(ds))
-        kp.append(p)
-        kv.append(v)
-        ka.append(a)
-        kj.append(jk)
+    r = _advance(segs[3:], p, v, a, entered, vlim, alim, rec)
+    if r is None:
+        return None
+    p, v, a, entered = r
     ptol, vtol, atol = prob.end_tolerances(fsum(ds))
     if abs(p - prob.pd) < ptol and abs(v - prob.vf) < vtol and abs(a - prob.af) < atol:
         if knots is not None:
