@@ -32,6 +32,14 @@ def _random_problem(rnd, pd_scale=1.5):
     return pd, v0, a0, vf, af, vmax, amax, jmax
 
 
+def _problems(rnd, scales=(0.01, 0.3, 1.5, 4.0)):
+    """Valid random problems without end, their displacement scale drawn from ``scales``."""
+    while True:
+        args = _random_problem(rnd, rnd.choice(scales))
+        if args is not None:
+            yield args
+
+
 def _key(cands):
     return [(c.t, c.lim, c.dirn) for c in cands]
 
@@ -357,10 +365,9 @@ def test_cruise_bound_fast_covers_the_enumerated_one():
     state sits on a switching point (the first jerk's sign, the hold's existence)."""
     rnd = random.Random(41)
     n = 0
-    while n < 20000:
-        args = _random_problem(rnd, rnd.choice([0.01, 0.3, 1.5, 4.0]))
-        if args is None:
-            continue
+    for args in _problems(rnd):
+        if n == 20000:
+            break
         pd, v0, a0, vf, af, vmax, amax, jmax = args
         u = rnd.random()
         if u < 0.1:
@@ -446,12 +453,10 @@ def test_state_inputs_is_the_validators():
 def test_coarse_cruise_bound():
     """The coarse bound that lets _cruise_bound_fast skip the direction against the move is
     above the cruise duration it stands for (T - D(vM, T) / vM), over random states."""
-    rnd = random.Random(53)
     n = 0
-    while n < 20000:
-        args = _random_problem(rnd, rnd.choice([0.01, 0.3, 1.5, 4.0]))
-        if args is None:
-            continue
+    for args in _problems(random.Random(53)):
+        if n == 20000:
+            break
         pr = st3._Problem(*args)
         if pr.duration_bound() is None:
             continue

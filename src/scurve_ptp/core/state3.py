@@ -109,24 +109,10 @@ def _real_roots(coeffs, scale, lo=None):
         return []
     if n == 4:
         return _quartic_polished(c, scale, lo)
+    if n == 2:
+        return _quadratic_polished(c[0], c[1], c[2], lo)
     if n == 1:
         r = [-c[1] / c[0]]
-    elif n == 2:
-        a, b, cc = c
-        disc = b * b - 4 * a * cc
-        if disc < 0:
-            if disc > -1e-12 * (b * b + abs(4 * a * cc)):
-                disc = 0.0
-            else:
-                return []
-        s = math.sqrt(disc)
-        qq = -0.5 * (b + math.copysign(s, b))
-        r = []
-        if qq != 0.0:
-            r.append(qq / a)
-            r.append(cc / qq)
-        else:
-            r.append(0.0)
     else:
         r = _eig_roots(c, scale)
     out = []
@@ -150,8 +136,8 @@ def _real_roots(coeffs, scale, lo=None):
 
 
 def _quadratic_polished(a, b, cc, lo):
-    """The real roots of a x^2 + b x + cc (a not vanishing) for :func:`_real_roots`, the
-    general path written out (the same operations)."""
+    """The real roots of a x^2 + b x + cc (a not vanishing) for :func:`_real_roots`,
+    polished by Newton as there."""
     disc = b * b - 4 * a * cc
     if disc < 0:
         if disc > -1e-12 * (b * b + abs(4 * a * cc)):
@@ -1435,24 +1421,10 @@ def _build(
     candidate check made them: reached limits exact)."""
     fsum = math.fsum
     t, q, v, a, j = [0.0], [q0], [v0], [a0], []
-    p, vv, aa = 0.0, v0, a0
     ts = []  # the durations so far: knot times by compensated summation
-    for d, jk in brake:
-        if d > 0.0:
-            j.append(jk)
-            p, vv, aa = (
-                p + d * (vv + d * (aa * 0.5 + d * jk / 6.0)),
-                vv + d * (aa + d * jk * 0.5),
-                aa + d * jk,
-            )
-            ts.append(d)
-            t.append(fsum(ts))
-            q.append(q0 + p)
-            v.append(vv)
-            a.append(aa)
-    nb = len(j)
-    if states is None:
-        for d, jk in durs if jerks is None else zip(durs, jerks, strict=False):
+
+    def run(segs, p, vv, aa):  # the knots of segments of duration > 0, integrated exactly
+        for d, jk in segs:
             if d > 0.0:
                 j.append(jk)
                 p, vv, aa = (
@@ -1465,6 +1437,12 @@ def _build(
                 q.append(q0 + p)
                 v.append(vv)
                 a.append(aa)
+        return p, vv, aa
+
+    p, vv, aa = run(brake, 0.0, v0, a0)
+    nb = len(j)
+    if states is None:
+        p, vv, aa = run(durs if jerks is None else zip(durs, jerks, strict=False), p, vv, aa)
     else:
         sp, sv, sa = states
         for i, d in enumerate(durs):
