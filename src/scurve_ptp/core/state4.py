@@ -791,17 +791,19 @@ def _limit_options(st, arcs, w, lims):
 def _with_limit_arcs(st, tg, lims, s, arcs, T_fixed=None, depth=4, each=False):
     """Active set: where the bang-bang plan exceeds a limit the structures of
     :func:`_limit_options` are solved again (at most ``depth`` levels, one path from the
-    largest excess); with ``each``, where that finds nothing, one path from each other
-    violated component (measured: a j excess that the optimum's v touch removes). The
-    shortest found that holds every limit, or None."""
+    largest excess); with ``each``, one path from each violated component (measured: a j
+    excess that the optimum's v touch removes, and a path from the largest excess that holds
+    the limits 11 % above the one from the v excess). The shortest found that holds every
+    limit, or None."""
     ws = _violations(st, arcs, lims)
     if not ws:
         return arcs
+    best, t_best = None, math.inf
     for w in ws if each else ws[:1]:
         r = _limit_path(st, tg, lims, s, arcs, w, T_fixed, depth)
-        if r is not None:
-            return r
-    return None
+        if r is not None and (t := math.fsum(x[1] for x in r)) < t_best:
+            best, t_best = r, t
+    return best
 
 
 def _limit_path(st, tg, lims, s, arcs, w, T_fixed, depth):
@@ -818,15 +820,18 @@ def _limit_path(st, tg, lims, s, arcs, w, T_fixed, depth):
             _arc_newton(st, tg, o, s, T_fixed) for o in _limit_options(st, arcs, w, lims))
             if a is not None]
         solved.sort(key=lambda x: x[0])
+        seen = {}  # the violations found, by option (each option's scan done once)
         for t, a in solved:
-            if t < t_best and _worst_violation(st, a, lims) is None:
-                best, t_best = a, t
-                break
+            if t < t_best:
+                seen[id(a)] = wa = _worst_violation(st, a, lims)
+                if wa is None:
+                    best, t_best = a, t
+                    break
         shorter = [a for t, a in solved if t < t_best and a is not best]
         if not shorter or (best is not None and T_fixed is not None):
             return best  # (with T fixed every option has that duration)
         arcs = shorter[0]
-        w = _worst_violation(st, arcs, lims)
+        w = seen[id(arcs)] if id(arcs) in seen else _worst_violation(st, arcs, lims)
     if w is None and math.fsum(x[1] for x in arcs) < t_best:
         return arcs
     return best
@@ -975,7 +980,7 @@ def _ramped_variants(phases, smax, j0):
     for base in list(out):
         for cut in ((base[1:],) if base[0][2] is None else ()) + (
                 (base[:-1],) if base[-1][2] is None else ()):
-            if cut and cut not in out:
+            if cut:
                 out.append(cut)
     # one more phase unreached (measured: a phase longer than its ramp whose plateau the
     # optimum does not reach); at most _RAMPED_PHASES phases
@@ -985,9 +990,12 @@ def _ramped_variants(phases, smax, j0):
                 if ev is not None and jk != 0.0:
                     var = [list(ph) for ph in base]
                     var[i][2] = None
-                    if var not in out:
-                        out.append(var)
-    return out
+                    out.append(var)
+    uniq = []  # (each variant solved once)
+    for x in out:
+        if x not in uniq:
+            uniq.append(x)
+    return uniq
 
 
 def _ramped_arcs(st, smax, phases, extra):
