@@ -858,6 +858,31 @@ def test_order4_time_sync(ndof, seed):
         assert traj.duration <= 1.10 * t_lp
 
 
+def test_order4_lazy_sync_is_the_full_search():
+    """The 4th-order time sync solves only the joints that can set the duration
+    (``_sync_time4``: the others take it from a moving average, no search). Reference: the
+    candidate search over every joint fully solved (``sync_duration4``), the earliest duration
+    every joint's constructions reach. Over random 4-joint moves the duration is that one (to
+    1e-12; never longer, shorter only where a moving average reaches below a joint's computed
+    minimum), every profile holds its limits and ends exactly, and fewer joints are solved."""
+    rng = np.random.default_rng(77)
+    solved = total = 0
+    for _ in range(10):
+        cases = [_random4(rng, (-1.0, 3.0)) for _ in range(4)]
+        args = [[float(x) for x in (*s, *t[:3], *lim)] for s, t, lim, _ in cases]
+        axes = [sts.Axis4(*a, solve=False) for a in args]
+        t_lazy, profs = sts._sync_time4(axes)
+        solved += sum(ax.profile is not None for ax in axes)
+        total += len(axes)
+        t_ref, _ = sts.sync_duration4([sts.Axis4(*a) for a in args])
+        assert abs(t_lazy - t_ref) <= 1e-12 * t_ref, (t_lazy, t_ref)
+        for p, (s, t, lim, _) in zip(profs, cases, strict=True):
+            assert abs(p.duration - t_lazy) <= 1e-12 * t_lazy
+            ex, ef, es = (_check4_after_brake if p.n_brake else _check4)(p, s, t, lim)
+            assert ex <= 1e-9 and ef <= 1e-9 and es <= 1e-12, (ex, ef, es)
+    assert solved < total
+
+
 def test_order4_plan_joints_modes():
     q0, q1 = [0.0, 0.5, -1.0], [1.0, 2.0, -1.0]
     kw = dict(v0=[0.2, 0.0, -0.1], j0=[0.1, 0.0, 0.0])

@@ -1261,7 +1261,9 @@ class Axis4:
     see :func:`plan4`."""
 
     def __init__(self, q0, v0, a0, j0, q1, v1, a1, vmax, amax, jmax, smax, allow_brake=True,
-                 force_brake=False):
+                 force_brake=False, solve=True):
+        """``solve=False``: the fastest profile is found by :meth:`solve` (lazily: a joint of
+        a time-synchronised move may only need :meth:`quick_at`)."""
         self.start = (q0, v0, a0, j0)
         self.target = (q1, v1, a1)
         self.lims = (vmax, amax, jmax, smax)
@@ -1275,9 +1277,21 @@ class Axis4:
         self._after_brake = False  # this is such a plan
         self._alt = None
         self._ax3 = None  # the 3rd-order plan of the same states (from _t_ref)
+        self._ax3_bound = None  # the same, made by lower_bound (for _t_ref)
+        self._allow_brake = allow_brake
+        self.t_min = self.profile = None
         self._prefixes = self._make_prefixes(force_brake)
+        if solve:
+            self.solve()
+
+    def solve(self):
+        """Find the fastest profile (:attr:`t_min`, :attr:`profile`; once), or raise
+        :class:`InvalidInputError` where no construction finds one."""
+        if self.profile is not None:
+            return
+        force_brake = self._forced
         best = self._fastest()
-        if best is None and allow_brake and not force_brake:
+        if best is None and self._allow_brake and not force_brake:
             self.brake = True
             self._prefixes = self._make_prefixes(True)
             best = self._fastest()
@@ -1292,8 +1306,30 @@ class Axis4:
             if best is None:
                 best = self._lifted_brake()
         if best is None:
-            raise _unsolved("q1", q1)
+            raise _unsolved("q1", self.target[0])
         self.t_min, self.profile = best
+
+    def lower_bound(self):
+        """A duration no profile of this joint within the limits is shorter than: the
+        3rd-order minimum between the same (q, v, a) states (a 4th-order profile that holds
+        |v|, |a|, |j| is a 3rd-order one); 0.0 where the start is beyond the limits."""
+        (q0, v0, a0, j0), (vmax, amax, jmax, _) = self.start, self.lims
+        if abs(v0) > vmax or abs(a0) > amax or abs(j0) > jmax:
+            return 0.0
+        try:
+            ax3 = Axis3(q0, v0, a0, *self.target, vmax, amax, jmax)
+        except InvalidInputError:
+            return 0.0
+        if ax3.brake:
+            return 0.0
+        self._ax3_bound = ax3
+        return ax3.block.t_min
+
+    def quick_at(self, T):
+        """A profile of duration ``T`` from the moving averages alone (:meth:`_ma_at`, no
+        brake: within the limits by construction), without solving for the fastest one;
+        None where they do not reach ``T``."""
+        return None if self.brake else self._ma_at(T)
 
     def _lifted_brake(self):
         """Brake where the moving average finds none (the fastest of :meth:`_lifted_alts`),
@@ -1439,7 +1475,9 @@ class Axis4:
         (q0, v0, a0, _), (q1, v1, a1), (vmax, amax, jmax, smax) = self.start, self.target, \
             self.lims
         try:
-            self._ax3 = Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax)
+            self._ax3 = self._ax3_bound
+            if self._ax3 is None:
+                self._ax3 = Axis3(q0, v0, a0, q1, v1, a1, vmax, amax, jmax)
             return self._ax3.block.t_min + 2 * jmax / smax
         except InvalidInputError:
             return abs(q1 - q0) / vmax + vmax / amax + amax / jmax + jmax / smax
@@ -1664,6 +1702,7 @@ class Axis4:
 
     def reach_points(self):
         """Durations at which a range this joint reaches begins (sorted)."""
+        self.solve()
         self._complete()
         if self._sub is not None:
             tb = self._brake_piece.duration
@@ -1685,6 +1724,7 @@ class Axis4:
     def at(self, T):
         """A profile of duration ``T`` [s], or None where no construction reaches it (a plan
         with a brake also only where it holds the limits after its brake)."""
+        self.solve()
         p = self._at(T)
         if p is not None and p.n_brake and not _post_brake_ok(p):
             p = None

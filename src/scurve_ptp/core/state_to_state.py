@@ -10,8 +10,9 @@ earliest duration outside every joint's blocked intervals.
 4th order (snap-limited, start jerk ``j0``, target jerk 0, :mod:`.state4`): :func:`plan4` /
 :class:`Axis4`, bang-bang snap with limit plateaus (at the LP bound in the tests) and exact
 constructions over the 3rd-order solver, with a brake, given durations and time synchronisation
-(:func:`sync_duration4`: the earliest duration every joint's constructions reach). Slow:
-milliseconds per joint.
+(:func:`sync_duration4`: the earliest duration every joint's constructions reach; the time
+sync solves only the joints that can set it, the others take it from a moving average). Slow:
+milliseconds per solved joint.
 
 The result is a :class:`StateProfile`: knots with their full state and the constant highest
 derivative per segment, evaluated in the time relative to the knot. Entry points for users are
@@ -250,29 +251,81 @@ def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
     zeros = [zero_move4(*a) for a in args]
     if all(z is not None for z in zeros) and (T is None or T == 0.0):
         return StateTrajectory(tuple(zeros), 4, "none" if mode == "none" else "time", 0.0)
-    axes = []
-    for k, a in enumerate(args):
-        try:
-            axes.append(Axis4(*a))
-        except InvalidInputError as e:
-            raise _indexed(e, k) from None
+    axes = [Axis4(*a, solve=False) for a in args]
     if mode == "none" and T is None:
+        for k, ax in enumerate(axes):
+            _solved4(ax, k)
         profs = [z if z is not None else ax.profile for z, ax in zip(zeros, axes, strict=True)]
         return StateTrajectory(tuple(profs), 4, "none", max(p.duration for p in profs))
     if T is None:
-        T, profs = sync_duration4(axes)
+        r = _sync_time4(axes)
+        if r is None:  # a solved joint misses the largest minimum: the candidate search
+            for k, ax in enumerate(axes):
+                _solved4(ax, k)
+            r = sync_duration4(axes)
+        T, profs = r
     else:
-        k = max(range(n), key=lambda i: axes[i].t_min)  # below it: name the binding joint
-        if T < axes[k].t_min * (1 - 1e-12):
-            raise axes[k].blocked_error(T, k)
-        profs = []
-        for k, ax in enumerate(axes):
-            p = ax.at(T)
-            if p is None:
-                raise ax.blocked_error(T, k)
-            profs.append(p)
+        profs = [ax.quick_at(T) for ax in axes]
+        rest = [k for k in range(n) if profs[k] is None]
+        for k in rest:
+            _solved4(axes[k], k)
+        if rest:  # below a minimum: name the binding joint (the largest minimum)
+            k = max(rest, key=lambda i: axes[i].t_min)
+            if T < axes[k].t_min * (1 - 1e-12):
+                raise axes[k].blocked_error(T, k)
+        for k in rest:
+            profs[k] = axes[k].at(T)
+            if profs[k] is None:
+                raise axes[k].blocked_error(T, k)
     label = "time (phase not possible)" if mode == "phase" else "time"
     return StateTrajectory(tuple(profs), 4, label, T)
+
+
+def _solved4(ax: Axis4, k: int) -> None:
+    """Joint k solved for its fastest profile, errors naming the joint."""
+    try:
+        ax.solve()
+    except InvalidInputError as e:
+        raise _indexed(e, k) from None
+
+
+def _sync_time4(axes: Sequence[Axis4]):
+    """The earliest common duration with the profiles, solving only the joints that can set
+    it: the joints by their lower bounds (:meth:`Axis4.lower_bound`, largest first), each
+    solved while its bound is above the largest minimum so far; every other one takes that
+    duration from :meth:`Axis4.quick_at` (a moving average, no search), and is solved where
+    that misses it — where its minimum is larger, the duration grows to it and the joints
+    are tried again (at most once a joint: each time one more is solved). None where a
+    solved joint misses the duration (then :func:`sync_duration4` over every joint). The
+    duration is the largest minimum of :func:`sync_duration4`, or shorter where a quick
+    profile reaches below the minimum the joint's solve finds."""
+    n = len(axes)
+    lb = [ax.lower_bound() for ax in axes]
+    order = sorted(range(n), key=lb.__getitem__, reverse=True)
+    _solved4(axes[order[0]], order[0])
+    T = axes[order[0]].t_min
+    for k in order[1:]:
+        if lb[k] > T:
+            _solved4(axes[k], k)
+            T = max(T, axes[k].t_min)
+    profs = [None] * n
+    k = 0
+    while k < n:
+        ax, p = axes[k], None
+        if ax.profile is None:
+            p = ax.quick_at(T)
+            if p is None:
+                _solved4(ax, k)
+                if ax.t_min > T:
+                    T, profs, k = ax.t_min, [None] * n, 0
+                    continue
+        if p is None:
+            p = ax.at(T)
+            if p is None:
+                return None
+        profs[k] = p
+        k += 1
+    return T, profs
 
 
 _COLLINEAR_REL = 1e-12  # boundary vectors parallel to q1 - q0 up to rounding
