@@ -1556,8 +1556,10 @@ class Axis4:
         smax = lims[3]
         best = None
         # the equal-quarters start first for both signs (measured: where a solution exists it
-        # converges, for one sign only), the other starts only when neither does
-        for starts in (_BB_STARTS[:1], _BB_STARTS[1:]):
+        # converges, for one sign only), the other starts only when neither does, and not
+        # beside a cruise at +-vmax (measured: 0 of 395 such calls found a plan with them, on
+        # the benchmark moves and 580 random ones)
+        for starts in (_BB_STARTS[:1],) if v_cruise else (_BB_STARTS[:1], _BB_STARTS[1:]):
             for sg in (1.0, -1.0):
                 ts = _bb_solve(st, tg, lims, sg * smax, t_ref, starts=starts)
                 if ts is not None and v_cruise:
