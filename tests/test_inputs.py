@@ -48,6 +48,25 @@ def test_limits_refuse_complex_and_huge_ints():
     assert exc.value.argument == "vmax"
 
 
+@pytest.mark.parametrize("call, argument, index", [
+    (lambda b: plan_joints([b, 0], [1, 1], *LIM), "q0", 0),
+    (lambda b: plan_joints([0, 0], [1, b], *LIM), "q1", 1),
+    (lambda b: plan_joints([0, 0], [1, 1], [1, b], 2, 10, 100), "vmax", 1),
+    (lambda b: plan_joints([0, 0], [1, 1], 1, 2, 10, [100, b]), "smax", 1),
+    (lambda b: plan_joints([0, 0], [1, 1], *LIM, v0=[b, 0]), "v0", 0),
+    (lambda b: plan_joints([0, 0], [1, 1], *LIM, a1=[0, b]), "a1", 1),
+    (lambda b: plan_joints_batch([[b, 0]], [[1, 1]], *LIM), "Q0", 0),
+    (lambda b: plan_joints_batch([[0, 0]], [[1, 1]], [1, b], 2, 10, 100), "vmax", 1),
+])
+def test_huge_ints_in_vectors_name_the_joint(call, argument, index):
+    """An int beyond the float range inside a vector: a typed error naming the argument and
+    the joint, shown short (it used to be a bare OverflowError from float())."""
+    with pytest.raises(InvalidInputError, match="overflows a float") as exc:
+        call(10**400)
+    assert exc.value.argument == argument and exc.value.index == index
+    assert len(str(exc.value)) < 200
+
+
 @pytest.mark.parametrize("t", ["abc", 1j, np.ma.masked_array([0.1, 0.2], [0, 1]), True])
 def test_evaluate_refuses_what_is_not_a_time(t):
     with pytest.raises(InvalidInputError) as exc:

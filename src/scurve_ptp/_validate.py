@@ -73,6 +73,16 @@ def _big(value: Any) -> str:
     return f"{sign}{digits[0]}.{digits[1:7]:0<6}e+{len(digits) - 1}"
 
 
+def _no_overflow(name: str, value: Any, index: int, valid: str = "a finite real number"
+                 ) -> None:
+    """Raise where ``value`` (joint ``index``) is an int beyond the float range."""
+    if isinstance(value, int) and not -_FLOAT_MAX <= value <= _FLOAT_MAX:
+        raise InvalidInputError(name, _big(value), valid, index, detail="it overflows a float")
+
+
+_FLOAT_MAX = int(sys.float_info.max)
+
+
 def as_float(name: str, value: Any) -> float:
     """Return ``value`` as a finite float or raise :class:`InvalidInputError`.
 
@@ -140,7 +150,10 @@ def _fast_floats(value: Any) -> list[float] | None:
     if isinstance(value, (list, tuple)):
         if not _PLAIN_TYPES.issuperset(map(type, value)):
             return None
-        return list(map(float, value))
+        try:
+            return list(map(float, value))
+        except OverflowError:  # an int beyond the float range: the slow path names it
+            return None
     if isinstance(value, np.ndarray) and value.ndim == 1 and value.dtype.kind in "fiu" \
             and not isinstance(value, np.ma.MaskedArray):
         return value.astype(float).tolist()  # type: ignore[no-any-return]
@@ -210,8 +223,12 @@ def _plain_list(value: Any) -> list[float] | None:
 def position_vector(name: str, value: Any, n: int | None = None) -> list[float]:
     """Validate a 1-D vector of finite positions; return it as a list of floats."""
     vals: list[float] | None
+    vals = None
     if isinstance(value, (list, tuple)) and _PLAIN_TYPES.issuperset(map(type, value)):
-        vals = list(map(float, value))  # (the list case of _fast_floats, written out)
+        try:
+            vals = list(map(float, value))  # (the list case of _fast_floats, written out)
+        except OverflowError:
+            pass
     else:
         vals = _fast_floats(value)
     if vals is None:
@@ -219,6 +236,7 @@ def position_vector(name: str, value: Any, n: int | None = None) -> list[float]:
             what = _not_a_number(x)
             if what:  # name the joint
                 raise InvalidInputError(name, x, f"a finite real number (not {what})", i)
+            _no_overflow(name, x, i)
         arr = _as_array(name, value)
         if arr.ndim != 1:
             raise InvalidInputError(
@@ -249,6 +267,7 @@ def limit_vector(name: str, value: Any, n: int) -> list[float]:
         for i, x in enumerate(value if isinstance(value, list | tuple) else ()):
             if _not_a_number(x):
                 positive_float(name, x, i)  # raises, naming the joint
+            _no_overflow(name, x, i, "0 < value < inf")
         arr = _as_array(name, value)
         if arr.ndim == 0:
             return [positive_float(name, float(arr))] * n
@@ -323,6 +342,10 @@ def _raise_bad_row(name: str, value: Any) -> None:
                             continue
                     except (TypeError, ValueError):
                         pass
+                    except OverflowError:
+                        raise InvalidInputError(name, _big(x), "a finite real number", k,
+                                                detail=f"move {i}; it overflows a float"
+                                                ) from None
                 what = _not_a_number(x)
                 raise InvalidInputError(
                     name, x, "a finite real number" + (f" (not {what})" if what else ""),
