@@ -183,7 +183,7 @@ def _quartic_polished(c, scale, lo):
         for x in r:
             px = (((c0 * x + c1) * x + c2) * x + c3) * x + c4
             if verify:
-                # relative residual of every root (as _quartic_roots), else eigenvalues
+                # every root's relative residual at most 1e-9, else the eigenvalues
                 ax = abs(x)
                 if abs(px) > 1e-9 * ((((e4 * ax + e1) * ax + e2) * ax + e3) * ax + e0):
                     break
@@ -209,26 +209,6 @@ def _eig_roots(c, scale):
     """Nearly-real roots via the companion-matrix eigenvalues (LAPACK, bounded work)."""
     z = np.roots(c)
     return [float(x.real) for x in z if abs(x.imag) <= 1e-5 * max(scale, abs(x.real))]
-
-
-def _quartic_roots(c, scale):
-    """Real roots of a quartic (Ferrari's closed form); falls back to the companion-matrix
-    eigenvalues when a quadratic factor is too close to a double root to trust the form, or
-    when a root's relative residual is above 1e-9."""
-    fr = _ferrari(c)
-    if fr is None:
-        return _eig_roots(c, scale)
-    r, verify = fr
-    if not verify:
-        return r
-    a4, c1, c2, c3, c4 = c
-    e4, e1, e2, e3, e0 = abs(a4), abs(c1), abs(c2), abs(c3), abs(c4)
-    for x in r:
-        ax = abs(x)
-        den = (((e4 * ax + e1) * ax + e2) * ax + e3) * ax + e0
-        if abs((((a4 * x + c1) * x + c2) * x + c3) * x + c4) > 1e-9 * den:
-            return _eig_roots(c, scale)
-    return r
 
 
 def _ferrari(c):
