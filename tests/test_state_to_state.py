@@ -750,7 +750,8 @@ def test_order4_snap_dominated_vs_lp(seed):
     (32, (0.3, 2.0), 22, 1.118), (32, (0.3, 2.0), 24, 1.147),
     (103, (0.3, 2.0), 15, 1.756), (111, (-0.5, 0.3), 12, 1.170), (122, (-1.0, 3.0), 4, 1.256),
     (153, (-0.5, 0.3), 13, 1.144), (177, (-0.5, 0.3), 2, 1.254), (185, (-1.0, 3.0), 8, 1.324),
-    (247, (0.3, 2.0), 3, 1.385), (279, (-0.5, 0.3), 4, 1.106), (318, (-0.5, 0.3), 18, 1.102)])
+    (247, (0.3, 2.0), 3, 1.385), (279, (-0.5, 0.3), 4, 1.106), (318, (-0.5, 0.3), 18, 1.102),
+    (289, (0.3, 2.0), 4, 1.0997), (438, (-0.5, 0.3), 17, 1.107)])
 def test_order4_structure_vs_lp(seed, snap_range, index, before):
     """Moves where bang-bang with the greedy active set misses the optimum's structure (found
     in LP sweeps; ``before``: the ratio to the LP bound before the fix). 32/22, 32/24 (from
@@ -768,8 +769,10 @@ def test_order4_structure_vs_lp(seed, snap_range, index, before):
     the 3rd order's short first jerk step (a variant without it); 279/4, 318/18 (from
     ``--sweep 260 330``): the path from the largest excess (j) holds the limits, but 11 % and
     10 % above the one from the v excess (a touch on the arc after the excess): the shortest
-    path over all components is kept. Measured now: 1.000 in all eleven (LP, 150 steps; its
-    resolution is ~0.5 %)."""
+    path over all components is kept; 289/4 (the sweep's worst, 1.0997), 438/17 (seeds 400-459):
+    v nears vmax inside a j plateau, where the LP optimum dips the jerk and touches vmax at the
+    dip's lowest point (the option of a touch inside the plateau needed an arc elsewhere).
+    Measured now: 1.000 in all thirteen (LP, 150 steps; its resolution is ~0.5 %)."""
     rng = np.random.default_rng(seed)
     for _ in range(index + 1):
         st, tg, lims, p = _random4(rng, snap_range)

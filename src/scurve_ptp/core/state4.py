@@ -774,9 +774,19 @@ def _limit_options(st, arcs, w, lims):
                             [u, t - tau, evs]] + arcs[k + 1:]]
     split = arcs[:k] + [[u, tau, [(1, sg * vmax), (2, 0.0)]], [u, t - tau, evs]] + arcs[k + 1:]
     ends = [a for a in split if a[0] != 0.0]
-    out = [split[: k + 1] + [[-u, 0.0, []]] + split[k + 1:],
-           [*split, [-ends[-1][0], 0.0, []]],
-           [[-ends[0][0], 0.0, []], *split]]
+    out = [[*split, [-ends[-1][0], 0.0, []]], [[-ends[0][0], 0.0, []], *split]]
+    if u != 0.0:
+        out.insert(0, split[: k + 1] + [[-u, 0.0, []]] + split[k + 1:])
+    else:
+        # inside a j plateau: a dip of the jerk, the touch where it is lowest, back onto the
+        # plateau (measured: the LP optimum dips, once or more, where v nears vmax there)
+        jp = _state_after(st, arcs[:k])[3]
+        sm = abs(ends[0][0])
+        d = min(0.25 * jmax / sm, 0.25 * t)
+        out.insert(0, arcs[:k] + [[0.0, max(tau - d, 0.0), []],
+                                  [-math.copysign(sm, jp), d, [(1, sg * vmax), (2, 0.0)]],
+                                  [math.copysign(sm, jp), d, [(3, jp)]],
+                                  [0.0, max(t - tau - d, 0.0), evs]] + arcs[k + 1:])
     # the touch may also belong on a snap arc next to the one with the excess (measured: the
     # LP optimum touches vmax on the arc after a j plateau with the excess, or at the end of
     # the arc before one of opposite snap)
