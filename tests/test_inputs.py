@@ -67,6 +67,26 @@ def test_huge_ints_in_vectors_name_the_joint(call, argument, index):
     assert len(str(exc.value)) < 200
 
 
+def test_ints_just_below_the_float_overflow_are_accepted():
+    """float() overflows only at 2**1024 - 2**970 (rounding), not at int(float max): an int
+    between the two is a float, and the slow path (a numpy scalar beside it) says the same."""
+    big = 2**1024 - 2**970 - 1  # the largest int that rounds (down) to the largest float
+    assert float(big) == float(np.finfo(float).max)
+    for v in ([1, big], [np.float16(1), big]):
+        assert plan_joints([0, 0], [1, 1], v, 2, 10, 100).duration > 0.0
+
+
+@pytest.mark.parametrize("smax", [None, 100.0])
+def test_durations_too_long_for_floats_are_typed(smax):
+    """A given duration whose polynomials overflow a float (1e100 s from a moving start): a
+    typed error on the duration, not a bare OverflowError from inside the solver."""
+    for call in (lambda: plan_axis(0, 1, 1, 2, 10, smax, v0=0.2, duration=1e100),
+                 lambda: plan_joints([0, 0], [1, 2], 1, 2, 10, smax, duration=1e100)):
+        with pytest.raises(InvalidInputError) as exc:
+            call()
+        assert exc.value.argument == "duration"
+
+
 @pytest.mark.parametrize("t", ["abc", 1j, np.ma.masked_array([0.1, 0.2], [0, 1]), True])
 def test_evaluate_refuses_what_is_not_a_time(t):
     with pytest.raises(InvalidInputError) as exc:

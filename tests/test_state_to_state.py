@@ -19,15 +19,14 @@ and the larger 4th-order LP sweep.
 v/a/j constrained at the grid points, bisection on T to 1e-4; the LP resolution itself is
 ~0.5 %, so ratios slightly below 1 occur). Measured (random states within 0.6 of the limits, no
 brake; ``benchmarks/lp_ratio4.py``), 370 cases: snap-dominated smax = jmax * 10^U(-0.5, 0.3) /s
-(84) median 0.9998, max 1.036; moderate 10^U(0.3, 2) (100) median 0.999, max 1.016; wide
+(84) median 0.9997, max 1.001; moderate 10^U(0.3, 2) (100) median 0.999, max 1.016; wide
 10^U(-1, 3) (186) median 0.999, max 1.002 — none above 1.10 (moves that were, in these and in
-wider sweeps, are test_order4_structure_vs_lp; ``lp_ratio4.py --sweep 260 330``, seeds not
-used for fixing: 2 of 1,311 above 1.10, max 1.106). Asserted: <= 1.10 on the seeds below.
-4th-order given
-durations, time sync (3 and 6 joints; within 10 % of the LP lower bound) and brakes (start
-states beyond each limit): exact durations (1e-12), limits (1e-9; after the brake for v, a,
-j, the snap always), exact ends; as smax -> inf the brake plan tends to Ruckig's 3rd-order
-duration.
+wider sweeps, are test_order4_structure_vs_lp; ``lp_ratio4.py --sweep 330 400``, seeds not
+used for fixing: 0 of 1,315 above 1.10, max 1.042). Asserted: <= 1.10 on the seeds below.
+4th-order given durations, time sync (3 and 6 joints; within 10 % of the LP lower bound) and
+brakes (start states beyond each limit): exact durations (1e-12), limits (1e-9; after the brake
+for v, a, j, the snap always), exact ends; as smax -> inf the brake plan tends to Ruckig's
+3rd-order duration.
 """
 
 from __future__ import annotations
@@ -866,8 +865,9 @@ def test_order4_lazy_sync_is_the_full_search():
     (``_sync_time4``: the others take it from a moving average, no search). Reference: the
     candidate search over every joint fully solved (``sync_duration4``), the earliest duration
     every joint's constructions reach. Over random 4-joint moves the duration is that one (to
-    1e-12; never longer, shorter only where a moving average reaches below a joint's computed
-    minimum), every profile holds its limits and ends exactly, and fewer joints are solved."""
+    1e-12: it could only be shorter where a moving average reaches below a joint's computed
+    minimum, which none of these does), every profile holds its limits and ends exactly, and
+    fewer joints are solved."""
     rng = np.random.default_rng(77)
     solved = total = 0
     for _ in range(10):

@@ -76,11 +76,12 @@ def _big(value: Any) -> str:
 def _no_overflow(name: str, value: Any, index: int, valid: str = "a finite real number"
                  ) -> None:
     """Raise where ``value`` (joint ``index``) is an int beyond the float range."""
-    if isinstance(value, int) and not -_FLOAT_MAX <= value <= _FLOAT_MAX:
-        raise InvalidInputError(name, _big(value), valid, index, detail="it overflows a float")
-
-
-_FLOAT_MAX = int(sys.float_info.max)
+    if isinstance(value, int):
+        try:
+            float(value)
+        except OverflowError:
+            raise InvalidInputError(name, _big(value), valid, index,
+                                    detail="it overflows a float") from None
 
 
 def as_float(name: str, value: Any) -> float:

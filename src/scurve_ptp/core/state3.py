@@ -1802,7 +1802,7 @@ def _advance(segs, p, v, a, entered, vlim, alim, rec):
 def _validate_segments(prob, segs):
     """Exact integration + limit / target check of a general segment list (after brake)."""
     jlim = prob.jmax * (1 + 1e-12)
-    if any(abs(jk) > jlim for _, jk in segs):
+    if not all(abs(jk) <= jlim for _, jk in segs):  # (a NaN jerk too)
         return False
     vlim = prob.vmax + prob.vtol
     r = _advance(segs, 0.0, prob.v0, prob.a0, not (abs(prob.v0) > vlim), vlim,
@@ -2550,22 +2550,27 @@ def plan_duration3(ax, T, index=None):
         q = [q0]
         q += [q0 + x for x in ps[1:]]
         return _knot_profile(t, q, v, a, j, 0, q1, v1, a1, ax.lims, kind, 0)
-    if segs is None:
-        segs = _udud_solve(ax.prob, Tm)
-        kind = "UDUD/NONE"
-    if segs is None:
-        for kind, ex in _FAMILY_SCALES.items():  # noqa: B007 (kind is used after the loop)
-            segs = _limit_family_solve(ax.prob, Tm, ex)
-            if segs is not None:
-                break
+    overflow = False
+    try:
+        if segs is None:
+            segs = _udud_solve(ax.prob, Tm)
+            kind = "UDUD/NONE"
+        if segs is None:
+            for kind, ex in _FAMILY_SCALES.items():  # noqa: B007 (kind is used after the loop)
+                segs = _limit_family_solve(ax.prob, Tm, ex)
+                if segs is not None:
+                    break
+    except OverflowError:  # powers of a duration this long leave the float range
+        segs, overflow = None, True
     if segs is None:
         blk = ax.solve()
         raise InvalidInputError(
             "duration",
             T,
             f"a duration >= {blk.t_min!r} s outside the blocked intervals",
-            detail="reachable, but no profile of this duration was found: a shape not covered "
-            "yet by the fixed-duration search; please report the input",
+            detail="too long for the fixed-duration search in floating point (its polynomials "
+            "overflow)" if overflow else "reachable, but no profile of this duration was found: "
+            "a shape not covered yet by the fixed-duration search; please report the input",
         )
     q0, v0, a0 = ax.start
     q1, v1, a1 = ax.target

@@ -1322,7 +1322,9 @@ class Axis4:
     def lower_bound(self):
         """A duration no profile of this joint within the limits is shorter than: the
         3rd-order minimum between the same (q, v, a) states (a 4th-order profile that holds
-        |v|, |a|, |j| is a 3rd-order one); 0.0 where the start is beyond the limits."""
+        |v|, |a|, |j| is a 3rd-order one); 0.0 where the start is beyond the limits. (A plan
+        that brakes from inside them, e.g. where j0 forces an overshoot of vmax, may be
+        shorter: the bound only orders the joints to solve.)"""
         (q0, v0, a0, j0), (vmax, amax, jmax, _) = self.start, self.lims
         if abs(v0) > vmax or abs(a0) > amax or abs(j0) > jmax:
             return 0.0
@@ -1808,6 +1810,7 @@ class Axis4:
         the planner has none: between the nearest durations verified on the constructions'
         grids and the exact blocked intervals of the moving averages' 3rd-order parts.
         ``(T, T)`` when one of those should reach ``T``."""
+        self.solve()
         if T < self.t_min:
             return (0.0, self.t_min)
         self._complete()
@@ -1849,6 +1852,7 @@ class Axis4:
         return (lo, hi)
 
     def blocked_error(self, T, index=None):
+        self.solve()
         if T < self.t_min:
             return BlockedDurationError(T, self.t_min, [], (0.0, self.t_min), index)
         lo, hi = self.gap(T)
@@ -1939,7 +1943,9 @@ def sync_duration4(axes, max_candidates: int = _SYNC_CANDIDATES):
 
     The candidates: the largest minimum, then the durations where a joint's reachable ranges
     begin (at most ``max_candidates``), each tried joint by joint, the joint that failed last
-    first."""
+    first. Unsolved axes are solved first."""
+    for ax in axes:
+        ax.solve()
     lower = max(ax.t_min for ax in axes)
     order = list(range(len(axes)))
     pts = [lower]

@@ -264,19 +264,18 @@ def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
                 _solved4(ax, k)
             r = sync_duration4(axes)
         T, profs = r
-    else:
-        profs = [ax.quick_at(T) for ax in axes]
-        rest = [k for k in range(n) if profs[k] is None]
-        for k in rest:
-            _solved4(axes[k], k)
-        if rest:  # below a minimum: name the binding joint (the largest minimum)
-            k = max(rest, key=lambda i: axes[i].t_min)
-            if T < axes[k].t_min * (1 - 1e-12):
-                raise axes[k].blocked_error(T, k)
-        for k in rest:
-            profs[k] = axes[k].at(T)
-            if profs[k] is None:
-                raise axes[k].blocked_error(T, k)
+    else:  # every joint solved: each profile is plan_axis's of that duration
+        for k, ax in enumerate(axes):
+            _solved4(ax, k)
+        k = max(range(n), key=lambda i: axes[i].t_min)  # below it: name the binding joint
+        if T < axes[k].t_min * (1 - 1e-12):
+            raise axes[k].blocked_error(T, k)
+        profs = []
+        for k, ax in enumerate(axes):
+            p = ax.at(T)
+            if p is None:
+                raise ax.blocked_error(T, k)
+            profs.append(p)
     label = "time (phase not possible)" if mode == "phase" else "time"
     return StateTrajectory(tuple(profs), 4, label, T)
 
