@@ -253,20 +253,17 @@ def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
         return StateTrajectory(tuple(zeros), 4, "none" if mode == "none" else "time", 0.0)
     axes = [Axis4(*a, solve=False) for a in args]
     if mode == "none" and T is None:
-        for k, ax in enumerate(axes):
-            _solved4(ax, k)
+        _solve_all4(axes)
         profs = [z if z is not None else ax.profile for z, ax in zip(zeros, axes, strict=True)]
         return StateTrajectory(tuple(profs), 4, "none", max(p.duration for p in profs))
     if T is None:
         r = _sync_time4(axes)
         if r is None:  # a solved joint misses the largest minimum: the candidate search
-            for k, ax in enumerate(axes):
-                _solved4(ax, k)
+            _solve_all4(axes)
             r = sync_duration4(axes)
         T, profs = r
     else:  # every joint solved: each profile is plan_axis's of that duration
-        for k, ax in enumerate(axes):
-            _solved4(ax, k)
+        _solve_all4(axes)
         k = max(range(n), key=lambda i: axes[i].t_min)  # below it: name the binding joint
         if T < axes[k].t_min * (1 - 1e-12):
             raise axes[k].blocked_error(T, k)
@@ -286,6 +283,11 @@ def _solved4(ax: Axis4, k: int) -> None:
         ax.solve()
     except InvalidInputError as e:
         raise _indexed(e, k) from None
+
+
+def _solve_all4(axes: Sequence[Axis4]) -> None:
+    for k, ax in enumerate(axes):
+        _solved4(ax, k)
 
 
 def _sync_time4(axes: Sequence[Axis4]):
