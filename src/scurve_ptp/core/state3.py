@@ -1573,18 +1573,23 @@ def check_target(v1, a1, vmax, amax, jmax):
         )
 
 
+def _target_inside(v1, a1, vmax, amax, jmax):
+    """Whether :func:`check_target` accepts (v1, a1): its conditions in one expression (the
+    fast path of validated floats; check_target names what fails)."""
+    return (abs(v1) <= vmax and abs(a1) <= amax
+            and not (a1 < 0 and v1 + (a1 * a1) / (2 * jmax) > vmax)
+            and not (a1 > 0 and v1 + (a1 * a1) / (2 * -jmax) < -vmax))
+
+
 def _check_inputs(q0, v0, a0, q1, v1, a1, vmax, amax, jmax):
     if (type(q0) is float and type(v0) is float and type(a0) is float and type(q1) is float
             and type(v1) is float and type(a1) is float and type(vmax) is float
             and type(amax) is float and type(jmax) is float
             and math.isfinite(q0 + v0 + a0 + q1 + v1 + a1)
             and 0.0 < vmax < math.inf and 0.0 < amax < math.inf and 0.0 < jmax < math.inf):
-        # plain finite floats: what the checks below return unchanged (check_target's
-        # conditions written out; it raises where one fails)
-        if not (abs(v1) <= vmax and abs(a1) <= amax
-                and not (a1 < 0 and v1 + (a1 * a1) / (2 * jmax) > vmax)
-                and not (a1 > 0 and v1 + (a1 * a1) / (2 * -jmax) < -vmax)):
-            check_target(v1, a1, vmax, amax, jmax)
+        # plain finite floats: what the checks below return unchanged
+        if not _target_inside(v1, a1, vmax, amax, jmax):
+            check_target(v1, a1, vmax, amax, jmax)  # (raises)
         return q0, v0, a0, q1, v1, a1, vmax, amax, jmax
     vals = [
         val.as_float(name, x)
@@ -1611,10 +1616,8 @@ class Axis3:
             q0, v0, a0, q1, v1, a1, vmax, amax, jmax = _check_inputs(
                 q0, v0, a0, q1, v1, a1, vmax, amax, jmax
             )
-        elif not (abs(v1) <= vmax and abs(a1) <= amax
-                  and not (a1 < 0 and v1 + (a1 * a1) / (2 * jmax) > vmax)
-                  and not (a1 > 0 and v1 + (a1 * a1) / (2 * -jmax) < -vmax)):
-            check_target(v1, a1, vmax, amax, jmax)  # (raises: see _check_inputs)
+        elif not _target_inside(v1, a1, vmax, amax, jmax):
+            check_target(v1, a1, vmax, amax, jmax)  # (raises)
         self.start = (q0, v0, a0)
         self.target = (q1, v1, a1)
         self.lims = (vmax, amax, jmax)
