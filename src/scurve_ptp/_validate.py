@@ -73,15 +73,16 @@ def _big(value: Any) -> str:
     return f"{sign}{digits[0]}.{digits[1:7]:0<6}e+{len(digits) - 1}"
 
 
-def _no_overflow(name: str, value: Any, index: int, valid: str = "a finite real number"
-                 ) -> None:
-    """Raise where ``value`` (joint ``index``) is an int beyond the float range."""
+def _no_overflow(name: str, value: Any, index: int, valid: str = "a finite real number",
+                 where: str = "") -> None:
+    """Raise where ``value`` (joint ``index``; ``where``: e.g. "move 3; ") is an int beyond
+    the float range."""
     if isinstance(value, int):
         try:
             float(value)
         except OverflowError:
             raise InvalidInputError(name, _big(value), valid, index,
-                                    detail="it overflows a float") from None
+                                    detail=f"{where}it overflows a float") from None
 
 
 def as_float(name: str, value: Any) -> float:
@@ -223,8 +224,7 @@ def _plain_list(value: Any) -> list[float] | None:
 
 def position_vector(name: str, value: Any, n: int | None = None) -> list[float]:
     """Validate a 1-D vector of finite positions; return it as a list of floats."""
-    vals: list[float] | None
-    vals = None
+    vals: list[float] | None = None
     if isinstance(value, (list, tuple)) and _PLAIN_TYPES.issuperset(map(type, value)):
         try:
             vals = list(map(float, value))  # (the list case of _fast_floats, written out)
@@ -337,16 +337,13 @@ def _raise_bad_row(name: str, value: Any) -> None:
         except InvalidInputError:
             for k, x in enumerate(row if isinstance(row, Sequence) else ()):
                 if _is_bool(x) or not isinstance(x, Sequence | str | bytes):
+                    _no_overflow(name, x, k, where=f"move {i}; ")
                     try:
                         if not _is_bool(x):
                             float(x)
                             continue
                     except (TypeError, ValueError):
                         pass
-                    except OverflowError:
-                        raise InvalidInputError(name, _big(x), "a finite real number", k,
-                                                detail=f"move {i}; it overflows a float"
-                                                ) from None
                 what = _not_a_number(x)
                 raise InvalidInputError(
                     name, x, "a finite real number" + (f" (not {what})" if what else ""),
