@@ -51,6 +51,9 @@ class MotionPlan(Protocol):
       before 0 the start state, after ``duration`` the goal state.
     * ``sample(dt)`` — :class:`~scurve_ptp.core.Samples` ``(t, q, v, a, j, s)`` every ``dt``
       with ``t[0] = 0`` and ``t[-1] = duration``.
+    * ``state(t)`` — ``(q (nq,), v, a, j (nv,))`` at one time ``t`` [s] (new arrays;
+      before 0 the start state, after ``duration`` the goal state): where a blended
+      sequence joins two plans.
     * ``check`` — the :class:`~scurve_ptp.CheckReport` (computed on first access).
 
     Optional members (:data:`OPTIONAL`: a plan that does not declare one has its default):
@@ -105,6 +108,8 @@ class MotionPlan(Protocol):
 
     def sample(self, dt: float) -> Samples: ...
 
+    def state(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
+
 
 OPTIONAL: dict[str, Any] = {"scene": None, "clearance": 0.0, "collisions": "ignore",
                             "joints_monotone": False}
@@ -118,7 +123,7 @@ def plan_option(plan: Any, name: str) -> Any:
 
 MEMBERS = ("robot", "duration", "limits", "order", "q_start", "q_goal", "goal_pose",
            "position_only", "tcp_speed_limit", "knots", "peaks", "label", "check", "evaluate",
-           "sample")
+           "sample", "state")
 """The members of :class:`MotionPlan`."""
 
 

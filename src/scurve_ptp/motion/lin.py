@@ -74,7 +74,6 @@ from numpy.polynomial import chebyshev as cheb
 from .. import _validate as val
 from ..check.collision import SweptResult, check_plan_collisions, collision_error
 from ..core.axis import AxisProfile, plan_axis
-from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, PathError
 from ..robot.ik import beyond_reach
 from ..robot.model import Limits, Robot, check_robot
@@ -234,23 +233,6 @@ class LinPlan(PlanBase):
         for i in range(len(u)):
             q[i] = kin.refine(q[i], path, float(u[i]), self.ik_tol)
         return q
-
-    def sample(self, dt: float) -> Samples:
-        """Sample every ``dt`` [s]: ``t`` (N,), ``q`` (N, nq), ``v``, ``a``, ``j``, ``s`` (N, nv).
-
-        ``t[0] = 0`` and ``t[-1] = duration`` exactly; ``q[-1]`` is ``q_goal``.
-
-        Raises:
-            InvalidInputError: ``dt`` not positive, or so small the samples exceed the cap.
-        """
-        dt = val.positive_float("dt", dt)
-        check_sample_count(self.duration, self.robot.nv, dt)
-        t = sample_times(self.duration, dt)
-        return Samples(t, *self.evaluate(t))
-
-    def tcp_poses(self, t: Any) -> list[pin.SE3]:
-        """End-effector placements at times ``t`` [s] (FK of :meth:`evaluate`)."""
-        return [self.robot.fk(qi) for qi in self.evaluate(t)[0]]
 
 
 def plan_lin(
