@@ -175,7 +175,7 @@ def test_motion_lin(tmp_path, capsys):
                          out_csv)
     assert code == 0, err
     assert "LIN, 4th order" in out and out_csv.is_file()
-    dev_mm = float(out.split("max distance from the straight segment")[1].split("mm")[0])
+    dev_mm = float(out.split("max distance from the programmed path")[1].split("mm")[0])
     assert dev_mm < 1e-3  # 1e-6 m
     assert "peak speed" in out and "(limit 0.2)" in out
     code, _, err = run(capsys, "plan", "--robot", "ur5", "--motion", "lin", "--goal", 0.4, 0.2,

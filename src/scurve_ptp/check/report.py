@@ -62,8 +62,10 @@ class CheckReport:
         tcp_peak_speed: Peak TCP linear speed [m/s] (refined between samples).
         tcp_peak_angular_speed: Peak TCP angular speed (sampled) [rad/s].
         tcp_speed_limit: The requested TCP speed limit [m/s] or ``None``.
-        max_line_deviation: Largest distance of the TCP path from the straight start–goal
-            segment [m].
+        max_path_deviation: Largest distance of the sampled TCP path from the programmed path
+            [m]: the line of a LIN, the arc of a CIRC, the straight start–goal segment of a
+            PTP (the plan's ``path`` option).
+        max_line_deviation: ``max_path_deviation`` (its name before CIRC, kept as an alias).
         max_jerk_jump: Largest |j(t⁺) − j(t⁻)| at the profile knots, as a fraction of the
             joint's jerk limit (≈ 1 for the 7-segment profile, whose jerk steps).
         knots_checked: Number of knots checked.
@@ -105,6 +107,7 @@ class CheckReport:
     tcp_peak_speed: float
     tcp_peak_angular_speed: float
     tcp_speed_limit: float | None
+    max_path_deviation: float
     max_line_deviation: float
     max_jerk_jump: float
     knots_checked: int
@@ -162,7 +165,7 @@ class CheckReport:
         lines.append(
             f"  TCP: path {self.tcp_path_length:.4f} m, peak speed {self.tcp_peak_speed:.4f} "
             f"m/s{lim}, peak angular speed {self.tcp_peak_angular_speed:.4f} rad/s, "
-            f"max distance from the straight segment {self.max_line_deviation * 1e3:.2f} mm")
+            f"max distance from the programmed path {self.max_path_deviation * 1e3:.2f} mm")
         cont = "continuous" if self.jerk_continuous else "NOT continuous"
         lines.append(f"  jerk at {self.knots_checked} knots: largest jump "
                      f"{self.max_jerk_jump:.3g} of the jerk limit — {cont}")

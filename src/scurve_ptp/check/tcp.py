@@ -1,4 +1,6 @@
-"""Check section: the TCP path by FK — length, peak speeds, distance from the straight line."""
+"""Check section: the TCP path by FK — length, peak speeds, distance from the programmed path
+(the plan's ``path`` option: the line of a LIN, the arc of a CIRC; else the straight TCP
+segment from start to goal, as for a PTP)."""
 
 from __future__ import annotations
 
@@ -8,6 +10,7 @@ import numpy as np
 
 from ..core.profile import Samples
 from ..kinematics import refine_peak_speed, tcp_states
+from ..motion.base import plan_option
 from .limits import LIMIT_RTOL
 
 if TYPE_CHECKING:
@@ -18,13 +21,14 @@ class Section(NamedTuple):
     tcp_path_length: float
     tcp_peak_speed: float
     tcp_peak_angular_speed: float
-    max_line_deviation: float
+    max_path_deviation: float
+    max_line_deviation: float  # the same value: the name of before CIRC (an alias)
     problems: list[str]
 
 
 def measure(plan: MotionPlan, samples: Samples) -> Section:
     """TCP positions and velocities at every sample; the peak linear speed refined between
-    samples (golden section); the largest distance from the start–goal segment."""
+    samples (golden section); the largest distance from the programmed path."""
     robot = plan.robot
     t = samples.t
     pos, lin, ang = tcp_states(robot, samples.q, samples.v)
@@ -39,7 +43,9 @@ def measure(plan: MotionPlan, samples: Samples) -> Section:
         problems.append(f"TCP speed {peak_speed:.6g} m/s > limit {limit:g} m/s")
     if not np.all(np.isfinite(pos)) or not np.all(np.isfinite(lin)):
         problems.append("NaN or inf in the TCP path")
-    return Section(path_len, float(peak_speed), peak_ang, line_deviation(pos), problems)
+    path = plan_option(plan, "path")
+    dev = float(np.max(path.distance(pos))) if path is not None else line_deviation(pos)
+    return Section(path_len, float(peak_speed), peak_ang, dev, dev, problems)
 
 
 def line_deviation(pos: np.ndarray) -> float:

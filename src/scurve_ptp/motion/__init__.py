@@ -4,6 +4,9 @@
 * :mod:`.endpoints` — start and goal parsing (poses, configurations, joint angles).
 * :mod:`.ptp` — point to point in joint space: :func:`plan_ptp`, :class:`PTPPlan`.
 * :mod:`.lin` — the TCP on a straight line: :func:`plan_lin`, :class:`LinPlan`.
+* :mod:`.circ` — the TCP on an arc: :func:`plan_circ`, :class:`CircPlan`.
+* :mod:`.path` — the Cartesian path family LIN and CIRC share (paths, follower, series,
+  stretch, :class:`~.path.plan.PathPlan`).
 
 The motion types are loaded on first use: ``check/`` and the other consumers import
 :mod:`.base` alone, so that importing them never imports a motion type (no cycle).
@@ -14,7 +17,7 @@ import importlib
 from .base import MotionPlan, Samples
 
 _LAZY = {"Candidate": "ptp", "PTPPlan": "ptp", "plan_ptp": "ptp", "LinPlan": "lin",
-         "plan_lin": "lin"}
+         "plan_lin": "lin", "CircPlan": "circ", "plan_circ": "circ"}
 
 
 def __getattr__(name: str) -> object:
@@ -23,4 +26,5 @@ def __getattr__(name: str) -> object:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-__all__ = ["Candidate", "LinPlan", "MotionPlan", "PTPPlan", "Samples", "plan_lin", "plan_ptp"]
+__all__ = ["Candidate", "CircPlan", "LinPlan", "MotionPlan", "PTPPlan", "Samples", "plan_circ",
+           "plan_lin", "plan_ptp"]

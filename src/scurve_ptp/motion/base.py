@@ -61,8 +61,11 @@ class MotionPlan(Protocol):
     ``clearance`` [m] (default 0), ``collisions`` (``"avoid"``, ``"report"`` or
     ``"ignore"``: whether the check's collision section runs; default ``"ignore"``) and
     ``joints_monotone`` (True when no joint reverses, as in rest-to-rest PTP: the swept
-    collision check then bounds each joint's travel by ``|Δq|``; default False). Read them
-    with :func:`plan_option`.
+    collision check then bounds each joint's travel by ``|Δq|``; default False) and ``path``
+    (the programmed Cartesian path, a :class:`~scurve_ptp.motion.path.Path` whose
+    ``distance(points)`` the check's TCP section reports as ``max_path_deviation``; default
+    ``None``: the straight TCP segment from start to goal). Read them with
+    :func:`plan_option`.
     """
 
     @property
@@ -112,7 +115,7 @@ class MotionPlan(Protocol):
 
 
 OPTIONAL: dict[str, Any] = {"scene": None, "clearance": 0.0, "collisions": "ignore",
-                            "joints_monotone": False}
+                            "joints_monotone": False, "path": None}
 """The optional members of :class:`MotionPlan` and their defaults."""
 
 

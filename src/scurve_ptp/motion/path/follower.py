@@ -143,7 +143,8 @@ class WalkFailure(Exception):
 
 
 def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: float,
-          velocity: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+         velocity: np.ndarray, fit_rtol: float = FIT_RTOL,
+         min_nodes_redundant: int = MIN_NODES) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The Chebyshev coefficients of q'(u) (n, nv) and the configurations at u = 0 (the
     start refined onto the path's start pose to 1e-13) and u = 1.
 
@@ -157,11 +158,16 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
     limits give the stretch a failure's message reports: ``max |q'_j| u̇_max / v_j`` over the
     nodes solved (an estimate of the λ the path would need, from its velocity alone).
 
+    ``fit_rtol``: the fit's accuracy at the validation nodes, relative to max |q'|.
+    ``min_nodes_redundant``: the first degree M for an arm of more than 6 joints, whose
+    nodes follow the minimum-norm flow only to the RK4 error (∝ M⁻⁴), which the series'
+    integral q(u) inherits in the self-motion.
+
     Raises:
         PathError: No accurate walk on the finest grid.
     """
     kin = Kinematics(robot)
-    m = MIN_NODES
+    m = MIN_NODES if kin.square else min_nodes_redundant
     failure: WalkFailure | None = None
     prev: tuple[np.ndarray, np.ndarray] | None = None
     while m <= MAX_NODES:
@@ -184,8 +190,8 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
         fit = np.asarray(cheb.chebval(2.0 * u_odd - 1.0, coef)).T
         scale = max(float(np.nanmax(np.abs(dqs))), 1e-300)
         err = np.nan_to_num(np.abs(fit - dqs[1::2]) / scale, nan=0.0)
-        if float(np.max(err)) <= FIT_RTOL:
-            return chop(coef, scale), qs[0], qs[-1]
+        if float(np.max(err)) <= fit_rtol:
+            return chop(coef, scale, fit_rtol), qs[0], qs[-1]
         i_odd, j_odd = (int(x) for x in np.unravel_index(int(np.argmax(err)), err.shape))
         failure = WalkFailure(float(u_odd[i_odd]), f"the joint path is not smooth enough to "
                                f"follow (fit error {float(np.max(err)):.2g} of max |q'| with "
@@ -193,7 +199,7 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
                                dqs[0::2])
         # the nodes to keep: all of a walked grid, the fit nodes of a refined one
         prev = (qs, dqs) if np.all(np.isfinite(dqs)) else (qs[0::2], dqs[0::2])
-        m = next_degree(coef, scale, m, MAX_NODES)
+        m = next_degree(coef, scale, m, MAX_NODES, fit_rtol)
     assert failure is not None
     lam = None
     reason = failure.reason

@@ -46,8 +46,8 @@ from ..endpoints import (
 )
 from ..plan import PlanBase
 from .base import Path
-from .follower import Kinematics, path_error, walk
-from .series import Series
+from .follower import MIN_NODES, Kinematics, path_error, walk
+from .series import FIT_RTOL, Series
 from .stretch import stretch
 
 __all__ = ["ROT_PER_METRE", "PathPlan", "cartesian_limits", "plan_path"]
@@ -228,6 +228,8 @@ def plan_path(
     clearance: Any,
     collisions: Any,
     speed_cap: Callable[[Path, tuple[float, ...]], float] | None = None,
+    fit_rtol: float = FIT_RTOL,
+    min_nodes_redundant: int = MIN_NODES,
     **fields: Any,
 ) -> Any:
     """The plan of class ``cls`` of a motion along ``build(start placement, goal placement)``.
@@ -235,8 +237,9 @@ def plan_path(
     Validates the common arguments (named as the planners name them), resolves the start
     and the goal (:mod:`..endpoints`), builds the path, plans ``u(t)`` under the path's
     limits (``speed_cap(path, tcp)``, if given, a further cap on ``u̇`` [1/s]), walks and
-    fits the joint path, stretches for the joint limits and checks collisions. ``fields``
-    are passed to ``cls``.
+    fits the joint path (to ``fit_rtol`` of max |q'| at the validation nodes, from the
+    degree ``min_nodes_redundant`` for more than 6 joints: :func:`.follower.walk`),
+    stretches for the joint limits and checks collisions. ``fields`` are passed to ``cls``.
     """
     check_robot(robot)
     if robot.nv < 6:
@@ -288,7 +291,8 @@ def plan_path(
         q_end = q_start.copy()
     else:
         coef, q_start, q_end = walk(robot, path, q_start, ik_tol, prof.peaks.v,
-                                    np.asarray(limits.v, dtype=float))
+                                    np.asarray(limits.v, dtype=float), fit_rtol,
+                                    min_nodes_redundant)
     if q_goal_req is not None and path.moves:
         if robot.nv == 6 and not same_configuration(robot, q_end, q_goal_req):
             raise path_error(robot, path, 1.0, f"the {path.noun} from the start's IK branch "

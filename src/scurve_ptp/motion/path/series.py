@@ -90,25 +90,26 @@ def lobatto(n: int) -> np.ndarray:
     return (1.0 - np.cos(np.pi * np.arange(n + 1) / n)) / 2.0
 
 
-def next_degree(coef: np.ndarray, scale: float, m: int, m_max: int) -> int:
+def next_degree(coef: np.ndarray, scale: float, m: int, m_max: int,
+                fit_rtol: float = FIT_RTOL) -> int:
     """The next degree to try: the power of two (at least 2m) beyond 1.25 × the degree at
     which the coefficients' envelope, extrapolated log-linearly from its second half,
-    falls to FIT_RTOL / 10 (just 2m when it does not decay)."""
+    falls to ``fit_rtol`` / 10 (just 2m when it does not decay)."""
     env = np.log10(np.maximum(np.max(np.abs(coef), axis=1) / scale, 1e-300))
     n = np.arange(len(env), dtype=float)
     half = n >= len(env) // 2
     slope, icpt = np.polyfit(n[half], env[half], 1)
     m_new = 2 * m
     if slope < -1e-3:
-        need = (math.log10(FIT_RTOL) - 1.0 - icpt) / slope
+        need = (math.log10(fit_rtol) - 1.0 - icpt) / slope
         while m_new < 1.25 * need and m_new < m_max:
             m_new *= 2
     return m_new
 
 
-def chop(coef: np.ndarray, scale: float) -> np.ndarray:
-    """The series without its tail of coefficients below 1e-3 × FIT_RTOL × scale."""
+def chop(coef: np.ndarray, scale: float, fit_rtol: float = FIT_RTOL) -> np.ndarray:
+    """The series without its tail of coefficients below 1e-3 × ``fit_rtol`` × scale."""
     mags = np.max(np.abs(coef), axis=1)
-    big = np.flatnonzero(mags > 1e-3 * FIT_RTOL * scale)
+    big = np.flatnonzero(mags > 1e-3 * fit_rtol * scale)
     n = int(big[-1]) + 1 if big.size else 1
     return coef[:n].copy()
