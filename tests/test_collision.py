@@ -12,7 +12,6 @@ from __future__ import annotations
 import dataclasses
 import gc
 import math
-import os
 import pathlib
 import threading
 import weakref
@@ -36,8 +35,6 @@ from scurve_ptp.errors import CollisionError
 from scurve_ptp.robot import collision as rc
 from scurve_ptp.scene import READERS, Scene, load_scene
 
-slow = pytest.mark.skipif(os.environ.get("SCURVE_PTP_SLOW") != "1",
-                          reason="slow (many plans): set SCURVE_PTP_SLOW=1")
 EXAMPLE_SCENE = pathlib.Path(__file__).resolve().parents[1] / "examples" / "scene.toml"
 
 
@@ -673,7 +670,7 @@ def test_ground_truth_few_plans(name, seed):
     assert stats["free"] + stats["contact"] + stats["none"] == 4
 
 
-@slow
+@pytest.mark.slow
 @pytest.mark.parametrize("name,seed", [("ur5", 7), ("panda", 8)])
 def test_ground_truth_many_plans(name, seed):
     """100 plans per robot (~1 min each): no plan called free has a dense contact."""

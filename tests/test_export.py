@@ -16,14 +16,8 @@ import pathlib
 import numpy as np
 import pytest
 
-from scurve_ptp import InvalidInputError, load_robot, plan_ptp
+from scurve_ptp import InvalidInputError, plan_ptp
 from scurve_ptp.export import FORMATS, format_of, write
-
-
-@pytest.fixture(scope="module")
-def plan():
-    robot = load_robot("ur5")
-    return plan_ptp(robot, [0.3, -1.2, 1.4, -1.7, -1.5, 0.2])
 
 
 def test_registry_picks_the_longest_ending():

@@ -134,11 +134,6 @@ def test_segment_shorter_than_the_time_resolution_keeps_its_limits():
     assert np.all(np.abs(a) <= args[3] * (1 + 1e-9))
 
 
-@pytest.fixture(scope="module")
-def ur5():
-    return load_robot("ur5")
-
-
 DOWN = (math.pi, 0.0, 0.0)
 
 

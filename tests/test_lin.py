@@ -21,7 +21,6 @@ The default run plans 12 random lines per robot; ``SCURVE_PTP_SLOW=1`` runs 200 
 from __future__ import annotations
 
 import math
-import os
 import time
 
 import numpy as np
@@ -44,8 +43,6 @@ from scurve_ptp import (
 from scurve_ptp.export import write
 from scurve_ptp.motion.base import is_motion_plan
 
-SLOW = bool(os.environ.get("SCURVE_PTP_SLOW"))
-slow = pytest.mark.skipif(not SLOW, reason="set SCURVE_PTP_SLOW=1 for the 200-line sweep")
 # collisions="ignore": lines near random configurations; the line's geometry is the subject
 # here (the collision-checked LIN is in tests/test_ptp_collisions.py)
 LIMITS = {"tcp_velocity": 0.5, "tcp_acceleration": 2.0, "tcp_jerk": 20.0, "tcp_snap": 400.0,
@@ -183,7 +180,7 @@ def test_random_lines_on_the_segment_within_limits(name):
         assert plan.check.ok, plan.check.problems
 
 
-@slow
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(ROBOTS))
 def test_random_lines_sweep(name):
     robot = ROBOTS[name]()

@@ -20,11 +20,6 @@ START = pose((0.40, -0.30, 0.40), rpy=DOWN)
 
 
 @pytest.fixture(scope="module")
-def ur5():
-    return load_robot("ur5")
-
-
-@pytest.fixture(scope="module")
 def cell():
     """A table under the base and a post between start and goal: the faster candidates
     sweep a link through the post or the table at 1 cm clearance, a later one does not."""

@@ -36,6 +36,7 @@ import os
 
 import numpy as np
 import pytest
+from conftest import SLOW
 from hypothesis import given, settings
 from hypothesis import strategies as hst
 from strategies import log_uniform
@@ -47,7 +48,6 @@ from scurve_ptp.core.axis import AxisProfile
 
 ruckig = pytest.importorskip("ruckig")
 
-SLOW = os.environ.get("SCURVE_PTP_SLOW") == "1"
 N_RANDOM = int(os.environ.get("SCURVE_PTP_S2S_N", "2000" if SLOW else "300"))
 
 

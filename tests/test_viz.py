@@ -156,11 +156,6 @@ def children_of(pid: int) -> list[int]:
 
 
 @pytest.fixture(scope="module")
-def plan() -> Any:
-    return browser.ur5_plan()
-
-
-@pytest.fixture(scope="module")
 def pose_plan(plan: Any) -> Any:
     """A UR5 plan to a goal *pose* (FK of UR5_Q_GOAL), so ``goal_pose`` is set."""
     oMgoal = ee_placement(plan.robot, browser.UR5_Q_GOAL)

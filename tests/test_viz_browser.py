@@ -80,11 +80,6 @@ def next_frames(page: Any) -> None:
 
 
 @pytest.fixture(scope="module")
-def plan() -> Any:
-    return browser.ur5_plan()
-
-
-@pytest.fixture(scope="module")
 def html_file(plan: Any, tmp_path_factory: pytest.TempPathFactory) -> Any:
     from scurve_ptp.viz import save_html
 
