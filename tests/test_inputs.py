@@ -216,3 +216,24 @@ def test_joint_trajectory_state_to_replan_from():
     q2, v2, a2, _ = re.state(0.0)
     np.testing.assert_allclose(np.concatenate([q2, v2, a2]), np.concatenate([q, v, a]),
                                rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("robot_name, value", [
+    # 7 numbers to the 7-joint Panda: xyz + quaternion, read as joints (joint 4 out of range)
+    ("panda", [0.4, 0.1, 0.5, 1.0, 0.0, 0.0, 0.0]),
+    # 6 numbers to the 6-joint UR5: xyz + rpy, read as joints (joint 4 beyond 2 pi)
+    ("ur5", [0.4, 0.1, 0.5, 7.0, 0.0, 0.0]),
+])
+@pytest.mark.parametrize("argument", ["goal", "start"])
+def test_a_pose_read_as_joints_says_how_to_give_a_pose(robot_name, value, argument):
+    """Where a flat list could be a pose or the robot's joints, it is read as joints; when
+    those fail, the error still names the joint and also says how to give a pose."""
+    robot = load_robot(robot_name)
+    kw = {"goal": value} if argument == "goal" else {"goal": robot.home, "start": value}
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(robot, **kw)
+    msg = str(exc.value)
+    assert exc.value.argument == argument and exc.value.index == 3
+    assert exc.value.what == robot.joint_names[3] and robot.joint_names[3] in msg
+    assert "pose((x, y, z), quat=" in msg and f"{robot.nq} numbers" in msg
+    assert "\n" not in msg

@@ -23,7 +23,7 @@ from robots_fixtures import (
     random_q,
 )
 
-from scurve_ptp import InvalidInputError, ScurvePtpError
+from scurve_ptp import InvalidInputError, ScurvePtpError, plan_lin, plan_ptp
 from scurve_ptp.robot import Robot, as_se3, bundled_robots, load_robot, pose, robots_dir
 
 LIMITS = dict(acceleration=5.0, jerk=50.0, snap=1000.0)
@@ -134,12 +134,37 @@ def test_urdf_package_meshes_resolve():
             assert pathlib.Path(g.meshPath).is_file(), g.meshPath
 
 
-@pytest.mark.parametrize("missing", ["acceleration", "jerk", "snap"])
+@pytest.mark.parametrize("missing", ["acceleration", "jerk"])
 def test_missing_limit_is_an_error_not_a_default(missing):
     kw = dict(LIMITS)
     del kw[missing]
     with pytest.raises(InvalidInputError, match=missing):
         load_robot(UR5_URDF, ee_frame="tool0", **kw)
+
+
+def test_missing_snap_is_needed_by_4th_order_plans_only():
+    """URDFs and MoveIt files carry no snap: the robot loads without one (snap = +inf,
+    "none given"), a 3rd-order plan is the one it would be with any snap, and a 4th-order
+    plan is refused with a message saying how to give it."""
+    kw = {k: v for k, v in LIMITS.items() if k != "snap"}
+    r = load_robot(UR5_URDF, ee_frame="tool0", **kw)
+    assert r.snap.shape == (6,) and np.all(np.isposinf(r.snap))
+    with_snap = load_robot(UR5_URDF, ee_frame="tool0", **LIMITS)
+    goal = [0.3, -1.2, 1.4, -1.7, -1.5, 0.2]
+    p3 = plan_ptp(r, goal, start=np.zeros(6), order=3)
+    ref = plan_ptp(with_snap, goal, start=np.zeros(6), order=3)
+    assert p3.duration == ref.duration and p3.check.ok
+    t = np.linspace(0.0, ref.duration, 101)
+    np.testing.assert_array_equal(p3.evaluate(t)[0], ref.evaluate(t)[0])
+    for order in (4, None):
+        with pytest.raises(InvalidInputError, match="snap=") as exc:
+            plan_ptp(r, goal, start=np.zeros(6), **({} if order is None else {"order": order}))
+        assert exc.value.argument == "snap" and "order=3" in str(exc.value)
+        with pytest.raises(InvalidInputError, match="snap=") as exc:
+            plan_lin(r, r.fk(np.array(goal)), start=np.array(goal) + 0.05, tcp_velocity=0.1,
+                     tcp_acceleration=1.0, tcp_jerk=10.0, tcp_snap=100.0)
+        assert exc.value.argument == "snap"
+    assert r.summary()["snap"] == [None] * 6  # JSON has no infinity
 
 
 def test_missing_ee_frame_for_urdf():

@@ -355,6 +355,88 @@ def test_moveit_joint_limits_yaml(tmp_path):
     np.testing.assert_array_equal(r.velocity, [math.pi, 1.5, math.pi, math.pi, math.pi])
 
 
+UR5_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
+              "wrist_2_joint", "wrist_3_joint")
+# Written here, per joint k: v = 1 + k/10, a = 2 + k, j = 30 + 10 k (never the URDF's or
+# the bundled config's values).
+FILE_V = [1.0 + k / 10 for k in range(6)]
+FILE_A = [2.0 + k for k in range(6)]
+FILE_J = [30.0 + 10 * k for k in range(6)]
+
+
+def _moveit_yaml(joints=UR5_JOINTS, has=True) -> str:
+    flag = "true" if has else "false"
+    lines = ["joint_limits:"]
+    for k, name in enumerate(UR5_JOINTS):
+        if name not in joints:
+            continue
+        lines += [f"  {name}:", f"    has_velocity_limits: {flag}",
+                  f"    max_velocity: {FILE_V[k]}", f"    has_acceleration_limits: {flag}",
+                  f"    max_acceleration: {FILE_A[k]}", f"    has_jerk_limits: {flag}",
+                  f"    max_jerk: {FILE_J[k]}"]
+    return "\n".join(lines) + "\n"
+
+
+KEYWORDS = dict(velocity=0.5, acceleration=4.0, jerk=45.0, snap=900.0)
+
+
+@pytest.mark.parametrize("keywords", [False, True])
+@pytest.mark.parametrize("source", ["urdf", "bundled"])
+@pytest.mark.parametrize("kind", ["complete", "partial", "has_false"])
+def test_joint_limits_file_precedence(tmp_path, kind, source, keywords):
+    """Per joint and kind: the keyword, else the file's entry, else the config (bundled) or
+    the URDF (velocity only); a URDF joint with none of them is an error naming it."""
+    joints = UR5_JOINTS if kind != "partial" else UR5_JOINTS[:2]
+    path = tmp_path / "joint_limits.yaml"
+    path.write_text(_moveit_yaml(joints, has=kind != "has_false"))
+    kw = dict(KEYWORDS) if keywords else {}
+    args = (UR5_URDF,) if source == "urdf" else ("ur5",)
+    if source == "urdf":
+        kw["ee_frame"] = "tool0"
+    in_file = [n in joints and kind != "has_false" for n in UR5_JOINTS]
+    if source == "urdf" and not keywords and not all(in_file):
+        with pytest.raises(InvalidInputError) as exc:
+            load_robot(*args, joint_limits=path, **kw)
+        assert exc.value.argument == "acceleration"
+        if kind == "partial":  # the first joint the file leaves out
+            assert exc.value.what == UR5_JOINTS[2] and "acceleration=" in str(exc.value)
+        return
+    r = load_robot(*args, joint_limits=path, **kw)
+    urdf_v = np.array(pin.buildModelFromUrdf(str(UR5_URDF)).velocityLimit)
+    ur5 = bundled("ur5")
+    fallback = {"velocity": urdf_v if source == "urdf" else ur5.velocity,
+                "acceleration": ur5.acceleration, "jerk": ur5.jerk}
+    for name, file_vals in (("velocity", FILE_V), ("acceleration", FILE_A),
+                            ("jerk", FILE_J)):
+        if keywords:
+            expect = np.full(6, KEYWORDS[name])
+        else:
+            expect = np.where(in_file, file_vals, fallback[name])
+        np.testing.assert_array_equal(getattr(r, name), expect, err_msg=name)
+    if keywords:
+        np.testing.assert_array_equal(r.snap, [900.0] * 6)
+    elif source == "bundled":
+        np.testing.assert_array_equal(r.snap, ur5.snap)
+    else:  # MoveIt files carry no snap: none given, a 3rd-order plan needs none
+        assert np.all(np.isposinf(r.snap))
+        p = plan_ptp(r, [0.3, -1.2, 1.4, -1.7, -1.5, 0.2], start=np.zeros(6), order=3)
+        assert p.check.ok
+        with pytest.raises(InvalidInputError, match="snap=") as exc:
+            plan_ptp(r, [0.3, -1.2, 1.4, -1.7, -1.5, 0.2], start=np.zeros(6), order=4)
+        assert exc.value.argument == "snap"
+
+
+@pytest.mark.parametrize("value", ["1" + "0" * 400, "1e400", "-" + "9" * 400])
+def test_huge_number_in_a_joint_limits_file_is_a_typed_error(tmp_path, value):
+    path = tmp_path / "joint_limits.yaml"
+    path.write_text("joint_limits:\n  elbow_joint:\n    has_velocity_limits: true\n"
+                    f"    max_velocity: {value}\n")
+    with pytest.raises(InvalidInputError) as exc:
+        load_robot("ur5", joint_limits=path)
+    assert exc.value.argument == "joint_limits" and "elbow_joint" in str(exc.value)
+    assert "max_velocity" in str(exc.value) and len(str(exc.value)) < 400
+
+
 @pytest.mark.parametrize("text, match", [
     ("joint_limits:\n  ghost_joint:\n    has_velocity_limits: true\n    max_velocity: 1\n",
      "ghost_joint"),

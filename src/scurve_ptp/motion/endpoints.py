@@ -59,7 +59,19 @@ def configuration(robot: Robot, name: str, value: Any) -> np.ndarray:
             name, value, f"a pose (pin.SE3 or 4x4 matrix) or a configuration of {nq} "
             f"values (model.nq for {robot.name}){angles}",
             detail=f"got {shape[0]} numbers; {hint}")
-    return robot.check_configuration(name, value, limits=True)
+    try:
+        return robot.check_configuration(name, value, limits=True)
+    except InvalidInputError as exc:
+        if shape not in ((3,), (6,), (7,)):
+            raise
+        # As many numbers as joints, and as a pose takes: read as joints; say how to
+        # give the pose this may have been.
+        raise InvalidInputError(
+            exc.argument, exc.value, exc.valid, exc.index, what=exc.what,
+            detail=f"{nq} numbers are read as the joints; for a pose give "
+            "pose((x, y, z), quat=(x, y, z, w)) or pose((x, y, z), rpy=(r, p, y)) (a "
+            "pin.SE3)" + ("; CLI: --goal X Y Z with --rpy or --quat" if name == "goal"
+                          else "")) from None
 
 
 def from_angles(robot: Robot, name: str, value: Any) -> np.ndarray:

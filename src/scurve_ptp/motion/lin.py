@@ -77,7 +77,7 @@ from ..core.axis import AxisProfile, plan_axis
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, PathError
 from ..robot.ik import beyond_reach
-from ..robot.model import Limits, Robot, check_robot
+from ..robot.model import Limits, Robot, check_robot, require_snap
 from ..robot.poses import as_se3
 from ..scene import Scene
 from .endpoints import (
@@ -345,6 +345,7 @@ def plan_lin(
                                 "arbitrary 6-D line; use plan_ptp")
     val.check_seed(seed)
     order = val.profile_order(order)
+    require_snap(robot, order)
     f = val.factor("velocity_scaling", velocity_scaling)
     check_dt = val.positive_float("check_dt", check_dt)
     ik_tol = val.positive_float("ik_tol", ik_tol)

@@ -35,7 +35,7 @@ from ..errors import IKError, InvalidInputError
 from ..kinematics import peak_tcp_speed, tcp_speed_bound
 from ..robot import collision as robot_collision
 from ..robot.ik import MAX_ITERATIONS, IKResult, beyond_reach, solve_attempts, solve_ik
-from ..robot.model import Limits, Robot, check_robot
+from ..robot.model import Limits, Robot, check_robot, require_snap
 from ..robot.poses import as_se3
 from ..scene import Scene
 from .endpoints import (
@@ -287,6 +287,7 @@ def plan_ptp(
         tcp_speed_limit = val.positive_float("tcp_speed_limit", tcp_speed_limit)
     val.count("candidates", candidates)
     order = val.profile_order(order)
+    require_snap(robot, order)
     position_only = val.flag("position_only", position_only)
     check_dt = val.positive_float("check_dt", check_dt)
     sync = val.sync_mode(sync)

@@ -130,14 +130,17 @@ def load_robot(
 
     Bundled names: see :func:`bundled_robots` (``"ur5"``, ``"panda"``, ``"paper5dof"``;
     case-insensitive).
-    For a URDF path or a model, ``ee_frame`` and the acceleration, jerk and snap limits
-    are required (URDFs carry none); velocity defaults to the URDF's (the model's
-    ``velocityLimit``). For a bundled robot, any argument given overrides its config.
-    Scalars broadcast to every joint.
+    For a URDF path or a model, ``ee_frame`` and the acceleration and jerk limits are
+    required (URDFs carry none; keywords or a ``joint_limits`` file); velocity defaults to
+    the URDF's (the model's ``velocityLimit``). For a bundled robot, any argument given
+    overrides its config. Scalars broadcast to every joint.
 
-    Limits, per joint and kind, come from the first of: the keyword (``velocity=`` …,
-    for every joint), the ``joint_limits`` file's entry for that joint, the bundled
-    config, the URDF (velocity only).
+    Limits, per joint and kind, come from the first of (precedence keyword > file >
+    config/URDF): the keyword (``velocity=`` …, for every joint), the ``joint_limits``
+    file's entry for that joint, the bundled config, the URDF (velocity only). The snap
+    limit is optional: with none of them (URDFs and MoveIt files carry no snap)
+    :attr:`Robot.snap` is ``+inf`` and only 3rd-order plans (``order=3``) can be made; a
+    4th-order plan is refused with a message naming ``snap``.
 
     Mimic joints (URDF ``<mimic>``) are honoured as Pinocchio's ``JointModelMimic``
     (``buildModelFromUrdf(..., mimic=True)``): a mimic joint is not a planning joint, has
@@ -174,7 +177,7 @@ def load_robot(
         velocity: Velocity limits [rad/s], scalar or one per remaining joint (nv).
         acceleration: Acceleration limits [rad/s²].
         jerk: Jerk limits [rad/s³].
-        snap: Snap limits [rad/s⁴].
+        snap: Snap limits [rad/s⁴]; optional (see above: needed by 4th-order plans only).
         home: Home configuration of the reduced model (nq); default the config's (without
             the entries of joints locked here), else the SRDF's ``group_state`` called
             ``"home"``, ``"ready"`` or ``"default"`` (the first present, in that order),
@@ -582,8 +585,9 @@ def _limit_default(kind: str, cfg: dict[str, Any], model: pin.Model,
 def _limit(arg_name: str, given: Any, default: Any, joint_names: tuple[str, ...],
            reduce: tuple[pin.Model, set[str]] | None, from_file: dict[str, float],
            urdf_default: bool) -> np.ndarray:
-    """One kind of limit per joint: the value given, else the joint-limits file's entry,
-    else the default (config or URDF)."""
+    """One kind of limit per joint: the value given (every joint), else the joint-limits
+    file's entry, else the default (config, or the URDF for the velocity). No snap anywhere
+    is +inf ("none given": 3rd-order plans only)."""
     nv = len(joint_names)
     if given is not None:
         return _limit_array(arg_name, given, nv, joint_names)
@@ -603,11 +607,15 @@ def _limit(arg_name: str, given: Any, default: Any, joint_names: tuple[str, ...]
                 arg_name, None, "a positive limit per joint", k, what=joint_names[k],
                 detail=f"the joint-limits file has none for {joint_names[k]!r} and URDFs "
                 f"carry no {arg_name} limits; pass {arg_name}= or add it to the file")
-        value = np.zeros(nv)
+        # The file gives every joint's: nothing of the (absent) default is left.
+        return _limit_array(arg_name, [from_file[n] for n in joint_names], nv, joint_names)
+    if value is None and arg_name == "snap":
+        return np.full(nv, math.inf)  # none given: Robot.snap documents it
     if value is None:
         raise InvalidInputError(
             arg_name, None, f"a positive limit per joint ({nv} values or a scalar)",
-            detail="URDFs carry no acceleration, jerk or snap limits; pass them")
+            detail="URDFs carry no acceleration or jerk limits; pass them, or give a "
+            "joint_limits file with them")
     arr = np.array(value, dtype=float) if urdf_vel else _limit_array(arg_name, value, nv,
                                                                        joint_names)
     for k, n in enumerate(joint_names):
@@ -905,8 +913,14 @@ def _read_joint_limits(value: Any, model: pin.Model, dirs: Sequence[str]
             if not has:
                 continue
             x = entry.get(key)
-            if isinstance(x, bool) or not isinstance(x, int | float) \
-                    or not (math.isfinite(x) and x > 0):
+            try:  # an int too large for a float (400 digits) overflows here
+                finite = not isinstance(x, bool) and isinstance(x, int | float) \
+                    and math.isfinite(float(x)) and x > 0
+            except OverflowError:
+                finite = False
+            if not finite:
+                x = x if not isinstance(x, int) or abs(x) < 10**20 else \
+                    f"an integer of {len(str(abs(x)))} digits"
                 raise InvalidInputError("joint_limits", x, f"{key}: 0 < value < inf (a "
                                         f"number, since {flag} is true)",
                                         detail=f"{path}: joint {jname!r}")

@@ -131,7 +131,9 @@ class Robot:
         velocity: Velocity limits per tangent joint, shape (nv,) [rad/s or m/s].
         acceleration: Acceleration limits, (nv,) [rad/s² or m/s²].
         jerk: Jerk limits, (nv,) [rad/s³ or m/s³].
-        snap: Snap limits, (nv,) [rad/s⁴ or m/s⁴].
+        snap: Snap limits, (nv,) [rad/s⁴ or m/s⁴]; ``+inf`` where none was given (a URDF
+            or a MoveIt ``joint_limits.yaml`` carries none): 3rd-order plans only, a
+            4th-order plan is refused (:func:`require_snap`).
         lower: Lower position limits, (nq,) [rad or m]; ``-inf`` for the (cos, sin) entries
             of continuous joints (unbounded).
         upper: Upper position limits, (nq,); ``+inf`` for continuous joints.
@@ -465,8 +467,8 @@ class Robot:
         return f"joint {self._q_joint(iq)!r}"
 
     def summary(self) -> dict[str, Any]:
-        """A JSON-friendly summary: dof, ee_frame, joint names and limits; ``urdf`` and
-        ``srdf`` are the files' paths or ``None``."""
+        """A JSON-friendly summary: dof, ee_frame, joint names and limits (a snap limit
+        not given is ``None``); ``urdf`` and ``srdf`` are the files' paths or ``None``."""
         return {
             "name": self.name,
             "dof": self.nv,
@@ -478,7 +480,7 @@ class Robot:
             "velocity": self.velocity.tolist(),
             "acceleration": self.acceleration.tolist(),
             "jerk": self.jerk.tolist(),
-            "snap": self.snap.tolist(),
+            "snap": [x if math.isfinite(x) else None for x in self.snap.tolist()],
             "home": self.home.tolist(),
             "urdf": None if self.urdf_path is None else str(self.urdf_path),
             "srdf": None if self.srdf_path is None else str(self.srdf_path),
@@ -497,3 +499,22 @@ def check_robot(robot: Any) -> Robot:
     if not isinstance(robot, Robot):
         raise InvalidInputError("robot", robot, "a Robot (from load_robot(name_or_urdf))")
     return robot
+
+
+def require_snap(robot: Robot, order: int) -> None:
+    """A profile of ``order`` 4 needs every joint's snap limit; 3rd order needs none.
+
+    Raises:
+        InvalidInputError: Naming ``snap`` and the first joint without one (``+inf``: none
+            given, as from a URDF or a MoveIt ``joint_limits.yaml``), and how to give it.
+    """
+    if order != 4:
+        return
+    missing = np.flatnonzero(~np.isfinite(robot.snap))
+    if missing.size:
+        k = int(missing[0])
+        raise InvalidInputError(
+            "snap", None, "a snap limit per joint for a 4th-order plan", k,
+            what=robot.joint_names[k] if k < len(robot.joint_names) else "joint",
+            detail="the robot has none (URDFs and MoveIt joint_limits.yaml carry no snap): "
+            "give it as load_robot(..., snap=...) (CLI --snap), or plan with order=3")
