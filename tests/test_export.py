@@ -133,3 +133,63 @@ def test_written_files_get_the_usual_permissions(plan, tmp_path):
     finally:
         os.umask(old)
     assert path.stat().st_mode & 0o777 == 0o644
+
+
+def test_write_creates_missing_folders(plan, tmp_path, monkeypatch):
+    """Like plot_profiles and save_html: missing folders are made (was a bare
+    FileNotFoundError naming the temporary file)."""
+    monkeypatch.chdir(tmp_path)
+    out = write(plan, "nodir/x.yaml", dt=0.1)
+    assert out == pathlib.Path("nodir/x.yaml") and out.is_file()
+    assert out.read_text().startswith("header:")
+    deep = write(plan, tmp_path / "a" / "b" / "t.csv", dt=0.1)
+    assert deep.is_file()
+
+
+def test_failed_write_removes_the_folders_it_made(plan, tmp_path, monkeypatch):
+    import scurve_ptp.export as export
+
+    def broken(plan, samples, fh):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setitem(export.FORMATS, ".csv", broken)
+    with pytest.raises(OSError, match=r"new[/\\]x\.csv"):
+        write(plan, tmp_path / "new" / "x.csv", dt=0.1)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("path, match", [
+    (5, "a file path"), (None, "a file path"), (b"x.csv", "a file path"),
+    ("", "empty"), (".", "folder"),
+])
+def test_a_bad_path_is_a_typed_error_naming_path(plan, tmp_path, monkeypatch, path, match):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(InvalidInputError, match=match) as exc:
+        write(plan, path, dt=0.1, fmt=".csv")
+    assert exc.value.argument == "path"
+    (tmp_path / "f").write_text("")
+    with pytest.raises(InvalidInputError, match="is a file") as exc:
+        write(plan, tmp_path / "f" / "x.csv", dt=0.1)
+    assert exc.value.argument == "path"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
+
+
+@pytest.mark.parametrize("fmt", [".txt", "txt", "", 5, ["csv"], True])
+def test_a_bad_fmt_is_named_as_fmt(plan, tmp_path, fmt):
+    with pytest.raises(InvalidInputError, match="ros2.json") as exc:
+        write(plan, tmp_path / "x.csv", dt=0.1, fmt=fmt)
+    assert exc.value.argument == "fmt"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_fmt_is_case_insensitive_and_wins_over_the_suffix(plan, tmp_path):
+    out = write(plan, tmp_path / "x.data", dt=0.1, fmt=".JSON")
+    assert json.loads(out.read_text())["robot"] == "ur5"
+    out = write(plan, tmp_path / "y.data", dt=0.1, fmt="ros2.json")  # the dot is optional
+    assert "points" in json.loads(out.read_text())
+
+
+def test_write_is_importable_from_the_package():
+    import scurve_ptp
+
+    assert scurve_ptp.write is write and "write" in scurve_ptp.__all__

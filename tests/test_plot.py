@@ -214,6 +214,14 @@ def test_path_is_a_folder(tmp_path):
         plot_profiles(tr, tmp_path)
 
 
+@pytest.mark.parametrize("bad", [5, b"fig.png", ["fig.png"]])
+def test_path_of_another_type_is_typed(bad):
+    tr = plan_joints([0.0], [1.0], 2.0, 7.0, 40.0)
+    with pytest.raises(InvalidInputError, match="file path") as exc:
+        plot_profiles(tr, bad)
+    assert exc.value.argument == "path" and type(bad).__name__ in str(exc.value)
+
+
 @pytest.mark.parametrize("name", ["fig.jpgg", "fig", "fig.txt"])
 def test_unknown_extension_lists_the_supported_ones(tmp_path, name):
     tr = plan_joints([0.0], [1.0], 2.0, 7.0, 40.0)

@@ -97,7 +97,7 @@ def test_readme_first_command_installs_and_runs_the_demo():
 
 
 @pytest.mark.parametrize("heading", ["Any state to any state", "Straight lines (LIN)",
-                                     "Collisions"])
+                                     "Collisions", "Export"])
 def test_section_snippets_run(tmp_path, heading):
     """The python blocks of the state-to-state, LIN and collision sections run as they are."""
     blocks = [re.findall(r"^```python[^\n]*\n(.*?)^```", body, re.S | re.M)
@@ -109,3 +109,15 @@ def test_section_snippets_run(tmp_path, heading):
         res = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
                              text=True, timeout=600, env=dict(os.environ, MPLBACKEND="Agg"))
         assert res.returncode == 0, f"README snippet failed:\n{res.stdout}\n{res.stderr}"
+
+
+def test_layout_names_are_importable_from_the_package():
+    """'Layout and names' says its functions and classes import from ``scurve_ptp``: every
+    `name` of that paragraph (not a module path, not a keyword value) is an attribute."""
+    import scurve_ptp
+
+    body = dict(_sections(README.read_text()))["Layout and names"].split("\n\n")[0]
+    names = [n for n in re.findall(r"`([A-Za-z_][A-Za-z0-9_]*)`", body) if n != "scurve_ptp"]
+    assert {"plan_ptp", "write", "save_html", "check_plan"} <= set(names), names
+    missing = [n for n in names if not hasattr(scurve_ptp, n)]
+    assert not missing, f"README says importable from scurve_ptp, but not: {missing}"

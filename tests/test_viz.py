@@ -467,6 +467,10 @@ def test_bad_output_paths_are_invalid_input(plan: Any, tmp_path: Path) -> None:
             save_html(plan, bad)
     with pytest.raises(InvalidInputError, match="^path"):
         save_html(plan, "")
+    for other in (5, b"x.html", None):  # was a bare TypeError from os.fspath
+        with pytest.raises(InvalidInputError, match="^path = .*a file path") as exc:
+            save_html(plan, other)  # type: ignore[arg-type]
+        assert type(other).__name__ in str(exc.value)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
 
 

@@ -40,7 +40,7 @@ _LAZY = {
     "LinPlan": "motion.lin", "plan_lin": "motion.lin", "Scene": "scene",
     "CheckReport": "check.report", "check_plan": "check.report",
     "show": "viz.server", "save_html": "viz.page",
-    "plot_profiles": "plot",
+    "plot_profiles": "plot", "write": "export",
 }
 
 
@@ -76,6 +76,7 @@ __all__ = [
     "save_html",
     "show",
     "solve_ik",
+    "write",
     "BatchPlan",
     "InvalidInputError",
     "JointTrajectory",

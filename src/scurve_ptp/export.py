@@ -3,23 +3,21 @@
 Formats: our CSV, JSON (samples, limits, check result) and NPZ, and ROS 2
 ``trajectory_msgs/JointTrajectory`` as YAML (``.yaml``) and JSON (``.ros2.json``), dense at
 the given dt. Each format is a function ``writer(plan, samples, fh)`` writing to a binary
-file handle;
-:func:`write` samples the plan once at ``dt``, picks the writer by the path's suffix, and
-writes to a temporary file in the target folder that is renamed onto the path only when it
-is complete (a failing disk leaves no partial file). A new format is one function and one
+file handle; :func:`write` samples the plan once at ``dt``, picks the writer by the path's
+suffix (or ``fmt``), and writes through :func:`scurve_ptp.outputs.output_file` (missing
+folders made, a temporary file renamed onto the path only when it is complete: a failing
+disk leaves no partial file). A new format is one function and one
 entry in :data:`FORMATS`.
 """
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import io
 import json
 import math
 import os
 import pathlib
-import tempfile
 from collections.abc import Callable
 from typing import IO, Any
 
@@ -29,8 +27,10 @@ from . import _validate as val
 from .core.profile import Samples
 from .errors import InvalidInputError
 from .motion.base import MotionPlan, as_motion_plan
+from .outputs import atomic_file, check_output_path, output_file  # atomic_file: lived here
 
-__all__ = ["FORMATS", "check_summary", "coordinate_names", "format_of", "ros2_points", "write"]
+__all__ = ["FORMATS", "atomic_file", "check_summary", "coordinate_names", "format_of",
+           "ros2_points", "write"]
 
 
 def coordinate_names(robot: Any) -> tuple[list[str], list[str]]:
@@ -192,67 +192,52 @@ def format_of(path: pathlib.Path) -> str | None:
     return max(matches, key=len) if matches else None
 
 
+def _format_key(fmt: Any) -> str:
+    """The key of :data:`FORMATS` that ``fmt`` names (any case, the leading dot optional)."""
+    if isinstance(fmt, str):
+        key = fmt.lower() if fmt.startswith(".") else "." + fmt.lower()
+        if key in FORMATS:
+            return key
+    raise InvalidInputError("fmt", fmt, "None (the path's ending picks the format) or one "
+                            "of " + ", ".join(FORMATS))
+
+
 def write(plan: MotionPlan, path: str | os.PathLike[str], *, dt: float,
           fmt: str | None = None, samples: Samples | None = None) -> pathlib.Path:
     """Write ``plan`` sampled every ``dt`` [s] to ``path`` in the format its suffix names
-    (or ``fmt``, a key of :data:`FORMATS` such as ``".csv"``, whatever the suffix).
+    (or ``fmt``, a key of :data:`FORMATS` such as ``".csv"``, any case, whatever the
+    suffix).
 
-    The file is written to a temporary file beside it and renamed onto ``path`` when
-    complete; on any error nothing is left behind. ``samples``: already made samples of
-    the plan at ``dt`` (to write several formats from one sampling).
+    Missing parent folders are created. The file is written to a temporary file beside it
+    and renamed onto ``path`` when complete; on any error nothing is left behind (neither
+    the file nor a folder made by this call; :func:`scurve_ptp.outputs.output_file`).
+    ``samples``: already made samples of the plan at ``dt`` (to write several formats from
+    one sampling).
+
+    Example::
+
+        from scurve_ptp import load_robot, plan_ptp, write
+        plan = plan_ptp(load_robot("ur5"), [0.3, -1.2, 1.4, -1.7, -1.5, 0.2])
+        write(plan, "out/traj.csv", dt=0.01)       # our CSV: t, q, v, a, j, s
+        write(plan, "out/traj.ros2.json", dt=0.01)  # trajectory_msgs/JointTrajectory
 
     Raises:
-        InvalidInputError: Unknown suffix, ``dt`` not positive.
-        OSError: The file cannot be written (the partial temporary file is removed).
+        InvalidInputError: ``path`` not a file path (its type, empty, an existing folder,
+            under a file) or with an unknown suffix (and no ``fmt``); ``fmt`` not a format;
+            ``dt`` not positive.
+        OSError: The file cannot be written (the message names it; the partial temporary
+            file and the folders made are removed).
     """
     plan = as_motion_plan(plan)
-    out = pathlib.Path(path)
-    writer = FORMATS.get(fmt if fmt is not None else (format_of(out) or ""))
-    if writer is None:
-        raise InvalidInputError("path", str(path), "a file name ending in " + ", ".join(FORMATS))
+    out = check_output_path(path)
+    key = _format_key(fmt) if fmt is not None else format_of(out)
+    if key is None:
+        raise InvalidInputError("path", str(path), "a file name ending in "
+                                + ", ".join(FORMATS), detail="or give fmt=")
+    writer = FORMATS[key]
     dt = val.positive_float("dt", dt)
     if samples is None:
         samples = plan.sample(dt)
-    with atomic_file(out) as fh:
+    with output_file(out) as fh:
         writer(plan, samples, fh)
     return out
-
-
-def umask() -> int:
-    """The process umask, read without changing it where Linux shows it (``os.umask``
-    alone must set a new value to read the old one, which races with other threads)."""
-    with contextlib.suppress(OSError, ValueError):
-        for line in pathlib.Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("Umask:"):
-                return int(line.split()[1], 8)
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-@contextlib.contextmanager
-def atomic_file(path: pathlib.Path) -> Any:
-    """A binary file handle on a temporary file in ``path``'s folder, renamed onto ``path``
-    when the block ends without error, removed otherwise. The file gets the usual
-    permissions (``0o666`` less the umask), not the temporary file's ``0o600``.
-
-    A ``path`` that exists and is not a regular file (a device such as ``/dev/null``, a
-    FIFO) cannot be replaced by a rename: it is opened and written directly.
-    """
-    if path.exists() and not path.is_file():
-        with path.open("wb") as fh:
-            yield fh
-        return
-    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
-                               prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            os.fchmod(fh.fileno(), 0o666 & ~umask())
-            yield fh
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise

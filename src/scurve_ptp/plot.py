@@ -30,7 +30,7 @@ from matplotlib.transforms import blended_transform_factory
 from .core.joints import JointTrajectory
 from .errors import InvalidInputError
 from .motion.base import is_motion_plan
-from .viz.files import check_output_path, output_file
+from .outputs import check_output_path, output_file
 
 _ROWS = ("position", "velocity", "acceleration", "jerk", "snap")
 _SYMBOLS = ("q", "v", "a", "j", "s")
@@ -52,7 +52,7 @@ def figure_path(path: str | os.PathLike[str]) -> tuple[pathlib.Path, str]:
 
     Raises:
         InvalidInputError: ``path`` is an existing folder or under a file (see
-            :func:`scurve_ptp.viz.files.check_output_path`), or its extension is not one of
+            :func:`scurve_ptp.outputs.check_output_path`), or its extension is not one of
             the supported ones.
     """
     p = check_output_path(path)

@@ -16,7 +16,7 @@ import pathlib
 from typing import Any
 
 from ..errors import ScurvePtpError
-from .files import check_output_path, output_file
+from ..outputs import check_output_path, output_file
 from .scene import (
     CAMERA_MARGIN,
     MAX_FRAMES,
