@@ -1,4 +1,4 @@
-"""The shortcuts of the fast 3rd-order state-to-state solver (``core/state3.py``) change no
+"""The shortcuts of the fast 3rd-order state-to-state solver (``core/order3/``) change no
 result: the skipped plateau-free families would have had no valid candidate (the
 displacement bound and the root window), the Newton root of the cruise family is the grid
 search's root, and every search is bounded."""
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from scurve_ptp import InvalidInputError
-from scurve_ptp.core import state3 as st3
+from scurve_ptp.core import order3 as o3
 
 
 def _random_problem(rnd, pd_scale=1.5):
@@ -24,7 +24,7 @@ def _random_problem(rnd, pd_scale=1.5):
     vf = rnd.uniform(-1, 1) * vmax if rnd.random() < 0.8 else 0.0
     af = rnd.uniform(-1, 1) * amax if rnd.random() < 0.8 else 0.0
     try:
-        st3.check_target(vf, af, vmax, amax, jmax)
+        o3.check_target(vf, af, vmax, amax, jmax)
     except InvalidInputError:
         return None
     scale = vmax * (4 * amax / jmax + 2 * vmax / amax)
@@ -52,8 +52,8 @@ def test_skipped_families_have_no_candidate():
         if args is None:
             continue
         n += 1
-        fast = st3._Problem(*args)
-        full = st3._Problem(*args)
+        fast = o3.step1.Problem(*args)
+        full = o3.step1.Problem(*args)
         full.no_cruise_pair = lambda dirs=(True, False): tuple((True,) * 4 for _ in dirs)
         full.root_window = lambda up: None
         assert _key(fast.solve()) == _key(full.solve())
@@ -64,13 +64,14 @@ def test_skipped_families_have_no_candidate():
 def test_no_cruise_bound_holds_for_every_candidate():
     """A structure the bound rules out never has a valid candidate (all of them enumerated)."""
     rnd = random.Random(7)
-    k_of = {0: 0, st3._ACC0: 1, st3._ACC1: 2, st3._ACC0 | st3._ACC1: 3}
+    pc = o3.profile_check
+    k_of = {0: 0, pc.ACC0: 1, pc.ACC1: 2, pc.ACC0 | pc.ACC1: 3}
     found = 0
     for _ in range(3000):
         args = _random_problem(rnd, 1.2)
         if args is None:
             continue
-        pr = st3._Problem(*args)
+        pr = o3.step1.Problem(*args)
         for up in (True, False):
             pr.cands = []
             pr.fam_none_acc(up)
@@ -88,11 +89,11 @@ def test_cruise_derivative():
         vm = 3.0
         am = 10 ** rnd.uniform(-0.5, 1.5)
         jm = 10 ** rnd.uniform(0.5, 3)
-        pr = st3._Problem(rnd.uniform(-5, 5), rnd.uniform(-1, 1) * vm, rnd.uniform(-1, 1) * am,
+        pr = o3.step1.Problem(rnd.uniform(-5, 5), rnd.uniform(-1, 1) * vm, rnd.uniform(-1, 1) * am,
                           rnd.uniform(-1, 1) * vm, rnd.uniform(-1, 1) * am, vm, am, jm)
         T, x, h = rnd.uniform(0.1, 5), rnd.uniform(-vm, vm), 1e-6
-        _, dd = st3._cruise_D(pr, x, T)
-        fd = (st3._cruise_D(pr, x + h, T)[0] - st3._cruise_D(pr, x - h, T)[0]) / (2 * h)
+        _, dd = o3.cruise.cruise_D(pr, x, T)
+        fd = (o3.cruise.cruise_D(pr, x + h, T)[0] - o3.cruise.cruise_D(pr, x - h, T)[0]) / (2 * h)
         assert abs(fd - dd) <= 1e-5 * (1 + abs(dd))
 
 
@@ -101,7 +102,7 @@ def test_cruise_newton_matches_grid():
     is unique), with a bounded number of evaluations."""
     rnd = random.Random(11)
     calls = [0]
-    orig = st3._cruise_D
+    orig = o3.cruise.cruise_D
 
     def counted(*a):
         calls[0] += 1
@@ -114,19 +115,19 @@ def test_cruise_newton_matches_grid():
             continue
         pd, v0, a0, vf, af, vmax, amax, jmax = args
         try:
-            ax = st3.Axis3(0.0, v0, a0, pd, vf, af, vmax, amax, jmax)
+            ax = o3.Axis3(0.0, v0, a0, pd, vf, af, vmax, amax, jmax)
         except InvalidInputError:
             continue
         T = ax.block.blocked[-1].right if ax.block.blocked else ax.block.t_min
         T = T * rnd.uniform(1.01, 3.0) - ax.tb
         calls[0] = 0
-        st3._cruise_D = counted
+        o3.cruise.cruise_D = counted
         try:
-            fast = st3._cruise_fast(ax.prob, T)
+            fast = o3.cruise.cruise_fast(ax.prob, T)
         finally:
-            st3._cruise_D = orig
-        assert calls[0] <= 3 + 2 * st3.NEWTON_MAX_ITER + 2 * st3.BISECT_MAX_ITER
-        grid = st3._cruise_solve_grid(ax.prob, T, st3._GRID_FINE)
+            o3.cruise.cruise_D = orig
+        assert calls[0] <= 3 + 2 * o3.NEWTON_MAX_ITER + 2 * o3.BISECT_MAX_ITER
+        grid = o3.cruise.cruise_solve_grid(ax.prob, T, o3.cruise.GRID_FINE)
         if fast is None or grid is None:
             continue
         compared += 1
@@ -148,8 +149,8 @@ def test_tent_area():
         for i in range(n):
             t = (i + 0.5) * T / n
             num += max(0.0, min(vc, v0 + a * t, v1 + b * (T - t))) * T / n
-        assert st3._tent(v0, a, v1, b, vc, T) == pytest.approx(num, abs=1e-5 * (1 + vc * T))
-    assert math.isfinite(st3._tent(0.0, 1.0, 0.0, 1.0, 1.0, 0.0))
+        assert o3.step1.tent(v0, a, v1, b, vc, T) == pytest.approx(num, abs=1e-5 * (1 + vc * T))
+    assert math.isfinite(o3.step1.tent(0.0, 1.0, 0.0, 1.0, 1.0, 0.0))
 
 
 def _family_durations(kind, pr, up, t):
@@ -173,10 +174,10 @@ def _family_poly(kind, pr, up):
     J, aM, am = (pr.jmax, pr.amax, -pr.adn) if up else (-pr.jmax, -pr.adn, pr.amax)
     args = (pr.pd, pr.v0, pr.a0, pr.vf, pr.af, J)
     if kind == "NONE":
-        return st3._poly_none(*args), 48 * J**3, J
+        return o3.polynomials.poly_none(*args), 48 * J**3, J
     if kind == "ACC0":
-        return st3._poly_acc0(*args, aM), 24 * J**2 * aM, J
-    return st3._poly_acc1(*args, am), 24 * J**2 * am, J
+        return o3.polynomials.poly_acc0(*args, aM), 24 * J**2 * aM, J
+    return o3.polynomials.poly_acc1(*args, am), 24 * J**2 * am, J
 
 
 def test_plateau_free_quartic_is_the_position_error():
@@ -189,7 +190,7 @@ def test_plateau_free_quartic_is_the_position_error():
         args = _random_problem(rnd)
         if args is None:
             continue
-        pr = st3._Problem(*args)
+        pr = o3.step1.Problem(*args)
         up = rnd.random() < 0.5
         kind = rnd.choice(["NONE", "ACC0", "ACC1"])
         c, k, J = _family_poly(kind, pr, up)
@@ -197,8 +198,8 @@ def test_plateau_free_quartic_is_the_position_error():
         ts, _ = _family_durations(kind, pr, up, t)
         p, v, a = 0.0, pr.v0, pr.a0
         for d, jk in zip(ts, (J, 0.0, -J, 0.0, -J, 0.0, J), strict=True):
-            p, v, a = st3.integ3(d, p, v, a, jk)
-        f = st3._horner(c, t)
+            p, v, a = o3.integ3(d, p, v, a, jk)
+        f = o3.roots.horner(c, t)
         mag = sum(abs(ci) * t ** (4 - i) for i, ci in enumerate(c))
         kt = k * t if kind == "NONE" else k
         assert abs(f - kt * (p - pr.pd)) <= 1e-9 * mag, (kind, args, up, t)
@@ -228,7 +229,8 @@ def test_root_window_never_hides_a_candidate():
     """Every valid NONE / ACC0 / ACC1 candidate (all roots enumerated, nothing skipped)
     passes its root-window test, and the test does skip most of the fruitless quartics."""
     rnd = random.Random(23)
-    fn = {"NONE": st3._no_root_none, "ACC0": st3._no_root_acc0, "ACC1": st3._no_root_acc1}
+    s1 = o3.step1
+    fn = {"NONE": s1.no_root_none, "ACC0": s1.no_root_acc0, "ACC1": s1.no_root_acc1}
     found = fruitless = skipped = 0
     n = 0
     while n < 4000:
@@ -237,7 +239,7 @@ def test_root_window_never_hides_a_candidate():
             continue
         n += 1
         pd, v0, a0, vf, af, vmax, amax, jmax, vdn, adn = args
-        pr = st3._Problem(pd, v0, a0, vf, af, vmax, amax, jmax, vdn=vdn, adn=adn)
+        pr = o3.step1.Problem(pd, v0, a0, vf, af, vmax, amax, jmax, vdn=vdn, adn=adn)
         for up in (True, False):
             win = pr.root_window(up)
             J = pr.jmax if up else -pr.jmax
@@ -274,11 +276,11 @@ def test_one_sign_beyond():
         lo = rnd.uniform(-2, 2)
         hi = lo + 10 ** rnd.uniform(-3, 0.5)
         theta = 10 ** rnd.uniform(-6, 0) * max(map(abs, c))
-        if not st3._one_sign_beyond(c, lo, hi, theta):
+        if not o3.step1.one_sign_beyond(c, lo, hi, theta):
             continue
         said += 1
         xs = [lo + (hi - lo) * i / 2000 for i in range(2001)]
-        vals = [st3._horner(c, x) for x in xs]
+        vals = [o3.roots.horner(c, x) for x in xs]
         assert all(v > theta for v in vals) or all(v < -theta for v in vals)
         for z in np.roots(c):
             assert not (abs(z.imag) <= 1e-9 * max(1.0, abs(z)) and lo <= z.real <= hi)
@@ -298,7 +300,7 @@ def test_duration_bound_holds_for_every_candidate():
         pd, v0, a0, vf, af, vmax, amax, jmax = args
         if rnd.random() < 0.2:  # boundary states at a limit: the fall-backs' ground
             a0, v0 = rnd.choice([amax, -amax, 0.0]), rnd.choice([vmax, -vmax, v0])
-        pr = st3._Problem(pd, v0, a0, vf, af, vmax, amax, jmax)
+        pr = o3.step1.Problem(pd, v0, a0, vf, af, vmax, amax, jmax)
         bound = pr.duration_bound()
         if bound is None:
             continue
@@ -336,22 +338,22 @@ def test_time_sync_solves_only_what_matters():
                 v0 *= 1.5
             joints.append((0.1, v0, a0, 0.1 + pd, vf, af, vmax, amax, jmax))
         try:
-            full = [st3.Axis3(*j) for j in joints]
+            full = [o3.Axis3(*j) for j in joints]
         except InvalidInputError:
             continue
-        lazy = [st3.Axis3(*j, solve=False) for j in joints]
-        T = st3.sync_duration([ax.block for ax in full])
+        lazy = [o3.Axis3(*j, solve=False) for j in joints]
+        T = o3.sync_duration([ax.block for ax in full])
         assert sts._sync_time3(lazy) == T
         for a, b in zip(full, lazy, strict=True):
             skipped += b.block is None
             try:
-                pa = st3.plan_duration3(a, T)
+                pa = o3.plan_duration3(a, T)
             except InvalidInputError as e:
                 with pytest.raises(InvalidInputError) as info:
-                    st3.plan_duration3(b, T)
+                    o3.plan_duration3(b, T)
                 assert str(info.value) == str(e)
                 continue
-            pb = st3.plan_duration3(b, T)
+            pb = o3.plan_duration3(b, T)
             for x, y in zip((pa.t, pa.q, pa.v, pa.a, pa.u), (pb.t, pb.q, pb.v, pb.a, pb.u),
                             strict=True):
                 assert np.array_equal(x, y)
@@ -382,7 +384,7 @@ def test_cruise_bound_fast_covers_the_enumerated_one():
         elif u < 0.5:  # the half without a hold peaks at amax: the hold appears here
             a0 = rnd.uniform(-1.0, 1.0) * amax
             v0 = vmax - (amax * amax / jmax**2 - a0 * a0 / (2 * jmax**2)) * jmax
-        pr = st3._Problem(pd, v0, a0, vf, af, vmax, amax, jmax)
+        pr = o3.step1.Problem(pd, v0, a0, vf, af, vmax, amax, jmax)
         if pr.duration_bound() is None:
             continue
         n += 1
@@ -457,11 +459,11 @@ def test_coarse_cruise_bound():
     for args in _problems(random.Random(53)):
         if n == 20000:
             break
-        pr = st3._Problem(*args)
+        pr = o3.step1.Problem(*args)
         if pr.duration_bound() is None:
             continue
         n += 1
         for vM in (pr.vmax, -pr.vmax):
-            u = -st3._cruise_D(pr, vM, 0.0)[0] / vM
+            u = -o3.cruise.cruise_D(pr, vM, 0.0)[0] / vM
             ub, mag = pr._coarse_cruise(vM)
             assert ub + 1e-12 * mag >= u, (args, vM, u, ub)

@@ -41,7 +41,7 @@ from hypothesis import strategies as hst
 from strategies import log_uniform
 
 import scurve_ptp as sp
-from scurve_ptp.core import state3 as st3
+from scurve_ptp.core import order3 as o3
 from scurve_ptp.core import state_to_state as sts
 from scurve_ptp.core.axis import AxisProfile
 
@@ -1004,22 +1004,22 @@ def test_property_12_decades_order4(scale, vmax, amax, jmax, snap, fr, dq, durat
 
 
 def test_order4_newton_is_bounded(monkeypatch):
-    """The bang-bang Newton stops after _BB_NEWTON_ITER steps (each with at most 12 damping
+    """The bang-bang Newton stops after BB_NEWTON_ITER steps (each with at most 12 damping
     trials) on a target it cannot reach: counted state integrations."""
-    from scurve_ptp.core import state4
+    from scurve_ptp.core.order4 import bangbang
 
     calls = [0]
-    arcs = state4._bb_arcs
+    arcs = bangbang.bb_arcs
 
     def counting(*args):
         calls[0] += 1
         return arcs(*args)
 
-    monkeypatch.setattr(state4, "_bb_arcs", counting)
+    monkeypatch.setattr(bangbang, "bb_arcs", counting)
     # unreachable with snap +s, -s, +s, -s from rest: a target jerk 0, a1 > 0 but v1 < 0
-    r = state4._bb_newton((0.0, 0.0, 0.0, 0.0), (1.0, -5.0, 3.0), 1.0, [0.3, 0.3, 0.3, 0.3])
+    r = bangbang.bb_newton((0.0, 0.0, 0.0, 0.0), (1.0, -5.0, 3.0), 1.0, [0.3, 0.3, 0.3, 0.3])
     assert r is None
-    assert 1 <= calls[0] <= 1 + state4._BB_NEWTON_ITER * 12
+    assert 1 <= calls[0] <= 1 + bangbang.BB_NEWTON_ITER * 12
 
 
 # -- bounded work, and a property over 12 decades --
@@ -1030,7 +1030,7 @@ def test_bisect_and_newton_bounds():
         calls[0] += 1
         return x - math.pi
 
-    x = st3._bisect(f, 0.0, 10.0, f(0.0), f(10.0))
+    x = o3.roots.bisect(f, 0.0, 10.0, f(0.0), f(10.0))
     assert abs(x - math.pi) <= 4e-16 * math.pi and calls[0] <= 2 + 64
     calls[0] = 0
 
@@ -1038,9 +1038,9 @@ def test_bisect_and_newton_bounds():
         calls[0] += 1
         return -1.0 if x < 1.0 else 1.0
 
-    st3._bisect(g, -1e300, 1e300, -1.0, 1.0)  # a sign change without a root terminates
+    o3.roots.bisect(g, -1e300, 1e300, -1.0, 1.0)  # a sign change without a root terminates
     assert calls[0] <= sts.BISECT_MAX_ITER
-    for x in st3._real_roots([12.0, 0.0, -5.0, 1.0, -3.0], 1.0):
+    for x in o3.roots.real_roots([12.0, 0.0, -5.0, 1.0, -3.0], 1.0):
         assert abs(np.polyval([12.0, 0.0, -5.0, 1.0, -3.0], x)) < 1e-12
     assert sts.NEWTON_MAX_ITER <= 8
 

@@ -205,7 +205,7 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
             ~1e308 s; the error names the limit that makes it so); a boundary value not
             finite or a target state outside the limits.
         BlockedDurationError: ``duration`` is below the minimum or in a blocked interval (for
-            4th order: one the planner has no profile in, see :mod:`scurve_ptp.core.state4`).
+            4th order: one the planner has no profile in, see :mod:`scurve_ptp.core.order4`).
     """
     if not (duration is None and v0 is _Z and a0 is _Z and j0 is _Z and v1 is _Z
             and a1 is _Z):

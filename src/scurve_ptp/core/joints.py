@@ -234,7 +234,7 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
             value not finite or a target state outside the joint's limits.
         BlockedDurationError: ``duration`` is below a joint's minimum or in one of its
             blocked intervals (the error names the joint; for 4th order the intervals are the
-            planner's gaps, see :mod:`scurve_ptp.core.state4`).
+            planner's gaps, see :mod:`scurve_ptp.core.order4`).
     """
     if not (duration is None and v0 is _Z and a0 is _Z and j0 is _Z and v1 is _Z
             and a1 is _Z):

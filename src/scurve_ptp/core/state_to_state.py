@@ -1,13 +1,13 @@
 """State-to-state S-curves: any start state to any target state, one joint or n (numpy only).
 
-The solvers live in :mod:`.state3` (3rd order) and :mod:`.state4` (4th order), the result of one
+The solvers live in :mod:`.order3` (3rd order) and :mod:`.order4` (4th order), the result of one
 joint in :mod:`.state_profile`; this module re-exports them and plans n joints.
 
-3rd order (jerk-limited, :mod:`.state3`): Ruckig's minimum duration, its brake and blocked
+3rd order (jerk-limited, :mod:`.order3`): Ruckig's minimum duration, its brake and blocked
 intervals, given durations; time synchronisation of n joints (:func:`sync_duration`) at the
 earliest duration outside every joint's blocked intervals.
 
-4th order (snap-limited, start jerk ``j0``, target jerk 0, :mod:`.state4`): :func:`plan4` /
+4th order (snap-limited, start jerk ``j0``, target jerk 0, :mod:`.order4`): :func:`plan4` /
 :class:`Axis4`, bang-bang snap with limit plateaus (at the LP bound in the tests) and exact
 constructions over the 3rd-order solver, with a brake, given durations and time synchronisation
 (:func:`sync_duration4`: the earliest duration every joint's constructions reach; the time
@@ -30,8 +30,7 @@ import numpy as np
 
 from .. import _validate as val
 from ..errors import BlockedDurationError, InvalidInputError
-from .profile import Samples, check_sample_count, sample_times
-from .state3 import (
+from .order3 import (
     BISECT_MAX_ITER,
     NEWTON_MAX_ITER,
     Axis3,
@@ -42,7 +41,8 @@ from .state3 import (
     plan_duration3,
     sync_duration,
 )
-from .state4 import Axis4, plan4, sync_duration4, validated4, zero_move4
+from .order4 import Axis4, plan4, sync_duration4, validated4, zero_move4
+from .profile import Samples, check_sample_count, sample_times
 from .state_profile import StateProfile
 
 __all__ = [
