@@ -4,6 +4,9 @@
 * :mod:`.endpoints` — start and goal parsing (poses, configurations, joint angles).
 * :mod:`.ptp` — point to point in joint space: :func:`plan_ptp`, :class:`PTPPlan`.
 * :mod:`.lin` — the TCP on a straight line: :func:`plan_lin`, :class:`LinPlan`.
+* :mod:`.sequence` — programs of steps blended through via points: :func:`ptp`,
+  :func:`lin`, :func:`circ`, :func:`plan_sequence`, :class:`SequencePlan`;
+  :func:`blend_joint_waypoints` (joint-space waypoints).
 
 The motion types are loaded on first use: ``check/`` and the other consumers import
 :mod:`.base` alone, so that importing them never imports a motion type (no cycle).
@@ -14,7 +17,9 @@ import importlib
 from .base import MotionPlan, Samples
 
 _LAZY = {"Candidate": "ptp", "PTPPlan": "ptp", "plan_ptp": "ptp", "LinPlan": "lin",
-         "plan_lin": "lin"}
+         "plan_lin": "lin", "ptp": "sequence", "lin": "sequence", "circ": "sequence",
+         "plan_sequence": "sequence", "SequencePlan": "sequence",
+         "blend_joint_waypoints": "sequence"}
 
 
 def __getattr__(name: str) -> object:
@@ -23,4 +28,6 @@ def __getattr__(name: str) -> object:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-__all__ = ["Candidate", "LinPlan", "MotionPlan", "PTPPlan", "Samples", "plan_lin", "plan_ptp"]
+__all__ = ["Candidate", "LinPlan", "MotionPlan", "PTPPlan", "Samples", "SequencePlan",
+           "blend_joint_waypoints", "circ", "lin", "plan_lin", "plan_ptp", "plan_sequence",
+           "ptp"]
