@@ -1,0 +1,359 @@
+"""Programs (motion/sequence.py): steps blended through via points.
+
+Oracles: the steps planned one by one here (plan_ptp / plan_lin called by the test), the
+programmed geometry computed here (the line between two TCP positions by Pinocchio FK called
+directly, the PTP joint motion re-planned), and Ruckig for every 3rd-order blend (its minimum
+time-synchronised duration between the blend's end states).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+import scurve_ptp as sp
+from scurve_ptp import InvalidInputError
+from scurve_ptp.errors import PathError
+from scurve_ptp.motion.sequence import (
+    BlendedMotion,
+    SequencePlan,
+    blend_joint_waypoints,
+    circ,
+    lin,
+    plan_sequence,
+    ptp,
+)
+from scurve_ptp.robot.model import Limits
+
+from robots_fixtures import bundled, fk_direct
+
+SLOW = os.environ.get("SCURVE_PTP_SLOW") == "1"
+slow = pytest.mark.skipif(not SLOW, reason="set SCURVE_PTP_SLOW=1 for the random-program sweep")
+
+LIN_LIMITS = dict(tcp_velocity=1.0, tcp_acceleration=5.0, tcp_jerk=50.0)
+PATH_TOL = 1e-6  # m (LIN line) and rad (PTP joint motion)
+LIMIT_RTOL = 1e-9
+SPHERE_RTOL = 1e-9
+
+
+def _pos(robot, q):
+    return fk_direct(robot, q).translation.copy()
+
+
+def _offset(robot, q, d):
+    m = fk_direct(robot, q)
+    m.translation = m.translation + np.asarray(d, dtype=float)
+    return m
+
+
+# ------------------------------------------------------------------------------------------
+# Random programs
+# ------------------------------------------------------------------------------------------
+def _random_program(robot, rng, n_steps, max_radius=0.1):
+    """Steps with their programmed data: (kind, goal q, goal point, line start point). The
+    goals are reached by planning each step alone (the test's own plans), so a program that
+    cannot be planned is redrawn step by step."""
+    q = robot.home.copy()
+    steps, prog = [], []
+    while len(steps) < n_steps:
+        kind = "lin" if rng.random() < 0.5 else "ptp"
+        r = float(rng.uniform(0.0, max_radius)) if rng.random() < 0.8 else 0.0
+        try:
+            if kind == "lin":
+                goal = _offset(robot, q, rng.uniform(-0.2, 0.2, 3))
+                p = sp.plan_lin(robot, goal, q, collisions="ignore", order=3, **LIN_LIMITS)
+                step = lin(goal, blend=r, **LIN_LIMITS)
+            else:
+                goal = robot.clip(q + rng.uniform(-0.6, 0.6, robot.nv))
+                p = sp.plan_ptp(robot, goal, q, collisions="ignore", order=3)
+                step = ptp(goal, blend=r)
+        except PathError:
+            continue
+        prog.append((kind, p, _pos(robot, q), _pos(robot, p.q_goal)))
+        steps.append(step)
+        q = p.q_goal
+    return steps, prog
+
+
+def _on_ptp(plan_ref, q, t_guess):
+    """Distance [rad] of configuration q from the PTP joint motion (closest time)."""
+    T = plan_ref.duration
+    ts = np.linspace(0.0, T, 401)
+    qs = plan_ref.evaluate(ts)[0]
+    k = int(np.argmin(np.linalg.norm(qs - q, axis=1)))
+    lo, hi = ts[max(k - 1, 0)], ts[min(k + 1, len(ts) - 1)]
+    res = minimize_scalar(lambda t: float(np.linalg.norm(plan_ref.evaluate([t])[0][0] - q)),
+                          bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
+    return float(res.fun)
+
+
+def _line_distance(p, a, b):
+    ab = b - a
+    lam = np.clip((p - a) @ ab / (ab @ ab), 0.0, 1.0) if ab @ ab > 0 else 0.0
+    return float(np.linalg.norm(p - (a + lam * ab)))
+
+
+def _check_program(robot, plan, prog, n_samples=1500):
+    """Every property of the issue on one planned program."""
+    assert isinstance(plan, SequencePlan)
+    # stop and go: the steps planned one by one by the test
+    sg = math.fsum(p.duration for _, p, _, _ in prog)
+    assert plan.stop_and_go_duration == pytest.approx(sg, rel=1e-12)
+    assert plan.duration <= plan.stop_and_go_duration * (1 + 1e-12)
+    info = plan.steps
+    spans = [(s.blend_start, s.blend_end, s.blend_used, i) for i, s in enumerate(info)
+             if s.blend_start is not None]
+    t = np.linspace(0.0, plan.duration, n_samples)
+    q, v, a, j, s = plan.evaluate(t)
+    # limits (1e-9 relative) of the robot (default scaling everywhere)
+    lim = robot.limits
+    for x, m in zip((v, a, j), (lim.v, lim.a, lim.j), strict=True):
+        assert np.all(np.abs(x) <= np.asarray(m) * (1 + LIMIT_RTOL))
+    if plan.order == 4:
+        assert np.all(np.abs(s) <= np.asarray(lim.s) * (1 + LIMIT_RTOL))
+    for k in range(len(t)):
+        tk = t[k]
+        blend = next((sp_ for sp_ in spans if sp_[0] < tk < sp_[1]), None)
+        pk = _pos(robot, q[k])
+        if blend is not None:  # inside the sphere about the via point
+            i, r = blend[3], blend[2]
+            via = prog[i][3]
+            assert np.linalg.norm(pk - via) <= r * (1 + SPHERE_RTOL) + 1e-12
+            continue
+        i = next(i for i, st in enumerate(info) if st.start - 1e-12 <= tk <= st.end + 1e-12)
+        kind, p_ref, a_pt, b_pt = prog[i]
+        if kind == "lin":
+            assert _line_distance(pk, a_pt, b_pt) <= PATH_TOL, (k, i)
+        elif k % 5 == 0:  # (the PTP distance is a search: every 5th sample)
+            assert _on_ptp(p_ref, q[k], tk - info[i].start) <= PATH_TOL, (k, i)
+    # continuity at every junction (piece boundaries)
+    junctions = sorted({x for b0, b1, _, _ in spans for x in (b0, b1)}
+                       | set(plan.via_times.tolist()))
+    eps = 1e-10
+    tj = np.array([x for x in junctions if eps < x < plan.duration - eps])
+    if tj.size:
+        lo, hi = plan.evaluate(tj - eps), plan.evaluate(tj + eps)
+        steps_ = ((0, 1e-8), (1, 1e-7), (2, 1e-6))
+        if plan.order == 4:
+            steps_ += ((3, 1e-5),)
+        for idx, tol in steps_:
+            scale = 1.0 if idx == 0 else np.asarray(lim[idx - 1])
+            assert np.all(np.abs(hi[idx] - lo[idx]) <= tol * scale), idx
+
+
+def _ruckig_blend(robot, plan):
+    """Each 3rd-order blend's duration against Ruckig's between its end states."""
+    ruckig = pytest.importorskip("ruckig")
+    lim = robot.limits
+    n = robot.nv
+    checked = 0
+    for st in plan.steps:
+        if st.blend_start is None:
+            continue
+        q0, v0, a0, _ = (x[0] for x in plan.state([st.blend_start]))
+        q1, v1, a1, _ = (x[0] for x in plan.state([st.blend_end]))
+        otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
+        inp.current_position, inp.current_velocity = list(q0), list(v0)
+        inp.current_acceleration = list(a0)
+        inp.target_position, inp.target_velocity = list(q1), list(v1)
+        inp.target_acceleration = list(a1)
+        inp.max_velocity, inp.max_acceleration = list(lim.v), list(lim.a)
+        inp.max_jerk = list(lim.j)
+        res = otg.calculate(inp, traj)
+        assert res == ruckig.Result.Working, res
+        assert st.blend_end - st.blend_start == pytest.approx(traj.duration, rel=1e-9)
+        checked += 1
+    return checked
+
+
+@pytest.mark.parametrize("name,seed,n", [("ur5", 1, 4), ("panda", 2, 5), ("ur5", 3, 3)])
+def test_random_programs_3rd_order(name, seed, n):
+    robot = bundled(name)
+    rng = np.random.default_rng(seed)
+    steps, prog = _random_program(robot, rng, n)
+    plan = plan_sequence(robot, steps, robot.home, order=3, collisions="ignore")
+    _check_program(robot, plan, prog)
+    assert _ruckig_blend(robot, plan) >= 1
+    assert plan.duration < plan.stop_and_go_duration  # a blend saves time
+
+
+@slow
+@pytest.mark.parametrize("seed", range(10, 30))
+def test_random_programs_sweep(seed):
+    robot = bundled("ur5" if seed % 2 else "panda")
+    rng = np.random.default_rng(seed)
+    steps, prog = _random_program(robot, rng, int(rng.integers(3, 11)))
+    order = 3 if seed % 3 else 4
+    plan = plan_sequence(robot, steps, robot.home, order=order, collisions="ignore")
+    _check_program(robot, plan, prog)
+    if order == 3:
+        _ruckig_blend(robot, plan)
+
+
+def test_program_4th_order_is_c3_on_its_paths():
+    robot = bundled("ur5")
+    q0 = robot.home
+    g1 = _offset(robot, q0, (0.15, 0.0, 0.0))
+    g2 = _offset(robot, q0, (0.15, 0.15, 0.0))
+    p1 = sp.plan_lin(robot, g1, q0, collisions="ignore", **LIN_LIMITS)
+    p2 = sp.plan_lin(robot, g2, p1.q_goal, collisions="ignore", **LIN_LIMITS)
+    q3 = robot.clip(p2.q_goal + np.array([-0.3, 0.2, -0.2, 0.1, 0.2, -0.3]))
+    p3 = sp.plan_ptp(robot, q3, p2.q_goal, collisions="ignore")
+    steps = [lin(g1, blend=0.05, **LIN_LIMITS), lin(g2, blend=0.05, **LIN_LIMITS), ptp(q3)]
+    prog = [("lin", p1, _pos(robot, q0), _pos(robot, p1.q_goal)),
+            ("lin", p2, _pos(robot, p1.q_goal), _pos(robot, p2.q_goal)),
+            ("ptp", p3, _pos(robot, p2.q_goal), _pos(robot, q3))]
+    plan = plan_sequence(robot, steps, q0, collisions="ignore")
+    assert plan.order == 4
+    _check_program(robot, plan, prog)
+    assert plan.steps[0].blend_used == 0.05
+    assert plan.duration < plan.stop_and_go_duration
+    report = plan.check
+    assert report.ok, report.problems
+    assert report.jerk_continuous
+
+
+def test_zero_blends_are_the_steps_one_by_one():
+    robot = bundled("ur5")
+    q0 = robot.home
+    g1 = _offset(robot, q0, (0.1, 0.05, 0.0))
+    p1 = sp.plan_lin(robot, g1, q0, collisions="ignore", **LIN_LIMITS)
+    q2 = robot.clip(p1.q_goal + 0.3)
+    p2 = sp.plan_ptp(robot, q2, p1.q_goal, collisions="ignore")
+    plan = plan_sequence(robot, [lin(g1, **LIN_LIMITS), ptp(q2)], q0, collisions="ignore")
+    assert plan.duration == pytest.approx(p1.duration + p2.duration, rel=1e-12, abs=0)
+    assert plan.stop_and_go_duration == pytest.approx(plan.duration, rel=1e-12)
+    assert plan.via_times[0] == pytest.approx(p1.duration, rel=1e-12)
+    t = np.linspace(0.0, plan.duration, 301)
+    q = plan.evaluate(t)[0]
+    first = t <= p1.duration
+    np.testing.assert_allclose(q[first], p1.evaluate(t[first])[0], atol=1e-12)
+    np.testing.assert_allclose(q[~first], p2.evaluate(t[~first] - p1.duration)[0], atol=1e-12)
+    assert [s.blend_start for s in plan.steps] == [None, None]
+
+
+def test_radius_above_half_a_step_is_shrunk_or_refused():
+    robot = bundled("ur5")
+    q0 = robot.home
+    g1 = _offset(robot, q0, (0.1, 0.0, 0.0))
+    g2 = _offset(robot, q0, (0.1, 0.3, 0.0))
+    steps = [lin(g1, blend=0.2, **LIN_LIMITS), lin(g2, **LIN_LIMITS)]
+    plan = plan_sequence(robot, steps, q0, order=3, collisions="ignore")
+    st = plan.steps[0]
+    assert st.blend_asked == 0.2
+    assert st.blend_used == pytest.approx(0.05, rel=1e-9)  # half of the 0.1 m step
+    assert "half of the shorter neighbouring step" in st.note
+    with pytest.raises(InvalidInputError, match=r"steps\[0\]\.blend"):
+        plan_sequence(robot, steps, q0, order=3, collisions="ignore", strict=True)
+
+
+def test_last_step_ends_at_rest():
+    robot = bundled("ur5")
+    q0 = robot.home
+    g1 = _offset(robot, q0, (0.1, 0.0, 0.0))
+    plan = plan_sequence(robot, [lin(g1, blend=0.05, **LIN_LIMITS)], q0, order=3,
+                         collisions="ignore")
+    assert plan.steps[-1].blend_used == 0.0 and "ends at rest" in plan.steps[-1].note
+    q, v, a, j = plan.state([plan.duration])
+    assert np.all(v == 0.0) and np.all(a == 0.0)
+    with pytest.raises(InvalidInputError, match="last step"):
+        plan_sequence(robot, [lin(g1, blend=0.05, **LIN_LIMITS)], q0, order=3,
+                      collisions="ignore", strict=True)
+
+
+def test_a_blend_not_proven_free_shrinks_towards_a_stop():
+    robot = bundled("panda")
+    q0 = robot.home
+    p0 = _pos(robot, q0)
+    g1 = _offset(robot, q0, (0.2, 0.0, 0.0))
+    g2 = _offset(robot, q0, (0.2, 0.2, 0.0))
+    # an obstacle in the corner the blend would cut, clear of both lines and the TCP stop
+    scene = sp.Scene()
+    corner = p0 + np.array([0.2 - 0.035, 0.035, 0.0])
+    scene.add_sphere("post", 0.012, (corner, (0.0, 0.0, 0.0)))
+    steps = [lin(g1, blend=0.09, **LIN_LIMITS), lin(g2, **LIN_LIMITS)]
+    free = plan_sequence(robot, steps, q0, order=3)
+    with_scene = plan_sequence(robot, steps, q0, order=3, scene=scene)
+    assert free.steps[0].blend_used == 0.09
+    st = with_scene.steps[0]
+    assert st.blend_used < 0.09 and "collisions" in st.note
+    assert with_scene.check.collision_free is True
+
+
+def test_steps_and_arguments_are_validated():
+    with pytest.raises(InvalidInputError, match="blend"):
+        ptp([0.0] * 6, blend=-0.1)
+    with pytest.raises(InvalidInputError, match="blend"):
+        ptp([0.0] * 6, blend=float("nan"))
+    with pytest.raises(InvalidInputError, match="scene"):
+        ptp([0.0] * 6, scene=None)
+    with pytest.raises(InvalidInputError, match="via"):
+        circ(np.eye(4))
+    robot = bundled("ur5")
+    with pytest.raises(InvalidInputError, match="steps"):
+        plan_sequence(robot, [], robot.home)
+    with pytest.raises(InvalidInputError, match=r"steps\[1\]"):
+        plan_sequence(robot, [ptp(robot.home), "home"], robot.home)
+    with pytest.raises(InvalidInputError, match="order"):
+        plan_sequence(robot, [ptp(robot.home)], robot.home, order=5)
+
+
+def test_plan_is_a_motion_plan_for_the_consumers(tmp_path):
+    robot = bundled("ur5")
+    q0 = robot.home
+    g1 = _offset(robot, q0, (0.1, 0.0, 0.0))
+    q2 = robot.clip(q0 + 0.2)
+    plan = sp.plan_sequence(robot, [sp.lin(g1, blend=0.03, **LIN_LIMITS), sp.ptp(q2)], q0,
+                            order=3, collisions="ignore")
+    assert sp.motion.base.is_motion_plan(plan)
+    from scurve_ptp import export
+    out = tmp_path / "seq.csv"
+    export.write(plan, out, dt=0.01)
+    assert out.read_text().count("\n") > 10
+    assert plan.label.startswith("Program of 2 steps (LIN, PTP)")
+    assert 0.0 < plan.cycle_time_saving < 1.0
+
+
+# ------------------------------------------------------------------------------------------
+# Joint-space waypoints
+# ------------------------------------------------------------------------------------------
+def test_joint_waypoints_with_limits():
+    lim = Limits(np.full(3, 2.0), np.full(3, 8.0), np.full(3, 80.0), np.full(3, 2000.0))
+    wps = np.array([[0.0, 0.0, 0.0], [1.0, 0.2, -0.3], [1.2, 1.0, 0.0], [0.0, 1.0, 0.5]])
+    for order in (3, 4):
+        m = blend_joint_waypoints(lim, wps, 0.2, order=order)
+        assert isinstance(m, BlendedMotion)
+        stop = blend_joint_waypoints(lim, wps, 0.0, order=order)
+        assert m.duration < stop.duration
+        t = np.linspace(0.0, m.duration, 2001)
+        q, v, a, j, s = m.evaluate(t)
+        np.testing.assert_allclose(q[0], wps[0], atol=1e-12)
+        np.testing.assert_allclose(q[-1], wps[-1], atol=1e-12)
+        for x, lm in zip((v, a, j), lim[:3], strict=True):
+            assert np.all(np.abs(x) <= lm * (1 + 1e-9))
+        # every sample is on a straight segment or within 0.2 of an inner waypoint
+        for qk in q:
+            d_seg = min(_line_distance(qk, wps[i], wps[i + 1]) for i in range(3))
+            d_via = min(np.linalg.norm(qk - wps[i]) for i in (1, 2))
+            assert d_seg <= 1e-9 or d_via <= 0.2 * (1 + 1e-9)
+
+
+def test_joint_waypoints_with_a_robot_is_a_plan():
+    robot = bundled("panda")
+    rng = np.random.default_rng(4)
+    wps = [robot.home]
+    for _ in range(3):
+        wps.append(robot.clip(wps[-1] + rng.uniform(-0.4, 0.4, robot.nv)))
+    plan = blend_joint_waypoints(robot, wps, [0.0, 0.1, 0.1, 0.0], order=3)
+    assert isinstance(plan, SequencePlan)
+    assert plan.duration < plan.stop_and_go_duration
+    assert [s.blend_used for s in plan.steps] == [0.1, 0.1, 0.0]
+    assert plan.check.ok, plan.check.problems
+    with pytest.raises(InvalidInputError, match="blends"):
+        blend_joint_waypoints(robot, wps, [0.1, 0.1, 0.1])
+    with pytest.raises(InvalidInputError, match="robot_or_limits"):
+        blend_joint_waypoints("panda", wps, 0.1)
