@@ -33,7 +33,7 @@ from ...check.collision import SweptResult, check_plan_collisions, collision_err
 from ...core.axis import AxisProfile, plan_axis
 from ...errors import InvalidInputError
 from ...robot.ik import beyond_reach
-from ...robot.model import Limits, Robot, check_robot
+from ...robot.model import Limits, Robot, check_robot, require_snap
 from ...robot.poses import as_se3
 from ...scene import Scene
 from ..endpoints import (
@@ -248,6 +248,7 @@ def plan_path(
                                 "arbitrary 6-D path; use plan_ptp")
     val.check_seed(seed)
     order = val.profile_order(order)
+    require_snap(robot, order)
     f = val.factor("velocity_scaling", velocity_scaling)
     check_dt = val.positive_float("check_dt", check_dt)
     ik_tol = val.positive_float("ik_tol", ik_tol)
