@@ -42,10 +42,10 @@ def test_negative_numbers_in_scientific_notation_are_values(capsys):
 
 
 def test_no_prefix_matching_of_options(capsys):
-    """--start is not --start-joints (it used to be taken as one, silently)."""
-    code, _, err = run(capsys, "plan", *UR5_POSE, "--start", 0.4, -0.3, 0.4)
+    """--start-j is not --start-joints (a prefix used to be taken as the option, silently)."""
+    code, _, err = run(capsys, "plan", *UR5_POSE, "--start-j", 0, -1.57, 1.57, -1.57, -1.57, 0)
     assert code == 2
-    assert "unknown option --start" in one_error_line(err)
+    assert "unknown option --start-j" in one_error_line(err)
 
 
 def test_a_typo_is_an_unknown_option_not_a_missing_one(capsys):

@@ -1,0 +1,7 @@
+"""``python -m scurve_ptp.cli``."""
+
+import sys
+
+from . import main
+
+sys.exit(main())
