@@ -210,3 +210,137 @@ def _ur5_start():
     r = load_robot("ur5")
     return plan_ptp(r, pose((0.40, -0.30, 0.40), rpy=(3.141592653589793, 0, 0)),
                     collisions="ignore").q_goal
+
+
+# -- issue 22: the CLI's start pose, robot files, printed precision, numbers, snap ------------
+def _json_q(path: pathlib.Path):
+    import json
+
+    import numpy as np
+
+    doc = json.loads(path.read_text())
+    return np.array(doc["q"], dtype=float)
+
+
+def test_start_pose_with_rpy_is_solved_and_used(tmp_path, capsys):
+    """--start X Y Z --start-rpy R P Y: the motion starts at that pose (Pinocchio FK of the
+    first sample, on a fresh Data)."""
+    import numpy as np
+    import pinocchio as pin
+
+    from scurve_ptp import load_robot
+
+    out_json = tmp_path / "s.json"
+    code, out, err = run(capsys, "plan", "--robot", "ur5", "--start", 0.4, -0.2, 0.3,
+                         "--start-rpy", 3.14159, 0, 0, "--goal", 0.4, 0.2, 0.3,
+                         "--collisions", "ignore", "--json", out_json)
+    assert code == 0, err
+    assert "start     pose xyz [0.4000, -0.2000, 0.3000] m, rpy" in out
+    robot = load_robot("ur5")
+    model = robot.model
+    data = model.createData()
+    q = _json_q(out_json)
+    for qi, xyz in ((q[0], (0.4, -0.2, 0.3)), (q[-1], (0.4, 0.2, 0.3))):
+        pin.framesForwardKinematics(model, data, qi)
+        oM = data.oMf[model.getFrameId("tool0")]
+        np.testing.assert_allclose(oM.translation, xyz, atol=1e-6)
+        R = pin.rpy.rpyToMatrix(3.14159, 0.0, 0.0)  # the goal keeps the start orientation
+        assert np.linalg.norm(pin.log3(R.T @ oM.rotation)) <= 1e-6
+
+
+def test_start_rpy_needs_start(capsys):
+    code, _, err = run(capsys, "plan", *UR5_POSE, "--start-rpy", 0, 0, 0)
+    assert code == 2 and "--start-rpy/--start-quat need --start" in one_error_line(err)
+
+
+def test_joint_limits_and_srdf_files_for_a_urdf_robot(tmp_path, capsys):
+    """--joint-limits FILE (MoveIt YAML) gives a URDF its acceleration and jerk limits (no
+    --acceleration/--jerk needed), --srdf FILE is read (its collision pairs, its home)."""
+    from robots_fixtures import ERD_ROBOTS, UR5_URDF
+
+    names = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
+             "wrist_2_joint", "wrist_3_joint"]
+    yaml_text = "joint_limits:\n" + "".join(
+        f"  {n}:\n    has_acceleration_limits: true\n    max_acceleration: 2.5\n"
+        f"    has_jerk_limits: true\n    max_jerk: 25.0\n" for n in names)
+    limits = tmp_path / "joint_limits.yaml"
+    limits.write_text(yaml_text)
+    srdf = ERD_ROBOTS / "ur_description" / "srdf" / "ur5.srdf"
+    out_csv = tmp_path / "p.csv"
+    code, out, err = run(capsys, "plan", "--robot", UR5_URDF, "--ee-frame", "tool0",
+                         "--joint-limits", limits, "--srdf", srdf, "--order", "3",
+                         "--goal-joints", 0.5, -1.2, 1.0, -1.0, 0.5, 0.3,
+                         "--collisions", "ignore", "--csv", out_csv, "--dt", "0.0005")
+    assert code == 0, err
+    import numpy as np
+
+    head = out_csv.read_text().splitlines()[0].split(",")
+    rows = np.loadtxt(out_csv, delimiter=",", skiprows=1)
+    acc = rows[:, [k for k, h in enumerate(head) if h.startswith("a_")]]
+    # the file's 2.5 rad/s^2 is the acceleration limit: held, and reached (time-optimal)
+    assert np.max(np.abs(acc)) <= 2.5 * (1 + 1e-9)
+    assert np.max(np.abs(acc)) >= 2.5 * 0.99
+    # a bad file is named by its option
+    code, _, err = run(capsys, "plan", "--robot", UR5_URDF, "--ee-frame", "tool0",
+                       "--joint-limits", tmp_path / "missing.yaml", "--order", "3",
+                       "--goal-joints", 0, -1, 1, 0, 0, 0)
+    assert code == 2 and one_error_line(err).startswith("scurve-ptp: error: --joint-limits")
+
+
+def test_printed_q_goal_has_six_decimals_and_says_the_files_are_exact(tmp_path, capsys):
+    import numpy as np
+
+    out_json = tmp_path / "g.json"
+    code, out, err = run(capsys, "plan", *UR5_POSE, "--collisions", "ignore", "--json", out_json)
+    assert code == 0, err
+    line = next(x for x in out.splitlines() if "q_goal" in x)
+    assert "the sample files are exact" in line
+    printed = np.array([float(x) for x in line.split("[")[1].split("]")[0].split(",")])
+    np.testing.assert_allclose(printed, _json_q(out_json)[-1], atol=5.01e-7)
+
+
+@pytest.mark.parametrize("text", ["0.1_0", "1_000", "0x10", "1,5"])
+def test_python_only_number_syntax_is_refused(text, capsys):
+    code, _, err = run(capsys, "plan", "--robot", "ur5", "--goal-joints", text, -1, 1, 0, 0, 0)
+    assert code == 2
+    line = one_error_line(err)
+    assert "invalid number" in line and repr(text) in line
+
+
+def test_order_3_needs_no_snap_and_order_4_says_how_to_give_it(capsys):
+    from robots_fixtures import UR5_URDF
+
+    base = ["plan", "--robot", UR5_URDF, "--ee-frame", "tool0", "--acceleration", 3,
+            "--jerk", 30, "--goal-joints", 0, -1, 1, 0, 0, 0, "--collisions", "ignore"]
+    code, _, err = run(capsys, *base, "--order", "3")
+    assert code == 0, err
+    code, _, err = run(capsys, *base)
+    line = one_error_line(err)
+    assert code == 2 and line.startswith("scurve-ptp: error: --snap:") and "--order 3" in line
+
+
+def test_huge_tcp_jerk_names_the_users_argument(capsys):
+    code, _, err = run(capsys, "plan", *UR5_POSE, "--motion", "lin", "--tcp-jerk", "1e300",
+                       "--collisions", "ignore")
+    line = one_error_line(err)
+    assert code == 2 and line.startswith("scurve-ptp: error: --tcp-jerk:"), line
+    assert "smax" not in line
+
+
+def test_motion_circ_via_and_center(tmp_path, capsys):
+    """--motion circ: the arc through --via (and about --center with --normal) from a start
+    pose; the summary names the arc, the check measures the distance from it."""
+    for extra in (["--via", 0.5, 0.0, 0.3], ["--center", 0.4, 0.0, 0.3, "--normal", 0, 0, 1]):
+        code, out, err = run(capsys, "plan", "--robot", "ur5", "--start", 0.4, -0.1, 0.3,
+                             "--start-rpy", 3.14159, 0, 0, "--goal", 0.4, 0.1, 0.3,
+                             "--motion", "circ", *extra, "--orientation", "fixed",
+                             "--collisions", "ignore")
+        assert code == 0, err
+        assert "arc       centre [0.4000, 0.0000, 0.3000] m, radius 0.1 m" in out
+        dev = float(out.split("max distance from the programmed path")[1].split("mm")[0])
+        assert dev <= 1e-6
+    code, _, err = run(capsys, "plan", *UR5_POSE, "--motion", "circ", "--collisions", "ignore")
+    assert code == 2 and "--via" in one_error_line(err)
+    code, _, err = run(capsys, "plan", *UR5_POSE, "--motion", "lin", "--via", 0.5, 0, 0.3)
+    line = one_error_line(err)
+    assert code == 2 and "--via does not apply to --motion lin" in line and "circ" in line

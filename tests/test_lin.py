@@ -366,3 +366,17 @@ def test_fewer_than_six_joints_is_refused():
     robot = bundled("paper5dof")
     with pytest.raises(InvalidInputError, match="6 joints"):
         plan_lin(robot, robot.fk(robot.home), **LIMITS)
+
+
+@pytest.mark.parametrize("kw, name", [({"tcp_jerk": 1e300}, "tcp_jerk"),
+                                      ({"tcp_velocity": 1e308}, "tcp_velocity")])
+def test_huge_tcp_limits_name_the_users_argument(kw, name):
+    """A default snap tcp_jerk² / tcp_acceleration that overflows, or a limit per unit of the
+    path that does, names the argument given (not the core's smax / vmax = inf)."""
+    robot = bundled("ur5")
+    oM0 = robot.fk(robot.home)
+    goal = pin.SE3(oM0.rotation, oM0.translation + np.array([0.0, 0.0, -1e-3]))
+    with pytest.raises(InvalidInputError) as exc:
+        plan_lin(robot, goal, **{**LIMITS, "tcp_snap": None, **kw})
+    assert exc.value.argument == name, str(exc.value)
+    assert "smax" not in str(exc.value) and "vmax" not in str(exc.value)

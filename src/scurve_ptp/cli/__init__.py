@@ -70,6 +70,10 @@ _FLAGS = {
     **{("plan", opt.keyword): flag for flag, (opt, _) in option_flags().items()},
 }
 
+#: Python spellings in the library's messages -> the command line's.
+_CLI_SPELLINGS = {"plan with order=3": "plan with --order 3"}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``scurve-ptp`` command line.
 
@@ -100,6 +104,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if flag == "--start-joints" and getattr(args, "start_joints", None) is None:
             # the start was a pose (--start) or the robot's home, not an option
             flag = "--start" if getattr(args, "start", None) is not None else None
+        for python, cli in _CLI_SPELLINGS.items():  # the library's advice, as options
+            msg = msg.replace(python, cli)
         if flag:
             msg = f"{flag}: {msg}"
         print(f"{PROG}: error: {msg}", file=sys.stderr)

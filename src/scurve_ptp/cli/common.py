@@ -43,7 +43,8 @@ def fmt(x: float) -> str:
 
 def vec(x: Any, digits: int = 4) -> str:
     """``[x0, x1, …]`` with ``digits`` decimals (a summary line; the files are exact)."""
-    return "[" + ", ".join(f"{float(v):.{digits}f}" for v in np.asarray(x).reshape(-1)) + "]"
+    vals = (round(float(v), digits) + 0.0 for v in np.asarray(x).reshape(-1))  # no -0.0
+    return "[" + ", ".join(f"{v:.{digits}f}" for v in vals) + "]"
 
 
 @contextlib.contextmanager

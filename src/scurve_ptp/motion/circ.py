@@ -31,12 +31,13 @@ FIT_RTOL = 1e-11
 """The accuracy of the series of q'(u) at its validation nodes, relative to max |q'| (LIN's
 is 1e-10): an arc turns the TCP by up to 2π and more, and the TCP speeds through the fit
 (``J q'``) are to hold their limits to 1e-9."""
-MIN_NODES_REDUNDANT = 64
-"""The first degree of the fit (128 walk steps) for an arm of more than 6 joints (LIN's is
-16): the walk's self-motion follows the minimum-norm flow to the RK4 error, and the
-configurations evaluated from the series' integral sit that far off it, which moves J and
-so the TCP speeds ``J q'`` (at 16, up to 3e-9 relative over a 90° tangent arc of the Panda;
-at 64, 1e-11)."""
+MIN_NODES_REDUNDANT = 128
+"""The first degree of the fit (256 walk steps) for an arm of more than 6 joints (LIN's is
+16): the walk's self-motion follows the minimum-norm flow to the RK4 error (∝ M⁻⁴), and the
+configurations evaluated from the series' integral sit that far off the walked ones, which
+moves J and so the TCP speeds ``J q'`` and accelerations (Panda, 60 random arcs: at 16 the
+angular speed up to 3e-9 above its limit; at 64 the centripetal acceleration up to 1.5e-9;
+at 128 at most 1e-10 above, within the 1e-9 the tests hold; 2.5x the planning time of 64)."""
 
 
 @dataclass(frozen=True, eq=False)
