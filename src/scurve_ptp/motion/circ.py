@@ -25,19 +25,21 @@ from ..scene import Scene
 from .path.arc import ArcPath, arc_about, arc_through, centripetal_cap, orientation_mode
 from .path.plan import PathPlan, plan_path
 
-__all__ = ["FIT_RTOL", "MIN_NODES_REDUNDANT", "CircPlan", "plan_circ"]
+__all__ = ["FIT_RTOL", "MIN_NODES_REDUNDANT", "SUBSTEPS_REDUNDANT", "CircPlan", "plan_circ"]
 
 FIT_RTOL = 1e-11
 """The accuracy of the series of q'(u) at its validation nodes, relative to max |q'| (LIN's
 is 1e-10): an arc turns the TCP by up to 2π and more, and the TCP speeds through the fit
 (``J q'``) are to hold their limits to 1e-9."""
 MIN_NODES_REDUNDANT = 128
-"""The first degree of the fit (256 walk steps) for an arm of more than 6 joints (LIN's is
-16): the walk's self-motion follows the minimum-norm flow to the RK4 error (∝ M⁻⁴), and the
-configurations evaluated from the series' integral sit that far off the walked ones, which
-moves J and so the TCP speeds ``J q'`` and accelerations (Panda, 60 random arcs: at 16 the
-angular speed up to 3e-9 above its limit; at 64 the centripetal acceleration up to 1.5e-9;
-at 128 at most 1e-10 above, within the 1e-9 the tests hold; 2.5x the planning time of 64)."""
+SUBSTEPS_REDUNDANT = 2
+"""The first degree of the fit (256 walk intervals) and the RK4 steps per interval for an arm
+of more than 6 joints (LIN's: 16 and 1): the walk's self-motion follows the minimum-norm flow
+to the RK4 error (∝ (M · substeps)⁻⁴), and the configurations evaluated from the series'
+integral sit that far off the walked ones, which moves J and so the TCP speeds ``J q'`` and
+accelerations. Panda: at (16, 1) 60 random arcs had the angular speed up to 3e-9 above its
+limit, at (64, 1) the centripetal acceleration 1.5e-9, at (128, 1) one of 200 the speed
+2.3e-9; the tests hold 1e-9."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -188,4 +190,5 @@ def plan_circ(
         velocity_scaling=velocity_scaling, max_stretch=max_stretch, ik_tol=ik_tol,
         ik_max_time=ik_max_time, check_dt=check_dt, seed=seed, scene=scene,
         clearance=clearance, collisions=collisions, speed_cap=centripetal_cap,
-        fit_rtol=FIT_RTOL, min_nodes_redundant=MIN_NODES_REDUNDANT)
+        fit_rtol=FIT_RTOL, min_nodes_redundant=MIN_NODES_REDUNDANT,
+        substeps_redundant=SUBSTEPS_REDUNDANT)

@@ -144,7 +144,8 @@ class WalkFailure(Exception):
 
 def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: float,
          velocity: np.ndarray, fit_rtol: float = FIT_RTOL,
-         min_nodes_redundant: int = MIN_NODES) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+         min_nodes_redundant: int = MIN_NODES, substeps: int = 1
+         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The Chebyshev coefficients of q'(u) (n, nv) and the configurations at u = 0 (the
     start refined onto the path's start pose to 1e-13) and u = 1.
 
@@ -161,7 +162,8 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
     ``fit_rtol``: the fit's accuracy at the validation nodes, relative to max |q'|.
     ``min_nodes_redundant``: the first degree M for an arm of more than 6 joints, whose
     nodes follow the minimum-norm flow only to the RK4 error (∝ M⁻⁴), which the series'
-    integral q(u) inherits in the self-motion.
+    integral q(u) inherits in the self-motion; ``substeps``: RK4 steps per walk interval for
+    such an arm (the error ∝ substeps⁻⁴ at the cost of as many Jacobians).
 
     Raises:
         PathError: No accurate walk on the finest grid.
@@ -175,7 +177,7 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
             if prev is not None and kin.square:
                 qs, dqs = _refine_grid(kin, path, prev, 2 * m, tol)
             else:
-                qs, dqs = _walk_grid(kin, path, q_start, 2 * m, tol)
+                qs, dqs = _walk_grid(kin, path, q_start, 2 * m, tol, substeps)
         except WalkFailure as exc:
             failure = exc
             if exc.final:
@@ -254,14 +256,26 @@ def _refine_grid(kin: Kinematics, path: Path, prev: tuple[np.ndarray, np.ndarray
     return qs, dqs
 
 
-def _walk_grid(kin: Kinematics, path: Path, q_start: np.ndarray, n: int, tol: float
-               ) -> tuple[np.ndarray, np.ndarray]:
+def _rk4(kin: Kinematics, path: Path, q: np.ndarray, k1: np.ndarray, u0: float, h: float,
+         u1: float) -> np.ndarray:
+    """One Runge–Kutta 4 step of ``q' = J⁺ ξ(u)`` from ``(u0, q)`` (``k1`` its rate there)
+    to ``u1 = u0 + h``."""
+    xi_h = path.twist(u0 + 0.5 * h)
+    k2 = kin.solve(kin.jacobian(kin.step(q, 0.5 * h * k1))[0], xi_h)
+    k3 = kin.solve(kin.jacobian(kin.step(q, 0.5 * h * k2))[0], xi_h)
+    k4 = kin.solve(kin.jacobian(kin.step(q, h * k3))[0], path.twist(u1))
+    return kin.step(q, (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4))
+
+
+def _walk_grid(kin: Kinematics, path: Path, q_start: np.ndarray, n: int, tol: float,
+               substeps: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Configurations (n+1, nq) and q' = J⁺ ξ (n+1, nv) on the Lobatto grid of n intervals.
 
     Predictor: a Runge–Kutta 4 step of ``q' = J⁺ ξ(u)`` (always for more than 6 joints, whose
     self-motion it integrates; the first step of a 6-joint arm), else the cubic through the
     last two nodes and their q' (a 6-joint arm's Newton then lands on the same IK solution
-    whatever the predictor). Corrector: Newton on the exact path pose.
+    whatever the predictor). Corrector: Newton on the exact path pose. An arm of more than
+    6 joints takes ``substeps`` RK4 steps per interval (its self-motion is the integral).
     """
     robot = kin.robot
     u = lobatto(n)
@@ -277,11 +291,14 @@ def _walk_grid(kin: Kinematics, path: Path, q_start: np.ndarray, n: int, tol: fl
             h = float(u[k] - u[k - 1])
             k1 = dqs[k - 1]
             if k == 1 or not kin.square:
-                xi_h = path.twist(float(u[k - 1]) + 0.5 * h)
-                k2 = kin.solve(kin.jacobian(kin.step(q, 0.5 * h * k1))[0], xi_h)
-                k3 = kin.solve(kin.jacobian(kin.step(q, 0.5 * h * k2))[0], xi_h)
-                k4 = kin.solve(kin.jacobian(kin.step(q, h * k3))[0], path.twist(float(u[k])))
-                pred = kin.step(q, (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4))
+                n_sub = substeps if not kin.square else 1
+                pred, k1_s, u_s, h_s = q, k1, float(u[k - 1]), h / n_sub
+                for i in range(n_sub):
+                    u_e = float(u[k]) if i == n_sub - 1 else u_s + h_s
+                    if i > 0:
+                        k1_s = kin.solve(kin.jacobian(pred)[0], path.twist(u_s))
+                    pred = _rk4(kin, path, pred, k1_s, u_s, h_s, u_e)
+                    u_s = u_e
             else:  # cubic Hermite through (u[k-2], q, q') and (u[k-1], q, q'), extrapolated
                 h0 = float(u[k - 1] - u[k - 2])
                 r = (kin.diff(q, qs[k - 2]) + k1 * h0) / h0

@@ -230,6 +230,7 @@ def plan_path(
     speed_cap: Callable[[Path, tuple[float, ...]], float] | None = None,
     fit_rtol: float = FIT_RTOL,
     min_nodes_redundant: int = MIN_NODES,
+    substeps_redundant: int = 1,
     **fields: Any,
 ) -> Any:
     """The plan of class ``cls`` of a motion along ``build(start placement, goal placement)``.
@@ -238,7 +239,8 @@ def plan_path(
     and the goal (:mod:`..endpoints`), builds the path, plans ``u(t)`` under the path's
     limits (``speed_cap(path, tcp)``, if given, a further cap on ``u̇`` [1/s]), walks and
     fits the joint path (to ``fit_rtol`` of max |q'| at the validation nodes, from the
-    degree ``min_nodes_redundant`` for more than 6 joints: :func:`.follower.walk`),
+    degree ``min_nodes_redundant`` and with ``substeps_redundant`` RK4 steps per interval for
+    more than 6 joints: :func:`.follower.walk`),
     stretches for the joint limits and checks collisions. ``fields`` are passed to ``cls``.
     """
     check_robot(robot)
@@ -293,7 +295,7 @@ def plan_path(
     else:
         coef, q_start, q_end = walk(robot, path, q_start, ik_tol, prof.peaks.v,
                                     np.asarray(limits.v, dtype=float), fit_rtol,
-                                    min_nodes_redundant)
+                                    min_nodes_redundant, substeps_redundant)
     if q_goal_req is not None and path.moves:
         if robot.nv == 6 and not same_configuration(robot, q_end, q_goal_req):
             raise path_error(robot, path, 1.0, f"the {path.noun} from the start's IK branch "
