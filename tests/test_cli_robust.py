@@ -307,6 +307,15 @@ def test_python_only_number_syntax_is_refused(text, capsys):
     assert "invalid number" in line and repr(text) in line
 
 
+@pytest.mark.parametrize("flag, text", [("--order", "0_3"), ("--order", "4.0"),
+                                        ("--turns", "1_0")])
+def test_python_only_integer_syntax_is_refused(flag, text, capsys):
+    code, _, err = run(capsys, "plan", *UR5_POSE, flag, text)
+    assert code == 2
+    line = one_error_line(err)
+    assert "invalid whole number" in line and repr(text) in line
+
+
 def test_order_3_needs_no_snap_and_order_4_says_how_to_give_it(capsys):
     from robots_fixtures import UR5_URDF
 

@@ -35,7 +35,7 @@ from .common import (
     vec,
 )
 from .motions import MOTIONS, Context, Motion, option_flags
-from .numbers import number
+from .numbers import integer, number
 from .outputs import (
     Outputs,
     add_output_options,
@@ -120,7 +120,7 @@ def _add_plan_arguments(pl: argparse.ArgumentParser) -> None:
                     help="; ".join(f"{m.name}: {m.help}" for m in MOTIONS.values()))
     for opt, _ in option_flags().values():
         pl.add_argument(opt.flag, **opt.kwargs)
-    pl.add_argument("--order", type=int, choices=(3, 4), default=4,
+    pl.add_argument("--order", type=integer, choices=(3, 4), default=4,
                     help="4: 15-segment snap-limited (default); 3: 7-segment jerk-limited "
                     "(needs no snap limit)")
     pl.add_argument("--dt", type=number, default=DEFAULT_DT, metavar="S",

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .common import vec
-from .numbers import number
+from .numbers import integer, number
 
 __all__ = ["MOTIONS", "Context", "Motion", "Option", "option_flags"]
 
@@ -107,7 +107,7 @@ CIRC_OPTIONS = (
                                       "--normal the one turning positively about it")),
     Option("--normal", "normal", _xyz("circ, with --center: the arc plane's normal and "
                                       "direction (a half circle, a longer arc, full turns)")),
-    Option("--turns", "turns", {"type": int, "metavar": "N",
+    Option("--turns", "turns", {"type": integer, "metavar": "N",
            "help": "circ, with --center and --normal: full turns added (goal = start and "
            "--turns 1: a full circle)"}),
     Option("--orientation", "orientation", {"choices": ("interpolate", "tangent", "fixed"),
