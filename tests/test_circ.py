@@ -24,7 +24,6 @@ The default run plans 4 arcs per robot and mode (via, centre, centre with normal
 from __future__ import annotations
 
 import math
-import os
 import time
 
 import numpy as np
@@ -34,8 +33,6 @@ from robots_fixtures import bundled, fk_direct, kinova, random_q, tcp_states
 
 from scurve_ptp import CircPlan, InvalidInputError, PathError, plan_axis, plan_circ
 
-SLOW = bool(os.environ.get("SCURVE_PTP_SLOW"))
-slow = pytest.mark.skipif(not SLOW, reason="set SCURVE_PTP_SLOW=1 for the 200-arc sweep")
 LIMITS = {"tcp_velocity": 0.5, "tcp_acceleration": 2.0, "tcp_jerk": 20.0, "tcp_snap": 400.0,
           "collisions": "ignore"}
 ROBOTS = {"ur5": lambda: bundled("ur5"), "panda": lambda: bundled("panda"), "kinova": kinova}
@@ -199,7 +196,7 @@ def test_random_arcs_on_the_circle_within_limits(name):
         _check_arc(plan, arc, rng)
 
 
-@slow
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(ROBOTS))
 def test_random_arcs_sweep(name):
     robot = ROBOTS[name]()
