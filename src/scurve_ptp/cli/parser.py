@@ -19,7 +19,7 @@ _NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)$", re.IGN
 
 class Parser(argparse.ArgumentParser):
     """argparse with one error prefix (``scurve-ptp: error:``, exit code 2), no prefix
-    matching of options (``--start`` is not ``--start-joints``), and negative numbers in
+    matching of options (``--start-j`` is not ``--start-joints``), and negative numbers in
     any notation read as values."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
