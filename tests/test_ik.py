@@ -153,6 +153,7 @@ def test_unreachable_orientation_for_5dof():
 @pytest.mark.parametrize("kwargs,arg", [
     (dict(tol=0.0), "tol"), (dict(tol=math.nan), "tol"), (dict(max_time=-1.0), "max_time"),
     (dict(max_iterations=0), "max_iterations"), (dict(max_restarts=-1), "max_restarts"),
+    (dict(max_restarts=True), "max_restarts"), (dict(max_iterations=2.0), "max_iterations"),
 ])
 def test_invalid_arguments(kwargs, arg):
     r = bundled("ur5")
@@ -178,11 +179,70 @@ def test_invalid_pose_and_seed():
 def test_matrix_goal_same_as_se3():
     r = bundled("ur5")
     M = fk_direct(r, random_q(r, np.random.default_rng(11)))
-    # a generous budget: this target needs restarts, and how many fit in 50 ms depends on
-    # the machine's load; given time, the seeded restarts are the same for both forms
-    a = solve_ik(r, M, max_time=30.0)
-    b = solve_ik(r, M.homogeneous, max_time=30.0)
+    # this target needs restarts; the default budget is a count, so both forms make the
+    # same seeded restarts whatever the machine's load
+    a = solve_ik(r, M)
+    b = solve_ik(r, M.homogeneous)
     np.testing.assert_array_equal(a.q, b.q)  # deterministic (seeded restarts)
+
+
+class _SlowClock:
+    """A stand-in for the ``time`` module whose clock runs 1 s per call: a machine so loaded
+    that every iteration takes a second of wall time."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def perf_counter(self) -> float:
+        self.now += 1.0
+        return self.now
+
+
+def _needs_restarts(r, n: int) -> pin.SE3:
+    """The FK (Pinocchio, here) of the first random configuration whose pose the solver
+    reaches only after ``n`` or more restarts from home."""
+    rng = np.random.default_rng(3)
+    for _ in range(500):
+        M = fk_direct(r, random_q(r, rng))
+        if solve_ik(r, M).restarts >= n:
+            return M
+    raise AssertionError("no target needing restarts found")
+
+
+def test_default_budget_does_not_depend_on_the_clock(monkeypatch):
+    """Default solves count restarts, not milliseconds: on a machine slowed down 30 000
+    times the same target gives the same q after the same restarts and iterations (with
+    the former 50 ms default, the first iteration exhausted the budget: an IKError)."""
+    r = bundled("ur5")
+    M = _needs_restarts(r, 3)
+    ref = solve_ik(r, M)
+    monkeypatch.setattr(ik_mod, "time", _SlowClock())
+    res = solve_ik(r, M)
+    np.testing.assert_array_equal(res.q, ref.q)
+    assert (res.restarts, res.iterations) == (ref.restarts, ref.iterations)
+    dp, dr = pose_errors(fk_direct(r, res.q), M)
+    assert dp <= TOL and dr <= TOL
+    with pytest.raises(IKError, match=r"budget max_time 5e\+03 ms\)"):  # a deadline still is
+        solve_ik(r, M, max_time=5.0)
+
+
+def test_default_budget_failure_is_a_count_of_restarts(monkeypatch):
+    """An unreachable target (1.15 m from the shoulder, within the sure bound) fails after
+    MAX_RESTARTS restarts, with the same best configuration on every call and any clock."""
+    r = bundled("ur5")
+    oMdes = pose([1.15, 0.0, 0.089159])
+    with pytest.raises(IKError) as first:
+        solve_ik(r, oMdes)
+    msg = str(first.value)
+    assert f"in {ik_mod.MAX_RESTARTS} restarts" in msg
+    assert f"budget max_restarts={ik_mod.MAX_RESTARTS})" in msg
+    monkeypatch.setattr(ik_mod, "time", _SlowClock())
+    with pytest.raises(IKError) as again:
+        solve_ik(r, oMdes)
+    np.testing.assert_array_equal(again.value.q, first.value.q)
+    assert again.value.position_error == first.value.position_error
+    with pytest.raises(IKError, match="in 3 restarts"):
+        solve_ik(r, oMdes, max_restarts=3)
 
 
 # -- regressions -------------------------------------------------------------------------

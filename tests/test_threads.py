@@ -85,23 +85,58 @@ def test_public_calls_leave_robot_data_alone():
 
 
 def test_plan_ptp_from_eight_threads_equals_sequential(fast_switching):
+    """Pose starts and pose goals, the default IK budget (a count of restarts, not a time):
+    8 threads on a shared machine run each solve several times slower than alone, and the
+    plans are still the sequential ones (with the former 50 ms budget, 1 of 240 such calls
+    raised an IKError under load)."""
     robot = bundled("ur5")
     rng = np.random.default_rng(1)
-    goals = [robot.fk(robot.random_configuration(rng)) for _ in range(48)]
-    # A generous IK budget: the plans must not depend on the wall clock (8 threads on a
-    # shared machine run each solve several times slower than alone).
-    # collisions="report": a random goal may self-collide; the plans are compared, not refused
-    kw = dict(ik_max_time=30.0, collisions="report")
-    sequential = [plan_ptp(robot, g, **kw) for g in goals]
+    poses = [robot.fk(robot.random_configuration(rng)) for _ in range(96)]
+    moves = list(zip(poses[0::2], poses[1::2], strict=True))
+    # collisions="ignore": a random pose may self-collide; the plans are compared, not refused
+    kw = dict(collisions="ignore")
+    sequential = [plan_ptp(robot, g, start=s, **kw) for s, g in moves]
     n = 8
 
     def work(k: int) -> list[Any]:
-        return [plan_ptp(robot, g, **kw) for g in goals[k::n]]
+        return [plan_ptp(robot, g, start=s, **kw) for s, g in moves[k::n]]
 
     per_thread = _run_threads(n, work)
     for k in range(n):
         for plan, ref in zip(per_thread[k], sequential[k::n], strict=True):
             assert plan.duration == ref.duration
+            np.testing.assert_array_equal(plan.q_start, ref.q_start)
             np.testing.assert_array_equal(plan.q_goal, ref.q_goal)
             assert [c.duration for c in plan.candidates] == \
                 [c.duration for c in ref.candidates]
+
+
+def test_plans_do_not_depend_on_the_clock(monkeypatch):
+    """The load the threads test may or may not produce, made certain: a clock that runs
+    1 s per reading (every IK iteration "takes" a second). Default plans from pose starts to
+    pose goals are unchanged; with a time budget the same call fails, as it would on a
+    machine that slow."""
+    import scurve_ptp.robot.ik as ik_mod
+    from scurve_ptp import IKError
+
+    class SlowClock:
+        now = 0.0
+
+        def perf_counter(self) -> float:
+            self.now += 1.0
+            return self.now
+
+    robot = bundled("ur5")
+    rng = np.random.default_rng(4)
+    moves = [(robot.fk(robot.random_configuration(rng)), robot.fk(robot.random_configuration(rng)))
+             for _ in range(6)]
+    ref = [plan_ptp(robot, g, start=s, collisions="ignore", candidates=4) for s, g in moves]
+    monkeypatch.setattr(ik_mod, "time", SlowClock())
+    for (s, g), r in zip(moves, ref, strict=True):
+        p = plan_ptp(robot, g, start=s, collisions="ignore", candidates=4)
+        np.testing.assert_array_equal(p.q_start, r.q_start)
+        np.testing.assert_array_equal(p.q_goal, r.q_goal)
+        assert [c.duration for c in p.candidates] == [c.duration for c in r.candidates]
+    s, g = moves[0]
+    with pytest.raises(IKError, match="start pose: .*budget max_time"):
+        plan_ptp(robot, g, start=s, ik_max_time=0.05)

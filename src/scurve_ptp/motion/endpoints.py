@@ -115,7 +115,7 @@ def is_pose(x: Any) -> bool:
 
 
 def start_configuration(robot: Robot, start: Any, *, position_only: bool, tol: float,
-                        max_time: float, seed: int | None
+                        max_time: float | None, seed: int | None
                         ) -> tuple[np.ndarray, pin.SE3 | None]:
     """``(q_start, start_pose)`` of a start given as ``None`` (home), a pose (IK seeded from
     ``robot.home``) or a configuration.

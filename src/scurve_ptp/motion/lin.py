@@ -270,7 +270,7 @@ def plan_lin(
     velocity_scaling: float = 1.0,
     max_stretch: float = 100.0,
     ik_tol: float = 1e-9,
-    ik_max_time: float = 0.05,
+    ik_max_time: float | None = None,
     check_dt: float = 1e-3,
     seed: int = 0,
     scene: Scene | None = None,
@@ -313,7 +313,8 @@ def plan_lin(
             singularity) is a :class:`PathError`, not a crawling plan.
         ik_tol: Tolerance of the start-pose IK and the largest pose error a path node may
             keep [m and rad].
-        ik_max_time: Time budget of the start-pose IK [s].
+        ik_max_time: A wall-clock budget of the start-pose IK [s], or ``None`` (default:
+            a count of restarts, independent of the machine's load; see ``plan_ptp``).
         check_dt: Sample period of :attr:`LinPlan.check` [s].
         seed: Seed of the start-pose IK restarts.
 
@@ -349,7 +350,8 @@ def plan_lin(
     f = val.factor("velocity_scaling", velocity_scaling)
     check_dt = val.positive_float("check_dt", check_dt)
     ik_tol = val.positive_float("ik_tol", ik_tol)
-    ik_max_time = val.positive_float("ik_max_time", ik_max_time)
+    ik_max_time = None if ik_max_time is None else val.positive_float("ik_max_time",
+                                                                       ik_max_time)
     max_stretch = val.positive_float("max_stretch", max_stretch)
     if max_stretch < 1.0:
         raise InvalidInputError("max_stretch", max_stretch, ">= 1")

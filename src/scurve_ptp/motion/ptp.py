@@ -195,7 +195,7 @@ def plan_ptp(
     order: int = 4,
     position_only: bool = False,
     ik_tol: float = 1e-6,
-    ik_max_time: float = 0.05,
+    ik_max_time: float | None = None,
     check_dt: float = 1e-3,
     seed: int | None = 0,
     scene: Scene | None = None,
@@ -237,7 +237,8 @@ def plan_ptp(
         acceleration_scaling: Factor ``g`` on acceleration (jerk g^1.5, snap g²), 0 < g ≤ 1.
         tcp_speed_limit: Cap on the peak TCP linear speed [m/s], > 0, or ``None``.
         candidates: IK solves for a goal pose (≥ 1): the first seeded from the start (with
-            restarts until ``ik_max_time``), the others one attempt each from a random
+            restarts up to :func:`~scurve_ptp.solve_ik`'s budget), the others one attempt
+            each from a random
             in-limit seed. Each solution's revolute joints with a range over 2π are moved by
             multiples of 2π towards the start (same pose, shorter move); the distinct
             solutions are compared and the one with the shortest duration (after its TCP
@@ -247,7 +248,10 @@ def plan_ptp(
         order: 4 (15-segment, snap-limited; default) or 3 (7-segment baseline, no snap).
         position_only: Solve a goal (and start) pose for its position only.
         ik_tol: IK tolerance [m] and [rad].
-        ik_max_time: Time budget of each IK solve [s].
+        ik_max_time: A wall-clock budget of each IK solve [s], or ``None`` (default): the
+            solves then stop after a count of restarts (``solve_ik``'s ``MAX_RESTARTS``),
+            so the plan depends only on the inputs and ``seed``, not on the machine's load.
+            With a time budget a loaded machine may fail a solve an idle one completes.
         check_dt: Sample period of the check report [s] (refined to at most
             duration / 1000, coarsened to at least duration / 200 000 for long moves,
             see :func:`scurve_ptp.check.check_plan`).
@@ -434,7 +438,8 @@ class _Planner:
 
 
 def _pose_candidates(planner: _Planner, goal_pose: pin.SE3, n: int, position_only: bool,
-                     tol: float, max_time: float, seed: int | None) -> list[Candidate]:
+                     tol: float, max_time: float | None, seed: int | None
+                     ) -> list[Candidate]:
     """Distinct IK solutions of the goal pose, as candidates.
 
     The first solve is seeded from the start, with restarts until its budget; the others

@@ -9,12 +9,18 @@ frame's LOCAL coordinates), with
   retried with more damping, so the error never increases);
 * the joint position limits enforced at every step (the step is clipped into
   ``[lower, upper]``), so every iterate — and every returned ``q`` — is within the limits;
-* restarts from uniformly random in-limit configurations until the time budget runs out.
+* restarts from uniformly random in-limit configurations (seeded) until a budget runs out.
+
+The budget is a count by default: :data:`MAX_RESTARTS` random restarts of at most
+``max_iterations`` iterations each (a failure costs ~45 ms on a 6-joint arm). The result then
+depends only on the inputs and the seed, never on the machine's speed or load. A wall-clock
+budget (``max_time``) is an option; with one, the result may depend on how fast the
+machine runs at the time (a loaded machine makes fewer attempts before the deadline).
 
 Thread safety: a solve computes in the calling thread's own ``pin.Data``
 (:meth:`Robot.thread_data`), so solves (and :func:`scurve_ptp.plan_ptp`) may run
-concurrently on one robot; with the same seed and enough time budget they give the same
-result as run one after the other.
+concurrently on one robot; with the same seed and no ``max_time`` they give the same result
+as run one after the other, however loaded the machine.
 """
 
 from __future__ import annotations
@@ -34,7 +40,7 @@ from .model import Robot, check_robot
 from .poses import as_se3
 from .reach import REACH_SAMPLES
 
-__all__ = ["IKResult", "solve_ik"]
+__all__ = ["MAX_RESTARTS", "IKResult", "solve_ik"]
 
 _LOCAL = pin.ReferenceFrame.LOCAL
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -49,6 +55,10 @@ _C_UP = 10.0
 _MU0 = 1e-10
 _MAX_REJECTS = 8
 MAX_ITERATIONS = 60  # LM iterations per attempt (default of solve_ik and plan_ptp's solves)
+#: Random restarts of a solve without ``max_time`` (the default budget; ~220 fit in the former
+#: 50 ms wall-clock default on a 6-joint arm, and of 300 random reachable UR5 / Panda poses
+#: none needed more than 22).
+MAX_RESTARTS = 200
 
 
 @dataclass(frozen=True)
@@ -82,7 +92,7 @@ def solve_ik(
     *,
     position_only: bool = False,
     tol: float = 1e-6,
-    max_time: float = 0.05,
+    max_time: float | None = None,
     max_iterations: int = MAX_ITERATIONS,
     max_restarts: int | None = None,
     seed: int | None = 0,
@@ -91,7 +101,9 @@ def solve_ik(
 
     Converged means ‖position error‖ ≤ ``tol`` [m] and ‖rotation error‖ ≤ ``tol`` [rad]
     (only the first with ``position_only``). The first attempt starts at ``q_seed`` (default
-    ``robot.home``), later ones at random in-limit configurations, until ``max_time``.
+    ``robot.home``), later ones at random in-limit configurations (from ``seed``), until
+    the budget is spent: by default :data:`MAX_RESTARTS` restarts, so that the result
+    depends only on the inputs and the seed, not on the machine's speed or load.
 
     Args:
         robot: The robot.
@@ -100,18 +112,22 @@ def solve_ik(
         q_seed: First guess, nq values, within the joint limits (1e-9 tolerance).
         position_only: Solve for the position only (e.g. for a 5-DoF arm).
         tol: Convergence tolerance [m] and [rad], > 0.
-        max_time: Time budget [s], > 0. The deadline is checked at every iteration (one
-            iteration, ~30 us, may run past it); at least one iteration is made.
+        max_time: A wall-clock budget [s], > 0, or ``None`` (default: none). The deadline is
+            checked at every iteration (one iteration, ~30 us, may run past it); at least
+            one iteration is made. With a ``max_time`` the result is not load-independent:
+            a solve that needs many restarts may fail (or find another solution) on a busy
+            machine where it succeeds on an idle one.
         max_iterations: Iterations per attempt before a restart.
-        max_restarts: Stop after this many random restarts even within the budget
-            (``None``: restart until ``max_time``; 0: the seed's attempt only).
+        max_restarts: Random restarts at most (0: the seed's attempt only). ``None``
+            (default): :data:`MAX_RESTARTS` without ``max_time``; with ``max_time``, no
+            count (restart until the deadline).
         seed: Seed of the random restarts (``None``: fresh entropy).
 
     Returns:
         The :class:`IKResult`.
 
     Raises:
-        IKError: Not converged within ``max_time``; carries the best q (within the limits)
+        IKError: Not converged within the budget; carries the best q (within the limits)
             and its residuals, reported in mm (and degrees, unless ``position_only``) in
             the message, with hints: a target farther than the sampled reach
             (:attr:`Robot.reach`, when already computed or when the budget leaves time for
@@ -126,11 +142,15 @@ def solve_ik(
     check_robot(robot)
     oMdes = as_se3("oMdes", oMdes)
     tol = positive_float("tol", tol)
-    max_time = positive_float("max_time", max_time)
-    if not isinstance(max_iterations, int) or max_iterations < 1:
+    max_time = None if max_time is None else positive_float("max_time", max_time)
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) \
+            or max_iterations < 1:
         raise InvalidInputError("max_iterations", max_iterations, "an integer >= 1")
-    if max_restarts is not None and (not isinstance(max_restarts, int) or max_restarts < 0):
+    if max_restarts is not None and (isinstance(max_restarts, bool)
+                                     or not isinstance(max_restarts, int) or max_restarts < 0):
         raise InvalidInputError("max_restarts", max_restarts, "None or an integer >= 0")
+    if max_restarts is None and max_time is None:
+        max_restarts = MAX_RESTARTS
     check_seed(seed)
     if q_seed is None:
         q0 = robot.home.copy()
@@ -154,19 +174,23 @@ def solve_ik(
             q0, pos, rot,
         )
     res = solve_attempts(robot, oMdes, q0, position_only, tol, max_time, max_iterations,
-                 max_restarts, seed, t_start)
+                         max_restarts, seed, t_start)
     if isinstance(res, IKResult):
         return res
     best_q, best_pos, best_rot, restarts, iterations = res
     residual = f"{best_pos * 1e3:.4g} mm (tolerance {tol * 1e3:.3g} mm)" if position_only \
         else (f"{best_pos * 1e3:.4g} mm, {math.degrees(best_rot):.4g} deg (tolerance "
               f"{tol * 1e3:.3g} mm / {math.degrees(tol):.3g} deg)")
+    spent = (time.perf_counter() - t_start) * 1e3
+    budget = [] if max_restarts is None else [f"max_restarts={max_restarts}"]
+    budget += [] if max_time is None else [f"max_time {max_time * 1e3:.3g} ms"]
     raise IKError(
-        f"IK for {robot.name} frame {robot.ee_frame!r} did not reach the {what} within "
-        f"{(time.perf_counter() - t_start) * 1e3:.3g} ms (budget {max_time * 1e3:.3g} ms, "
-        f"{restarts} restarts, {iterations} iterations): best residual {residual}; best q = "
+        f"IK for {robot.name} frame {robot.ee_frame!r} did not reach the {what} in "
+        f"{restarts} restarts, {iterations} iterations, {spent:.3g} ms (budget "
+        f"{' and '.join(budget)}): best residual {residual}; best q = "
         f"{np.array2string(best_q, precision=4)}"
-        + _hints(robot, oMdes, position_only, t_start + max_time - time.perf_counter()),
+        + _hints(robot, oMdes, position_only, math.inf if max_time is None
+                 else t_start + max_time - time.perf_counter()),
         best_q, best_pos, best_rot,
     )
 
@@ -209,14 +233,17 @@ def _hints(robot: Robot, oMdes: pin.SE3, position_only: bool, time_left: float) 
 
 
 def solve_attempts(robot: Robot, oMdes: pin.SE3, q0: np.ndarray, position_only: bool, tol: float,
-           max_time: float, max_iterations: int, max_restarts: int | None,
-           seed: int | None, t_start: float
-           ) -> IKResult | tuple[np.ndarray, float, float, int, int]:
+                   max_time: float | None, max_iterations: int, max_restarts: int | None,
+                   seed: int | None, t_start: float
+                   ) -> IKResult | tuple[np.ndarray, float, float, int, int]:
     """The solver loop on validated input: an IKResult, or the best (q, pos, rot, restarts,
-    iterations) on failure."""
+    iterations) on failure. ``max_time`` ``None``: no deadline (``max_restarts`` is then
+    the budget and must be given)."""
+    if max_time is None and max_restarts is None:
+        raise ValueError("solve_attempts: an unbounded budget (give max_restarts)")
     rng: np.random.Generator | None = None
     solver = _Solver(robot, oMdes, position_only, tol)
-    deadline = t_start + max_time
+    deadline = math.inf if max_time is None else t_start + max_time
     best_q, best_pos, best_rot, best_cost = q0, math.inf, math.inf, math.inf
     iterations = 0
     restarts = 0
