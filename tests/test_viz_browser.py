@@ -290,6 +290,7 @@ def test_autoplay_page_plays_to_the_goal(context: Any, plan: Any, tmp_path: Any)
 # --------------------------------------------------------------------------------------
 
 W, H = 1024, 768  # the viewport (browser.CHROMIUM_ARGS)
+BAR_PX = 40       # the page's bottom bar (play button, slider, caption) is ~33 px high
 
 
 def _full_screenshot(page: Any) -> np.ndarray:
@@ -338,11 +339,16 @@ def hsv(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return 60.0 * hue, np.where(mx > 0, (mx - mn) / np.maximum(mx, 1e-9), 0.0), mx
 
 
-def assert_centred(mask: np.ndarray, what: str) -> None:
+def assert_in_view(mask: np.ndarray, what: str) -> None:
+    """The robot's pixels clear of the window's edges and of the bottom bar, its box centre
+    within 25 % of the window's middle (the camera frames the whole move, start to goal, so
+    the start pose alone need not be centred)."""
     ys, xs = np.nonzero(mask)
+    assert xs.min() > 0.01 * W and xs.max() < 0.99 * W and ys.min() > 0.01 * H, what
+    assert ys.max() < H - BAR_PX, f"{what}: robot pixels under the bar (row {ys.max()})"
     cx, cy = 0.5 * (xs.min() + xs.max()), 0.5 * (ys.min() + ys.max())
     dx, dy = (cx - W / 2) / W, (cy - H / 2) / H
-    assert abs(dx) < 0.15 and abs(dy) < 0.15, f"{what}: box centre off by {dx:+.1%}, {dy:+.1%}"
+    assert abs(dx) < 0.25 and abs(dy) < 0.25, f"{what}: box centre off by {dx:+.1%}, {dy:+.1%}"
 
 
 def open_page(context: Any, path: Any, plan: Any) -> Any:
@@ -363,7 +369,7 @@ def test_ur5_is_drawn_in_its_colours_and_centred(loaded: Any) -> None:
     page, _, _ = loaded
     mask, shot = robot_pixels(page)
     assert mask.mean() > 0.01, f"robot pixels: {mask.mean():.4%}"
-    assert_centred(mask, "UR5")
+    assert_in_view(mask, "UR5")
     hue, sat, val = hsv(shot[interior(mask)])
     blue = (sat > 0.2) & (hue > 180) & (hue < 250)   # the blue joint caps
     grey = sat < 0.12                                  # black and grey links
@@ -390,7 +396,7 @@ def panda_page(context: Any, tmp_path_factory: pytest.TempPathFactory) -> Iterat
 def test_panda_is_drawn_white_and_black_and_centred(panda_page: Any) -> None:
     mask, shot = robot_pixels(panda_page)
     assert mask.mean() > 0.01
-    assert_centred(mask, "Panda")
+    assert_in_view(mask, "Panda")
     _, sat, val = hsv(shot[interior(mask)])
     white = (sat < 0.15) & (val > 0.7)
     black = (sat < 0.15) & (val < 0.35)
@@ -440,5 +446,149 @@ def test_obstacle_box_is_visible(context: Any, plan: Any, tmp_path: Any) -> None
         # the caption reports the collision check
         bar = page.inner_text("#scurve-ptp-bar")
         assert "closest" in bar or "contact" in bar, bar
+    finally:
+        page.close()
+
+
+# --------------------------------------------------------------------------------------
+# floor, legend and camera framing (issue 22)
+# --------------------------------------------------------------------------------------
+
+# JS: window pixel (x, y from the top left) and NDC depth of world points of the plan's frame.
+JS_SCREEN = """
+window.__screen = function (pts) {
+  viewer.scene.updateMatrixWorld(true);
+  const world = viewer.scene_tree.children["meshcat"].object.matrixWorld;
+  const cam = viewer.camera;
+  cam.updateMatrixWorld(true);
+  return pts.map(function (p) {
+    const v = cam.position.clone().set(p[0], p[1], p[2]).applyMatrix4(world).project(cam);
+    return [(v.x + 1) / 2 * window.innerWidth, (1 - v.y) / 2 * window.innerHeight, v.z];
+  });
+};
+"installed";
+"""
+
+
+def screen_points(page: Any, pts: np.ndarray) -> np.ndarray:
+    page.evaluate(JS_SCREEN)
+    return np.array(page.evaluate("p => window.__screen(p)", np.asarray(pts, float).tolist()))
+
+
+def grid_pixels(page: Any) -> np.ndarray:
+    """Mask of the pixels that change when every floor grid is hidden (ours and meshcat's)."""
+    from scurve_ptp.viz.scene import FLOOR_NODE, MESHCAT_GRID
+
+    nodes = [f"/meshcat/{FLOOR_NODE}", MESHCAT_GRID]
+    shown = _full_screenshot(page)
+    page.evaluate("ps => ps.forEach(p => { const n = window.__node(p);"
+                  " if (n !== null) { n.__was = n.object.visible; n.object.visible = false; } })",
+                  nodes)
+    try:
+        hidden = _full_screenshot(page)
+    finally:
+        page.evaluate("ps => ps.forEach(p => { const n = window.__node(p);"
+                      " if (n !== null) { n.object.visible = n.__was; } })", nodes)
+    return np.max(np.abs(shown - hidden), axis=2) > 12
+
+
+def test_floor_grid_is_under_the_robot(loaded: Any, plan: Any) -> None:
+    """The floor is drawn around and below the robot's base, not as a sliver in the air
+    (meshcat's 20 m grid, seen from a camera near the robot, lost its far lines)."""
+    page, _, _ = loaded
+    page.evaluate("() => viewer.animator.seek(0)")
+    mask = grid_pixels(page)
+    assert mask.mean() > 0.02, f"grid pixels: {mask.mean():.3%}"
+    # the base: the first joint's origin, by Pinocchio FK here
+    data = plan.robot.model.createData()
+    pin.forwardKinematics(plan.robot.model, data, plan.q_start)
+    bx, by, _ = screen_points(page, data.oMi[1].translation[None, :])[0]
+    ys, xs = np.nonzero(mask)
+    below = float(np.mean(ys > by))
+    assert below > 0.4, f"{below:.0%} of the grid pixels are below the base (row {by:.0f})"
+    near = (np.abs(xs - bx) < 80) & (np.abs(ys - by) < 80)
+    assert near.sum() > 50, "no grid about the robot's base"
+    assert np.any(ys[near] < by) and np.any(ys[near] > by), "the base is not on the grid"
+
+
+def test_legend_names_the_marks_and_hides_them(loaded: Any) -> None:
+    """The gold band is the closest pair, and the page says so; its checkbox hides it and a
+    click on "Legend" folds the legend away."""
+    from scurve_ptp.viz import HIGHLIGHT_NODE
+
+    page, _, _ = loaded
+    text = page.inner_text("#scurve-ptp-legend")
+    assert "closest pair" in text and "gold" in text and "TCP path" in text
+    node = f"/meshcat/{HIGHLIGHT_NODE}"
+    assert page.evaluate("p => window.__node(p).object.visible", node)
+    box = page.locator("#scurve-ptp-legend label", has_text="closest pair").locator("input")
+    before = _full_screenshot(page)
+    box.click()
+    try:
+        assert not page.evaluate("p => window.__node(p).object.visible", node)
+        after = _full_screenshot(page)
+        changed = np.max(np.abs(before - after), axis=2) > 30
+        assert changed.mean() > 0.002, f"hiding the closest pair changed {changed.mean():.3%}"
+        hue, sat, _ = hsv(before[changed])
+        gold = (sat > 0.3) & (hue > 30) & (hue < 60)
+        assert gold.mean() > 0.3, f"gold share of the hidden pixels: {gold.mean():.0%}"
+    finally:
+        box.click()
+    assert page.evaluate("p => window.__node(p).object.visible", node)
+    page.click("#scurve-ptp-legend summary")
+    try:
+        assert not box.is_visible()
+    finally:
+        page.click("#scurve-ptp-legend summary")
+    assert box.is_visible()
+
+
+def _frames_and_path(plan: Any) -> np.ndarray:
+    """Start and goal frame origins and triad tips (0.1 m axes) and the TCP path, world [m],
+    by Pinocchio FK here."""
+    from robots_fixtures import fk_direct
+
+    pts = []
+    for q in (plan.q_start, plan.q_goal):
+        M = fk_direct(plan.robot, q)
+        pts += [M.translation] + [M.act(0.1 * np.eye(3)[k]) for k in range(3)]
+    pts += [fk_direct(plan.robot, q).translation for q in plan.sample(plan.duration / 50)[1]]
+    return np.array(pts)
+
+
+@pytest.fixture(scope="module")
+def xarm_plan() -> Any:
+    from robots_fixtures import ERD_ROBOTS
+
+    from scurve_ptp.motion.ptp import plan_ptp
+    from scurve_ptp.robot import load_robot
+
+    robot = load_robot(ERD_ROBOTS / "xarm_description" / "urdf" / "xarm7.urdf", ee_frame="link7",
+                       acceleration=5.0, jerk=50.0, snap=1000.0)
+    q0 = robot.clip(np.zeros(robot.nq))
+    goal = robot.fk(robot.clip(q0 + np.array([0.8, 0.5, 0.0, 0.9, 0.0, 0.4, 0.0])))
+    return plan_ptp(robot, goal, start=q0, collisions="ignore")
+
+
+@pytest.mark.parametrize("which", ["ur5", "xarm7"])
+def test_camera_frames_start_goal_and_path(which: str, context: Any, plan: Any,
+                                           xarm_plan: Any, tmp_path: Any) -> None:
+    """Every point of the start and goal frames and of the TCP path is in the window, clear
+    of its edges and above the bottom bar (the xArm7's goal frame used to be cut off)."""
+    from scurve_ptp.viz import save_html
+
+    p = plan if which == "ur5" else xarm_plan
+    path = save_html(p, tmp_path / f"{which}.html", fps=FPS)
+    page = open_page(context, path, p)
+    try:
+        next_frames(page)
+        bar = page.evaluate("() => document.getElementById('scurve-ptp-bar').offsetHeight")
+        xy = screen_points(page, _frames_and_path(p))
+        assert np.all(np.abs(xy[:, 2]) < 1.0), "a point is outside the depth range"
+        x, y = xy[:, 0], xy[:, 1]
+        assert x.min() > 0.02 * W and x.max() < 0.98 * W, (x.min(), x.max())
+        assert y.min() > 0.02 * H and y.max() < H - bar - 0.01 * H, (y.min(), y.max(), bar)
+        # and the content is not a speck: it spans a good part of the window
+        assert (x.max() - x.min()) > 0.25 * W or (y.max() - y.min()) > 0.25 * H
     finally:
         page.close()

@@ -13,7 +13,10 @@ import html
 import json
 import os
 import pathlib
+from collections.abc import Sequence
 from typing import Any
+
+import numpy as np
 
 from ..errors import ScurvePtpError
 from ..outputs import check_output_path, output_file
@@ -21,6 +24,7 @@ from .scene import (
     CAMERA_MARGIN,
     MAX_FRAMES,
     ROBOT_NODE,
+    LegendEntry,
     Scene,
     build_scene,
     check_fps,
@@ -47,6 +51,7 @@ class SceneRecorder:
         self.caption = caption
         self.duration = 0.0
         self.camera: dict[str, Any] | None = None  # target, radius, direction (world, m)
+        self.legend: tuple[LegendEntry, ...] = ()
         self.server_proc = None
         self.web_url = ""
 
@@ -95,7 +100,8 @@ class SceneRecorder:
 
     def get_scene(self) -> str:
         """The standalone page (what ``Visualizer.static_html()`` returns)."""
-        return page(self.commands(), self.title, self.caption, self.duration, self.camera)
+        return page(self.commands(), self.title, self.caption, self.duration, self.camera,
+                    self.legend)
 
     def get_image(self) -> Any:
         raise ScurvePtpError("a recorded scene has no browser to capture an image from")
@@ -117,10 +123,17 @@ body {{ margin: 0; font-family: sans-serif; }}
   color: #fff; font-size: 13px; }}
 #scurve-ptp-time {{ flex: 1; }}
 #scurve-ptp-bar button {{ min-width: 4.5em; }}
+#scurve-ptp-legend {{ position: absolute; left: 8px; top: 8px; max-width: 46vw; padding: 4px 8px;
+  background: rgba(0, 0, 0, 0.55); color: #fff; font-size: 12px; border-radius: 3px; }}
+#scurve-ptp-legend summary {{ cursor: pointer; }}
+#scurve-ptp-legend label {{ display: block; margin: 2px 0; cursor: pointer; }}
+#scurve-ptp-legend .swatch {{ display: inline-block; width: 0.9em; height: 0.9em;
+  margin: 0 4px -1px 2px; border: 1px solid #fff; }}
 </style>
 </head>
 <body>
 <div id="meshcat-pane"></div>
+{legend}
 <div id="scurve-ptp-bar">
   <button id="scurve-ptp-play" type="button">Play</button>
   <input id="scurve-ptp-time" type="range" min="0" max="{duration}" step="any" value="0">
@@ -192,10 +205,36 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 }})();
 </script>
 <script>
+// Legend: each line's checkbox shows or hides the scene nodes it names; "Legend" folds it.
+(function () {{
+  function node(path) {{
+    var n = viewer.scene_tree;
+    var parts = path.split("/").filter(function (s) {{ return s.length > 0; }});
+    for (var i = 0; i < parts.length; i++) {{
+      n = n.children[parts[i]];
+      if (n === undefined) {{ return null; }}
+    }}
+    return n;
+  }}
+  var boxes = document.querySelectorAll("#scurve-ptp-legend input[data-nodes]");
+  boxes.forEach(function (box) {{
+    box.addEventListener("change", function () {{
+      JSON.parse(box.dataset.nodes).forEach(function (p) {{
+        var n = node(p);
+        if (n !== null) {{ n.object.visible = box.checked; }}
+      }});
+      viewer.set_dirty();
+    }});
+  }});
+}})();
+</script>
+<script>
 // Frame the robot and the TCP path: meshcat orbits about the world origin, so the orbit
 // target and the camera are set here (world frame of the plan, Z up, converted through the
-// scene's own transforms). The distance fits a sphere of `radius` in the narrower field of
-// view of the window.
+// scene's own transforms). The distance is the least at which every point of the content's
+// extent (start, goal and their frames, the robot's poses, the TCP path, the obstacles) is
+// within {fill_percent} % of the window's half-width and half-height, the bottom bar's height
+// kept free at both edges (without an extent: a sphere of `radius` fits the narrower field).
 (function () {{
   var cam = window.scurvePtp.camera;
   if (cam === null) {{ return; }}
@@ -207,6 +246,19 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
     var aspect = window.innerWidth / Math.max(1, window.innerHeight);
     var hfov = 2 * Math.atan(Math.tan(vfov / 2) * aspect);
     var d = {distance_factor} * cam.radius / Math.sin(0.5 * Math.min(vfov, hfov));
+    if (cam.extent && cam.extent.length > 0) {{
+      var bar = document.getElementById("scurve-ptp-bar");
+      var h = Math.max(1, window.innerHeight);
+      var free = Math.max(0.3, (h - 2 * (bar ? bar.offsetHeight : 0)) / h);
+      var kx = {fill} * Math.tan(hfov / 2), ky = {fill} * free * Math.tan(vfov / 2);
+      d = 0;
+      var nearest = 0;
+      cam.extent.forEach(function (e) {{
+        d = Math.max(d, e[0] / kx - e[2], e[1] / ky - e[2]);
+        nearest = Math.max(nearest, -e[2]);
+      }});
+      d = Math.max(d, nearest + 0.05);
+    }}
     var t = cam.target, u = cam.direction;
     var target = camera.position.clone().set(t[0], t[1], t[2]).applyMatrix4(world);
     var eye = camera.position.clone().set(t[0] + d * u[0], t[1] + d * u[1], t[2] + d * u[2])
@@ -228,8 +280,12 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 """
 
 
+#: Share of the window's half-width and half-height the content may fill (the rest a margin).
+VIEW_FILL = 0.9
+
+
 def page(commands: list[bytes], title: str, caption: str, duration: float,
-         camera: dict[str, Any] | None = None) -> str:
+         camera: dict[str, Any] | None = None, legend: Sequence[LegendEntry] = ()) -> str:
     meshcat = import_meshcat()
 
     viewer_js = pathlib.Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
@@ -245,7 +301,25 @@ def page(commands: list[bytes], title: str, caption: str, duration: float,
         robot_node='"/meshcat/' + ROBOT_NODE + '"',
         camera=json.dumps(camera) if camera is not None else "null",
         distance_factor=repr(CAMERA_MARGIN),
+        fill=repr(VIEW_FILL),
+        fill_percent=f"{100 * VIEW_FILL:g}",
+        legend=legend_html(legend),
     )
+
+
+def legend_html(legend: Sequence[LegendEntry]) -> str:
+    """The legend box (top left, folded by a click on "Legend"): one line per entry, its
+    colour swatch and a checkbox that shows / hides its scene nodes; "" without entries."""
+    if not legend:
+        return ""
+    lines = []
+    for entry in legend:
+        nodes = html.escape(json.dumps(list(entry.nodes)), quote=True)
+        lines.append(f'  <label><input type="checkbox" checked data-nodes="{nodes}">'
+                     f'<span class="swatch" style="background:{html.escape(entry.color)}">'
+                     f"</span>{html.escape(entry.label)}</label>")
+    return ('<details id="scurve-ptp-legend" open>\n  <summary>Legend</summary>\n'
+            + "\n".join(lines) + "\n</details>")
 
 
 def html_string(plan: Any, *, fps: float = 30, play: bool = False) -> str:
@@ -267,7 +341,10 @@ def html_string(plan: Any, *, fps: float = 30, play: bool = False) -> str:
     recorder.caption = caption + note + keyframe_note(scene, fps)
     recorder.camera = {"target": [float(x) for x in scene.target],
                        "radius": float(scene.radius),
-                       "direction": [float(x) for x in scene.direction]}
+                       "direction": [float(x) for x in scene.direction],
+                       "extent": [] if scene.extent is None
+                       else np.round(scene.extent, 5).tolist()}
+    recorder.legend = scene.legend
     return str(vis.static_html())
 
 

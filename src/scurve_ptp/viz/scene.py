@@ -1,7 +1,10 @@
 """The Meshcat scene of a plan: robot meshes animated along the motion, TCP path, start and
-goal triads (x red, y green, z blue), and the plan's obstacles with its closest pair and first
-contact (:mod:`.collisions`). Shared by the offline page (:mod:`.page`) and the live
-viewer (:mod:`.server`).
+goal triads (x red, y green, z blue), the plan's obstacles with its closest pair and first
+contact (:mod:`.collisions`), and a floor grid sized to the scene, under the robot (meshcat's
+own 20 m grid is hidden: from a camera close to the robot its far lines are dropped and it
+shows as a sliver in the air). Shared by the offline page (:mod:`.page`) and the live
+viewer (:mod:`.server`). :class:`Scene` also says what the page's legend lists and how far
+the content extends across the view (for the page's camera).
 
 Meshcat 0.3.2 quirk handled here: UR5's multi-material ``.dae`` visuals render with bodies
 missing, so no mesh file is sent: every mesh is sent as triangles with its own colours per
@@ -24,12 +27,23 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..motion.base import MotionPlan, as_motion_plan
-from .collisions import CLOSEST_NODE, CONTACT_NODE, HIGHLIGHT_NODE, SCENE_NODE, draw_collisions
+from .collisions import (
+    CLOSEST_COLOR,
+    CLOSEST_NODE,
+    CONTACT_COLOR,
+    CONTACT_NODE,
+    HIGHLIGHT_NODE,
+    OBSTACLE_COLOR,
+    SCENE_NODE,
+    CollisionMarks,
+    draw_collisions,
+)
 
-__all__ = ["CAMERA_DIRECTION", "CAMERA_MARGIN", "CLOSEST_NODE", "CONTACT_NODE", "GOAL_NODE",
-           "HIGHLIGHT_NODE", "MAX_FRAMES", "ROBOT_NODE", "SCENE_NODE", "START_NODE", "TCP_NODE",
-           "TCP_PATH_NODE", "Scene", "build_scene", "camera_distance", "check_fps", "check_plan",
-           "import_meshcat", "keyframe_rate", "title"]
+__all__ = ["CAMERA_DIRECTION", "CAMERA_MARGIN", "CLOSEST_NODE", "CONTACT_NODE", "FLOOR_NODE",
+           "GOAL_NODE", "HIGHLIGHT_NODE", "MAX_FRAMES", "ROBOT_NODE", "SCENE_NODE", "START_NODE",
+           "TCP_NODE", "TCP_PATH_NODE", "Floor", "LegendEntry", "Scene", "build_scene",
+           "camera_distance", "check_fps", "check_plan", "floor_grid", "import_meshcat",
+           "keyframe_rate", "title", "view_extent"]
 
 #: Scene paths (meshcat's root is ``/meshcat``).
 ROBOT_NODE = "scurve_ptp/robot"
@@ -37,6 +51,11 @@ TCP_PATH_NODE = "scurve_ptp/tcp_path"
 START_NODE = "scurve_ptp/start"
 GOAL_NODE = "scurve_ptp/goal"
 TCP_NODE = "scurve_ptp/tcp"
+FLOOR_NODE = "scurve_ptp/floor"
+#: meshcat's own grid (20 m, 0.5 m cells), hidden in favour of :data:`FLOOR_NODE`.
+MESHCAT_GRID = "/Grid"
+#: meshcat's world axes at the origin (kept; listed in the legend).
+MESHCAT_AXES = "/Axes"
 
 MAX_FPS = 240.0
 #: Most keyframes of an animation (a longer move gets a lower keyframe rate).
@@ -44,6 +63,10 @@ MAX_FRAMES = 10_000
 _BOX_POSES = 9             # robot poses in the camera's bounding box
 _PATH_POINTS = 400          # TCP polyline resolution (samples over the whole motion)
 _TRIAD_SCALE = 0.1          # [m]
+_TCP_PATH_COLOR = 0xFFAA00
+_FLOOR_COLOR = 0x8C96A0
+_FLOOR_SPACINGS = (0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 5.0)  # [m], the first giving <= 20 cells
+_FLOOR_MAX_CELLS = 20
 
 
 def import_meshcat() -> Any:
@@ -94,6 +117,30 @@ def display_geometry(robot: Any) -> Any:
     return None
 
 
+class LegendEntry(NamedTuple):
+    """One line of the page's legend: what a colour means and the scene nodes it names.
+
+    Attributes:
+        label: The text, e.g. ``"closest pair 50.2 mm: links highlighted gold"``.
+        color: Its swatch colour, CSS ``#rrggbb``.
+        nodes: The scene paths (``/meshcat/...``) the line's checkbox shows and hides.
+    """
+
+    label: str
+    color: str
+    nodes: tuple[str, ...]
+
+
+class Floor(NamedTuple):
+    """The floor grid: a square of ``2 half`` [m] centred at ``centre`` (x, y) [m], lines every
+    ``spacing`` [m], at height ``z`` [m]."""
+
+    centre: tuple[float, float]
+    half: float
+    spacing: float
+    z: float
+
+
 class Scene(NamedTuple):
     """What :func:`build_scene` sent.
 
@@ -109,6 +156,12 @@ class Scene(NamedTuple):
             has no scene and ``collisions="ignore"``), e.g. ``"contact forearm_link_0 / box
             at t = 0.420 s"`` (:func:`scurve_ptp.viz.collisions.draw_collisions`).
         obstacles: Scene paths of the obstacles drawn (``plan.scene``).
+        legend: The legend's lines (:class:`LegendEntry`).
+        floor: The floor grid drawn (:class:`Floor`).
+        extent: (K, 3) ``(|x|, |y|, z)`` of the content's outermost points in the camera's
+            frame about ``target`` (x right, y up, z away from the camera) [m]: the camera
+            sees them all at a distance ``d`` when ``|x| <= (d + z) tan(hfov / 2)`` and
+            ``|y| <= (d + z) tan(vfov / 2)`` (:func:`view_extent`).
     """
 
     animated: list[str]
@@ -119,6 +172,9 @@ class Scene(NamedTuple):
     direction: np.ndarray
     collision_note: str = ""
     obstacles: tuple[str, ...] = ()
+    legend: tuple[LegendEntry, ...] = ()
+    floor: Floor | None = None
+    extent: np.ndarray | None = None
 
 
 #: Camera direction from the target (a three-quarter view from above), world frame.
@@ -247,7 +303,8 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
     if len(pts) < 2:
         pts = np.vstack([pts, pts])
     vis[TCP_PATH_NODE].set_object(
-        mg.Line(mg.PointsGeometry(pts.T), mg.LineBasicMaterial(color=0xFFAA00, linewidth=2))
+        mg.Line(mg.PointsGeometry(pts.T), mg.LineBasicMaterial(color=_TCP_PATH_COLOR,
+                                                                linewidth=2))
     )
     oMstart = robot.fk(np.asarray(plan.q_start, dtype=float))
     goal_pose = plan.goal_pose
@@ -256,19 +313,119 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
         vis[node].set_object(mg.triad(_TRIAD_SCALE))
         vis[node].set_transform(oM.homogeneous)
 
-    # Bounding box of the robot at a few of its poses and of the TCP path and goal.
+    # Bounding box of the robot at a few of its poses, the TCP path, the start and goal
+    # frames (their triads' tips too) and the obstacles.
     picks = np.unique(np.linspace(0, len(q) - 1, min(len(q), _BOX_POSES)).round().astype(int))
-    clouds = [np.asarray(pts, dtype=float), oMgoal.translation[None, :], marks.points]
+    tips = [oM.act(_TRIAD_SCALE * np.eye(3)[k]) for oM in (oMstart, oMgoal) for k in range(3)]
+    clouds = [np.asarray(pts, dtype=float), oMstart.translation[None, :],
+              oMgoal.translation[None, :], np.array(tips, dtype=float), marks.points]
     for i in picks:
         clouds.extend(place(q[i], None))
     cloud = np.concatenate(clouds)
     lo, hi = cloud.min(axis=0), cloud.max(axis=0)
-    target = 0.5 * (lo + hi)
-    radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.05)
+    floor = floor_grid(lo, hi)
+    _draw_floor(vis, floor)
+    target, extent = view_extent(cloud, CAMERA_DIRECTION)
+    radius = max(float(np.max(np.linalg.norm(cloud - target, axis=1))),
+                 0.5 * float(np.linalg.norm(hi - lo)), 0.05)
     frame_camera(vis, target, radius)
     vis.set_animation(anim, play=play, repetitions=1)
     return Scene(animated, rate, len(t), target, radius, CAMERA_DIRECTION.copy(),
-                 marks.note, tuple(marks.obstacles))
+                 marks.note, tuple(marks.obstacles), _legend(marks, floor), floor, extent)
+
+
+def _css(color: int) -> str:
+    return f"#{color:06x}"
+
+
+def _legend(marks: CollisionMarks, floor: Floor) -> tuple[LegendEntry, ...]:
+    """The legend's lines: what is drawn, in the colours it is drawn in."""
+    out = [LegendEntry("TCP path", _css(_TCP_PATH_COLOR), (f"/meshcat/{TCP_PATH_NODE}",)),
+           LegendEntry("start and goal frames (x red, y green, z blue)", "#e03030",
+                       (f"/meshcat/{START_NODE}", f"/meshcat/{GOAL_NODE}"))]
+    if marks.obstacles:
+        out.append(LegendEntry("obstacles (translucent)", _css(OBSTACLE_COLOR),
+                               (f"/meshcat/{SCENE_NODE}",)))
+    if marks.closest is not None:
+        out.append(LegendEntry("closest pair: its two nearest points joined, its links "
+                               "highlighted (gold)", _css(CLOSEST_COLOR),
+                               (f"/meshcat/{CLOSEST_NODE}", f"/meshcat/{HIGHLIGHT_NODE}")))
+    if marks.contact_tcp is not None:
+        out.append(LegendEntry("first contact: the TCP there and the contact point (red)",
+                               _css(CONTACT_COLOR), (f"/meshcat/{CONTACT_NODE}",)))
+    out.append(LegendEntry(f"floor grid, {floor.spacing:g} m cells", _css(_FLOOR_COLOR),
+                           (f"/meshcat/{FLOOR_NODE}",)))
+    out.append(LegendEntry("world frame at the origin (meshcat's axes, 0.5 m)", "#30a030",
+                           (MESHCAT_AXES,)))
+    return tuple(out)
+
+
+def floor_grid(lo: np.ndarray, hi: np.ndarray) -> Floor:
+    """The floor under a scene whose content spans the box ``[lo, hi]`` [m]: at z = 0 (the
+    world's floor) or lower when the content goes lower, centred under the box, a square 1.3
+    times its larger horizontal side (at least 0.5 m), with the first of
+    ``0.05, 0.1, 0.25, 0.5, 1, 2, 5`` m as the cell size that gives at most 20 cells a side.
+    """
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    half = max(0.65 * float(np.max(hi[:2] - lo[:2])), 0.25)
+    spacing = next((s for s in _FLOOR_SPACINGS if 2.0 * half / s <= _FLOOR_MAX_CELLS),
+                   _FLOOR_SPACINGS[-1])
+    half = math.ceil(half / spacing) * spacing
+    cx, cy = (round(0.5 * (lo[k] + hi[k]) / spacing) * spacing for k in range(2))
+    return Floor((float(cx), float(cy)), float(half), float(spacing), min(0.0, float(lo[2])))
+
+
+def _draw_floor(vis: Any, floor: Floor) -> None:
+    """Hide meshcat's 20 m grid; draw ``floor`` as line segments."""
+    import meshcat.geometry as mg
+
+    vis[MESHCAT_GRID].set_property("visible", False)
+    (cx, cy), half, z = floor.centre, floor.half, floor.z
+    ticks = np.linspace(-half, half, int(round(2.0 * half / floor.spacing)) + 1)
+    segs = []
+    for s in ticks:
+        segs += [(cx + s, cy - half, z), (cx + s, cy + half, z),
+                 (cx - half, cy + s, z), (cx + half, cy + s, z)]
+    vis[FLOOR_NODE].set_object(mg.LineSegments(
+        mg.PointsGeometry(np.array(segs, dtype=np.float32).T),
+        mg.LineBasicMaterial(color=_FLOOR_COLOR, linewidth=1)))
+
+
+def _camera_basis(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(right, up, forward) of a camera on ``direction`` from its target, world z up."""
+    forward = -np.asarray(direction, float) / np.linalg.norm(direction)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    return right, np.cross(right, forward), forward
+
+
+def _not_dominated(a: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Mask of the points no other point dominates (``a' >= a`` and ``z' <= z``): for every
+    k > 0 the largest ``a / k - z`` is at one of them."""
+    order = np.lexsort((-a, z))  # z ascending, then a descending
+    running = np.maximum.accumulate(a[order])
+    before = np.concatenate([[-np.inf], running[:-1]])
+    keep = np.zeros(a.size, dtype=bool)
+    keep[order] = a[order] > before
+    return keep
+
+
+def view_extent(cloud: np.ndarray, direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where a camera on ``direction`` should look to see ``cloud`` (N, 3) [m] in the middle
+    of its view, and the content's extent about that target (:attr:`Scene.extent`).
+
+    The target is the box centre moved across the view to the middle of the content's
+    (parallel) projection; the extent keeps only the points that can set the distance.
+    """
+    cloud = np.asarray(cloud, float)
+    right, up, forward = _camera_basis(direction)
+    centre = 0.5 * (cloud.min(axis=0) + cloud.max(axis=0))
+    x, y = (cloud - centre) @ right, (cloud - centre) @ up
+    target = centre + 0.5 * (x.min() + x.max()) * right + 0.5 * (y.min() + y.max()) * up
+    rel = cloud - target
+    ax, ay, z = np.abs(rel @ right), np.abs(rel @ up), rel @ forward
+    keep = _not_dominated(ax, z) | _not_dominated(ay, z)
+    return target, np.column_stack([ax, ay, z])[keep]
 
 
 def camera_distance(radius: float, fov_deg: float = 75.0) -> float:
