@@ -115,6 +115,8 @@ def test_limits_one_pair_of_lines_per_distinct_value(case_study):
 
 
 def test_position_limits_in_the_q_row():
+    """Bounds within the row's data range widened by half its span are drawn; the others
+    (UR5's ±2π here) are listed in the legend as off scale and do not stretch the axis."""
     from scurve_ptp import load_robot, plan_ptp
 
     robot = load_robot("ur5")
@@ -122,15 +124,63 @@ def test_position_limits_in_the_q_row():
     fig = plot_profiles(plan)
     pairs = sorted({(float(lo), float(hi)) for lo, hi in zip(robot.lower, robot.upper,
                                                              strict=True)})
-    ys = sorted(_hlines(fig.axes[0]))
-    np.testing.assert_allclose(ys, sorted([0.0] + [y for p in pairs for y in p]), atol=0)
+    q = np.concatenate([np.asarray(ln.get_ydata(), float) for ln in _curves(fig.axes[0])])
+    view = (q.min() - 0.5 * np.ptp(q), q.max() + 0.5 * np.ptp(q))
+    bounds = {y for p in pairs for y in p}
+    seen = {y for y in bounds if view[0] <= y <= view[1]}
+    assert 6.283 > max(abs(y) for y in seen) and min(abs(y) for y in bounds - seen) > 6.28
+    assert sorted(_hlines(fig.axes[0])) == sorted([0.0, *seen])
+    texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    for lo, hi in pairs:
+        off = lo not in seen and hi not in seen
+        assert any(t.startswith(f"q ∈ [{lo:.4g}, {hi:.4g}] rad (joint") and
+                   t.endswith("off scale") == off for t in texts), texts
+    y0, y1 = fig.axes[0].get_ylim()
+    top, bottom = max([q.max(), *seen]), min([q.min(), *seen])
+    assert bottom - 0.1 * (top - bottom) <= y0 < bottom and top < y1 <= top + 0.1 * (top - bottom)
+    # Panda's joint 4 moved to 0.05 rad below its upper bound: that bound is drawn
+    panda = load_robot("panda")
+    goal = panda.home.copy()
+    goal[3] = panda.upper[3] - 0.05
+    fig = plot_profiles(plan_ptp(panda, goal, panda.home))
+    ys = _hlines(fig.axes[0])
+    assert float(panda.upper[3]) in ys
     lines = _limit_lines(fig.axes[0])
-    assert len(lines) == len(pairs)
     q_legend = _legend_entries(fig.axes[0])
     for ln in lines:
         assert (ln.get_label(), ln.get_color(), ln.get_linestyle()) in q_legend
-    texts = [ln.get_label() for ln in lines]
-    assert any(t.startswith("q ∈ [-6.283, 6.283] rad (joints") for t in texts), texts
+
+
+def test_lin_rows_are_scaled_to_the_data():
+    """A LIN move's joint jerk and snap stay far below the joint limits: the rows are
+    scaled to the curves (which fill most of the axis, not a flat line), the limits beyond
+    1.5 x the peak are not drawn, and every limit value is in the row's legend."""
+    from scurve_ptp import load_robot, plan_lin, pose
+
+    robot = load_robot("ur5")
+    down = (np.pi, 0.0, 0.0)
+    plan = plan_lin(robot, goal=pose((0.40, 0.20, 0.30), rpy=down),
+                    start=pose((0.40, -0.10, 0.30), rpy=down),
+                    tcp_velocity=0.25, tcp_acceleration=1.0, tcp_jerk=10.0)
+    fig = plot_profiles(plan)
+    for r, lim in ((1, plan.limits.v), (2, plan.limits.a), (3, plan.limits.j),
+                   (4, plan.limits.s)):
+        ax = fig.axes[r]
+        peak = max(np.abs(np.asarray(ln.get_ydata(), float)).max() for ln in _curves(ax))
+        y0, y1 = ax.get_ylim()
+        drawn = [abs(y) for y in _hlines(ax) if y != 0.0]
+        assert all(y <= 1.5 * peak * (1 + 1e-12) for y in drawn), (r, drawn, peak)
+        top = max([peak, *drawn])
+        assert y1 == pytest.approx(-y0) and top < y1 <= 1.15 * top, (r, y0, y1, top)
+        texts = [t.get_text() for t in ax.get_legend().get_texts()]
+        for x in sorted(set(np.round(lim, 9))):
+            off = x > 1.5 * peak
+            assert any(t.startswith(f"±{x:.4g} ") and t.endswith("off scale") == off
+                       for t in texts), (r, x, texts)
+    # the snap row: every limit off scale, the curves fill the axis
+    s_peak = np.abs(plan.peaks[:, 3]).max()
+    assert fig.axes[4].get_ylim()[1] < 1.15 * s_peak
+    assert s_peak < 0.5 * np.min(plan.limits.s)
 
 
 def test_no_position_limits_for_a_displacement_q_row():

@@ -707,6 +707,9 @@ def test_first_contact_is_marked_red_at_the_tcp(plan: Any, tmp_path: Path) -> No
     tcp = ee_placement(plan.robot, p.evaluate([t_c])[0][0]).translation
     np.testing.assert_allclose(M[:3, 3], tcp, atol=1e-9)
     assert f"contact {pair[0]} / {pair[1]} at t = {t_c:.3f} s" in caption(text)
+    lines = dict(_legend_lines(text))
+    (contact,) = [lb for lb in lines if lb.startswith("first contact")]
+    assert lines[contact] == [f"/meshcat/{CONTACT_NODE}"] and "obstacles (translucent)" in lines
 
 
 def test_no_collision_marks_when_ignored(plan: Any, tmp_path: Path) -> None:
@@ -720,3 +723,118 @@ def test_no_collision_marks_when_ignored(plan: Any, tmp_path: Path) -> None:
     assert not any(x.startswith(f"/meshcat/{n}") for x in paths
                    for n in (SCENE_NODE, CLOSEST_NODE, CONTACT_NODE))
     assert "closest" not in caption(text) and "contact" not in caption(text)
+
+
+# --------------------------------------------------------------------------------------
+# floor grid, legend, camera fit (issue 22)
+# --------------------------------------------------------------------------------------
+
+
+def _legend_lines(text: str) -> list[tuple[str, list[str]]]:
+    """(label, node paths) of each legend line of a saved page."""
+    import html as html_mod
+    import json
+
+    box = text.split('<details id="scurve-ptp-legend"', 1)[1].split("</details>", 1)[0]
+    out = []
+    for nodes, label in re.findall(r'data-nodes="([^"]*)">.*?</span>(.*?)</label>', box):
+        out.append((html_mod.unescape(label), json.loads(html_mod.unescape(nodes))))
+    return out
+
+
+def test_floor_is_sized_to_the_scene_and_under_it(plan: Any, page: tuple[Path, str]) -> None:
+    from scurve_ptp.viz import FLOOR_NODE
+
+    cmds = decode_page(page[1])
+    hidden = [c for c in cmds if c["type"] == "set_property" and c["path"] == "/Grid"]
+    assert hidden and hidden[-1]["property"] == "visible" and hidden[-1]["value"] is False
+    obj = by_type(cmds, "set_object")[f"/meshcat/{FLOOR_NODE}"]["object"]
+    seg = ext_array(obj["geometries"][0]["data"]["attributes"]["position"]["array"]
+                    ).reshape(-1, 3)
+    # independent box: Pinocchio FK of the visual meshes' vertices at start and goal
+    gm = plan.robot.visual_model
+    pts = []
+    for qk in (plan.q_start, plan.q_goal):
+        for go, oMg in zip(gm.geometryObjects, geometry_poses(plan.robot, gm, qk), strict=True):
+            pts.append(np.asarray(go.geometry.vertices()) @ oMg.rotation.T + oMg.translation)
+    cloud = np.concatenate(pts)
+    lo, hi = cloud.min(axis=0), cloud.max(axis=0)
+    z = np.unique(seg[:, 2])
+    assert z.size == 1 and z[0] <= lo[2] + 1e-6  # one level, under everything
+    assert z[0] == pytest.approx(min(0.0, lo[2]), abs=1e-6)  # the UR5 stands at z = 0
+    assert np.all(seg[:, :2].min(axis=0) < lo[:2]) and np.all(seg[:, :2].max(axis=0) > hi[:2])
+    side = float(seg[:, 0].max() - seg[:, 0].min())
+    assert side < 4.0 * float(np.max(hi[:2] - lo[:2]))  # sized to the scene, not 20 m
+    lines = seg.shape[0] // 2
+    assert 6 <= lines <= 2 * 21  # at most 20 cells a side
+    label = [lb for lb, nodes in _legend_lines(page[1]) if f"/meshcat/{FLOOR_NODE}" in nodes]
+    spacing = side / (lines // 2 - 1)
+    assert label == [f"floor grid, {spacing:.2g} m cells"]
+
+
+@pytest.mark.parametrize("lo, hi", [([-0.2, -0.3, 0.0], [0.5, 0.6, 0.9]),
+                                    ([2.0, 3.0, -0.4], [2.1, 3.05, 0.1]),
+                                    ([-5.0, -5.0, 0.2], [5.0, 5.0, 2.0])])
+def test_floor_grid_covers_the_box(lo: list[float], hi: list[float]) -> None:
+    from scurve_ptp.viz.scene import floor_grid
+
+    f = floor_grid(np.array(lo), np.array(hi))
+    (cx, cy), half = f.centre, f.half
+    assert cx - half < lo[0] and cx + half > hi[0] and cy - half < lo[1] and cy + half > hi[1]
+    assert f.z == min(0.0, lo[2])
+    assert 2 * half / f.spacing <= 20 + 1e-9 and half / f.spacing == pytest.approx(
+        round(half / f.spacing))
+
+
+def test_legend_lists_what_the_page_draws(plan: Any, page: tuple[Path, str],
+                                          tmp_path: Path) -> None:
+    """The legend's lines name nodes the page has, and only the marks that are drawn."""
+    lines = _legend_lines(page[1])
+    labels = " | ".join(lb for lb, _ in lines)
+    assert "TCP path" in labels and "start and goal frames" in labels
+    assert "closest pair" in labels and "gold" in labels  # the UR5 plan's check found one
+    assert "first contact" not in labels and "obstacles" not in labels
+    drawn = {c["path"] for c in decode_page(page[1]) if c["type"] == "set_object"}
+    for _, nodes in lines:
+        for node in nodes:
+            assert node == "/Axes" or any(p.startswith(node) for p in drawn), node
+    p = plan_ptp(plan.robot, browser.UR5_Q_GOAL, start=browser.UR5_Q_START,
+                 collisions="ignore")
+    labels = " | ".join(lb for lb, _ in _legend_lines(save_html(p, tmp_path / "i.html")
+                                                        .read_text("utf-8")))
+    assert "closest pair" not in labels and "TCP path" in labels
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_view_extent_fits_every_point(seed: int) -> None:
+    """At the distance the page computes from the extent, every point of the cloud projects
+    inside the fill fraction of the window (an independent look-at pinhole camera here),
+    and a 2 % closer camera loses one: the reduced extent is exact, not just safe."""
+    from scurve_ptp.viz.page import VIEW_FILL
+    from scurve_ptp.viz.scene import CAMERA_DIRECTION, view_extent
+
+    rng = np.random.default_rng(seed)
+    cloud = rng.normal(size=(3000, 3)) * rng.uniform(0.1, 1.0, 3) + rng.uniform(-1, 1, 3)
+    target, ext = view_extent(cloud, CAMERA_DIRECTION)
+    assert len(ext) < 0.2 * len(cloud)
+    vfov = np.radians(75.0)
+    for aspect in (1024 / 768, 0.6, 2.0):
+        hfov = 2 * np.arctan(np.tan(vfov / 2) * aspect)
+        kx, ky = VIEW_FILL * np.tan(hfov / 2), VIEW_FILL * np.tan(vfov / 2)
+        d = max(float(np.max(ext[:, 0] / kx - ext[:, 2])),
+                float(np.max(ext[:, 1] / ky - ext[:, 2])))
+
+        def ndc(dist: float, hfov: float = hfov) -> np.ndarray:
+            eye = target + dist * CAMERA_DIRECTION
+            fwd = (target - eye) / np.linalg.norm(target - eye)
+            right = np.cross(fwd, [0, 0, 1.0])
+            right /= np.linalg.norm(right)
+            up = np.cross(right, fwd)
+            rel = cloud - eye
+            depth = rel @ fwd
+            assert np.all(depth > 0)
+            return np.column_stack([(rel @ right) / depth / np.tan(hfov / 2),
+                                    (rel @ up) / depth / np.tan(vfov / 2)])
+
+        assert np.max(np.abs(ndc(d))) <= VIEW_FILL + 1e-9
+        assert np.max(np.abs(ndc(0.98 * d))) > VIEW_FILL

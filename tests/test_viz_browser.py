@@ -477,9 +477,10 @@ def screen_points(page: Any, pts: np.ndarray) -> np.ndarray:
 
 def grid_pixels(page: Any) -> np.ndarray:
     """Mask of the pixels that change when every floor grid is hidden (ours and meshcat's)."""
-    from scurve_ptp.viz.scene import FLOOR_NODE, MESHCAT_GRID
+    from scurve_ptp.viz import scene
 
-    nodes = [f"/meshcat/{FLOOR_NODE}", MESHCAT_GRID]
+    # meshcat's own grid too (the page before our floor drew it), whichever is there
+    nodes = [f"/meshcat/{getattr(scene, 'FLOOR_NODE', 'scurve_ptp/floor')}", "/Grid"]
     shown = _full_screenshot(page)
     page.evaluate("ps => ps.forEach(p => { const n = window.__node(p);"
                   " if (n !== null) { n.__was = n.object.visible; n.object.visible = false; } })",
@@ -517,7 +518,7 @@ def test_legend_names_the_marks_and_hides_them(loaded: Any) -> None:
     from scurve_ptp.viz import HIGHLIGHT_NODE
 
     page, _, _ = loaded
-    text = page.inner_text("#scurve-ptp-legend")
+    text = page.inner_text("#scurve-ptp-legend", timeout=3000)
     assert "closest pair" in text and "gold" in text and "TCP path" in text
     node = f"/meshcat/{HIGHLIGHT_NODE}"
     assert page.evaluate("p => window.__node(p).object.visible", node)

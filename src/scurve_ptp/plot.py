@@ -11,6 +11,13 @@ violation. A value of a single joint is drawn in that joint's colour, a shared o
 For a plan whose q row is positions, the bounded joints' position limits (``robot.lower`` /
 ``robot.upper``) are drawn the same way in the q row.
 
+Rows are scaled to the data, not to the limits: a limit far above what the motion reaches
+(a LIN move's joint jerk and snap, a wide position range) would flatten the curves to a
+line. A limit is drawn only where it is in view — within :data:`IN_VIEW` times the row's
+peak (v, a, j, s; the axis symmetric about 0), or within the q row's data range widened by
+half its span on each side — and every limit value is listed in the row's legend, the ones
+not drawn marked "off scale".
+
 The figure is built with :class:`matplotlib.figure.Figure` directly — pyplot is never
 imported, so the user's backend is left alone and the function works headless.
 """
@@ -36,6 +43,10 @@ _ROWS = ("position", "velocity", "acceleration", "jerk", "snap")
 _SYMBOLS = ("q", "v", "a", "j", "s")
 _POWERS = ("", "/s", "/s²", "/s³", "/s⁴")
 _N_SAMPLES = 1500
+#: A ±limit of the v, a, j or s row is drawn when it is at most this many times the row's peak.
+IN_VIEW = 1.5
+_Q_SLACK = 0.5   # q row: bounds drawn within the data range widened by this share of its span
+_PAD = 0.06      # axis margin beyond the data and the drawn limits, share of the range
 # file formats of ``path``, chosen by its extension (matplotlib writes each natively)
 FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg", ".jpg": "jpg", ".jpeg": "jpg"}
 
@@ -234,8 +245,8 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
     colours = [f"C{k % 10}" for k in range(n)]
     fig = Figure(figsize=(9.0, 11.0), layout="constrained")
     axs = fig.subplots(5, 1, sharex=True)
-    _draw_curves(axs, main, over, names, colours)
-    limit_lines = _draw_limits(axs, lim_rows, main.bounds, colours, u)
+    ranges = _draw_curves(axs, main, over, names, colours)
+    limit_lines = _draw_limits(axs, lim_rows, main.bounds, colours, u, ranges)
     for r, ax in enumerate(axs):
         sym = "Δq" if r == 0 and main.displacement else _SYMBOLS[r]
         ax.set_ylabel(f"{sym} [{u}{_POWERS[r]}]")
@@ -260,22 +271,31 @@ def plot_profiles(traj_or_plan: Any, path: str | os.PathLike[str] | None = None,
 
 
 def _draw_curves(axs: Any, main: _View, over: _View | None, names: list[str],
-                 colours: list[str]) -> None:
-    """q, v, a, j, s of every joint (the overlay dashed and thinner)."""
+                 colours: list[str]) -> list[tuple[float, float] | None]:
+    """q, v, a, j, s of every joint (the overlay dashed and thinner); per row the (min, max)
+    of what was drawn (``None`` for a row without curves)."""
     t = _times(main)
     curves = main.evaluate(t)
     if over is not None:
         t_o = _times(over)
         curves_o = over.evaluate(t_o)
+    ranges: list[tuple[float, float] | None] = []
     for r, ax in enumerate(axs):
+        drawn = []
         for k in range(main.n):
             if r == 4 and main.order == 3:
                 continue
             ax.plot(t, curves[r][:, k], color=colours[k], lw=1.6,
                     label=names[k] if r == 0 else None)
+            drawn.append(curves[r][:, k])
             if over is not None and not (r == 4 and over.order == 3):
                 ax.plot(t_o, curves_o[r][:, k], color=colours[k], lw=1.0, ls=(0, (4, 2)),
                         alpha=0.85)
+                drawn.append(curves_o[r][:, k])
+        vals = np.concatenate(drawn) if drawn else np.empty(0)
+        vals = vals[np.isfinite(vals)]
+        ranges.append((float(vals.min()), float(vals.max())) if vals.size else None)
+    return ranges
 
 
 #: Line styles of the distinct limit values of one row, in order.
@@ -304,11 +324,39 @@ def _distinct(keys: list[tuple[float, ...]]) -> list[tuple[tuple[float, ...], li
     return sorted(groups.items(), key=lambda kv: kv[0])
 
 
+def _view_range(r: int, data: tuple[float, float] | None) -> tuple[float, float] | None:
+    """Where a limit line of row ``r`` is in view (see the module docstring), or None."""
+    if data is None:
+        return None
+    lo, hi = data
+    if r == 0:
+        span = hi - lo
+        return (lo - _Q_SLACK * span, hi + _Q_SLACK * span) if span > 0.0 else None
+    peak = max(abs(lo), abs(hi))
+    return (-IN_VIEW * peak, IN_VIEW * peak) if peak > 0.0 else None
+
+
+def _scale_row(ax: Any, r: int, data: tuple[float, float] | None, drawn: list[float]) -> None:
+    """The row's y range: its data and the limit lines drawn, with a small margin (v … s
+    symmetric about 0)."""
+    if data is None:
+        return
+    vals = [*data, *drawn] if r == 0 else [0.0, *data, *drawn]
+    lo, hi = min(vals), max(vals)
+    if r > 0:
+        lo, hi = -max(abs(lo), abs(hi)), max(abs(lo), abs(hi))
+    if hi > lo:
+        pad = _PAD * (hi - lo)
+        ax.set_ylim(lo - pad, hi + pad)
+
+
 def _draw_limits(axs: Any, lim_rows: list[np.ndarray | None],
                  bounds: tuple[np.ndarray, np.ndarray] | None, colours: list[str],
-                 unit: str) -> list[list[Line2D]]:
+                 unit: str, ranges: list[tuple[float, float] | None]) -> list[list[Line2D]]:
     """One pair of dashed lines per distinct limit of each row (q: lower and upper; v, a,
-    j, s: ±limit); returns per row the labelled line of each pair (for the legends)."""
+    j, s: ±limit), each line only where it is in view (:func:`_view_range`); returns per
+    row the labelled handle of each pair (for the legends): a drawn line, or for a pair
+    not drawn a legend-only handle marked "off scale". Then scales the rows."""
     out: list[list[Line2D]] = [[] for _ in range(5)]
     rows: list[tuple[int, list[tuple[float, ...]]]] = []
     if bounds is not None:
@@ -318,7 +366,9 @@ def _draw_limits(axs: Any, lim_rows: list[np.ndarray | None],
         lim = lim_rows[r - 1]
         if lim is not None:
             rows.append((r, [(-float(x), float(x)) for x in lim]))
+    drawn: list[list[float]] = [[] for _ in range(5)]
     for r, keys in rows:
+        view = _view_range(r, ranges[r])
         for i, ((low, high), joints) in enumerate(_distinct(keys)):
             colour = colours[joints[0]] if len(joints) == 1 else "0.35"
             style = {"color": colour, "lw": 0.9, "ls": _LIMIT_STYLES[i % len(_LIMIT_STYLES)],
@@ -328,9 +378,19 @@ def _draw_limits(axs: Any, lim_rows: list[np.ndarray | None],
                 label = f"q ∈ [{low:.4g}, {high:.4g}] {u} ({_joint_list(joints)})"
             else:
                 label = f"±{high:.4g} {u} ({_joint_list(joints)})"
-            top = axs[r].axhline(high, label=label, **style)
-            axs[r].axhline(low, **style)
-            out[r].append(top)
+            shown = [y for y in (high, low)
+                     if view is not None and view[0] - 1e-12 * abs(y) <= y
+                     <= view[1] + 1e-12 * abs(y)]
+            if not shown:
+                out[r].append(Line2D([], [], label=label + ", off scale", **style))
+                continue
+            first = axs[r].axhline(shown[0], label=label, **style)
+            for y in shown[1:]:
+                axs[r].axhline(y, **style)
+            drawn[r] += shown
+            out[r].append(first)
+    for r, ax in enumerate(axs):
+        _scale_row(ax, r, ranges[r], drawn[r])
     return out
 
 
