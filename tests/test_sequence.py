@@ -9,7 +9,6 @@ time-synchronised duration between the blend's end states).
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import pytest
@@ -31,8 +30,6 @@ from scurve_ptp.robot.model import Limits
 
 from robots_fixtures import bundled, fk_direct
 
-SLOW = os.environ.get("SCURVE_PTP_SLOW") == "1"
-slow = pytest.mark.skipif(not SLOW, reason="set SCURVE_PTP_SLOW=1 for the random-program sweep")
 
 LIN_LIMITS = dict(tcp_velocity=1.0, tcp_acceleration=5.0, tcp_jerk=50.0)
 PATH_TOL = 1e-6  # m (LIN line) and rad (PTP joint motion)
@@ -181,7 +178,7 @@ def test_random_programs_3rd_order(name, seed, n):
     assert plan.duration < plan.stop_and_go_duration  # a blend saves time
 
 
-@slow
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(10, 30))
 def test_random_programs_sweep(seed):
     robot = bundled("ur5" if seed % 2 else "panda")
