@@ -322,7 +322,7 @@ def test_time_sync_solves_only_what_matters():
     """The time sync of plan_joints_state (joints whose every candidate is shorter than a
     solved joint's minimum left unsolved) gives the duration of the sync over every joint's
     block, and step 2 of an unsolved joint the profile of a solved one."""
-    from scurve_ptp.core import state_to_state as sts
+    from scurve_ptp.core import synchronize as sy
 
     rnd = random.Random(37)
     skipped = 0
@@ -342,8 +342,9 @@ def test_time_sync_solves_only_what_matters():
         except InvalidInputError:
             continue
         lazy = [o3.Axis3(*j, solve=False) for j in joints]
-        T = o3.sync_duration([ax.block for ax in full])
-        assert sts._sync_time3(lazy) == T
+        mins = [ax.minimum() for ax in full]
+        T = sy.earliest_outside(max(mins), [ax.blocked() for ax in full], mins)
+        assert sy.time_sync(lazy)[0] == T
         for a, b in zip(full, lazy, strict=True):
             skipped += b.block is None
             try:

@@ -43,6 +43,7 @@ from strategies import log_uniform
 import scurve_ptp as sp
 from scurve_ptp.core import order3 as o3
 from scurve_ptp.core import state_to_state as sts
+from scurve_ptp.core import synchronize as sy
 from scurve_ptp.core.axis import AxisProfile
 
 ruckig = pytest.importorskip("ruckig")
@@ -496,7 +497,10 @@ def test_sync_vs_ruckig(ndof, seed, high, inside):
         tr = ruckig_duration(st, tg, lim)
         if tr is None:
             continue
-        t_sync = sts.sync_duration([sts.block3(*st[k], *tg[k], *lim[k]) for k in range(ndof)])
+        blocks = [sts.block3(*st[k], *tg[k], *lim[k]) for k in range(ndof)]
+        mins = [b.t_min for b in blocks]
+        t_sync = sy.earliest_outside(max(mins), [[(i.left, i.right) for i in b.blocked]
+                                                 for b in blocks], mins)
         assert abs(t_sync - tr) <= 1e-9 * tr, (st, tg, lim, t_sync, tr)
         cols = [np.array([x[i] for x in st]) for i in range(3)]
         tcols = [np.array([x[i] for x in tg]) for i in range(3)]
@@ -862,8 +866,9 @@ def test_order4_time_sync(ndof, seed):
 
 def test_order4_lazy_sync_is_the_full_search():
     """The 4th-order time sync solves only the joints that can set the duration
-    (``_sync_time4``: the others take it from a moving average, no search). Reference: the
-    candidate search over every joint fully solved (``sync_duration4``), the earliest duration
+    (``synchronize.time_sync``: the others take it from a moving average, no search).
+    Reference: the candidate search over every joint fully solved
+    (``synchronize.candidate_search``), the earliest duration
     every joint's constructions reach. Over random 4-joint moves the duration is that one (to
     1e-12: it could only be shorter where a moving average reaches below a joint's computed
     minimum, which none of these does), every profile holds its limits and ends exactly, and
@@ -874,10 +879,10 @@ def test_order4_lazy_sync_is_the_full_search():
         cases = [_random4(rng, (-1.0, 3.0)) for _ in range(4)]
         args = [[float(x) for x in (*s, *t[:3], *lim)] for s, t, lim, _ in cases]
         axes = [sts.Axis4(*a, solve=False) for a in args]
-        t_lazy, profs = sts._sync_time4(axes)
+        t_lazy, profs = sy.time_sync(axes)
         solved += sum(ax.profile is not None for ax in axes)
         total += len(axes)
-        t_ref, _ = sts.sync_duration4([sts.Axis4(*a) for a in args])
+        t_ref, _ = sy.candidate_search([sts.Axis4(*a) for a in args])
         assert abs(t_lazy - t_ref) <= 1e-12 * t_ref, (t_lazy, t_ref)
         for p, (s, t, lim, _) in zip(profs, cases, strict=True):
             assert abs(p.duration - t_lazy) <= 1e-12 * t_lazy

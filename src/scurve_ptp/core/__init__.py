@@ -4,7 +4,9 @@
   time-stretch formulas, the knot table and the evaluator.
 * :mod:`.rest_to_rest` — the paper's closed-form nested saturation (phase times of one move).
 * :mod:`.axis` — one joint (:func:`plan_axis`, :class:`AxisProfile`).
-* :mod:`.sync` — λ time synchronisation and phase synchronisation of n joints.
+* :mod:`.synchronize` — the axis-solver contract and the one time sync over it (closed form,
+  3rd and 4th order), the closed form's λ stretch and phase synchronisation of n joints.
+* :mod:`.order3`, :mod:`.order4` — the state-to-state solvers of one joint.
 * :mod:`.joints` — n joints (:func:`plan_joints`, :class:`JointTrajectory`).
 * :mod:`.state_to_state` — any state to any state (:class:`StateProfile`,
   :class:`StateTrajectory`; reached through :func:`plan_axis` / :func:`plan_joints` with the

@@ -150,6 +150,53 @@ def profile_from_cascade(q0: float, q1: float, order: int, res: tuple[Any, ...],
     )
 
 
+class RestToRestSolver:
+    """The closed-form rest-to-rest profile of one joint as an axis solver (the contract of
+    :mod:`scurve_ptp.core.synchronize`): solved on construction, no blocked intervals, the
+    profile of a duration ``T`` >= the minimum its own stretched by λ = T / T_min (the
+    paper's Algorithm 1, as :func:`~.synchronize.stretch_to_slowest` does on lists).
+
+    Raises:
+        InvalidInputError: As :func:`plan_axis`.
+    """
+
+    solved = True
+
+    def __init__(self, q0: float, q1: float, vmax: float, amax: float, jmax: float,
+                 smax: float | None = None) -> None:
+        self.profile = plan_axis(q0, q1, vmax, amax, jmax, smax)
+
+    def minimum(self) -> float:
+        """The minimum duration [s]."""
+        return self.profile.duration
+
+    lower_bound = estimate = order_key = minimum
+
+    def blocked(self) -> list[tuple[float, float]]:
+        """None: every duration from the minimum on is reached."""
+        return []
+
+    def at(self, T: float) -> AxisProfile | None:
+        """The profile of duration ``T`` [s] (a joint that does not move: its zero profile,
+        holding), None below the minimum."""
+        d = self.profile.duration
+        if d <= 0.0:
+            return self.profile
+        return None if T < d else self.profile.time_scaled(T / d)
+
+    def can_matter(self, T: float) -> bool:
+        """Whether its minimum lies above ``T``."""
+        return self.profile.duration > T
+
+    def quick_at(self, T: float) -> None:
+        """Never needed (always solved)."""
+        return None
+
+    def reach_points(self) -> list[float]:
+        """The minimum [s]."""
+        return [self.profile.duration]
+
+
 _Z = 0  # the default of the boundary keywords: ``x is _Z`` is the fast rest-to-rest test
 
 

@@ -20,7 +20,7 @@ from .joints import JointTrajectory
 from .profile import case_name, phase_duration, stretch
 from .rest_to_rest import CHUNK, cascade_array, cascade_rows_into, regime_table
 from .state_to_state import StateTrajectory, plan_joints_state
-from .sync import phase_overflow
+from .synchronize import phase_overflow
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ from .profile import (
 )
 from .rest_to_rest import cascade_scalar
 from .state_to_state import StateTrajectory, plan_joints_state
-from .sync import ZERO4, phase_sync, time_sync
+from .synchronize import ZERO4, phase_sync, stretch_to_slowest
 
 
 @dataclass(frozen=True, eq=False)
@@ -280,7 +280,7 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
     if not all(map(math.isfinite, durations)):
         k = next(k for k in range(n) if not math.isfinite(durations[k]))
         raise val.overflow_error(dist[k], (vs[k], as_[k], js[k], ss[k]), k)
-    t_sync = time_sync(durations, phase_times, peaks) if mode == "time" else max(durations)
+    t_sync = stretch_to_slowest(durations, phase_times, peaks) if mode == "time" else max(durations)
     return JointTrajectory(tuple(p0), tuple(p1), order, mode, t_sync, phase_times, peaks,
                            tuple(cases))
 

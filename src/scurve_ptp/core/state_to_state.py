@@ -4,15 +4,16 @@ The solvers live in :mod:`.order3` (3rd order) and :mod:`.order4` (4th order), t
 joint in :mod:`.state_profile`; this module re-exports them and plans n joints.
 
 3rd order (jerk-limited, :mod:`.order3`): Ruckig's minimum duration, its brake and blocked
-intervals, given durations; time synchronisation of n joints (:func:`sync_duration`) at the
-earliest duration outside every joint's blocked intervals.
+intervals, given durations; time synchronisation of n joints
+(:func:`~.synchronize.time_sync`) at the earliest duration outside every joint's blocked
+intervals.
 
 4th order (snap-limited, start jerk ``j0``, target jerk 0, :mod:`.order4`): :func:`plan4` /
 :class:`Axis4`, bang-bang snap with limit plateaus (at the LP bound in the tests) and exact
 constructions over the 3rd-order solver, with a brake, given durations and time synchronisation
-(:func:`sync_duration4`: the earliest duration every joint's constructions reach; the time
-sync solves only the joints that can set it, the others take it from a moving average). Slow:
-milliseconds per solved joint.
+(:func:`~.synchronize.time_sync`, as for 3rd order: the earliest duration every joint's
+constructions reach; it solves only the joints that can set it, the others take it from a
+moving average). Slow: milliseconds per solved joint.
 
 The result is a :class:`StateProfile`: knots with their full state and the constant highest
 derivative per segment, evaluated in the time relative to the knot. Entry points for users are
@@ -39,11 +40,11 @@ from .order3 import (
     block3,
     plan3,
     plan_duration3,
-    sync_duration,
 )
-from .order4 import Axis4, plan4, sync_duration4, validated4, zero_move4
+from .order4 import Axis4, plan4, validated4, zero_move4
 from .profile import Samples, check_sample_count, sample_times
 from .state_profile import StateProfile
+from .synchronize import indexed, minimum_of, time_sync
 
 __all__ = [
     "BISECT_MAX_ITER",
@@ -56,7 +57,6 @@ __all__ = [
     "plan3",
     "plan4",
     "plan_joints_state",
-    "sync_duration",
 ]
 
 
@@ -142,19 +142,6 @@ class StateTrajectory:
         return q, v, a, j
 
 
-def _indexed(err: InvalidInputError, k: int) -> InvalidInputError:
-    """The same error naming joint ``k``."""
-    if isinstance(err, BlockedDurationError):
-        return BlockedDurationError(err.duration, err.t_min, err.blocked, err.interval, k)
-    if err.index is not None:
-        return err
-    msg = str(err)
-    head = f"valid: {err.valid}"
-    rest = msg[msg.find(head) + len(head):] if head in msg else ""
-    detail = rest[2:-1] if rest.startswith(" (") and rest.endswith(")") else None
-    return InvalidInputError(err.argument, err.value, err.valid, k, detail)
-
-
 def plan_joints_state(
     q0: Sequence[float], q1: Sequence[float], vmax: Sequence[float], amax: Sequence[float],
     jmax: Sequence[float], smax: Sequence[float] | None, mode: str,
@@ -176,64 +163,30 @@ def plan_joints_state(
             axes.append(Axis3(q0[k], v0[k], a0[k], q1[k], v1[k], a1[k], vmax[k], amax[k],
                               jmax[k], solve=False, checked=True))
         except InvalidInputError as e:
-            raise _indexed(e, k) from None
+            raise indexed(e, k) from None
+    label = "time (phase not possible)" if mode == "phase" else "time"
     if duration is None and mode != "none":
-        t_sync = _sync_time3(axes)
-    else:
-        blocks = [_solved(ax, k) for k, ax in enumerate(axes)]
-        if duration is None:
-            profs = [ax.profile_of(b._profiles[b.t_min]) for ax, b in zip(axes, blocks,
-                                                                           strict=True)]
-            return StateTrajectory(tuple(profs), 3, "none", max(p.duration for p in profs))
-        t_sync = val.as_float("duration", duration)
-        # below some joint's minimum: name the joint with the largest one (the binding one)
-        k = max(range(n), key=lambda i: blocks[i].t_min)
-        if t_sync < blocks[k].t_min * (1 - 1e-12):
-            raise BlockedDurationError(t_sync, blocks[k].t_min,
-                                       [(b.left, b.right) for b in blocks[k].blocked],
-                                       (0.0, blocks[k].t_min), k)
+        t_sync, profs = time_sync(axes)
+        return StateTrajectory(tuple(profs), 3, label, t_sync)
+    for k, ax in enumerate(axes):
+        minimum_of(ax, k)
+    if duration is None:
+        profs = [ax.profile_of(ax.block._profiles[ax.block.t_min]) for ax in axes]
+        return StateTrajectory(tuple(profs), 3, "none", max(p.duration for p in profs))
+    t_sync = val.as_float("duration", duration)
+    # below some joint's minimum: name the joint with the largest one (the binding one)
+    k = max(range(n), key=lambda i: axes[i].block.t_min)
+    blk = axes[k].block
+    if t_sync < blk.t_min * (1 - 1e-12):
+        raise BlockedDurationError(t_sync, blk.t_min, [(b.left, b.right) for b in blk.blocked],
+                                   (0.0, blk.t_min), k)
     profs = []
     for k, ax in enumerate(axes):
         try:
             profs.append(plan_duration3(ax, t_sync, k))
         except InvalidInputError as e:
-            raise _indexed(e, k) from None
-    label = "time (phase not possible)" if mode == "phase" else "time"
+            raise indexed(e, k) from None
     return StateTrajectory(tuple(profs), 3, label, t_sync)
-
-
-def _solved(ax: Axis3, k: int) -> Block:
-    """The block of joint k (its candidates enumerated), errors naming the joint."""
-    try:
-        return ax.solve()
-    except InvalidInputError as e:
-        raise _indexed(e, k) from None
-
-
-def _sync_time3(axes: Sequence[Axis3]) -> float:
-    """:func:`sync_duration` of the joints' blocks, solving only the joints that can matter:
-    the one likely the slowest (:meth:`Axis3.duration_estimate`) first, then every one not
-    :meth:`Axis3.below` the largest minimum found so far, the longest duration bound first
-    (all of a joint's candidates shorter: it can neither be the slowest joint nor block a
-    duration above it). The same duration as over all blocks."""
-    n = len(axes)
-    est = [ax.duration_estimate() for ax in axes]
-    k0 = max(range(n), key=est.__getitem__)
-    blk = _solved(axes[k0], k0)
-    t0 = blk.t_min
-    blocks = [blk]
-    rest = [k for k in range(n) if k != k0]
-    if len(rest) > 1:
-        keys = [math.inf if b is None else b for b in (axes[k].duration_bound() for k in rest)]
-        rest = [rest[i] for i in sorted(range(len(rest)), key=keys.__getitem__, reverse=True)]
-    for k in rest:
-        if axes[k].below(t0):
-            continue
-        blk = _solved(axes[k], k)
-        blocks.append(blk)
-        if blk.t_min > t0:
-            t0 = blk.t_min
-    return sync_duration(blocks)
 
 
 def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
@@ -247,23 +200,21 @@ def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
             args.append(validated4(q0[k], v0[k], a0[k], j0[k], q1[k], v1[k], a1[k], vmax[k],
                                    amax[k], jmax[k], smax[k]))
         except InvalidInputError as e:
-            raise _indexed(e, k) from None
+            raise indexed(e, k) from None
     zeros = [zero_move4(*a) for a in args]
     if all(z is not None for z in zeros) and (T is None or T == 0.0):
         return StateTrajectory(tuple(zeros), 4, "none" if mode == "none" else "time", 0.0)
     axes = [Axis4(*a, solve=False) for a in args]
     if mode == "none" and T is None:
-        _solve_all4(axes)
+        for k, ax in enumerate(axes):
+            minimum_of(ax, k)
         profs = [z if z is not None else ax.profile for z, ax in zip(zeros, axes, strict=True)]
         return StateTrajectory(tuple(profs), 4, "none", max(p.duration for p in profs))
     if T is None:
-        r = _sync_time4(axes)
-        if r is None:  # a solved joint misses the largest minimum: the candidate search
-            _solve_all4(axes)
-            r = sync_duration4(axes)
-        T, profs = r
+        T, profs = time_sync(axes)
     else:  # every joint solved: each profile is plan_axis's of that duration
-        _solve_all4(axes)
+        for k, ax in enumerate(axes):
+            minimum_of(ax, k)
         k = max(range(n), key=lambda i: axes[i].t_min)  # below it: name the binding joint
         if T < axes[k].t_min * (1 - 1e-12):
             raise axes[k].blocked_error(T, k)
@@ -275,58 +226,6 @@ def _plan_joints4(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
             profs.append(p)
     label = "time (phase not possible)" if mode == "phase" else "time"
     return StateTrajectory(tuple(profs), 4, label, T)
-
-
-def _solved4(ax: Axis4, k: int) -> None:
-    """Joint k solved for its fastest profile, errors naming the joint."""
-    try:
-        ax.solve()
-    except InvalidInputError as e:
-        raise _indexed(e, k) from None
-
-
-def _solve_all4(axes: Sequence[Axis4]) -> None:
-    for k, ax in enumerate(axes):
-        _solved4(ax, k)
-
-
-def _sync_time4(axes: Sequence[Axis4]):
-    """The earliest common duration with the profiles, solving only the joints that can set
-    it: the joints by their lower bounds (:meth:`Axis4.lower_bound`, largest first), each
-    solved while its bound is above the largest minimum so far; every other one takes that
-    duration from :meth:`Axis4.quick_at` (a moving average, no search), and is solved where
-    that misses it — where its minimum is larger, the duration grows to it and the joints
-    are tried again (at most once a joint: each time one more is solved). None where a
-    solved joint misses the duration (then :func:`sync_duration4` over every joint). The
-    duration is the largest minimum of :func:`sync_duration4`, or shorter where a quick
-    profile reaches below the minimum the joint's solve finds."""
-    n = len(axes)
-    lb = [ax.lower_bound() for ax in axes]
-    order = sorted(range(n), key=lb.__getitem__, reverse=True)
-    _solved4(axes[order[0]], order[0])
-    T = axes[order[0]].t_min
-    for k in order[1:]:
-        if lb[k] > T:
-            _solved4(axes[k], k)
-            T = max(T, axes[k].t_min)
-    profs = [None] * n
-    k = 0
-    while k < n:
-        ax, p = axes[k], None
-        if ax.profile is None:
-            p = ax.quick_at(T)
-            if p is None:
-                _solved4(ax, k)
-                if ax.t_min > T:
-                    T, profs, k = ax.t_min, [None] * n, 0
-                    continue
-        if p is None:
-            p = ax.at(T)
-            if p is None:
-                return None
-        profs[k] = p
-        k += 1
-    return T, profs
 
 
 _COLLINEAR_REL = 1e-12  # boundary vectors parallel to q1 - q0 up to rounding

@@ -22,12 +22,12 @@ under ``|v| <= vmax``, ``|a| <= amax``, ``|j| <= jmax``; the same minimum durati
   error, found by a safeguarded Newton iteration (the grid search only where that fails).
   Completeness is empirical: a duration no family covers raises an
   :class:`~scurve_ptp.InvalidInputError` naming ``duration``, never a wrong profile.
-* Time synchronisation of n joints (:func:`sync_duration`): the earliest duration outside
-  every joint's blocked intervals. A joint whose every candidate is shorter than another
-  joint's minimum (:meth:`Axis3.duration_bound`: closed forms, no polynomial) can neither be
-  the slowest nor block that duration: its candidates are not enumerated at all
-  (``Axis3(..., solve=False)``; step 2 needs only its problem).
-
+* Time synchronisation of n joints (:func:`..synchronize.time_sync`, over :class:`Axis3`'s
+  AxisSolver methods): the earliest duration outside every joint's blocked intervals. A
+  joint whose every candidate is shorter than another joint's minimum
+  (:meth:`Axis3.duration_bound`: closed forms, no polynomial) can neither be the slowest nor
+  block that duration: its candidates are not enumerated at all (``Axis3(..., solve=False)``;
+  step 2 needs only its problem).
 
 The result is a :class:`~..state_profile.StateProfile` with ``order=3``. :class:`Axis3` (step 1
 of one axis) and :func:`plan_duration3` (step 2) are the building blocks :mod:`..order4` and
@@ -42,7 +42,7 @@ are public to the package (the tests use them).
 """
 
 from .axis import Axis3, block3, check_target, plan3
-from .block import Block, Interval, sync_duration
+from .block import Block, Interval
 from .profile_check import LIM_ABS, LIM_REL, integ3
 from .roots import BISECT_MAX_ITER, EPS, NEWTON_MAX_ITER, illinois
 from .step2 import plan_duration3
@@ -62,5 +62,4 @@ __all__ = [
     "integ3",
     "plan3",
     "plan_duration3",
-    "sync_duration",
 ]

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 
 from ... import _validate as val
-from ...errors import InvalidInputError
+from ...errors import BlockedDurationError, InvalidInputError
 from ..state_profile import StateProfile
 from .block import Block, block_from_cands
 from .brake import brake_phases, v_at_a_zero
@@ -151,6 +151,61 @@ class Axis3:
         if b is not None and b < 0.0:
             b = self.duration_bound()
         return b is not None and b < T * (1.0 - 1e-11) - 1e-11
+
+    # -- the AxisSolver contract (core/synchronize.py) ------------------------------------
+    @property
+    def solved(self) -> bool:
+        """Whether the candidates are enumerated (:meth:`solve`)."""
+        return self.block is not None
+
+    def minimum(self) -> float:
+        """The minimum duration [s] (solves)."""
+        return self.solve().t_min
+
+    def lower_bound(self) -> float:
+        """A duration no profile is shorter than, without solving: the brake's (weak; the
+        time sync orders the joints by :meth:`sync_keys` instead)."""
+        return self.tb
+
+    def blocked(self) -> list[tuple[float, float]]:
+        """The blocked intervals (solves): open ``(lo, hi)`` [s], exact."""
+        return [(b.left, b.right) for b in self.solve().blocked]
+
+    def at(self, T: float) -> StateProfile | None:
+        """The profile of duration ``T`` [s] (:func:`plan_duration3`), None where ``T`` is
+        blocked or below the minimum.
+
+        Raises:
+            InvalidInputError: No family reaches the (unblocked) duration.
+        """
+        try:
+            return plan_duration3(self, T)
+        except BlockedDurationError:
+            return None
+
+    def estimate(self) -> float:
+        """Which joint the time sync solves first (the largest): :meth:`duration_estimate`."""
+        return self.duration_estimate()
+
+    def order_key(self) -> float:
+        """The order the time sync solves the others in (largest first):
+        :meth:`duration_bound`, inf where there is none."""
+        b = self.duration_bound()
+        return math.inf if b is None else b
+
+    def can_matter(self, T: float) -> bool:
+        """Whether some candidate may be as long as ``T`` (else :meth:`below`)."""
+        return not self.below(T)
+
+    def quick_at(self, T: float) -> StateProfile | None:
+        """Unsolved and :meth:`below` ``T``: its profile of ``T`` (step 2 needs only the
+        problem); None otherwise."""
+        return plan_duration3(self, T) if self.block is None and self.below(T) else None
+
+    def reach_points(self) -> list[float]:
+        """The minimum and the right ends of the blocked intervals [s] (solves)."""
+        blk = self.solve()
+        return [blk.t_min] + [b.right for b in blk.blocked]
 
     def profile_of(self, c: Candidate) -> StateProfile:
         q0, v0, a0 = self.start

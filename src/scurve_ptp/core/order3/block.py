@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 
@@ -71,17 +70,3 @@ def block_from_cands(cands, tb):
         blk.blocked.append(Interval(lo.dur + tb, hi.dur + tb))
         blk._profiles[hi.dur + tb] = hi
     return blk
-
-
-def sync_duration(blocks: Sequence[Block]) -> float:
-    """Earliest duration reachable by every axis (outside every blocked interval)."""
-    lower = max([b.t_min for b in blocks])
-    if not any([b.blocked for b in blocks]):
-        return lower  # (what the search below gives without blocked intervals)
-    cands = [b.t_min for b in blocks] + [iv.right for b in blocks for iv in b.blocked]
-    for T in sorted(cands):
-        if T < lower:
-            continue
-        if not any(b.is_blocked(T) for b in blocks):
-            return T
-    raise AssertionError("no common duration")  # cannot happen: the largest right end is free

@@ -49,7 +49,6 @@ public to the package (the tests use them).
 """
 
 from .axis import Axis4, plan4, zero_move4
-from .block import sync_duration4
 from .profile_check import check_target4, ramp_velocity, validated4
 
 __all__ = [
@@ -57,7 +56,6 @@ __all__ = [
     "check_target4",
     "plan4",
     "ramp_velocity",
-    "sync_duration4",
     "validated4",
     "zero_move4",
 ]

@@ -39,6 +39,7 @@ class Axis4(BrakeSteps, FastestSteps, DurationSteps, BlockSteps):
         self._ax3 = None  # the 3rd-order plan of the same states (from _t_ref)
         self._ax3_bound = None  # the same, made by lower_bound (for _t_ref)
         self._allow_brake = allow_brake
+        self._lb = None  # lower_bound, once the time sync asked for it
         self.t_min = self.profile = None
         self._prefixes = self._make_prefixes(force_brake)
         if solve:
@@ -86,6 +87,36 @@ class Axis4(BrakeSteps, FastestSteps, DurationSteps, BlockSteps):
             return 0.0
         self._ax3_bound = ax3
         return ax3.block.t_min
+
+    # -- the AxisSolver contract (core/synchronize.py; lower_bound, at, quick_at and
+    # reach_points are the axis's own) ----------------------------------------------------
+    @property
+    def solved(self):
+        """Whether the fastest profile is found (:meth:`solve`)."""
+        return self.profile is not None
+
+    def minimum(self):
+        """The minimum duration [s] (solves)."""
+        self.solve()
+        return self.t_min
+
+    def blocked(self):
+        """None known in advance: the planner's gaps are found where :meth:`at` misses
+        (:meth:`gap`)."""
+        return []
+
+    def estimate(self):
+        """Which joint the time sync solves first (the largest), and the order of the others:
+        :meth:`lower_bound` (computed once)."""
+        if self._lb is None:
+            self._lb = self.lower_bound()
+        return self._lb
+
+    order_key = estimate
+
+    def can_matter(self, T):
+        """Whether the lower bound lies above ``T`` (then the joint may set the duration)."""
+        return self.estimate() > T
 
     def quick_at(self, T):
         """A profile of duration ``T`` from the moving averages alone (:meth:`_ma_at`, no

@@ -8,8 +8,6 @@ import math
 
 from ...errors import BlockedDurationError, InvalidInputError
 
-_SYNC_CANDIDATES = 256  # durations tried by sync_duration4 at most
-
 
 class BlockSteps:
     """The blocked durations of an :class:`~.axis.Axis4` (the planner's gaps)."""
@@ -71,36 +69,3 @@ class BlockSteps:
                 index, detail="reachable, but no 4th-order profile of this duration was "
                 "found; please report the input")
         return BlockedDurationError(T, self.t_min, [(lo, hi)], (lo, hi), index)
-
-
-def sync_duration4(axes, max_candidates: int = _SYNC_CANDIDATES):
-    """Earliest duration every :class:`Axis4` reaches, with the profiles: (T, [profile]).
-
-    The candidates: the largest minimum, then the durations where a joint's reachable ranges
-    begin (at most ``max_candidates``), each tried joint by joint, the joint that failed last
-    first. Unsolved axes are solved first."""
-    for ax in axes:
-        ax.solve()
-    lower = max(ax.t_min for ax in axes)
-    order = list(range(len(axes)))
-    pts = [lower]
-    failed = 0
-    for T in pts:
-        profs = [None] * len(axes)
-        for i in list(order):
-            profs[i] = axes[i].at(T)
-            if profs[i] is None:
-                failed = i
-                order.remove(i)
-                order.insert(0, i)
-                break
-        else:
-            return T, profs
-        if len(pts) == 1:
-            pts += sorted({p for ax in axes for p in ax.reach_points() if p > lower})
-            del pts[max_candidates:]
-    raise InvalidInputError(
-        "sync", "time", "joints whose 4th-order plans reach a common duration", failed,
-        f"no duration >= {lower!r} s that every joint's 4th-order planner reaches was found "
-        f"among {len(pts)} candidates (joint {failed} last); sync='none' or a given "
-        "duration may work")
