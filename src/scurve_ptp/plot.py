@@ -27,7 +27,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.transforms import blended_transform_factory
 
-from .core.joints import JointTrajectory
+from .core.trajectory import StateTrajectory
 from .errors import InvalidInputError
 from .motion.base import is_motion_plan
 from .outputs import check_output_path, output_file
@@ -81,8 +81,9 @@ class _View(NamedTuple):
 
 
 def _view(obj: Any, arg: str) -> _View:
-    """A :class:`MotionPlan` or a core :class:`JointTrajectory`, seen by the plot."""
-    if isinstance(obj, JointTrajectory):
+    """A :class:`MotionPlan` or a core trajectory (any :class:`StateTrajectory`: a
+    ``plan_joints`` result), seen by the plot."""
+    if isinstance(obj, StateTrajectory):
         kn = [ax.knots for ax in obj.axes if ax.duration > 0.0]
         return _View(obj.n, float(obj.duration), obj.order,
                      np.unique(np.concatenate(kn)) if kn else np.zeros(1),
@@ -106,7 +107,7 @@ def _view(obj: Any, arg: str) -> _View:
                      list(robot.joint_names), _unit(robot), tuple(obj.limits), displacement,
                      bounds, obj.label, evaluate, np.maximum(np.asarray(obj.limits.j), 1e-300))
     raise InvalidInputError(arg, type(obj).__name__,
-                            "a motion plan (e.g. a PTPPlan) or a JointTrajectory")
+                            "a motion plan (e.g. a PTPPlan) or a core trajectory (plan_joints)")
 
 
 def _unit(robot: Any) -> str:

@@ -3,14 +3,20 @@
 * :mod:`.profile` — what every profile shares: phase times, peaks, samples, the duration and
   time-stretch formulas, the knot table and the evaluator.
 * :mod:`.rest_to_rest` — the paper's closed-form nested saturation (phase times of one move).
-* :mod:`.axis` — one joint (:func:`plan_axis`, :class:`AxisProfile`).
+* :mod:`.state_profile` — the result of one joint: :class:`StateProfile` (knots with their
+  full state; what :func:`plan_axis` always returns) and its rest-to-rest subclass
+  :class:`AxisProfile` (the paper's phases and case).
+* :mod:`.trajectory` — the result of n joints: :class:`StateTrajectory` (what
+  :func:`plan_joints` and ``plan_joints_batch(...)[i]`` always return) and its rest-to-rest
+  subclass :class:`JointTrajectory`.
+* :mod:`.axis` — one joint (:func:`plan_axis`; the closed form as an axis solver).
+* :mod:`.order3`, :mod:`.order4` — the state-to-state solvers of one joint (3rd order as
+  Ruckig; 4th order), one module per concept.
 * :mod:`.synchronize` — the axis-solver contract and the one time sync over it (closed form,
   3rd and 4th order), the closed form's λ stretch and phase synchronisation of n joints.
-* :mod:`.order3`, :mod:`.order4` — the state-to-state solvers of one joint.
-* :mod:`.joints` — n joints (:func:`plan_joints`, :class:`JointTrajectory`).
-* :mod:`.state_to_state` — any state to any state (:class:`StateProfile`,
-  :class:`StateTrajectory`; reached through :func:`plan_axis` / :func:`plan_joints` with the
-  boundary keywords).
+* :mod:`.joints` — n joints (:func:`plan_joints`).
+* :mod:`.state_to_state` — n joints between any states (reached through :func:`plan_joints`
+  with the boundary keywords), and the re-exports of the solvers.
 * :mod:`.batch` — N moves of n joints at once (:func:`plan_joints_batch`, :class:`BatchPlan`).
 """
 

@@ -9,127 +9,18 @@ order) or 7 of constant jerk (3rd order) — and their knot states come from
 from __future__ import annotations
 
 import math
-import sys
-from dataclasses import dataclass, field
-from functools import cached_property
 from typing import Any, Literal, overload
 
-import numpy as np
-
 from .. import _validate as val
-from ..errors import InvalidInputError
-from . import state_to_state
+from .order3 import plan3
+from .order4 import plan4
 from .profile import (
     Peaks,
     Phases,
     case_name,
-    evaluate_table,
-    phase_duration,
-    piecewise_table,
-    segment_table,
-    state_of,
-    stretch,
 )
 from .rest_to_rest import cascade_scalar
-from .state_to_state import StateProfile
-
-
-@dataclass(frozen=True)
-class AxisProfile:
-    """A rest-to-rest S-curve of one joint (frozen; evaluate with :meth:`evaluate`).
-
-    Attributes:
-        q0: Start position [u].
-        q1: Goal position [u].
-        order: 4 for the 15-segment snap-limited profile, 3 for the 7-segment one.
-        phases: ``(Ts, Tj, Ta, Tv)`` [s].
-        peaks: Reached ``(|v|, |a|, |j|, |s|)``.
-        case: Profile type, see :func:`case_name`.
-        duration: ``8 Ts + 4 Tj + 2 Ta + Tv`` [s].
-    """
-
-    q0: float
-    q1: float
-    order: int
-    phases: Phases
-    peaks: Peaks
-    case: str
-    duration: float = field(init=False)
-
-    def __post_init__(self) -> None:
-        ts, tj, ta, tv = self.phases
-        object.__setattr__(self, "duration", phase_duration(*self.phases))
-
-    # -- construction helpers -------------------------------------------------------------
-    def time_scaled(self, lam: float) -> AxisProfile:
-        """The same path stretched in time by ``lam`` ≥ 1 (peaks scale as 1/lam^k).
-
-        It is exactly the time-optimal profile under the limits (v/λ, a/λ², j/λ³, s/λ⁴).
-        (``lam`` < 1 compresses it and then exceeds the original limits.) The ``case`` is
-        kept: it still names the limits the *unstretched* profile reaches (the phase
-        structure, which the stretch preserves); as executed, the stretched profile reaches
-        the original limits only for ``lam == 1``.
-
-        Raises:
-            InvalidInputError: ``lam`` is not in (0, inf), or the stretched duration
-            overflows a float.
-        """
-        lam = val.positive_float("lam", lam)
-        if lam == 1.0:
-            return self
-        if not math.isfinite(self.duration * lam):
-            raise InvalidInputError(
-                "lam", lam, f"0 < lam <= {sys.float_info.max / self.duration:.6g} for this "
-                f"{self.duration:.6g} s profile", detail="the stretched duration would "
-                "overflow a float")
-        return AxisProfile(
-            self.q0, self.q1, self.order, Phases(*(x * lam for x in self.phases)),
-            Peaks(*stretch(self.peaks, lam)), self.case,
-        )
-
-    # -- segments -------------------------------------------------------------------------
-    @cached_property
-    def _table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(knots (m+1,), start states (m, 4) = q, v, a, j, snap (m,))``."""
-        knots, rows, snap = segment_table(self.q0, self.q1, self.order, self.phases, self.peaks)
-        m = len(snap)
-        return np.array(knots), np.array(rows).reshape(m, 4), np.array(snap)
-
-    @property
-    def knots(self) -> np.ndarray:
-        """Segment boundary times (16 for 4th order, 8 for 3rd order) [s]."""
-        return self._table[0].copy()
-
-    def evaluate(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Position, velocity, acceleration, jerk and snap at times ``t`` [s].
-
-        Exact piecewise polynomials. For ``t ≤ 0`` the start state, for ``t ≥ duration``
-        exactly the goal state ``(q1, 0, 0, 0, 0)``. Each output has the shape of ``t``
-        (a scalar gives 0-d arrays).
-
-        Raises:
-            InvalidInputError: ``t`` is NaN or not real.
-        """
-        t_in = val.times("t", t)
-        starts, coef = self._pw
-        q, v, a, j, sn = evaluate_table(starts, coef, t_in.reshape(-1), self.duration)
-        shape = t_in.shape
-        return q.reshape(shape), v.reshape(shape), a.reshape(shape), j.reshape(shape), \
-            sn.reshape(shape)
-
-    @cached_property
-    def _pw(self) -> tuple[np.ndarray, np.ndarray]:
-        return piecewise_table((self.q0,), (self.q1,), self.order, (self.phases,),
-                               (self.peaks,), self.duration)
-
-    def state(self, t: Any) -> tuple[Any, Any, Any, Any]:
-        """``(q, v, a, j)`` at ``t`` [s] — a state to re-plan from (``plan_axis(q, q1, ...,
-        v0=v, a0=a, j0=j)``). Floats for a scalar ``t``, else arrays shaped like ``t``.
-
-        Raises:
-            InvalidInputError: ``t`` is NaN or not real.
-        """
-        return state_of(self.evaluate(t))
+from .state_profile import AxisProfile, StateProfile
 
 
 def zero_profile(q: float, order: int) -> AxisProfile:
@@ -211,13 +102,13 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
 def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
               smax: float | None = None, *, v0: float = 0, a0: float = 0, j0: float = 0,
               v1: float = 0, a1: float = 0,
-              duration: float | None = None) -> AxisProfile | StateProfile: ...
+              duration: float | None = None) -> StateProfile: ...
 
 
 def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
               smax: float | None = None, *, v0: float = _Z, a0: float = _Z, j0: float = _Z,
               v1: float = _Z, a1: float = _Z,
-              duration: float | None = None) -> AxisProfile | StateProfile:
+              duration: float | None = None) -> StateProfile:
     """Time-optimal S-curve of one joint: rest to rest, or any state to any state.
 
     With ``smax`` the jerk-continuous 15-segment (4th-order) profile of Wu & Zhang 2023 by the
@@ -239,9 +130,11 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
             least the minimum and outside the blocked intervals.
 
     Returns:
-        With every boundary value zero and no ``duration``: the rest-to-rest
-        :class:`AxisProfile` (``q0 == q1`` gives a zero-duration profile). Otherwise a
-        :class:`~scurve_ptp.core.state_to_state.StateProfile`: for 3rd order the
+        Always a :class:`~scurve_ptp.core.state_profile.StateProfile` (knots with their full
+        state: ``t, q, v, a, j, u``, ``evaluate``, ``state``, ``peaks``). With every boundary
+        value zero and no ``duration`` it is the rest-to-rest :class:`AxisProfile` (a
+        StateProfile with the paper's ``phases`` and ``case``; ``q0 == q1`` gives a
+        zero-duration profile). Otherwise: for 3rd order the
         time-optimal one (Ruckig's minimum duration, a brake pre-phase first when the start
         state is outside the limits); for 4th order the near-optimal ``plan4`` construction
         (start jerk ``j0``; a brake pre-phase for a start state outside the limits).
@@ -276,7 +169,7 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
 
 def _plan_state(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any, v0: Any,
                 a0: Any, j0: Any, v1: Any, a1: Any,
-                duration: Any) -> AxisProfile | StateProfile:
+                duration: Any) -> StateProfile:
     """:func:`plan_axis` with boundary values or a duration (validated here)."""
     v0f, a0f, j0f, v1f, a1f = (val.as_float(name, x) for name, x in (
         ("v0", v0), ("a0", a0), ("j0", j0), ("v1", v1), ("a1", a1)))
@@ -286,7 +179,7 @@ def _plan_state(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any, v0
     if duration is None and v0f == a0f == j0f == v1f == a1f == 0.0:
         return plan_axis(q0, q1, vmax, amax, jmax, smax)
     if order3:
-        return state_to_state.plan3(q0, v0f, a0f, q1, v1f, a1f, vmax, amax, jmax,
+        return plan3(q0, v0f, a0f, q1, v1f, a1f, vmax, amax, jmax,
                                     duration=duration)
-    return state_to_state.plan4(q0, v0f, a0f, j0f, q1, v1f, a1f, vmax, amax, jmax, smax,
+    return plan4(q0, v0f, a0f, j0f, q1, v1f, a1f, vmax, amax, jmax, smax,
                                 duration=duration)

@@ -72,13 +72,12 @@ class BatchPlan:
         return np.array([tr is not None for tr in self._states], dtype=bool)
 
     @overload
-    def __getitem__(self, i: int) -> JointTrajectory | StateTrajectory: ...
+    def __getitem__(self, i: int) -> StateTrajectory: ...
 
     @overload
-    def __getitem__(self, i: slice) -> list[JointTrajectory | StateTrajectory]: ...
+    def __getitem__(self, i: slice) -> list[StateTrajectory]: ...
 
-    def __getitem__(self, i: int | slice) -> (JointTrajectory | StateTrajectory
-                                              | list[JointTrajectory | StateTrajectory]):
+    def __getitem__(self, i: int | slice) -> StateTrajectory | list[StateTrajectory]:
         """The trajectory of move ``i``, as :func:`plan_joints` gives it: a
         :class:`JointTrajectory` (rest to rest) or a
         :class:`~scurve_ptp.StateTrajectory` (boundary states or a duration).
@@ -98,7 +97,7 @@ class BatchPlan:
             raise IndexError(f"move index {int(i)} out of range for {n_moves} moves")
         return self._move(int(i))
 
-    def _move(self, i: int) -> JointTrajectory | StateTrajectory:
+    def _move(self, i: int) -> StateTrajectory:
         if self._states is not None:
             state = self._states[i]
             if state is not None:
@@ -203,7 +202,7 @@ def plan_joints_batch(Q0: Any, Q1: Any, vmax: Any, amax: Any, jmax: Any, smax: A
             raise _in_move(e, i) from None
         states[i] = tr
         dur[i] = tr.duration
-        pk[:, :, i] = _state_peaks(tr).T
+        pk[:, :, i] = tr.peaks.T
     return _frozen_plan(p0, p1, order, mode, dur, ph, pk, reached, tuple(states))
 
 
@@ -334,31 +333,6 @@ def _in_move(err: InvalidInputError, i: int) -> InvalidInputError:
     detail = rest[2:-1] if rest.startswith(" (") and rest.endswith(")") else None
     return InvalidInputError(err.argument, err.value, err.valid, err.index,
                              f"{tag}: {detail}" if detail else tag, what=err.what)
-
-
-def _state_peaks(traj: StateTrajectory) -> np.ndarray:
-    """Per joint the reached ``(|v|, |a|, |j|, |s|)`` of a state-to-state trajectory, (n, 4):
-    its profile evaluated at every knot and every interior extremum of v (and of a, order 4)."""
-    rows = []
-    for p in traj.axes:
-        t0, h, u = p.t[:-1], np.diff(p.t), p.u
-        a0, j0 = p.a[:-1], p.j[:-1]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            if p.order == 3:  # a = a0 + u tau: v extremal at tau = -a0 / u
-                taus = [-a0 / u]
-            else:  # a = a0 + j0 tau + u tau^2 / 2, j = j0 + u tau
-                root = np.sqrt(j0 * j0 - 2.0 * u * a0)
-                taus = [-j0 / u, (-j0 + root) / u, (-j0 - root) / u,
-                        np.where(u == 0.0, -a0 / j0, np.nan)]
-        inner = [t0[m] + x[m] for x in taus for m in [(x > 0.0) & (x < h)]]
-        _, vv, aa, jj, _ = p.evaluate(np.concatenate([p.t, *inner]))
-        if p.order == 3:
-            snap = np.inf if np.any(u != 0.0) else 0.0
-        else:
-            snap = float(np.max(np.abs(u))) if u.size else 0.0
-        rows.append((float(np.max(np.abs(vv))), float(np.max(np.abs(aa))),
-                     float(np.max(np.abs(jj))), snap))
-    return np.array(rows, dtype=float).reshape(len(rows), 4)
 
 
 MAX_BATCH_ELEMENTS = 5 * 10**7

@@ -1,169 +1,22 @@
-"""Many joints: :func:`plan_joints` and the synchronised :class:`JointTrajectory`."""
+"""Many joints: :func:`plan_joints` (its results: :mod:`.trajectory`)."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from functools import cached_property
 from typing import Any, Literal, overload
 
 import numpy as np
 
 from .. import _validate as val
 from ..errors import InvalidInputError
-from .axis import AxisProfile
 from .profile import (
     CASE_OF,
-    Peaks,
-    Phases,
-    Samples,
-    check_sample_count,
-    evaluate_table,
     phase_duration,
-    piecewise_table,
-    sample_times,
 )
 from .rest_to_rest import cascade_scalar
-from .state_to_state import StateTrajectory, plan_joints_state
+from .state_to_state import plan_joints_state
 from .synchronize import ZERO4, phase_sync, stretch_to_slowest
-
-
-@dataclass(frozen=True, eq=False)
-class JointTrajectory:
-    """A synchronised rest-to-rest trajectory of n joints.
-
-    Attributes:
-        q0: Start positions, n values [u].
-        q1: Goal positions [u].
-        order: 4 (15-segment, snap-limited) or 3 (7-segment, jerk-limited).
-        sync: ``"time"``, ``"phase"`` or ``"none"``.
-        duration: Time at which the last joint arrives [s].
-        phases: Per joint ``(Ts, Tj, Ta, Tv)`` as executed, shape (n, 4) [s] (read-only).
-        peaks: Per joint reached ``(|v|, |a|, |j|, |s|)`` as executed, shape (n, 4).
-        cases: Per joint profile type (see :func:`~scurve_ptp.core.profile.case_name`) of
-            that joint's own time-optimal profile under its own limits, *before* the synchronising
-            stretch: which of its jerk, acceleration and velocity limits that profile reaches.
-            With ``sync="time"`` a stretched joint (λ > 1) reaches none of its limits as
-            executed (its peaks are ``peak/λ^k``), but it keeps the same phase structure,
-            which is what the case names. With ``sync="phase"`` it is the type of the shared
-            path profile (under the path limits); ``"zero"`` for a joint that does not move.
-    """
-
-    q0: tuple[float, ...]
-    q1: tuple[float, ...]
-    order: int
-    sync: str
-    duration: float
-    # per joint (Ts, Tj, Ta, Tv) and (|v|, |a|, |j|, |s|) rows, any (n, 4) sequence; read
-    # them as the arrays :attr:`phases` and :attr:`peaks` (made on first use)
-    _phases: Any = field(repr=False)
-    _peaks: Any = field(repr=False)
-    cases: tuple[str, ...]
-
-    @cached_property
-    def phases(self) -> np.ndarray:
-        """Per joint ``(Ts, Tj, Ta, Tv)`` as executed, shape (n, 4) [s] (read-only)."""
-        return _frozen_rows(self._phases, self.n)
-
-    @cached_property
-    def peaks(self) -> np.ndarray:
-        """Per joint reached ``(|v|, |a|, |j|, |s|)`` as executed, shape (n, 4) (read-only)."""
-        return _frozen_rows(self._peaks, self.n)
-
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, JointTrajectory):
-            return NotImplemented
-        return (self.q0, self.q1, self.order, self.sync, self.duration, self.cases) == (
-            other.q0, other.q1, other.order, other.sync, other.duration, other.cases
-        ) and np.array_equal(self.phases, other.phases) and np.array_equal(self.peaks,
-                                                                           other.peaks)
-
-    __hash__ = None  # type: ignore[assignment]
-
-    @property
-    def n(self) -> int:
-        """Number of joints."""
-        return len(self.q0)
-
-    @cached_property
-    def axes(self) -> tuple[AxisProfile, ...]:
-        """Per-joint profiles as executed (synchronised): phases and peaks after the stretch.
-
-        Each ``.case`` is the type of the joint's unstretched time-optimal profile (the
-        limits that profile reaches), not of the limits reached as executed; see
-        :attr:`cases`.
-        """
-        return tuple(
-            AxisProfile(q0, q1, self.order, Phases(*ph), Peaks(*pk), c)
-            for q0, q1, ph, pk, c in zip(
-                self.q0, self.q1, _rows(self._phases), _rows(self._peaks), self.cases,
-                strict=True
-            )
-        )
-
-    @cached_property
-    def _pw(self) -> tuple[np.ndarray, np.ndarray]:
-        """Evaluation table of all joints (see :func:`scurve_ptp.core.profile.piecewise_table`)."""
-        return piecewise_table(self.q0, self.q1, self.order, _rows(self._phases),
-                               _rows(self._peaks), self.duration)
-
-    def evaluate(self, t: Any) -> tuple[np.ndarray, ...]:
-        """``(q, v, a, j, s)`` at times ``t`` [s], each shaped ``(len(t), n)``.
-
-        Exact piecewise polynomials, evaluated for all joints in one vectorised pass. Each
-        output has shape ``(*np.shape(t), n)``: a scalar ``t`` gives ``(n,)``. For ``t ≤ 0`` the
-        start state; for ``t ≥`` a joint's own end, and for every joint at ``t ≥ duration``,
-        exactly the goal state ``(q1, 0, 0, 0, 0)`` (a resting joint holds).
-
-        Raises:
-            InvalidInputError: ``t`` is NaN or not real.
-        """
-        t_arr = val.times("t", t)
-        return self._evaluate(t_arr)
-
-    def _evaluate(self, t_arr: np.ndarray) -> tuple[np.ndarray, ...]:
-        starts, coef = self._pw
-        out = evaluate_table(starts, coef, t_arr.reshape(-1), self.duration)
-        shape = (*t_arr.shape, self.n)
-        return tuple(x.reshape(shape) for x in out)
-
-    def state(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``(q, v, a, j)`` at ``t`` [s], each ``(*np.shape(t), n)`` — a state to re-plan from
-        (``plan_joints(q, q1, ..., v0=v, a0=a, j0=j)``).
-
-        Raises:
-            InvalidInputError: ``t`` is NaN or not real.
-        """
-        q, v, a, j, _ = self.evaluate(t)
-        return q, v, a, j
-
-    def sample(self, dt: float) -> Samples:
-        """Sample every ``dt`` [s]: ``(t, q, v, a, j, s)``, t[0] = 0 and t[-1] = duration.
-
-        The last interval is shorter than ``dt`` when the duration is not a multiple of it.
-
-        Memory: the outputs take 5 x 8 bytes per joint-sample (plus 8 bytes per sample for
-        ``t``); the evaluation needs only a bounded extra (it runs in chunks).
-
-        Raises:
-            InvalidInputError: ``dt`` is not in (0, inf), or it would give more than
-                :data:`MAX_JOINT_SAMPLES` joint-samples (samples x joints).
-        """
-        dt = val.positive_float("dt", dt)
-        check_sample_count(self.duration, self.n, dt)
-        t = sample_times(self.duration, dt)
-        return Samples(t, *self._evaluate(t))
-
-
-def _rows(rows: Any) -> list[Any]:
-    return rows.tolist() if isinstance(rows, np.ndarray) else list(rows)
-
-
-def _frozen_rows(rows: Any, n: int) -> np.ndarray:
-    arr = np.array(rows, dtype=float).reshape(n, 4)
-    arr.flags.writeable = False
-    return arr
-
+from .trajectory import JointTrajectory, StateTrajectory
 
 _Z = 0  # the default of the boundary keywords: ``x is _Z`` is the fast rest-to-rest test
 
@@ -179,13 +32,13 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
 def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,
                 sync: str = "time", *, v0: Any = 0, a0: Any = 0, j0: Any = 0, v1: Any = 0,
                 a1: Any = 0, duration: float | None = None
-                ) -> JointTrajectory | StateTrajectory: ...
+                ) -> StateTrajectory: ...
 
 
 def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = None,
                 sync: str = "time", *, v0: Any = _Z, a0: Any = _Z, j0: Any = _Z,
                 v1: Any = _Z, a1: Any = _Z,
-                duration: float | None = None) -> JointTrajectory | StateTrajectory:
+                duration: float | None = None) -> StateTrajectory:
     """Plan a synchronised S-curve for n joints: rest to rest, or between any states.
 
     Each joint gets the time-optimal profile of :func:`scurve_ptp.plan_axis`, then:
@@ -223,10 +76,12 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
         duration: A given common duration [s], reachable by every joint.
 
     Returns:
-        Rest to rest (every boundary value zero, no ``duration``): the
-        :class:`JointTrajectory`. Otherwise a
-        :class:`~scurve_ptp.core.state_to_state.StateTrajectory` (``duration``,
-        ``evaluate``, ``sample``, ``state``, ``axes``, ``sync``).
+        Always a :class:`~scurve_ptp.core.trajectory.StateTrajectory` (``duration``,
+        ``evaluate``, ``sample``, ``state``, ``knots``, ``peaks``, ``axes`` — one
+        :class:`~scurve_ptp.StateProfile` per joint —, ``sync``; ``plot_profiles`` takes it).
+        Rest to rest (every boundary value zero, no ``duration``) it is the
+        :class:`JointTrajectory`: a StateTrajectory with the paper's ``phases`` and
+        ``cases``.
 
     Raises:
         InvalidInputError: Non-finite positions, limits not in (0, inf), mismatched shapes,

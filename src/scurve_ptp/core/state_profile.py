@@ -1,25 +1,41 @@
-"""The result of a state-to-state plan of one joint: :class:`StateProfile` (numpy only)."""
+"""The result of a plan of one joint (numpy only): :class:`StateProfile` (knots with their full
+state), and its subclass :class:`AxisProfile` (a rest-to-rest plan: the paper's closed form)."""
 
 from __future__ import annotations
 
+import math
 import struct
+import sys
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import FrozenInstanceError, dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
 from .. import _validate as val
-from .profile import state_of
+from ..errors import InvalidInputError
+from .profile import (
+    Peaks,
+    Phases,
+    evaluate_table,
+    phase_duration,
+    piecewise_table,
+    segment_table,
+    state_of,
+    stretch,
+)
 
-__all__ = ["StateProfile"]
+__all__ = ["AxisProfile", "StateProfile", "knot_peaks"]
 
 _PACKERS: dict[int, Callable[..., bytes]] = {}  # knots -> packer of a from_rows table
 
 
-@dataclass(frozen=True, eq=False)
 class StateProfile:
-    """A state-to-state profile of one joint, stored as knots (frozen).
+    """The profile of one joint, stored as knots with their full state (frozen): what
+    :func:`scurve_ptp.plan_axis` always returns. A rest-to-rest plan is its subclass
+    :class:`AxisProfile`, which adds the paper's closed form (``phases``, ``peaks``, ``case``);
+    here those are ``None`` (``case`` is :attr:`kind`).
 
     Attributes:
         t: Knot times ``t[0..K]`` [s], ``t[0] = 0``, ``t[K] = duration``.
@@ -44,15 +60,31 @@ class StateProfile:
     a: np.ndarray
     j: np.ndarray
     u: np.ndarray
-    order: int = 3
-    n_brake: int = 0
-    limits: tuple[float, ...] = ()
-    kind: str = ""
-    direction: int = 0
+    order: int
+    n_brake: int
+    limits: tuple[float, ...]
+    kind: str
+    direction: int
 
-    def __post_init__(self) -> None:
-        for name in ("t", "q", "v", "a", "j", "u"):
-            getattr(self, name).flags.writeable = False
+    def __init__(self, t: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray,
+                 j: np.ndarray, u: np.ndarray, order: int = 3, n_brake: int = 0,
+                 limits: tuple[float, ...] = (), kind: str = "", direction: int = 0) -> None:
+        for name, x in (("t", t), ("q", q), ("v", v), ("a", a), ("j", j), ("u", u)):
+            x.flags.writeable = False
+            object.__setattr__(self, name, x)
+        for name, x in (("order", order), ("n_brake", n_brake), ("limits", limits),
+                        ("kind", kind), ("direction", direction)):
+            object.__setattr__(self, name, x)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise FrozenInstanceError(f"cannot delete field {name!r}")
+
+    def __repr__(self) -> str:
+        return (f"{type(self).__name__}(duration={self.duration!r}, order={self.order}, "
+                f"kind={self.kind!r}, knots={len(self.t)}, n_brake={self.n_brake})")
 
     @classmethod
     def from_rows(cls, rows: list[float], n: int, order: int, n_brake: int,
@@ -75,6 +107,26 @@ class StateProfile:
             "u": f[m4:m4 + n], "order": order, "n_brake": n_brake, "limits": limits,
             "kind": kind, "direction": direction})
         return self
+
+    @cached_property
+    def phases(self) -> None:
+        """The paper's phase times: only a rest-to-rest :class:`AxisProfile` has them."""
+        return None
+
+    @cached_property
+    def case(self) -> str:
+        """The profile family (:attr:`kind`; an :class:`AxisProfile`: the paper's case)."""
+        return self.kind
+
+    @cached_property
+    def q0(self) -> float:
+        """Start position [u]."""
+        return float(self.q[0])
+
+    @cached_property
+    def q1(self) -> float:
+        """Target position [u]."""
+        return float(self.q[-1])
 
     @property
     def duration(self) -> float:
@@ -177,3 +229,173 @@ class StateProfile:
         """
         return state_of(self.evaluate(t))
 
+    @cached_property
+    def peaks(self) -> tuple[float, float, float, float]:
+        """Reached ``(|v|, |a|, |j|, |s|)``: at every knot and every interior extremum of v
+        (and of a, order 4); the snap of order 3 is inf where the jerk steps, else 0."""
+        return knot_peaks(self)
+
+
+def knot_peaks(p: StateProfile) -> tuple[float, float, float, float]:
+    """``(|v|, |a|, |j|, |s|)`` reached by a knot profile (see :attr:`StateProfile.peaks`)."""
+    t0, h, u = p.t[:-1], np.diff(p.t), p.u
+    a0, j0 = p.a[:-1], p.j[:-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if p.order == 3:  # a = a0 + u tau: v extremal at tau = -a0 / u
+            taus = [-a0 / u]
+        else:  # a = a0 + j0 tau + u tau^2 / 2, j = j0 + u tau
+            root = np.sqrt(j0 * j0 - 2.0 * u * a0)
+            taus = [-j0 / u, (-j0 + root) / u, (-j0 - root) / u,
+                    np.where(u == 0.0, -a0 / j0, np.nan)]
+    inner = [t0[m] + x[m] for x in taus for m in [(x > 0.0) & (x < h)]]
+    _, vv, aa, jj, _ = StateProfile._evaluate(p, np.concatenate([p.t, *inner]))
+    if p.order == 3:
+        snap = np.inf if np.any(u != 0.0) else 0.0
+    else:
+        snap = float(np.max(np.abs(u))) if u.size else 0.0
+    return (float(np.max(np.abs(vv))), float(np.max(np.abs(aa))), float(np.max(np.abs(jj))),
+            snap)
+
+
+@dataclass(frozen=True)
+class AxisProfile(StateProfile):
+    """A rest-to-rest S-curve of one joint (frozen; evaluate with :meth:`evaluate`): a
+    :class:`StateProfile` (its knots with their full state, made on first use) that also has
+    the paper's closed form — phase times, peaks and case.
+
+    Attributes:
+        q0: Start position [u].
+        q1: Goal position [u].
+        order: 4 for the 15-segment snap-limited profile, 3 for the 7-segment one.
+        phases: ``(Ts, Tj, Ta, Tv)`` [s].
+        peaks: Reached ``(|v|, |a|, |j|, |s|)``.
+        case: Profile type, see :func:`case_name`.
+        duration: ``8 Ts + 4 Tj + 2 Ta + Tv`` [s].
+    """
+
+    # (field(): no default, although StateProfile has these names as lazy properties)
+    q0: float = field()  # type: ignore[assignment]
+    q1: float = field()  # type: ignore[assignment]
+    order: int = field()
+    phases: Phases = field()  # type: ignore[assignment]
+    peaks: Peaks = field()  # type: ignore[assignment]
+    case: str = field()  # type: ignore[assignment]
+
+    @cached_property
+    def duration(self) -> float:  # type: ignore[override]
+        """``8 Ts + 4 Tj + 2 Ta + Tv`` [s]."""
+        return phase_duration(*self.phases)
+
+    # -- the StateProfile view: knots with their full state -------------------------------
+    n_brake = 0
+    limits = ()  # (the peaks are the closed form's)
+
+    @property
+    def kind(self) -> str:  # type: ignore[override]
+        """The case (:func:`~.profile.case_name`)."""
+        return self.case
+
+    @property
+    def direction(self) -> int:  # type: ignore[override]
+        """Sign of the move (of its first jerk / snap), 0 for a zero move."""
+        return 0 if self.q1 == self.q0 else (1 if self.q1 > self.q0 else -1)
+
+    @cached_property
+    def _knot_state(self) -> tuple[np.ndarray, ...]:
+        """``(t, q, v, a, j, u)`` of the StateProfile view (read-only; zero-length segments
+        kept; order 3: ``u`` the jerk of each segment)."""
+        knots, rows, snap = self._table
+        q = np.append(rows[:, 0], self.q1)
+        v = np.append(rows[:, 1], 0.0)
+        a = np.append(rows[:, 2], 0.0)
+        j = np.append(rows[:, 3], 0.0)
+        u = snap.copy() if self.order == 4 else j[:-1].copy()
+        t = knots.copy()
+        t[-1] = self.duration  # (t[K] = duration, as every StateProfile's)
+        out = (t, q, v, a, j, u)
+        for x in out:
+            x.flags.writeable = False
+        return out
+
+    t = property(lambda self: self._knot_state[0], doc="Knot times [s].")  # type: ignore
+    q = property(lambda self: self._knot_state[1], doc="Position at every knot.")  # type: ignore
+    v = property(lambda self: self._knot_state[2], doc="Velocity at every knot.")  # type: ignore
+    a = property(lambda self: self._knot_state[3], doc="Acceleration at every knot.")  # type: ignore
+    j = property(lambda self: self._knot_state[4], doc="Jerk at every knot.")  # type: ignore
+    u = property(lambda self: self._knot_state[5],  # type: ignore
+                 doc="Highest derivative of every segment (snap; order 3: jerk).")
+
+    # -- construction helpers -------------------------------------------------------------
+    def time_scaled(self, lam: float) -> AxisProfile:
+        """The same path stretched in time by ``lam`` ≥ 1 (peaks scale as 1/lam^k).
+
+        It is exactly the time-optimal profile under the limits (v/λ, a/λ², j/λ³, s/λ⁴).
+        (``lam`` < 1 compresses it and then exceeds the original limits.) The ``case`` is
+        kept: it still names the limits the *unstretched* profile reaches (the phase
+        structure, which the stretch preserves); as executed, the stretched profile reaches
+        the original limits only for ``lam == 1``.
+
+        Raises:
+            InvalidInputError: ``lam`` is not in (0, inf), or the stretched duration
+            overflows a float.
+        """
+        lam = val.positive_float("lam", lam)
+        if lam == 1.0:
+            return self
+        if not math.isfinite(self.duration * lam):
+            raise InvalidInputError(
+                "lam", lam, f"0 < lam <= {sys.float_info.max / self.duration:.6g} for this "
+                f"{self.duration:.6g} s profile", detail="the stretched duration would "
+                "overflow a float")
+        return AxisProfile(
+            self.q0, self.q1, self.order, Phases(*(x * lam for x in self.phases)),
+            Peaks(*stretch(self.peaks, lam)), self.case,
+        )
+
+    # -- segments -------------------------------------------------------------------------
+    @cached_property
+    def _table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(knots (m+1,), start states (m, 4) = q, v, a, j, snap (m,))``."""
+        knots, rows, snap = segment_table(self.q0, self.q1, self.order, self.phases, self.peaks)
+        m = len(snap)
+        return np.array(knots), np.array(rows).reshape(m, 4), np.array(snap)
+
+    @property
+    def knots(self) -> np.ndarray:
+        """Segment boundary times (16 for 4th order, 8 for 3rd order) [s]."""
+        return self._table[0].copy()
+
+    def evaluate(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity, acceleration, jerk and snap at times ``t`` [s].
+
+        Exact piecewise polynomials. For ``t ≤ 0`` the start state, for ``t ≥ duration``
+        exactly the goal state ``(q1, 0, 0, 0, 0)``. Each output has the shape of ``t``
+        (a scalar gives 0-d arrays).
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
+        """
+        t_in = val.times("t", t)
+        starts, coef = self._pw
+        q, v, a, j, sn = evaluate_table(starts, coef, t_in.reshape(-1), self.duration)
+        shape = t_in.shape
+        return q.reshape(shape), v.reshape(shape), a.reshape(shape), j.reshape(shape), \
+            sn.reshape(shape)
+
+    def _evaluate(self, tt: np.ndarray) -> tuple[np.ndarray, ...]:
+        starts, coef = self._pw
+        return evaluate_table(starts, coef, tt, self.duration)
+
+    @cached_property
+    def _pw(self) -> tuple[np.ndarray, np.ndarray]:
+        return piecewise_table((self.q0,), (self.q1,), self.order, (self.phases,),
+                               (self.peaks,), self.duration)
+
+    def state(self, t: Any) -> tuple[Any, Any, Any, Any]:
+        """``(q, v, a, j)`` at ``t`` [s] — a state to re-plan from (``plan_axis(q, q1, ...,
+        v0=v, a0=a, j0=j)``). Floats for a scalar ``t``, else arrays shaped like ``t``.
+
+        Raises:
+            InvalidInputError: ``t`` is NaN or not real.
+        """
+        return state_of(self.evaluate(t))

@@ -24,10 +24,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import Any
-
-import numpy as np
 
 from .. import _validate as val
 from ..errors import BlockedDurationError, InvalidInputError
@@ -42,9 +38,9 @@ from .order3 import (
     plan_duration3,
 )
 from .order4 import Axis4, plan4, validated4, zero_move4
-from .profile import Samples, check_sample_count, sample_times
 from .state_profile import StateProfile
 from .synchronize import indexed, minimum_of, time_sync
+from .trajectory import StateTrajectory
 
 __all__ = [
     "BISECT_MAX_ITER",
@@ -58,88 +54,6 @@ __all__ = [
     "plan4",
     "plan_joints_state",
 ]
-
-
-# ---------------------------------------------------------------------------------------
-# n joints
-@dataclass(frozen=True, eq=False)
-class StateTrajectory:
-    """A state-to-state trajectory of n joints (frozen): one :class:`StateProfile` each.
-
-    Attributes:
-        axes: Per joint its profile as executed.
-        order: 3 or 4.
-        sync: ``"time"`` (every joint takes ``duration``: the earliest common duration
-            outside every joint's blocked intervals, or the given one), ``"phase"`` (the
-            boundary vectors are multiples of ``q1 - q0``: one profile along the straight
-            line), ``"time (phase not possible)"`` (``sync="phase"`` was asked, but the
-            boundary states leave the line, so it is time-synchronised) or ``"none"`` (each
-            joint its own time-optimal profile, holding its target state afterwards).
-        duration: Time at which the last joint arrives [s].
-    """
-
-    axes: tuple[StateProfile, ...]
-    order: int
-    sync: str
-    duration: float
-
-    @property
-    def n(self) -> int:
-        """Number of joints."""
-        return len(self.axes)
-
-    @property
-    def q0(self) -> tuple[float, ...]:
-        """Start positions."""
-        return tuple(float(p.q[0]) for p in self.axes)
-
-    @property
-    def q1(self) -> tuple[float, ...]:
-        """Target positions."""
-        return tuple(float(p.q[-1]) for p in self.axes)
-
-    @property
-    def knots(self) -> np.ndarray:
-        """Sorted union of every joint's knot times [s]."""
-        return np.unique(np.concatenate([p.t for p in self.axes]))
-
-    def evaluate(self, t: Any) -> tuple[np.ndarray, ...]:
-        """``(q, v, a, j, s)`` at times ``t`` [s], each shaped ``(*np.shape(t), n)``.
-
-        Per joint as :meth:`StateProfile.evaluate`: the start state before 0, the target
-        state held from the joint's own end on.
-
-        Raises:
-            InvalidInputError: ``t`` is NaN or not real.
-        """
-        return self._evaluate(val.times("t", t))
-
-    def _evaluate(self, tt: np.ndarray) -> tuple[np.ndarray, ...]:
-        flat = tt.reshape(-1)
-        cols = [p._evaluate(flat) for p in self.axes]
-        shape = (*tt.shape, self.n)
-        return tuple(np.stack([c[i] for c in cols], axis=-1).reshape(shape) for i in range(5))
-
-    def sample(self, dt: float) -> Samples:
-        """Sample every ``dt`` [s]: ``Samples(t, q, v, a, j, s)``, t[0] = 0, t[-1] = duration.
-
-        Raises:
-            InvalidInputError: ``dt`` is not in (0, inf), or it would give more than
-                :data:`~scurve_ptp.core.profile.MAX_JOINT_SAMPLES` joint-samples.
-        """
-        dt = val.positive_float("dt", dt)
-        check_sample_count(self.duration, self.n, dt)
-        t = sample_times(self.duration, dt)
-        return Samples(t, *self._evaluate(t))
-
-    def state(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``(q, v, a, j)`` at ``t`` [s], each ``(*np.shape(t), n)`` — a state to re-plan from.
-
-        Raises:
-            InvalidInputError: ``t`` is NaN or not real.
-        """
-        q, v, a, j, _ = self.evaluate(t)
-        return q, v, a, j
 
 
 def plan_joints_state(
