@@ -332,3 +332,36 @@ def test_error_shows_numpy_values_plainly():
     assert e.value is pair
     e = InvalidInputError("q", [np.float32(0.5), np.array([1, 2]), "x", None], "numbers")
     assert str(e) == "q = [0.5, [1, 2], 'x', None] is invalid; valid: numbers"
+
+
+@pytest.mark.parametrize("args", [
+    (0.0, 0.3, 3.14, 15.0, 1e-200, 600.0),  # T = 7e100 s and q spanning 5.6e100 before
+    (0.0, 1.0, 1e-300, 1e-300, 1e25),  # a bare ZeroDivisionError before
+])
+def test_extreme_limits_are_a_typed_precision_error(args):
+    """Limits so far apart that the closed form loses double precision: a typed error naming
+    a limit, from plan_axis and from plan_joints (every sync), never a profile whose duration
+    and peaks do not describe the move (vmax T within [d, 2 d] for every valid S-curve)."""
+    with pytest.raises(InvalidInputError, match="too long for double precision") as info:
+        plan_axis(*args)
+    assert info.value.argument in ("vmax", "amax", "jmax", "smax")
+    for sync in ("time", "phase", "none"):
+        q0, q1, *lims = args
+        with pytest.raises(InvalidInputError, match="double precision"):
+            plan_joints([q0, 0.0], [q1, 1.0], *lims, sync=sync)
+
+
+def test_precision_bound_holds_for_valid_moves():
+    """The bound the precision check uses: d <= vmax_reached T <= 2 d on random moves over
+    24 decades of limits and lengths (independent of the check: the cascade's own output)."""
+    from scurve_ptp.core.rest_to_rest import cascade_scalar
+
+    rng = np.random.default_rng(3)
+    for i in range(20000):
+        d = 10 ** rng.uniform(-12, 12)
+        v, a, j = 10 ** rng.uniform(-8, 8, 3)
+        s = 10 ** rng.uniform(-8, 12) if i % 2 else math.inf
+        ts, tj, ta, tv, jm, am, vm = cascade_scalar(d, v, a, j, s)[:7]
+        T = 8 * ts + 4 * tj + 2 * ta + tv
+        if math.isfinite(T):
+            assert d * (1 - 1e-9) <= vm * T <= 2 * d * (1 + 1e-9), (d, v, a, j, s)

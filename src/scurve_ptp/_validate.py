@@ -392,6 +392,24 @@ def overflow_error(dist: float, limits: Sequence[float], index: int | None = Non
     )
 
 
+def precision_error(dist: float, limits: Sequence[float], index: int | None = None,
+                    names: Sequence[str] = LIMIT_NAMES) -> InvalidInputError:
+    """The error for a move whose limits lie so far apart that the closed form loses double
+    precision (its phase times or peaks under- or overflow, or cancel): it names the limit
+    whose time scale ``(dist / limit)^(1/p)`` is farthest from the others' (in logarithms)."""
+    logd = math.log(dist)
+    scales = [(p, (logd - math.log(lim)) / (p + 1)) for p, lim in enumerate(limits)
+              if math.isfinite(lim) and lim > 0.0]
+    mid = sorted(s for _, s in scales)[len(scales) // 2]
+    best = max(scales, key=lambda ps: abs(ps[1] - mid))[0]
+    return InvalidInputError(
+        names[best], limits[best], "limits whose time scales (|q1 - q0| / limit)^(1/p) are "
+        "close enough together for double precision", index,
+        detail=f"too long for double precision: with |q1 - q0| = {dist:g} the closed form "
+        "loses its precision at these limits (its duration and peaks would not describe the "
+        "move)")
+
+
 def limit_array(name: str, value: Any, n: int) -> np.ndarray:
     """Validate a scalar or n-vector of limits for a batch; returns shape (n,)."""
     return np.asarray(limit_vector(name, value, n), dtype=float)

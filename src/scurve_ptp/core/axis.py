@@ -19,7 +19,7 @@ from .profile import (
     Phases,
     case_name,
 )
-from .rest_to_rest import cascade_scalar
+from .rest_to_rest import cascade_scalar, consistent
 from .state_profile import AxisProfile, StateProfile
 
 
@@ -160,10 +160,16 @@ def plan_axis(q0: float, q1: float, vmax: float, amax: float, jmax: float,
     if q0f == q1f:
         return zero_profile(q0f, order)
     d = abs(q1f - q0f)
-    res = cascade_scalar(d, v, a, j, s)
+    try:
+        res = cascade_scalar(d, v, a, j, s)
+    except ZeroDivisionError:
+        raise val.precision_error(d, (v, a, j, s)) from None
     prof = profile_from_cascade(q0f, q1f, order, res, s)
-    if not math.isfinite(prof.duration):
+    T = prof.duration
+    if not math.isfinite(T):
         raise val.overflow_error(d, (v, a, j, s))
+    if not consistent(d, res[6], T):
+        raise val.precision_error(d, (v, a, j, s))
     return prof
 
 

@@ -13,7 +13,7 @@ from .profile import (
     CASE_OF,
     phase_duration,
 )
-from .rest_to_rest import cascade_scalar
+from .rest_to_rest import cascade_scalar, consistent
 from .state_to_state import plan_joints_state
 from .synchronize import ZERO4, phase_sync, stretch_to_slowest
 from .trajectory import JointTrajectory, StateTrajectory
@@ -127,7 +127,11 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
             cases.append("zero")
             durations.append(0.0)
             continue
-        ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(d, vk, ak, jk, sk)
+        try:
+            ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(d, vk, ak, jk, sk)
+        except ZeroDivisionError:
+            k = len(durations)
+            raise val.precision_error(d, (vk, ak, jk, sk), k) from None
         phase_times.append((ts, tj, ta, tv))
         peaks.append((vm, am, jm, sk))
         cases.append(CASE_OF[fj, fa, fv])
@@ -135,6 +139,9 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
     if not all(map(math.isfinite, durations)):
         k = next(k for k in range(n) if not math.isfinite(durations[k]))
         raise val.overflow_error(dist[k], (vs[k], as_[k], js[k], ss[k]), k)
+    for k, (d, pk, tk) in enumerate(zip(dist, peaks, durations, strict=True)):
+        if d > 0.0 and not consistent(d, pk[0], tk):
+            raise val.precision_error(d, (vs[k], as_[k], js[k], ss[k]), k)
     t_sync = stretch_to_slowest(durations, phase_times, peaks) if mode == "time" else max(durations)
     return JointTrajectory(tuple(p0), tuple(p1), order, mode, t_sync, phase_times, peaks,
                            tuple(cases))

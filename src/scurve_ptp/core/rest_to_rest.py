@@ -305,3 +305,16 @@ def cascade_rows_into(d: np.ndarray, consts: list[tuple[float, ...]], phases: np
             phases[:, k, zero] = 0.0
             peaks[:, k, zero] = 0.0
             flags[:, k, zero] = False
+
+
+def consistent(d: float, vm: float, T: float) -> bool:
+    """Whether a rest-to-rest profile of length ``d``, peak velocity ``vm`` and duration
+    ``T`` describes its move: for every S-curve of this family ``d <= vm T <= 2 d`` (the
+    velocity is unimodal and symmetric about T/2 with peak vm; measured on 200,000 random
+    moves over 24 decades: 1 ... 2.000000000000003), so a ratio outside [1, 2] (1e-6 slack) is
+    the closed form losing double precision at extreme limits. Moves shorter than 1e-290 are
+    not judged (their peaks are subnormal or 0: rounding noise, planned as before)."""
+    if d < 1e-290:
+        return True
+    x = vm * T
+    return d * (1.0 - 1e-6) <= x <= 2.0 * d * (1.0 + 1e-6)

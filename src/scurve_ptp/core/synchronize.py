@@ -46,9 +46,10 @@ from typing import Any, Protocol, runtime_checkable
 from .. import _validate as val
 from ..errors import BlockedDurationError, InvalidInputError
 from .profile import CASE_OF, phase_duration, stretch
-from .rest_to_rest import cascade_scalar
+from .rest_to_rest import cascade_scalar, consistent
 
 ZERO4 = (0.0, 0.0, 0.0, 0.0)
+_PATH_NAMES = ("vmax", "amax", "jmax", "smax")  # (the path limits are the joints' scaled)
 SYNC_CANDIDATES = 256  # durations the candidate search tries at most
 
 Quad = tuple[float, float, float, float]
@@ -267,11 +268,16 @@ def phase_sync(dist: list[float], vs: list[float], as_: list[float], js: list[fl
     ap = min(as_[k] * r for k, r in zip(moving, ratio, strict=True))
     jp = min(js[k] * r for k, r in zip(moving, ratio, strict=True))
     sp = min(ss[k] * r for k, r in zip(moving, ratio, strict=True))
-    ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(big_d, vp, ap, jp, sp)
+    try:
+        ts, tj, ta, tv, jm, am, vm, fj, fa, fv = cascade_scalar(big_d, vp, ap, jp, sp)
+    except ZeroDivisionError:
+        raise val.precision_error(big_d, (vp, ap, jp, sp), names=_PATH_NAMES) from None
     ph = (ts, tj, ta, tv)
     t_path = phase_duration(*ph)
     if not math.isfinite(t_path):
         raise phase_overflow(dist, (vs, as_, js, ss))
+    if not consistent(big_d, vm, t_path):
+        raise val.precision_error(big_d, (vp, ap, jp, sp), names=_PATH_NAMES)
     case = CASE_OF[fj, fa, fv]
     sm = sp if order == 4 else math.inf
     peaks = []
