@@ -12,17 +12,12 @@ import numpy as np
 import pinocchio as pin
 
 from scurve_ptp import load_robot, plan_ptp
-from scurve_ptp.check.collision import check_swept, monotone_travel
+from scurve_ptp.collision.geometry import DIST_TOL_ABS, DIST_TOL_REL
+from scurve_ptp.collision.state import CollisionWorld, collision_world, in_collision
+from scurve_ptp.collision.swept import check_swept, monotone_travel
+from scurve_ptp.collision.world import Scene
 from scurve_ptp.motion.ptp import PTPPlan
 from scurve_ptp.robot import Robot
-from scurve_ptp.robot.collision import (
-    DIST_TOL_ABS,
-    DIST_TOL_REL,
-    CollisionWorld,
-    collision_world,
-    in_collision,
-)
-from scurve_ptp.scene import Scene
 
 DENSE_STEP = 1e-4  # [rad] the largest joint step of the dense ground truth
 
@@ -76,16 +71,47 @@ def swept(r: Robot, scene: Scene | None, plan: PTPPlan, **kw):
                        scene, **kw)
 
 
+def exact_model(r: Robot, scene: Scene | None, hulls: bool = False) -> pin.GeometryModel:
+    """The ground truth's geometry: the robot's own collision meshes (its URDF's BVH, not
+    the hulls) and each obstacle's exact geometry (a mesh's BVH), with the world's pairs —
+    placed by Pinocchio and tested by coal's collide, not by the distance tiers under test.
+    ``hulls=True``: the same objects as convex hulls (a pre-filter: a configuration whose
+    hulls are apart has its meshes apart)."""
+    w = collision_world(r, scene)
+    gm = pin.GeometryModel()
+    for k, go in enumerate(r.collision_model.geometryObjects):
+        ng = pin.GeometryObject(go)
+        if hulls:
+            ng.geometry = w.hulls[k]
+        gm.addGeometryObject(ng)
+    for obj in () if scene is None else scene.objects:
+        geom = obj.exact if obj.exact is not None and not hulls else obj.geometry
+        gm.addGeometryObject(pin.GeometryObject(obj.name, 0, 0, obj.placement, geom))
+    assert [go.name for go in gm.geometryObjects] == list(w.names)
+    for a, b in w.pairs.tolist():
+        gm.addCollisionPair(pin.CollisionPair(a, b))
+    return gm
+
+
+def exact_distance(r: Robot, scene: Scene | None, q: np.ndarray) -> float:
+    """Ground truth: the smallest exact-mesh distance at ``q`` over the world's pairs
+    (Pinocchio's computeDistances on :func:`exact_model`)."""
+    gm = exact_model(r, scene)
+    data, gdata = r.model.createData(), gm.createData()
+    k = pin.computeDistances(r.model, data, gm, gdata, np.asarray(q, dtype=float))
+    return float(gdata.distanceResults[k].min_distance)
+
+
 def dense_collision(r: Robot, scene: Scene | None, plan: PTPPlan, step: float = DENSE_STEP
                     ) -> float | None:
     """Ground truth: the first time in contact on a grid where every joint moves by at most
-    ``step`` between samples, by ``pinocchio.computeCollisionsInParallel`` on the same convex
-    geometry and pairs; None if none."""
-    w = collision_world(r, scene)
+    ``step`` between samples, by ``pinocchio.computeCollisionsInParallel`` on the exact
+    meshes (:func:`exact_model`), run where the hulls collide; None if none."""
+    exact = pin.GeometryPool(r.model, exact_model(r, scene), 1)
     vmax = float(np.max(plan.limits.v))
     n = math.ceil(plan.duration * vmax / step) + 1
     ts = np.linspace(0.0, plan.duration, n + 1)
-    pool = pin.GeometryPool(w.model, w.geom_model, 1)
+    pool = pin.GeometryPool(r.model, exact_model(r, scene, hulls=True), 1)
     prev = None
     for s in range(0, len(ts), 20000):
         tt = ts[s:s + 20000]
@@ -95,8 +121,12 @@ def dense_collision(r: Robot, scene: Scene | None, plan: PTPPlan, step: float = 
         prev = q[-1]
         hit = np.asarray(pin.computeCollisionsInParallel(1, pool, np.asfortranarray(q.T),
                                                          True, False))
-        if hit.any():
-            return float(tt[int(np.argmax(hit))])
+        idx = np.flatnonzero(hit)
+        if len(idx):
+            hit = np.asarray(pin.computeCollisionsInParallel(
+                1, exact, np.asfortranarray(q[idx].T), True, False))
+            if hit.any():
+                return float(tt[idx[int(np.argmax(hit))]])
     return None
 
 

@@ -24,6 +24,7 @@ import pinocchio as pin
 import pytest
 from collision_harness import (
     dense_collision,
+    exact_model,
     random_plan,
     random_scene,
     robot,
@@ -358,22 +359,29 @@ def test_geometry_is_cached_per_robot_and_released_with_it():
 # ------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("name", ["ur5", "panda"])
 def test_in_collision_agrees_with_distance_and_pinocchio(name):
+    """Exact verdicts agree with the exact distance and with Pinocchio's collide on the
+    exact meshes (the ground truth's model); hull verdicts are conservative and agree with
+    the hull distance."""
     r = robot(name)
     rng = np.random.default_rng(3)
     scene = random_scene(rng, r)
-    w = rc.collision_world(r, scene)
-    data, gdata = w.new_data()
-    n_hit = 0
+    gm = exact_model(r, scene)
+    data, gdata = r.model.createData(), gm.createData()
+    n_hit = n_hull = 0
     for _ in range(40):
         q = r.random_configuration(rng)
         hit = rc.in_collision(r, q, scene)
         d, _ = rc.distance(r, q, scene)
+        hull = rc.in_collision(r, q, scene, exact=False)
+        dh, _ = rc.distance(r, q, scene, exact=False)
         assert hit == (d <= 1e-9), (hit, d)
-        assert pin.computeCollisions(w.model, data, w.geom_model, gdata, q, True) == hit
+        assert hull == (dh <= 1e-9) and dh <= d + 1e-9 and (hull or not hit)
+        assert pin.computeCollisions(r.model, data, gm, gdata, q, True) == hit
         for c in (0.01, 0.05):
             assert rc.in_collision(r, q, scene, c) == (d <= c)
         n_hit += hit
-    assert 0 < n_hit < 40
+        n_hull += hull
+    assert 0 < n_hit <= n_hull < 40
 
 
 def test_pairs_static_and_allowed():

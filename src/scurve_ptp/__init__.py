@@ -37,7 +37,7 @@ _LAZY = {
     "bundled_robots": "robot.loading", "pose": "robot.poses",
     "IKResult": "robot.ik", "solve_ik": "robot.ik",
     "MotionPlan": "motion.base", "PTPPlan": "motion.ptp", "plan_ptp": "motion.ptp",
-    "LinPlan": "motion.lin", "plan_lin": "motion.lin", "Scene": "scene",
+    "LinPlan": "motion.lin", "plan_lin": "motion.lin", "Scene": "collision.world",
     "CheckReport": "check.report", "check_plan": "check.report",
     "show": "viz.server", "save_html": "viz.page",
     "plot_profiles": "plot",

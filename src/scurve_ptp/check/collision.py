@@ -1,460 +1,69 @@
-"""Check section: a continuous (swept) collision check of the motion that cannot miss a contact.
+"""Check section: the collision part of the report, from the certified swept check.
 
-**Certificate** (per pair, per time interval ``[t0, t1]``). With ``Δ_i = ∫|q̇_i| dt`` the
-travel of joint ``i`` over the interval and ``r`` the pair's lever arms
-(:func:`scurve_ptp.robot.collision.pair_lever_arms`), no point of the pair moves relative to
-the other body by more than ``D = Σ_i r_i Δ_i``. The distance ``d`` is 1-Lipschitz in that
-displacement and the travel integral is additive, so for every ``t`` in the interval
-``d(t) ≥ max(d(t0) − x, d(t1) − (D − x)) ≥ (d(t0) + d(t1) − D) / 2`` (``x``: the part of the
-travel spent before ``t``). The interval is free with clearance ``c`` when
-
-    D < d(t0) + d(t1) − 2c
-
-(implied by the one-sided ``D < d(t0) − c``, and it uses both samples). Distances are first
-reduced by ``1e-5 m + 1e-5 |d|`` (GJK's stopping tolerance).
-
-**Search**: breadth-first adaptive bisection (Schwarzer, Saha & Latombe 2005, "Adaptive
-dynamic collision checking for single and multiple articulated robots in complex
-environments", IEEE T-RO 21(3); the bound of hpp-core's continuous validation). Each interval
-carries the pairs not yet certified on it; a pair leaves an interval as soon as its
-certificate holds, so a far pair costs two queries per motion. The midpoints of one level are
-evaluated in one vectorised call.
-
-**Answers**: ``free=True`` only when every pair is certified on every interval of a partition
-of ``[0, T]``; ``free=False`` when a sampled instant violates the clearance (a real contact of
-the convex hulls there); ``None`` ("not proven"): the query budget ran out, or an interval
-shorter than ``time_resolution`` could not be certified (a pass grazing within ~1e-5 m of
-the clearance) — never ``True`` then. After a contact the intervals before it are refined to
-``contact_resolution``, so the first contact lies in ``[certified_until, time]``.
-
-**Travel.** :class:`MonotoneTravel` — ``Δ = |q(t1) ⊖ q(t0)|`` per joint, exact when no joint
-reverses, as in rest-to-rest S-curve PTP moves (each joint's velocity keeps the sign of its
-displacement); :func:`monotone_travel` builds it for a plan. :class:`PeakVelocityTravel` —
-``v_max (t1 − t0)``, for any motion. Any callable ``travel(t0, t1) -> (nv,)`` works too.
-
-**As a section** of the check report (:func:`measure`): the scene, clearance and mode are
-read from the plan (``plan.scene``, ``plan.clearance``, ``plan.collisions``: optional
-members of the MotionPlan contract; absent: no scene, 0 m, ``"ignore"``). A plan that
-declares ``joints_monotone = True`` is checked with
-:class:`MonotoneTravel`, any other with :class:`PeakVelocityTravel` from its peak joint
-speeds. Without a scene and without robot collision geometry the section reports "not
-checked" (``collision_free = None``, no problem).
+The check itself is :mod:`scurve_ptp.collision.swept` (its names are re-exported here for the
+old import path). The scene, clearance and mode are read from the plan (``plan.scene``,
+``plan.clearance``, ``plan.collisions``: optional members of the MotionPlan contract; absent:
+no scene, 0 m, ``"ignore"``). A plan that declares ``joints_monotone = True`` is checked
+with :class:`MonotoneTravel`, any other with :class:`PeakVelocityTravel` from its peak joint
+speeds. A planner that already ran the swept check of the plan's own motion leaves it in
+``plan.collision_results`` (last entry); the section reuses it when the scene has not
+changed since (same scene object and :attr:`~scurve_ptp.Scene.version`, same clearance and
+duration) instead of running the check again. Without a scene and without robot collision
+geometry the section reports "not checked" (``collision_free = None``, no problem).
 """
 
 from __future__ import annotations
 
 import math
-import time as _time
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-import pinocchio as pin
 
-from .._validate import as_float
-from ..core.profile import Samples
-from ..errors import CollisionError, InvalidInputError
-from ..motion.base import plan_option
-from ..robot.collision import (
-    DIST_TOL_ABS,
-    DIST_TOL_REL,
-    CollisionWorld,
-    Obstacles,
-    collision_world,
-    distance,
-    has_collision_geometry,
+from ..collision.geometry import has_collision_geometry
+from ..collision.state import distance
+from ..collision.swept import (
+    COLLISION_MODES,
+    DEFAULT_BUDGET,
+    EXACT_MARGIN,
+    Contact,
+    MonotoneTravel,
+    PeakVelocityTravel,
+    SweptResult,
+    check_plan_collisions,
+    check_segment,
+    check_swept,
+    collision_error,
+    monotone_travel,
+    travel_bound,
 )
+from ..core.profile import Samples
+from ..motion.base import plan_option
 
 if TYPE_CHECKING:
     from ..motion.base import MotionPlan
-    from ..robot.model import Robot
 
 __all__ = [
-    "COLLISION_MODES", "DEFAULT_BUDGET", "Contact", "MonotoneTravel", "PeakVelocityTravel",
-    "Section", "SweptResult", "check_plan_collisions", "check_swept", "collision_error",
-    "describe", "measure", "monotone_travel", "travel_bound",
+    "COLLISION_MODES", "DEFAULT_BUDGET", "EXACT_MARGIN", "Contact", "MonotoneTravel",
+    "PeakVelocityTravel", "Section", "SweptResult", "check_plan_collisions", "check_segment",
+    "check_swept", "collision_error", "describe", "measure", "monotone_travel",
+    "reusable_result", "travel_bound",
 ]
 
-DEFAULT_BUDGET = 100_000
-"""Geometry (pair distance) queries allowed per swept check by default."""
 
-COLLISION_MODES = ("avoid", "report", "ignore")
-"""What a planner does with collisions: skip colliding candidates, report them in the check,
-or not check at all."""
-
-
-# ------------------------------------------------------------------------------------------
-# Travel bounds
-# ------------------------------------------------------------------------------------------
-class MonotoneTravel:
-    """Exact joint travel of a motion whose joints are each monotone in time.
-
-    ``travel(t0, t1) = |q(t1) ⊖ q(t0)|`` (``pin.difference``, nv values [rad or m]), which is
-    ``∫|q̇_i| dt`` when no joint reverses — true for rest-to-rest S-curve PTP moves, whatever
-    the synchronisation. For a continuous joint the difference is the shorter angle: exact
-    while the joint turns by less than π over the whole move (``plan_ptp`` moves it by
-    ``pin.difference(q_start, q_goal)``, at most π).
-
-    Args:
-        model: The ``pin.Model``.
-        q_of_t: The motion ``q(t)`` for one time, only needed to call ``travel(t0, t1)``
-            directly; :func:`check_swept` uses :meth:`batch` on the configurations it has.
-    """
-
-    def __init__(self, model: pin.Model, q_of_t: Callable[[float], Any] | None = None):
-        self.model = model
-        self.q_of_t = q_of_t
-        self.euclidean = model.nq == model.nv
-
-    def __call__(self, t0: float, t1: float) -> np.ndarray:
-        if self.q_of_t is None:
-            raise InvalidInputError("q_of_t", None, "a motion q(t) to call travel(t0, t1)")
-        q0 = np.asarray(self.q_of_t(t0), dtype=float).reshape(-1)
-        q1 = np.asarray(self.q_of_t(t1), dtype=float).reshape(-1)
-        return np.abs(pin.difference(self.model, q0, q1))
-
-    def batch(self, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1: np.ndarray
-              ) -> np.ndarray:
-        """Travel (n, nv) over n intervals from their end configurations q0, q1 (n, nq)."""
-        if self.euclidean:
-            return np.abs(q1 - q0)
-        return np.abs(np.array([pin.difference(self.model, a, b) for a, b in zip(q0, q1,
-                                                                                strict=True)]))
+def reusable_result(plan: MotionPlan) -> SweptResult | None:
+    """The planner's swept check of this plan's own motion, if it still answers the report's
+    question (module docstring), else ``None``."""
+    results = getattr(plan, "collision_results", ())
+    if not results:
+        return None
+    last = results[-1]
+    if not isinstance(last, SweptResult):
+        return None
+    ok = last.matches(plan_option(plan, "scene"), float(plan_option(plan, "clearance")),
+                      float(plan.duration))
+    return last if ok else None
 
 
-class PeakVelocityTravel:
-    """Travel bound ``v_max (t1 − t0)`` from peak joint speeds ``v_max`` (nv values ≥ 0
-    [rad/s or m/s]): sound for any motion whose joint speeds stay within ``v_max``."""
-
-    def __init__(self, v_max: Any):
-        v = np.asarray(v_max, dtype=float).reshape(-1)
-        if not (np.all(np.isfinite(v)) and np.all(v >= 0)):
-            raise InvalidInputError("v_max", v, "finite speeds >= 0 [rad/s or m/s]")
-        self.v_max = v
-
-    def __call__(self, t0: float, t1: float) -> np.ndarray:
-        return self.v_max * abs(t1 - t0)
-
-    def batch(self, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1: np.ndarray
-              ) -> np.ndarray:
-        """Travel (n, nv) over n intervals."""
-        return np.abs(t1 - t0)[:, None] * self.v_max[None, :]
-
-
-def monotone_travel(plan: MotionPlan) -> MonotoneTravel:
-    """:class:`MonotoneTravel` of a plan whose joints never reverse (rest-to-rest S-curve
-    PTP): travel over ``[t0, t1]`` = ``|q(t1) ⊖ q(t0)|`` per joint."""
-    return MonotoneTravel(plan.robot.model, lambda t: plan.evaluate(t)[0][0])
-
-
-def travel_bound(plan: MotionPlan, samples: Samples | None = None
-                 ) -> MonotoneTravel | PeakVelocityTravel:
-    """A travel bound for ``plan``: :func:`monotone_travel` when the plan declares
-    ``joints_monotone = True``; else :class:`PeakVelocityTravel` of its peak joint speeds
-    [rad/s or m/s]: the larger of ``plan.peaks[:, 0]`` and, if ``samples`` are given, the
-    sampled peak plus ``plan.limits.a · dt / 2`` (how far the speed can rise between two
-    samples ``dt`` apart within the acceleration limits, which the limits section checks),
-    ×(1 + 1e-9)."""
-    if plan_option(plan, "joints_monotone") is True:
-        return monotone_travel(plan)
-    v = np.asarray(plan.peaks, dtype=float)[:, 0].copy()
-    if samples is not None and len(samples.t) > 1:
-        dt = float(np.max(np.diff(samples.t)))
-        sampled = np.max(np.abs(samples.v), axis=0) + np.asarray(plan.limits.a) * dt / 2
-        v = np.maximum(v, sampled)
-    return PeakVelocityTravel(v * (1.0 + 1e-9))
-
-
-# ------------------------------------------------------------------------------------------
-# Result
-# ------------------------------------------------------------------------------------------
-class Contact(NamedTuple):
-    """A sampled instant where a pair violates the clearance.
-
-    Attributes:
-        time: Time [s].
-        pair: ``(name_a, name_b)``.
-        q: Configuration (nq,).
-        distance: The pair's distance there [m] (≤ clearance; negative: penetration).
-        first: True when ``time`` is the first contact to the contact resolution: the
-            motion is certified free on ``[0, certified_until]`` and ``certified_until`` is
-            within two resolutions of ``time``.
-        certified_until: ``[0, certified_until]`` is certified free [s].
-    """
-
-    time: float
-    pair: tuple[str, str]
-    q: np.ndarray
-    distance: float
-    first: bool
-    certified_until: float
-
-
-@dataclass(frozen=True)
-class SweptResult:
-    """Outcome of :func:`check_swept`.
-
-    Attributes:
-        free: True (proven free with the clearance), False (a contact was found:
-            :attr:`contact`), None (not proven: budget or resolution exhausted).
-        min_distance: Smallest pair distance over the instants sampled [m] (the true
-            minimum over the motion can be lower, within the certified margins).
-        min_pair: Its pair, or ``None`` when nothing was checked.
-        min_time: Its time [s].
-        contact: The earliest violating sample found, or ``None``.
-        queries: Geometry (pair distance) queries made.
-        configurations: Configurations evaluated (FK and placements).
-        intervals: Intervals examined.
-        unresolved: Intervals left uncertified (budget or resolution).
-        reason: A short explanation of the answer.
-        elapsed: Wall time [s].
-        clearance: The clearance checked [m].
-    """
-
-    free: bool | None
-    min_distance: float
-    min_pair: tuple[str, str] | None
-    min_time: float
-    contact: Contact | None
-    queries: int
-    configurations: int
-    intervals: int
-    unresolved: int
-    reason: str
-    elapsed: float
-    clearance: float = 0.0
-
-    @property
-    def first_contact(self) -> tuple[float, tuple[str, str], np.ndarray] | None:
-        """``(time [s], pair, q)`` of :attr:`contact`, or ``None``."""
-        c = self.contact
-        return None if c is None else (c.time, c.pair, c.q)
-
-
-# ------------------------------------------------------------------------------------------
-# The swept check
-# ------------------------------------------------------------------------------------------
-def _q_batch(q_of_t: Callable[..., Any], ts: np.ndarray, nq: int, vectorized: bool
-             ) -> np.ndarray:
-    if vectorized:
-        out = np.asarray(q_of_t(ts), dtype=float)
-        if out.shape != (len(ts), nq):
-            raise InvalidInputError("evaluate_q", f"a result of shape {out.shape}",
-                                    f"({len(ts)}, {nq}) configurations for {len(ts)} times "
-                                    "(vectorized=True); pass vectorized=False for q(t) of "
-                                    "one time")
-    else:
-        out = np.array([np.asarray(q_of_t(float(t)), dtype=float).reshape(-1) for t in ts])
-        if out.shape != (len(ts), nq):
-            raise InvalidInputError("evaluate_q", f"a result of shape {out.shape[1:]}",
-                                    f"({nq},) per time")
-    if not np.all(np.isfinite(out)):
-        raise InvalidInputError("evaluate_q", "NaN or inf", "finite configurations")
-    return out
-
-
-def _travel_batch(travel: Any, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray,
-                  q1: np.ndarray, nv: int) -> np.ndarray:
-    if hasattr(travel, "batch"):
-        out = np.asarray(travel.batch(t0, t1, q0, q1), dtype=float)
-    else:
-        out = np.array([np.asarray(travel(float(a), float(b)), dtype=float).reshape(-1)
-                        for a, b in zip(t0, t1, strict=True)])
-    if out.shape != (len(t0), nv):
-        raise InvalidInputError("travel", f"a result of shape {out.shape[1:]}",
-                                f"({nv},) joint travels per interval")
-    if not np.all(out >= 0):  # also rejects NaN
-        raise InvalidInputError("travel", "negative or NaN", "joint travels >= 0")
-    return out
-
-
-def _safe(d: np.ndarray) -> np.ndarray:
-    return d - (DIST_TOL_ABS + DIST_TOL_REL * np.abs(d))
-
-
-def _count(name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
-        raise InvalidInputError(name, value, "an integer >= 1")
-    return int(value)
-
-
-def check_swept(robot: Robot, evaluate_q: Callable[..., Any], duration: float, travel: Any,
-                scene: Obstacles | None = None, clearance: float = 0.0,
-                budget: int = DEFAULT_BUDGET, *, vectorized: bool = True,
-                time_resolution: float | None = None, locate_first: bool = True,
-                contact_resolution: float | None = None) -> SweptResult:
-    """Continuous collision check of a motion ``q(t)`` over ``[0, duration]`` (module docstring).
-
-    Args:
-        robot: The robot (with collision geometry).
-        evaluate_q: The motion: with ``vectorized=True`` (default) a callable taking a 1-D
-            array of n times [s] and returning (n, nq) configurations (e.g.
-            ``lambda t: plan.evaluate(t)[0]``); with ``vectorized=False``, q(t) of one time.
-        duration: T > 0 [s].
-        travel: Joint travel bound ``travel(t0, t1) -> (nv,)`` with
-            ``travel(t0, t1)_i ≥ ∫|q̇_i| dt`` over ``[t0, t1]``: :class:`MonotoneTravel`,
-            :class:`PeakVelocityTravel`, or any callable (objects with a
-            ``batch(t0s, t1s, q0s, q1s)`` method are called in batch).
-        scene: A :class:`~scurve_ptp.scene.Scene`, or ``None`` (self-collision only).
-        clearance: Required distance c ≥ 0 [m].
-        budget: Geometry queries allowed (≥ 1). When exhausted the answer is ``None``
-            (``False`` if a contact was already found), never ``True``.
-        vectorized: See ``evaluate_q``.
-        time_resolution: Shortest interval bisected [s]; default ``duration * 1e-6``.
-        locate_first: After a contact, refine the earlier intervals to report the first one
-            (default); ``False`` stops at the first violating sample found.
-        contact_resolution: Once a contact is known, intervals before it are refined to this
-            length only [s] (default ``duration * 1e-4``).
-
-    Returns:
-        A :class:`SweptResult`.
-
-    Raises:
-        InvalidInputError: Bad arguments, a robot without collision geometry, an
-            ``evaluate_q`` or ``travel`` returning the wrong shape or NaN.
-    """
-    t_start = _time.perf_counter()
-    T = as_float("duration", duration)
-    if not T > 0.0:
-        raise InvalidInputError("duration", duration, "a finite duration > 0 [s]")
-    c = as_float("clearance", clearance)
-    if c < 0.0:
-        raise InvalidInputError("clearance", clearance, "a distance >= 0 [m]")
-    budget = _count("budget", budget)
-    res_t = T * 1e-6 if time_resolution is None else as_float("time_resolution",
-                                                              time_resolution)
-    if not res_t > 0.0:
-        raise InvalidInputError("time_resolution", time_resolution, "a duration > 0 [s]")
-    res_c = T * 1e-4 if contact_resolution is None else as_float("contact_resolution",
-                                                                 contact_resolution)
-    res_c = max(res_t, res_c)
-    w: CollisionWorld = collision_world(robot, scene)
-    nq, nv, n_pairs = w.model.nq, w.model.nv, w.n_pairs
-    data, gdata = w.scratch()
-    lever, names = w.pair_lever, w.pair_names
-
-    queries = n_conf = n_int = unresolved = 0
-    exhausted = False
-    unresolved_t0 = math.inf  # earliest start of an interval left uncertified
-    min_d, min_pair, min_t = math.inf, None, 0.0
-    contact: Contact | None = None
-
-    def finish(free: bool | None, reason: str) -> SweptResult:
-        return SweptResult(free, min_d, min_pair, min_t, contact, queries, n_conf, n_int,
-                           unresolved, reason, _time.perf_counter() - t_start, c)
-
-    if n_pairs == 0:
-        return finish(True, "no pairs to check")
-
-    def sample(t: float, q: np.ndarray, which: np.ndarray) -> np.ndarray:
-        nonlocal queries, n_conf, min_d, min_pair, min_t, contact
-        w.place(q, data, gdata)
-        n_conf += 1
-        d = w.pair_distances(gdata, which)
-        queries += len(which)
-        k = int(np.argmin(d))
-        if d[k] < min_d:
-            min_d, min_pair, min_t = float(d[k]), names[int(which[k])], t
-        if d[k] <= c and (contact is None or t < contact.time):
-            contact = Contact(t, names[int(which[k])], q.copy(), float(d[k]), False, 0.0)
-        return d
-
-    all_pairs = np.arange(n_pairs)
-    qe = _q_batch(evaluate_q, np.array([0.0, T]), nq, vectorized)
-    if 2 * n_pairs > budget:
-        return finish(None, f"budget {budget} < {2 * n_pairs} queries for the two end "
-                      "configurations")
-    d0 = sample(0.0, qe[0], all_pairs)
-    d1 = sample(T, qe[1], all_pairs)
-    # One node: (t0, t1, q0, q1, pair indices, safe d0, safe d1).
-    level = [(0.0, T, qe[0], qe[1], all_pairs, _safe(d0), _safe(d1))]
-    while level:
-        if contact is not None:
-            level = [n for n in level if n[0] < contact.time]
-            if not locate_first:
-                unresolved_t0 = min([unresolved_t0] + [n[0] for n in level])
-                break
-            if not level:
-                break
-        n_int += len(level)
-        trav = _travel_batch(travel, np.array([n[0] for n in level]),
-                             np.array([n[1] for n in level]), np.array([n[2] for n in level]),
-                             np.array([n[3] for n in level]), nv)
-        split = []
-        for node, dq in zip(level, trav, strict=True):
-            pairs, s0, s1 = node[4], node[5], node[6]
-            need = lever[pairs] @ dq >= s0 + s1 - 2.0 * c
-            if not need.any():
-                continue
-            if node[1] - node[0] <= (res_t if contact is None else res_c):
-                unresolved += 1
-                unresolved_t0 = min(unresolved_t0, node[0])
-                continue
-            split.append((node, need))
-        if not split:
-            break
-        mids = np.array([0.5 * (n[0] + n[1]) for n, _ in split])
-        qm = _q_batch(evaluate_q, mids, nq, vectorized)
-        nxt = []
-        for (node, need), tm, q in zip(split, mids, qm, strict=True):
-            t0, t1, q0, q1, pairs, s0, s1 = node
-            sub = pairs[need]
-            if queries + len(sub) > budget:
-                exhausted = True
-                unresolved += 1
-                unresolved_t0 = min(unresolved_t0, t0)
-                continue
-            dm = _safe(sample(float(tm), q, sub))
-            nxt.append((t0, float(tm), q0, q, sub, s0[need], dm))
-            nxt.append((float(tm), t1, q, q1, sub, dm, s1[need]))
-        level = nxt
-        if exhausted and contact is None:
-            break
-
-    if contact is not None:
-        until = min(unresolved_t0, contact.time)
-        first = locate_first and contact.time - until <= 2.0 * max(res_t, res_c)
-        contact = contact._replace(first=first, certified_until=until)
-        return finish(False, f"contact {contact.pair[0]} / {contact.pair[1]} at "
-                      f"t = {contact.time:.6g} s (distance {contact.distance:.3g} m)")
-    if exhausted:
-        return finish(None, f"query budget {budget} exhausted before a proof")
-    if unresolved:
-        return finish(None, f"{unresolved} interval(s) of {res_t:.3g} s not certified "
-                      "(a pass grazing the clearance within the distance tolerance)")
-    return finish(True, "certified free")
-
-
-def check_plan_collisions(plan: MotionPlan, scene: Obstacles | None = None,
-                          clearance: float = 0.0, budget: int = DEFAULT_BUDGET,
-                          samples: Samples | None = None) -> SweptResult:
-    """:func:`check_swept` of a plan over ``[0, plan.duration]`` with :func:`travel_bound`."""
-    return check_swept(plan.robot, lambda t: plan.evaluate(t)[0], plan.duration,
-                       travel_bound(plan, samples), scene, clearance, budget)
-
-
-def collision_error(results: Sequence[SweptResult], what: str = "candidate"
-                    ) -> CollisionError:
-    """The :class:`~scurve_ptp.errors.CollisionError` for moves none of which is proven free
-    (``results``: one per candidate, in the order tried)."""
-    lines = []
-    for k, r in enumerate(results):
-        if r.contact is not None:
-            lines.append(f"{what} {k}: contact {r.contact.pair[0]} / {r.contact.pair[1]} at "
-                         f"t = {r.contact.time:.4g} s")
-        else:
-            lines.append(f"{what} {k}: not proven free ({r.reason})")
-    n = len(results)
-    msg = (f"no collision-free motion among {n} {what}{'s' if n != 1 else ''}"
-           + (f" (clearance {results[0].clearance:g} m)" if n and results[0].clearance else "")
-           + ": " + "; ".join(lines))
-    return CollisionError(msg, tuple(r.first_contact for r in results))
-
-
-# ------------------------------------------------------------------------------------------
-# The section
-# ------------------------------------------------------------------------------------------
 class Section(NamedTuple):
     collision_free: bool | None
     min_distance: float
@@ -499,7 +108,9 @@ def measure(plan: MotionPlan, samples: Samples) -> Section:
                            f"{what}: contact at the start (no motion)",
                            [f"{what}: {pair[0]} / {pair[1]} at distance {d:.3g} m (no motion)"])
         return Section(True, d, pair, 0.0, None, 1, f"{what} free (no motion, one query)", [])
-    res = check_plan_collisions(plan, scene, clearance, DEFAULT_BUDGET, samples)
+    res = reusable_result(plan)
+    if res is None:
+        res = check_plan_collisions(plan, scene, clearance, DEFAULT_BUDGET, samples)
     problems = []
     if res.free is False and res.contact is not None:
         kind = "contact" if res.contact.distance <= 0.0 else \

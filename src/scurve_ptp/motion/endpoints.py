@@ -17,13 +17,14 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _validate as val
-from ..check.collision import COLLISION_MODES
+from ..collision import geometry as collision_geometry
+from ..collision import state as collision_state
+from ..collision.swept import COLLISION_MODES
+from ..collision.world import Scene
 from ..errors import IKError, InvalidInputError
-from ..robot import collision as robot_collision
 from ..robot.ik import solve_ik
 from ..robot.model import Robot
 from ..robot.poses import as_se3
-from ..scene import Scene
 
 __all__ = ["DISTINCT", "collision_options", "configuration", "free_configuration", "is_pose",
            "same_configuration", "start_configuration", "which_pose"]
@@ -137,7 +138,7 @@ def collision_options(robot: Robot, scene: Any, clearance: Any, collisions: Any)
         raise InvalidInputError("clearance", clearance, "a distance >= 0 [m]")
     if collisions == "ignore":
         return False
-    if robot_collision.has_collision_geometry(robot):
+    if collision_geometry.has_collision_geometry(robot):
         return True
     if scene is not None:
         raise InvalidInputError("scene", "Scene", f"no scene for robot {robot.name!r}: it has no "
@@ -148,11 +149,17 @@ def collision_options(robot: Robot, scene: Any, clearance: Any, collisions: Any)
 
 def free_configuration(robot: Robot, name: str, q: np.ndarray, scene: Scene | None,
                         clearance: float) -> None:
-    """A start or goal configuration already in collision is bad input, naming the pair."""
-    d, pair = robot_collision.distance(robot, q, scene)
+    """A start or goal configuration already in collision (exact meshes) is bad input,
+    naming the pair and its penetration depth."""
+    d, pair = collision_state.distance(robot, q, scene)
     if pair is not None and d <= clearance:
-        what = "in contact" if d <= 0.0 else f"closer than the clearance {clearance:g} m"
+        if d <= 0.0:
+            depth, bound = collision_state.penetration_depth(robot, q, scene, pair)
+            what = (f"in contact (penetration depth {'at most ' if bound else ''}"
+                    f"{depth:.4g} m)")
+        else:
+            what = f"closer than the clearance {clearance:g} m (distance {d:.4g} m)"
         raise InvalidInputError(
             name, [round(float(x), 6) for x in q], "a configuration free of collisions",
-            detail=f"{pair[0]} and {pair[1]} are {what} there (distance {d:.4g} m); "
-            "pass collisions='ignore' (CLI: --collisions ignore) to plan anyway")
+            detail=f"{pair[0]} and {pair[1]} are {what} there; pass collisions='report' to "
+            "plan and report the contact, or 'ignore' (CLI: --collisions) to plan anyway")

@@ -72,14 +72,14 @@ import pinocchio as pin
 from numpy.polynomial import chebyshev as cheb
 
 from .. import _validate as val
-from ..check.collision import SweptResult, check_plan_collisions, collision_error
+from ..collision.swept import SweptResult, check_plan_collisions, collision_error
+from ..collision.world import Scene
 from ..core.axis import AxisProfile, plan_axis
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, PathError
 from ..robot.ik import beyond_reach
 from ..robot.model import Limits, Robot, check_robot
 from ..robot.poses import as_se3
-from ..scene import Scene
 from .endpoints import (
     collision_options,
     configuration,
@@ -321,7 +321,7 @@ def plan_lin(
         The :class:`LinPlan`.
 
     Collisions: with ``collisions="avoid"`` (default) the line's motion goes through the swept
-    check (:func:`scurve_ptp.check.collision.check_swept`, with the robot's self-collisions
+    check (:func:`scurve_ptp.collision.check_swept`, with the robot's self-collisions
     and ``scene`` at ``clearance``); a line that is not proven free raises
     :class:`~scurve_ptp.CollisionError` (there is no other candidate: the line is the line).
     ``"report"`` returns it and the check reports; ``"ignore"`` skips the check. A start or
@@ -361,7 +361,7 @@ def plan_lin(
 
     q_start, start_pose = start_configuration(robot, start, position_only=False, tol=ik_tol,
                                               max_time=ik_max_time, seed=seed)
-    if world:
+    if world and collisions == "avoid":  # "report" plans from and to a contact
         free_configuration(robot, "start", q_start, scene, clearance)
     oM0 = start_pose if start_pose is not None else robot.fk(q_start)
     goal_pose: pin.SE3 | None = None
@@ -395,7 +395,7 @@ def plan_lin(
     series = _Series(coef)
     lam, peaks = _stretch(robot, series, prof, limits, order, max_stretch, path)
     prof_s = prof.time_scaled(lam) if lam != 1.0 else prof
-    if world:
+    if world and collisions == "avoid":
         free_configuration(robot, "goal", q_end, scene, clearance)
     plan = LinPlan(
         robot=robot, q_start=q_start, q_goal=q_end, duration=prof_s.duration, profile=prof_s,

@@ -23,21 +23,16 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _validate as val
-from ..check.collision import (
-    MonotoneTravel,
-    SweptResult,
-    check_swept,
-    collision_error,
-)
+from ..collision import state as collision_state
+from ..collision.swept import MonotoneTravel, SweptResult, check_swept, collision_error
+from ..collision.world import Scene
 from ..core.joints import JointTrajectory, plan_joints
 from ..core.profile import Samples, stretch
 from ..errors import IKError, InvalidInputError
 from ..kinematics import peak_tcp_speed, tcp_speed_bound
-from ..robot import collision as robot_collision
 from ..robot.ik import MAX_ITERATIONS, IKResult, beyond_reach, solve_attempts, solve_ik
 from ..robot.model import Limits, Robot, check_robot
 from ..robot.poses import as_se3
-from ..scene import Scene
 from .endpoints import (
     collision_options,
     configuration,
@@ -258,7 +253,7 @@ def plan_ptp(
         clearance: Smallest distance allowed between the robot's links and the scene (and
             between links) [m], >= 0.
         collisions: ``"avoid"`` (default): each candidate's motion, fastest first, goes
-            through the swept check (:func:`scurve_ptp.check.collision.check_swept`:
+            through the swept check (:func:`scurve_ptp.collision.check_swept`:
             continuous, it cannot miss a contact between two instants) and the first one
             proven free is planned; ``"report"``: the fastest is planned and the check
             reports its collisions; ``"ignore"``: no collision check. A robot without
@@ -298,7 +293,8 @@ def plan_ptp(
 
     q_start, start_pose = start_configuration(robot, start, position_only=position_only,
                                               tol=ik_tol, max_time=ik_max_time, seed=seed)
-    if world:
+    avoid = world and collisions == "avoid"  # "report" plans from and to a contact
+    if avoid:
         free_configuration(robot, "start", q_start, scene, clearance)
     planner = _Planner(robot, q_start, limits, order, sync, tcp_speed_limit)
     goal_pose: pin.SE3 | None = None
@@ -308,12 +304,12 @@ def plan_ptp(
                                  ik_max_time, seed)
     else:
         q = configuration(robot, "goal", goal)
-        if world:
+        if avoid:
             free_configuration(robot, "goal", q, scene, clearance)
         cands = [planner.candidate(q, None)]
     cands.sort(key=lambda c: c.duration)
     results: tuple[SweptResult, ...] = ()
-    if world and collisions == "avoid":
+    if avoid:
         free_goals = cands if goal_pose is None else \
             _free_goal_candidates(robot, cands, scene, clearance)
         best, limits, traj, results = _first_free(planner, free_goals, scene, clearance)
@@ -341,7 +337,7 @@ def _free_goal_candidates(robot: Robot, cands: list[Candidate], scene: Scene | N
     """
     free, first = [], None
     for cand in cands:
-        d, pair = robot_collision.distance(robot, cand.q, scene)
+        d, pair = collision_state.distance(robot, cand.q, scene)
         if pair is None or d > clearance:
             free.append(cand)
         elif first is None:

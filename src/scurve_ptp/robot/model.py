@@ -27,8 +27,9 @@ from typing import Any, NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from ..collision import geometry as collision
+from ..collision import state as collision_state
 from ..errors import InvalidInputError
-from . import collision
 from .reach import Reach, reach_bound, sampled_reach
 
 __all__ = ["Limits", "MimicJoint", "Robot", "check_robot", "find_frame"]
@@ -328,6 +329,9 @@ class Robot:
             qv = np.array(q, dtype=float)
         except (TypeError, ValueError):
             raise InvalidInputError(name, q, f"a configuration of {self.nq} values") from None
+        except OverflowError:  # an int beyond the float range, e.g. 10**400
+            raise InvalidInputError(name, "an integer beyond the float range",
+                                    f"a configuration of {self.nq} finite values") from None
         if qv.shape != (self.nq,):
             raise InvalidInputError(name, q, f"a configuration of {self.nq} values "
                                     f"(model.nq for {self.name})",
@@ -409,7 +413,7 @@ class Robot:
         return np.array([pin.difference(self.model, qv, row)
                          for row in np.atleast_2d(np.asarray(qs, dtype=float))])
 
-    # -- collisions (robot/collision.py) ---------------------------------------------------
+    # -- collisions (scurve_ptp.collision) -------------------------------------------------
     @property
     def has_collision_geometry(self) -> bool:
         """Whether the robot has collision geometry (URDF ``<collision>`` elements)."""
@@ -425,15 +429,21 @@ class Robot:
             return ()
         return collision.disabled_pairs(self)
 
-    def in_collision(self, q: Any, scene: Any = None, clearance: float = 0.0) -> bool:
+    def in_collision(self, q: Any, scene: Any = None, clearance: float = 0.0, *,
+                     exact: bool = True) -> bool:
         """Whether configuration ``q`` has two links, or a link and a scene object, closer
-        than ``clearance`` [m] (convex hulls of the collision meshes: conservative)."""
-        return collision.in_collision(self, q, scene, clearance)
+        than ``clearance`` [m]: by the exact collision meshes (default), or with
+        ``exact=False`` by their convex hulls (faster, conservative: may say True where the
+        meshes are apart, never False where they touch)."""
+        return collision_state.in_collision(self, q, scene, clearance, exact=exact)
 
-    def distance(self, q: Any, scene: Any = None) -> tuple[float, tuple[str, str] | None]:
+    def distance(self, q: Any, scene: Any = None, *, exact: bool = True
+                 ) -> tuple[float, tuple[str, str] | None]:
         """``(metres, (name_a, name_b))``: the smallest distance over the active pairs at
-        ``q`` (links and, with a scene, link–obstacle; negative: penetration)."""
-        return collision.distance(self, q, scene)
+        ``q`` (links and, with a scene, link–obstacle; negative: penetration) by the exact
+        collision meshes (default), or with ``exact=False`` by their convex hulls (faster; a
+        lower bound of the exact distance)."""
+        return collision_state.distance(self, q, scene, exact=exact)
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         """A configuration drawn uniformly within the limits (continuous: angle in [-π, π))."""

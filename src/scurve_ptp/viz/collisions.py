@@ -249,9 +249,7 @@ def _nearest_points(robot: Any, scene: Any, pair: tuple[str, str], q: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray, Any, list[int]] | None:
     """The nearest points of ``pair`` at ``q`` (world [m]), the world, and the indices of
     the pair's robot geometries in it; ``None`` if the pair is not in the world."""
-    import pinocchio as pin
-
-    from ..robot.collision import collision_world
+    from ..collision.state import collision_world
 
     world = collision_world(robot, scene)
     try:
@@ -260,11 +258,10 @@ def _nearest_points(robot: Any, scene: Any, pair: tuple[str, str], q: np.ndarray
         return None
     data, gdata = world.new_data()
     world.place(np.asarray(q, dtype=float), data, gdata)
-    res = pin.computeDistance(world.geom_model, gdata, k)
+    p1, p2 = world.nearest_points(gdata, k)
     a, b = (int(i) for i in world.pairs[k])
     robots = [i for i in (a, b) if i < world.n_robot]
-    return (np.array(res.getNearestPoint1(), dtype=float),
-            np.array(res.getNearestPoint2(), dtype=float), world, robots)
+    return p1, p2, world, robots
 
 
 def draw_collisions(vis: Any, plan: MotionPlan, base: np.ndarray) -> CollisionMarks:
