@@ -4,11 +4,13 @@ same guarantee, measured in the same run; prints two markdown tables.
 Run:  .venv/bin/python benchmarks/bench_collision.py                 (100 plans per robot)
       .venv/bin/python benchmarks/bench_collision.py --plans 200     (the README's numbers)
       .venv/bin/python benchmarks/bench_collision.py --static-only   (query costs only)
+      .venv/bin/python benchmarks/bench_collision.py --many          (world build, many boxes)
 
 UR5 and Panda, random ``plan_ptp`` moves (10 per scene) among 5 random boxes of 4-25 cm and a
 table plane; start and goal-pose configurations collision-free, IK picks the fastest of 4
 candidates (which may collide). Per plan: the swept check (exact monotone travel, clearance
-0) — wall time and geometry queries. Peer: for the plans the swept check proves free, the
+0; hulls first, exact meshes where the hulls are close) — wall time and geometry queries
+(hull and exact-mesh queries, each counted once; the exact ones also shown alone). Peer: for the plans the swept check proves free, the
 fixed-step sampling that gives the same certificate (all pairs at every sample, the fewest
 uniform intervals for which the largest pair travel between samples is below the smallest
 sampled distance, found by doubling and bisection; only the final run is counted, as if the
@@ -38,12 +40,9 @@ from collision_harness import (  # noqa: E402
     swept,
 )
 
-from scurve_ptp.robot.collision import (  # noqa: E402
-    collision_world,
-    distance,
-    in_collision,
-    robot_geometry,
-)
+from scurve_ptp.collision.geometry import robot_geometry  # noqa: E402
+from scurve_ptp.collision.state import collision_world, distance, in_collision  # noqa: E402
+from scurve_ptp.collision.world import Scene  # noqa: E402
 
 
 def _pct(xs: list[float], p: float) -> float:
@@ -65,7 +64,8 @@ def run(name: str, n_plans: int, per_scene: int, seed: int) -> dict:
         for _ in range(min(per_scene, n_plans - len(rows))):
             plan = random_plan(r, scene, rng)
             res = swept(r, scene, plan)
-            row = {"free": res.free, "ms": res.elapsed * 1e3, "queries": res.queries}
+            row = {"free": res.free, "ms": res.elapsed * 1e3, "queries": res.queries,
+                   "exact": res.exact_queries}
             if res.free:
                 fs = fixed_step_needed(w, plan)
                 if fs is not None:
@@ -77,8 +77,9 @@ def run(name: str, n_plans: int, per_scene: int, seed: int) -> dict:
 def swept_table(robots: list[str], n_plans: int, per_scene: int, seed: int) -> None:
     print(f"swept check vs fixed-step sampling with the same guarantee: {n_plans} plans per "
           f"robot, {per_scene} per scene, 5 boxes + table, seed {seed}\n")
-    hdr = ("robot", "pairs", "free/contact/not proven", "swept ms median", "p90",
-           "free ms median", "contact ms median", "queries median", "free: swept queries",
+    hdr = ("robot", "pairs", "free/contact/not proven", "swept ms median", "p95",
+           "free ms median", "contact ms median", "queries median", "exact-mesh queries median",
+           "free: swept queries",
            "free: fixed-step queries", "query ratio median (min)", "free: fixed-step ms")
     print("| " + " | ".join(hdr) + " |")
     print("|" + "---|" * len(hdr))
@@ -92,9 +93,10 @@ def swept_table(robots: list[str], n_plans: int, per_scene: int, seed: int) -> N
         ratio = [x["fs_queries"] / x["queries"] for x in cmp_rows]
         cells = (
             name, str(out["pairs"]), f"{len(free)}/{len(cont)}/{len(none)}",
-            f"{_med([x['ms'] for x in rows]):.2f}", f"{_pct([x['ms'] for x in rows], 90):.2f}",
+            f"{_med([x['ms'] for x in rows]):.2f}", f"{_pct([x['ms'] for x in rows], 95):.2f}",
             f"{_med([x['ms'] for x in free]):.2f}", f"{_med([x['ms'] for x in cont]):.2f}",
             f"{_med([x['queries'] for x in rows]):.0f}",
+            f"{_med([x['exact'] for x in rows]):.0f}",
             f"{_med([x['queries'] for x in cmp_rows]):.0f}",
             f"{_med([x['fs_queries'] for x in cmp_rows]):.0f}",
             f"{_med(ratio):.1f}x ({min(ratio):.1f}x)" if ratio else "-",
@@ -154,6 +156,31 @@ def static_table(robots: list[str], reps: int) -> None:
     print()
 
 
+def many_table(counts: list[int]) -> None:
+    """World build with many boxes: seconds to the first in_collision answer (the world is
+    built then), and one more query, for boxes scattered over 40 m (50 near the robot)."""
+    print("many boxes: world build + first in_collision, then one query (UR5)\n")
+    print("| boxes | pairs | first in_collision s | next query ms |")
+    print("|---|---|---|---|")
+    r = robot("ur5")
+    for n in counts:
+        rng = np.random.default_rng(n)
+        sc = Scene()
+        pos = rng.uniform(-20, 20, (n, 3))
+        pos[:50] = rng.uniform(-0.8, 0.8, (50, 3))
+        for k, x in enumerate(pos):
+            sc.add_box(f"b{k}", (0.05, 0.05, 0.05), (x, (0.0, 0.0, 0.0)))
+        q = r.random_configuration(rng)
+        t0 = time.perf_counter()
+        in_collision(r, q, sc)
+        t1 = time.perf_counter()
+        in_collision(r, r.random_configuration(rng), sc)
+        t2 = time.perf_counter()
+        print(f"| {n} | {collision_world(r, sc).n_pairs} | {t1 - t0:.3f} | "
+              f"{(t2 - t1) * 1e3:.2f} |")
+    print()
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--plans", type=int, default=100, help="plans per robot (default 100)")
@@ -162,9 +189,13 @@ def main() -> None:
     ap.add_argument("--robots", default="ur5,panda")
     ap.add_argument("--reps", type=int, default=2000, help="static queries per block")
     ap.add_argument("--static-only", action="store_true")
+    ap.add_argument("--many", action="store_true", help="only the many-boxes table")
     args = ap.parse_args()
     robots = args.robots.split(",")
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores\n")
+    if args.many:
+        many_table([1000, 2000, 4000, 10000])
+        return
     if not args.static_only:
         swept_table(robots, args.plans, args.per_scene, args.seed)
     static_table(robots, args.reps)

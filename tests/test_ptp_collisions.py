@@ -20,11 +20,6 @@ START = pose((0.40, -0.30, 0.40), rpy=DOWN)
 
 
 @pytest.fixture(scope="module")
-def ur5():
-    return load_robot("ur5")
-
-
-@pytest.fixture(scope="module")
 def cell():
     """A table under the base and a post between start and goal: the faster candidates
     sweep a link through the post or the table at 1 cm clearance, a later one does not."""
@@ -59,7 +54,7 @@ def test_report_plans_the_fastest_and_reports_its_contact(ur5, cell):
 
 def test_no_free_candidate_raises_with_each_first_contact(ur5, cell):
     with pytest.raises(CollisionError) as exc:
-        plan_ptp(ur5, GOAL, START, scene=cell, clearance=0.01, candidates=1)
+        plan_ptp(ur5, GOAL, START, scene=cell, clearance=0.01, candidates=1, detour=False)
     assert len(exc.value.contacts) == 1
     t, pair, q = exc.value.contacts[0]
     assert t > 0 and len(pair) == 2 and np.asarray(q).shape == (ur5.nq,)
