@@ -150,6 +150,10 @@ class CollisionWorld:
     obstacle_box: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 2, 3)))
     robot_lever: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 0)))
     local: threading.local = field(default_factory=threading.local, repr=False)
+    pair_list: list[list[int]] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "pair_list", self.pairs.tolist())  # fast Python indexing
 
     @property
     def n_pairs(self) -> int:
@@ -207,11 +211,15 @@ class CollisionWorld:
         :attr:`pairs`), at the placements last set by :meth:`place`: lower bounds of the
         exact ones."""
         out = np.empty(len(which))
-        hulls, pairs = self.hulls, self.pairs
+        hulls, pairs, n_robot = self.hulls, self.pair_list, self.n_robot
+        placed, obstacles = list(gdata.oMg), self.obstacle_placements
+        res = coal.DistanceResult()
         for n, k in enumerate(which.tolist()):
-            a, b = int(pairs[k, 0]), int(pairs[k, 1])
-            out[n] = coal.distance(hulls[a], self.placement(a, gdata), hulls[b],
-                                   self.placement(b, gdata), _REQ, coal.DistanceResult())
+            a, b = pairs[k]
+            res.clear()
+            out[n] = coal.distance(hulls[a], placed[a] if a < n_robot else obstacles[a - n_robot],
+                                   hulls[b], placed[b] if b < n_robot else obstacles[b - n_robot],
+                                   _REQ, res)
         return out
 
     def exact_distance(self, gdata: pin.GeometryData, k: int, hull: float = -1.0) -> float:
