@@ -29,13 +29,13 @@ import numpy as np
 import pinocchio as pin
 
 from ... import _validate as val
-from ...check.collision import SweptResult, check_plan_collisions, collision_error
+from ...collision.swept import SweptResult, check_plan_collisions, collision_error
+from ...collision.world import Scene
 from ...core.axis import AxisProfile, plan_axis
 from ...errors import InvalidInputError
 from ...robot.ik import beyond_reach
 from ...robot.model import Limits, Robot, check_robot, require_snap
 from ...robot.poses import as_se3
-from ...scene import Scene
 from ..endpoints import (
     collision_options,
     configuration,
@@ -267,7 +267,7 @@ def plan_path(
 
     q_start, start_pose = start_configuration(robot, start, position_only=False, tol=ik_tol,
                                               max_time=ik_max_time, seed=seed)
-    if world:
+    if world and collisions == "avoid":  # "report" plans from and to a contact
         free_configuration(robot, "start", q_start, scene, clearance)
     oM0 = start_pose if start_pose is not None else robot.fk(q_start)
     goal_pose: pin.SE3 | None = None
@@ -306,7 +306,7 @@ def plan_path(
     series = Series(coef)
     lam, peaks = stretch(robot, series, prof, limits, order, max_stretch, path)
     prof_s = prof.time_scaled(lam) if lam != 1.0 else prof
-    if world:
+    if world and collisions == "avoid":
         free_configuration(robot, "goal", q_end, scene, clearance)
     plan = cls(
         robot=robot, q_start=q_start, q_goal=q_end, duration=prof_s.duration, profile=prof_s,
