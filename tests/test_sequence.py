@@ -53,7 +53,7 @@ def _offset(robot, q, d):
 # ------------------------------------------------------------------------------------------
 # Random programs
 # ------------------------------------------------------------------------------------------
-def _random_program(robot, rng, n_steps, max_radius=0.1):
+def _random_program(robot, rng, n_steps, max_radius=0.1, order=3):
     """Steps with their programmed data: (kind, goal q, goal point, line start point). The
     goals are reached by planning each step alone (the test's own plans), so a program that
     cannot be planned is redrawn step by step."""
@@ -65,11 +65,12 @@ def _random_program(robot, rng, n_steps, max_radius=0.1):
         try:
             if kind == "lin":
                 goal = _offset(robot, q, rng.uniform(-0.2, 0.2, 3))
-                p = sp.plan_lin(robot, goal, q, collisions="ignore", order=3, **LIN_LIMITS)
+                p = sp.plan_lin(robot, goal, q, collisions="ignore", order=order,
+                                **LIN_LIMITS)
                 step = lin(goal, blend=r, **LIN_LIMITS)
             else:
                 goal = robot.clip(q + rng.uniform(-0.6, 0.6, robot.nv))
-                p = sp.plan_ptp(robot, goal, q, collisions="ignore", order=3)
+                p = sp.plan_ptp(robot, goal, q, collisions="ignore", order=order)
                 step = ptp(goal, blend=r)
         except PathError:
             continue
@@ -186,8 +187,8 @@ def test_random_programs_3rd_order(name, seed, n):
 def test_random_programs_sweep(seed):
     robot = bundled("ur5" if seed % 2 else "panda")
     rng = np.random.default_rng(seed)
-    steps, prog = _random_program(robot, rng, int(rng.integers(3, 11)))
     order = 3 if seed % 3 else 4
+    steps, prog = _random_program(robot, rng, int(rng.integers(3, 11)), order=order)
     plan = plan_sequence(robot, steps, robot.home, order=order, collisions="ignore")
     _check_program(robot, plan, prog)
     if order == 3:

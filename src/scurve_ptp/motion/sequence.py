@@ -397,6 +397,18 @@ def _peaks_of(res: tuple[np.ndarray, ...], traj: Any) -> np.ndarray:
     return pk
 
 
+# A transition the core cannot plan leaves an exact stop (reported), never a failed program:
+# its typed errors, and (a core defect, reported in the note as such) an arithmetic or index
+# error of its solvers.
+_CORE_FAILURES = (ScurvePtpError, ArithmeticError, IndexError)
+
+
+def _failure(exc: Exception) -> str:
+    if isinstance(exc, ScurvePtpError):
+        return str(exc)
+    return f"core defect, please report: {type(exc).__name__}: {exc}"
+
+
 def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndarray,
                 r: float, order: int, check_dt: float) -> tuple[_Blend | None, str]:
     """The blend of radius ``r`` between step motions ``mo_a`` and ``mo_b`` about the via
@@ -413,8 +425,8 @@ def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndar
     why = "the core found no transition"
     try:
         t3 = _transition(zero, (va, aa, ja), d_out, (vb, ab, jb), lim, 3)
-    except ScurvePtpError as exc:
-        return None, f"no transition between the blend's end states ({exc})"
+    except _CORE_FAILURES as exc:
+        return None, f"no transition between the blend's end states ({_failure(exc)})"
     if order == 3:
         candidates.append(((t3, "f"),))
     else:
@@ -423,14 +435,14 @@ def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndar
             soft = _transition(zero, (va, aa, ja), d_out, (vb, ab, jb),
                                lim._replace(j=np.asarray(lim.j) * MIDDLE_JERK), 3)
             mids.insert(0, tuple(soft.state(0.5 * soft.duration))[:3])
-        except ScurvePtpError:
+        except _CORE_FAILURES:
             pass
         for dm, vm, am in mids:
             try:
                 first = _transition(zero, (va, aa, ja), dm, (vm, am), lim, 4)
                 second = _transition(d_out, (-vb, ab, -jb), dm, (-vm, am), lim, 4)
-            except ScurvePtpError as exc:
-                why = f"no 4th-order transition through the middle state ({exc})"
+            except _CORE_FAILURES as exc:
+                why = f"no 4th-order transition through the middle state ({_failure(exc)})"
                 continue
             candidates.append(((first, "f"), (second, "b")))
         candidates.sort(key=lambda c: sum(float(tr.duration) for tr, _ in c))
