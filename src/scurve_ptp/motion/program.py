@@ -6,7 +6,8 @@ Format (lengths [m], angles [rad]; every key but ``step`` optional)::
     order = 4                    # 4 or 3
     collisions = "avoid"         # "avoid", "report" or "ignore"
     clearance = 0.0              # [m]
-    scene = "scene.toml"         # obstacles, relative to this file
+    scene = "scene.toml"         # obstacles: a scene file relative to this one, or a table
+                                 # [scene] with [[scene.object]] entries (as a scene file)
     start = { joints = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785] }   # default: home
 
     [defaults.lin]               # options of every step of a kind (ptp, lin, circ)
@@ -147,11 +148,15 @@ def program_from_dict(doc: Any, base: str | pathlib.Path = ".") -> Program:
         if key in doc:
             opts[key] = doc[key]
     if "scene" in doc:
-        from ..scene import load_scene
+        from ..scene import Scene, load_scene
         sc = doc["scene"]
-        if not isinstance(sc, str):
-            raise InvalidInputError("scene", sc, "the path of a scene TOML file")
-        opts["scene"] = load_scene(pathlib.Path(base) / sc)
+        if isinstance(sc, dict):
+            opts["scene"] = Scene.from_dict(sc, base=base)
+        elif isinstance(sc, str):
+            opts["scene"] = load_scene(pathlib.Path(base) / sc)
+        else:
+            raise InvalidInputError("scene", sc, "the path of a scene TOML file, or a table "
+                                    "[scene] with [[scene.object]] entries")
     start = None
     if "start" in doc:
         if not isinstance(doc["start"], dict):

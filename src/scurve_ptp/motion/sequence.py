@@ -65,7 +65,7 @@ it is an exact stop."""
 
 SPHERE_RTOL = 1e-9  # the TCP may exceed the radius by this fraction (rounding of FK)
 BLEND_SAMPLES = 200  # FK samples of a blend at least (and at most 1 ms apart)
-CROSSING_SAMPLES = 48  # samples of a step's motion that bracket the sphere crossing
+CROSSING_SAMPLES = 16  # samples of a step's motion that bracket the sphere crossing
 CROSSING_ITERATIONS = 60  # bisection steps of the crossing at most
 CROSSING_RTOL = 1e-10  # ... until the bracket is this fraction of the step's duration
 MIDDLE_JERK = 0.5  # 4th order: the middle state is the 3rd-order blend's under this x jerk
@@ -291,7 +291,9 @@ class _Space:
     def within_positions(self, q: np.ndarray) -> bool:
         if self.robot is None:
             return True
-        return all(self.robot.within_limits(qi, 1e-9) for qi in q)
+        # per coordinate: every sample within [lower, upper] iff the least and the largest
+        return self.robot.within_limits(np.min(q, axis=0), 1e-9) and \
+            self.robot.within_limits(np.max(q, axis=0), 1e-9)
 
     def free(self, evaluate_q: Callable[[np.ndarray], np.ndarray], duration: float,
              v_bound: np.ndarray) -> bool:
@@ -317,31 +319,76 @@ class _Blend(NamedTuple):
                        np.ndarray], ...]  # (duration, local evaluate, local knots, peaks)
 
 
+def _distance_along(motion: Any, space: _Space, cq: np.ndarray, cp: np.ndarray
+                    ) -> Callable[[np.ndarray], np.ndarray]:
+    """Distance from the via point along a step's motion as a function of its time: for a
+    LIN step the TCP's position on its line, ``p0 + u(t) (p1 - p0)`` (the programmed path,
+    which FK of its configurations follows to ``ik_tol``), else FK of its configurations."""
+    if space.metric == "tcp" and hasattr(motion, "path_parameter") and \
+            isinstance(getattr(motion, "start_placement", None), pin.SE3) and \
+            isinstance(getattr(motion, "goal_placement", None), pin.SE3) and \
+            getattr(motion, "label", "").startswith("LIN"):
+        p0 = np.asarray(motion.start_placement.translation, dtype=float)
+        p1 = np.asarray(motion.goal_placement.translation, dtype=float)
+
+        def on_line(t: np.ndarray) -> np.ndarray:
+            u = np.asarray(motion.path_parameter(t)[0], dtype=float).reshape(-1)
+            return np.linalg.norm(p0[None, :] + u[:, None] * (p1 - p0)[None, :] - cp[None, :],
+                                  axis=1)
+        return on_line
+
+    def by_fk(t: np.ndarray) -> np.ndarray:
+        return space.distance(motion.evaluate(t)[0], cq, cp)
+    return by_fk
+
+
 def _crossing(motion: Any, space: _Space, cq: np.ndarray, cp: np.ndarray, r: float,
               last: bool) -> float:
     """``last``: the time after which ``motion`` stays within ``r`` of the via point (the
     last entry into the sphere); else the first time it leaves it. Bracketed on
-    :data:`CROSSING_SAMPLES` samples, then bisected; returns a time inside the sphere."""
+    :data:`CROSSING_SAMPLES` samples, then refined by regula falsi (Illinois) with a
+    bisection whenever the bracket does not halve; returns a time inside the sphere."""
     T = float(motion.duration)
     t = np.linspace(0.0, T, CROSSING_SAMPLES + 1)
-    d = space.distance(motion.evaluate(t)[0], cq, cp)
-    out = np.flatnonzero(d >= r)
+    dist = _distance_along(motion, space, cq, cp)
+    d = dist(t) - r
+    out = np.flatnonzero(d >= 0.0)
     if last:
         k = int(out[-1]) if out.size else 0
-        lo, hi = float(t[k]), float(t[min(k + 1, len(t) - 1)])  # d(lo) >= r > d(hi)
+        k = min(k, len(t) - 2)
     else:
-        k = int(out[0]) if out.size else len(t) - 1
-        lo, hi = float(t[max(k - 1, 0)]), float(t[k])  # d(lo) < r <= d(hi)
+        k = int(out[0]) - 1 if out.size else len(t) - 2
+        k = max(k, 0)
+    a, b, fa, fb = float(t[k]), float(t[k + 1]), float(d[k]), float(d[k + 1])
+    side = 0
     for _ in range(CROSSING_ITERATIONS):
-        mid = 0.5 * (lo + hi)
-        if not lo < mid < hi or hi - lo <= CROSSING_RTOL * T:
+        width = b - a
+        if width <= CROSSING_RTOL * T or fa == fb:
             break
-        dm = float(space.distance(motion.evaluate(np.array([mid]))[0], cq, cp)[0])
-        if (dm >= r) == last:
-            lo = mid
+        x = b - fb * (b - a) / (fb - fa)
+        if not a < x < b:
+            x = 0.5 * (a + b)
+        fx = float(dist(np.array([x]))[0]) - r
+        if (fx >= 0.0) == (fa >= 0.0):
+            a, fa = x, fx
+            if side == -1:
+                fb *= 0.5
+            side = -1
         else:
-            hi = mid
-    return hi if last else lo
+            b, fb = x, fx
+            if side == 1:
+                fa *= 0.5
+            side = 1
+        if b - a > 0.5 * width:  # a slow side: bisect once
+            m = 0.5 * (a + b)
+            fm = float(dist(np.array([m]))[0]) - r
+            if (fm >= 0.0) == (fa >= 0.0):
+                a, fa = m, fm
+            else:
+                b, fb = m, fm
+            side = 0
+    # the end inside the sphere (distance < r): b for the last entry, a for the first exit
+    return b if last else a
 
 
 def _transition(d0: np.ndarray, s0: tuple[np.ndarray, ...], d1: np.ndarray,
