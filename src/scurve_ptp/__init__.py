@@ -43,7 +43,7 @@ _LAZY = {
     "blend_joint_waypoints": "motion.sequence",
     "CheckReport": "check.report", "check_plan": "check.report",
     "show": "viz.server", "save_html": "viz.page",
-    "plot_profiles": "plot",
+    "plot_profiles": "plot", "write": "export",
 }
 
 
@@ -85,6 +85,7 @@ __all__ = [
     "save_html",
     "show",
     "solve_ik",
+    "write",
     "BatchPlan",
     "InvalidInputError",
     "JointTrajectory",
