@@ -155,8 +155,8 @@ def _ruckig_blend(robot, plan):
     for st in plan.steps:
         if st.blend_start is None:
             continue
-        q0, v0, a0, _ = (x[0] for x in plan.state([st.blend_start]))
-        q1, v1, a1, _ = (x[0] for x in plan.state([st.blend_end]))
+        q0, v0, a0, _ = plan.state(st.blend_start)
+        q1, v1, a1, _ = plan.state(st.blend_end)
         otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
         inp.current_position, inp.current_velocity = list(q0), list(v0)
         inp.current_acceleration = list(a0)
@@ -259,7 +259,7 @@ def test_last_step_ends_at_rest():
     plan = plan_sequence(robot, [lin(g1, blend=0.05, **LIN_LIMITS)], q0, order=3,
                          collisions="ignore")
     assert plan.steps[-1].blend_used == 0.0 and "ends at rest" in plan.steps[-1].note
-    q, v, a, j = plan.state([plan.duration])
+    q, v, a, j = plan.state(plan.duration)
     assert np.all(v == 0.0) and np.all(a == 0.0)
     with pytest.raises(InvalidInputError, match="last step"):
         plan_sequence(robot, [lin(g1, blend=0.05, **LIN_LIMITS)], q0, order=3,

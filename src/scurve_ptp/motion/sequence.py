@@ -322,20 +322,18 @@ class _Blend(NamedTuple):
 def _distance_along(motion: Any, space: _Space, cq: np.ndarray, cp: np.ndarray
                     ) -> Callable[[np.ndarray], np.ndarray]:
     """Distance from the via point along a step's motion as a function of its time: for a
-    LIN step the TCP's position on its line, ``p0 + u(t) (p1 - p0)`` (the programmed path,
-    which FK of its configurations follows to ``ik_tol``), else FK of its configurations."""
-    if space.metric == "tcp" and hasattr(motion, "path_parameter") and \
-            isinstance(getattr(motion, "start_placement", None), pin.SE3) and \
-            isinstance(getattr(motion, "goal_placement", None), pin.SE3) and \
-            getattr(motion, "label", "").startswith("LIN"):
-        p0 = np.asarray(motion.start_placement.translation, dtype=float)
-        p1 = np.asarray(motion.goal_placement.translation, dtype=float)
+    Cartesian-path step (LIN, CIRC: a ``path`` and a ``path_parameter``) the TCP's position
+    on its path at ``u(t)`` (the programmed path, which FK of its configurations follows to
+    ``ik_tol``), else FK of its configurations."""
+    path = getattr(motion, "path", None)
+    if space.metric == "tcp" and callable(getattr(path, "position", None)) and \
+            callable(getattr(motion, "path_parameter", None)):
 
-        def on_line(t: np.ndarray) -> np.ndarray:
+        def on_path(t: np.ndarray) -> np.ndarray:
             u = np.asarray(motion.path_parameter(t)[0], dtype=float).reshape(-1)
-            return np.linalg.norm(p0[None, :] + u[:, None] * (p1 - p0)[None, :] - cp[None, :],
-                                  axis=1)
-        return on_line
+            pos = np.array([path.position(float(x)) for x in u]).reshape(len(u), 3)
+            return np.linalg.norm(pos - cp[None, :], axis=1)
+        return on_path
 
     def by_fk(t: np.ndarray) -> np.ndarray:
         return space.distance(motion.evaluate(t)[0], cq, cp)
@@ -738,17 +736,6 @@ class SequencePlan(PlanBase):
         """
         return self.trajectory.evaluate(t)
 
-    def state(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``(q, v, a, j)`` at times ``t`` [s]: a state to re-plan from."""
-        return self.trajectory.state(t)
-
-    def sample(self, dt: float) -> Samples:
-        """Sample every ``dt`` [s]: ``t`` (N,), ``q`` (N, nq), ``v``, ``a``, ``j``, ``s``."""
-        return self.trajectory.sample(dt)
-
-    def tcp_poses(self, t: Any) -> list[pin.SE3]:
-        """End-effector placements at times ``t`` [s]."""
-        return [self.robot.fk(qi) for qi in self.evaluate(t)[0]]
 
 
 def _steps_arg(steps: Any) -> list[Step]:
