@@ -61,8 +61,9 @@ class MotionPlan(Protocol):
     ``clearance`` [m] (default 0), ``collisions`` (``"avoid"``, ``"report"`` or
     ``"ignore"``: whether the check's collision section runs; default ``"ignore"``) and
     ``joints_monotone`` (True when no joint reverses, as in rest-to-rest PTP: the swept
-    collision check then bounds each joint's travel by ``|Δq|``; default False). Read them
-    with :func:`plan_option`.
+    collision check then bounds each joint's travel by ``|Δq|``; default False) and
+    ``blend_spheres`` (a program's blend zones, ``(center (3,) [m], radius [m])`` pairs the
+    viewer draws; default none). Read them with :func:`plan_option`.
     """
 
     @property
@@ -112,7 +113,7 @@ class MotionPlan(Protocol):
 
 
 OPTIONAL: dict[str, Any] = {"scene": None, "clearance": 0.0, "collisions": "ignore",
-                            "joints_monotone": False}
+                            "joints_monotone": False, "blend_spheres": ()}
 """The optional members of :class:`MotionPlan` and their defaults."""
 
 

@@ -652,6 +652,8 @@ class SequencePlan(PlanBase):
             steps' durations).
         check_dt: Requested sample period of :attr:`check` [s].
         scene, clearance, collisions: As given to :func:`plan_sequence`.
+        blend_metric: ``"tcp"`` (radii in metres about the TCP's via points) or
+            ``"joint"`` (:func:`blend_joint_waypoints`: radii in joint space).
     """
 
     robot: Robot
@@ -663,6 +665,7 @@ class SequencePlan(PlanBase):
     scene: Scene | None = None
     clearance: float = 0.0
     collisions: str = "ignore"
+    blend_metric: str = "tcp"
 
     @property
     def duration(self) -> float:
@@ -721,6 +724,19 @@ class SequencePlan(PlanBase):
         nb = sum(1 for s in self.steps if s.blend_start is not None)
         order = "4th order" if self.order == 4 else "3rd order"
         return f"Program of {len(self.steps)} steps ({kinds}), {order}, {nb} blends"
+
+    @property
+    def blend_spheres(self) -> tuple[tuple[np.ndarray, float], ...]:
+        """Per blend used its sphere: (the via point's TCP position (3,) [m], the radius
+        used [m]) — drawn by the viewer and the offline page."""
+        out: list[tuple[np.ndarray, float]] = []
+        if self.blend_metric != "tcp":
+            return ()
+        for st in self.steps:
+            if st.blend_start is not None:
+                out.append((self.robot.fk(np.asarray(st.plan.q_goal)).translation.copy(),
+                            float(st.blend_used)))
+        return tuple(out)
 
     @property
     def cycle_time_saving(self) -> float:
@@ -939,7 +955,7 @@ def blend_joint_waypoints(robot_or_limits: Robot | Limits, waypoints: Any, blend
         return SequencePlan(robot=robot, trajectory=motion, steps=tuple(infos), limits=limits,
                             stop_and_go_duration=math.fsum(p.duration for p in plans),
                             check_dt=check_dt, scene=scene, clearance=float(clearance),
-                            collisions=collisions)
+                            collisions=collisions, blend_metric="joint")
     if not isinstance(robot_or_limits, Limits):
         raise InvalidInputError("robot_or_limits", type(robot_or_limits).__name__,
                                 "a Robot or a Limits(v, a, j, s) of joint limits")

@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..motion.base import MotionPlan, as_motion_plan
+from ..motion.base import MotionPlan, as_motion_plan, plan_option
 from .collisions import CLOSEST_NODE, CONTACT_NODE, HIGHLIGHT_NODE, SCENE_NODE, draw_collisions
 
 __all__ = ["CAMERA_DIRECTION", "CAMERA_MARGIN", "CLOSEST_NODE", "CONTACT_NODE", "GOAL_NODE",
@@ -37,6 +37,7 @@ TCP_PATH_NODE = "scurve_ptp/tcp_path"
 START_NODE = "scurve_ptp/start"
 GOAL_NODE = "scurve_ptp/goal"
 TCP_NODE = "scurve_ptp/tcp"
+BLENDS_NODE = "scurve_ptp/blends"  # a program's blend spheres (SequencePlan.blend_spheres)
 
 MAX_FPS = 240.0
 #: Most keyframes of an animation (a longer move gets a lower keyframe rate).
@@ -249,6 +250,12 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
     vis[TCP_PATH_NODE].set_object(
         mg.Line(mg.PointsGeometry(pts.T), mg.LineBasicMaterial(color=0xFFAA00, linewidth=2))
     )
+    for k, (center, r) in enumerate(plan_option(plan, "blend_spheres")):
+        vis[f"{BLENDS_NODE}/{k}"].set_object(
+            mg.Sphere(float(r)), mg.MeshPhongMaterial(color=0x3399FF, opacity=0.25,
+                                                      transparent=True))
+        vis[f"{BLENDS_NODE}/{k}"].set_transform(pin.SE3(np.eye(3), np.asarray(center,
+                                                                               float)).homogeneous)
     oMstart = robot.fk(np.asarray(plan.q_start, dtype=float))
     goal_pose = plan.goal_pose
     oMgoal = goal_pose if goal_pose is not None else robot.fk(np.asarray(plan.q_goal, float))
