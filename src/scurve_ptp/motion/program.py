@@ -31,8 +31,8 @@ Format (lengths [m], angles [rad]; every key but ``step`` optional)::
     xyz = [0.4, 0.2, 0.3]
     via = [0.45, 0.1, 0.3]       # or center = [x, y, z]
 
-A key the planner does not know is refused by the planner itself, naming it
-(``step[k] (lin).key``).
+A key the step's planner does not take, or a required one missing (a LIN's ``tcp_velocity``,
+…), is an error naming it (``step[k] (lin).key``).
 """
 
 from __future__ import annotations
@@ -116,8 +116,6 @@ def _step(k: int, table: Any, defaults: dict[str, dict[str, Any]]) -> Step:
         return _MAKERS[kind](goal, **opts)  # type: ignore[no-any-return]
     except InvalidInputError as exc:
         raise InvalidInputError(_where(k, kind, exc.argument), exc.value, exc.valid) from None
-    except TypeError as exc:  # pragma: no cover - the makers take **options
-        raise InvalidInputError(f"step[{k}]", sorted(opts), str(exc)) from None
 
 
 def program_from_dict(doc: Any, base: str | pathlib.Path = ".") -> Program:

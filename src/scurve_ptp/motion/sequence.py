@@ -38,6 +38,7 @@ joint space, [rad]), for paths found by a sampling planner.
 
 from __future__ import annotations
 
+import inspect
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -101,7 +102,22 @@ def _step(kind: str, goal: Any, blend: Any, options: dict[str, Any]) -> Step:
                 name, options[name], f"not an option of a {kind} step",
                 detail="the program's start, scene, clearance, collisions and order are "
                 "arguments of plan_sequence, the same for every step")
+    _check_options(kind, options)
     return Step(kind, goal, b, dict(options))
+
+
+def _check_options(kind: str, options: dict[str, Any]) -> None:
+    """The step's options are keywords of its planner, and its required ones are given."""
+    params = inspect.signature(_planner(kind)).parameters
+    known = {n for n, p in params.items() if p.kind is inspect.Parameter.KEYWORD_ONLY}
+    for name in options:
+        if name not in known:
+            raise InvalidInputError(
+                name, options[name], f"an option of plan_{kind}",
+                detail="one of " + ", ".join(sorted(known - set(_PROGRAM_OPTIONS))))
+    for name, par in params.items():  # (in the planner's order)
+        if name in known and par.default is inspect.Parameter.empty and name not in options:
+            raise InvalidInputError(name, None, f"required by a {kind} step (plan_{kind})")
 
 
 def ptp(goal: Any, blend: float = 0.0, **ptp_options: Any) -> Step:
