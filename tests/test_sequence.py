@@ -294,6 +294,10 @@ def test_steps_and_arguments_are_validated():
         ptp([0.0] * 6, scene=None)
     with pytest.raises(InvalidInputError, match="via"):
         circ(np.eye(4))
+    with pytest.raises(InvalidInputError, match="an option of plan_ptp"):
+        ptp([0.0] * 6, speed=2.0)
+    with pytest.raises(InvalidInputError, match="tcp_velocity"):
+        lin(np.eye(4), tcp_acceleration=1.0, tcp_jerk=10.0)
     robot = bundled("ur5")
     with pytest.raises(InvalidInputError, match="steps"):
         plan_sequence(robot, [], robot.home)
