@@ -362,3 +362,52 @@ def test_joint_waypoints_with_a_robot_is_a_plan():
         blend_joint_waypoints(robot, wps, [0.1, 0.1, 0.1])
     with pytest.raises(InvalidInputError, match="robot_or_limits"):
         blend_joint_waypoints("panda", wps, 0.1)
+
+
+# ------------------------------------------------------------------------------------------
+# Re-planning from a moving state
+# ------------------------------------------------------------------------------------------
+def test_program_replanned_from_a_moving_state():
+    ruckig = pytest.importorskip("ruckig")
+    robot = bundled("ur5")
+    q0 = robot.home
+    q1 = robot.clip(q0 + np.array([0.5, -0.3, 0.4, 0.2, -0.3, 0.5]))
+    g2 = _offset(robot, q1, (0.1, 0.05, -0.05))
+    first = plan_sequence(robot, [ptp(q1), lin(g2, **LIN_LIMITS)], q0, order=3,
+                          collisions="ignore")
+    t_cut = 0.4 * first.steps[0].end
+    state = first.state(t_cut)
+    assert np.any(np.abs(state[1]) > 0.1)  # moving
+    q2 = robot.clip(q1 - 0.3)
+    again = plan_sequence(robot, [ptp(q2), lin(g2, **LIN_LIMITS)], state, order=3,
+                          collisions="ignore")
+    for x, y in zip(again.state(0.0)[:3], state[:3], strict=True):  # (3rd order: C2)
+        np.testing.assert_allclose(x, y, atol=1e-12)
+    # the first step is Ruckig's minimum from the state to q2 at rest
+    lim, n = robot.limits, robot.nv
+    otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
+    inp.current_position, inp.current_velocity = list(state[0]), list(state[1])
+    inp.current_acceleration = list(state[2])
+    inp.target_position = list(q2)
+    inp.target_velocity, inp.target_acceleration = [0.0] * n, [0.0] * n
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(lim.v), list(lim.a), list(lim.j)
+    assert otg.calculate(inp, traj) == ruckig.Result.Working
+    assert again.steps[0].end == pytest.approx(traj.duration, rel=1e-9)
+    assert again.check.ok, again.check.problems
+    np.testing.assert_allclose(again.q_goal, first.q_goal, atol=1e-9)
+    with pytest.raises(InvalidInputError, match="PTP first step"):
+        plan_sequence(robot, [lin(g2, **LIN_LIMITS)], state, order=3, collisions="ignore")
+
+
+def test_moving_start_4th_order_is_c3_at_the_start():
+    robot = bundled("panda")
+    q0 = robot.home
+    q1 = robot.clip(q0 + 0.3)
+    first = plan_sequence(robot, [ptp(q1)], q0, collisions="ignore")
+    state = first.state(0.3 * first.duration)
+    q2 = robot.clip(q1 + 0.2)
+    again = plan_sequence(robot, [ptp(q2, blend=0.05), ptp(q0)], state, collisions="ignore")
+    for x, y in zip(again.state(0.0), state, strict=True):
+        np.testing.assert_allclose(x, y, atol=1e-12)
+    assert again.check.ok, again.check.problems
+    assert again.duration <= again.stop_and_go_duration * (1 + 1e-12)
