@@ -26,7 +26,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..motion.base import MotionPlan, as_motion_plan
+from ..motion.base import MotionPlan, as_motion_plan, plan_option
 from .collisions import (
     CLOSEST_COLOR,
     CLOSEST_NODE,
@@ -56,6 +56,7 @@ FLOOR_NODE = "scurve_ptp/floor"
 MESHCAT_GRID = "/Grid"
 #: meshcat's world axes at the origin (kept; listed in the legend).
 MESHCAT_AXES = "/Axes"
+BLENDS_NODE = "scurve_ptp/blends"  # a program's blend spheres (SequencePlan.blend_spheres)
 
 MAX_FPS = 240.0
 #: Most keyframes of an animation (a longer move gets a lower keyframe rate).
@@ -306,6 +307,12 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
         mg.Line(mg.PointsGeometry(pts.T), mg.LineBasicMaterial(color=_TCP_PATH_COLOR,
                                                                 linewidth=2))
     )
+    for k, (center, r) in enumerate(plan_option(plan, "blend_spheres")):
+        vis[f"{BLENDS_NODE}/{k}"].set_object(
+            mg.Sphere(float(r)), mg.MeshPhongMaterial(color=0x3399FF, opacity=0.25,
+                                                      transparent=True))
+        vis[f"{BLENDS_NODE}/{k}"].set_transform(pin.SE3(np.eye(3), np.asarray(center,
+                                                                               float)).homogeneous)
     oMstart = robot.fk(np.asarray(plan.q_start, dtype=float))
     goal_pose = plan.goal_pose
     oMgoal = goal_pose if goal_pose is not None else robot.fk(np.asarray(plan.q_goal, float))
