@@ -37,7 +37,7 @@ _LAZY = {
     "bundled_robots": "robot.loading", "pose": "robot.poses",
     "IKResult": "robot.ik", "solve_ik": "robot.ik",
     "MotionPlan": "motion.base", "PTPPlan": "motion.ptp", "plan_ptp": "motion.ptp",
-    "LinPlan": "motion.lin", "plan_lin": "motion.lin", "Scene": "scene",
+    "LinPlan": "motion.lin", "plan_lin": "motion.lin", "Scene": "collision.world",
     "CircPlan": "motion.circ", "plan_circ": "motion.circ",
     "ptp": "motion.sequence", "lin": "motion.sequence", "circ": "motion.sequence",
     "plan_sequence": "motion.sequence", "SequencePlan": "motion.sequence",

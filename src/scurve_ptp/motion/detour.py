@@ -36,11 +36,11 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .. import _validate as val
-from ..check.collision import SweptResult
+from ..collision.swept import SweptResult
+from ..collision.world import Scene
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import CollisionError, InvalidInputError
 from ..robot.model import Limits, Robot
-from ..scene import Scene
 from .detour_adapter import segment_check, state_distance, time_segments
 
 __all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "PLANNERS", "Detour", "Search", "check_planner", "check_planning_time", "timed_path",

@@ -25,8 +25,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from ..collision.world import Scene
 from ..robot.model import Robot
-from ..scene import Scene
 from .path.line import LinePath
 from .path.plan import ROT_PER_METRE, PathPlan, plan_path
 
@@ -59,7 +59,7 @@ def plan_lin(
     velocity_scaling: float = 1.0,
     max_stretch: float = 100.0,
     ik_tol: float = 1e-9,
-    ik_max_time: float = 0.05,
+    ik_max_time: float | None = None,
     check_dt: float = 1e-3,
     seed: int = 0,
     scene: Scene | None = None,
@@ -102,7 +102,8 @@ def plan_lin(
             singularity) is a :class:`PathError`, not a crawling plan.
         ik_tol: Tolerance of the start-pose IK and the largest pose error a path node may
             keep [m and rad].
-        ik_max_time: Time budget of the start-pose IK [s].
+        ik_max_time: A wall-clock budget of the start-pose IK [s], or ``None`` (default:
+            a count of restarts, independent of the machine's load; see ``plan_ptp``).
         check_dt: Sample period of :attr:`LinPlan.check` [s].
         seed: Seed of the start-pose IK restarts.
 
@@ -110,7 +111,7 @@ def plan_lin(
         The :class:`LinPlan`.
 
     Collisions: with ``collisions="avoid"`` (default) the line's motion goes through the swept
-    check (:func:`scurve_ptp.check.collision.check_swept`, with the robot's self-collisions
+    check (:func:`scurve_ptp.collision.check_swept`, with the robot's self-collisions
     and ``scene`` at ``clearance``); a line that is not proven free raises
     :class:`~scurve_ptp.CollisionError` (there is no other candidate: the line is the line).
     ``"report"`` returns it and the check reports; ``"ignore"`` skips the check. A start or

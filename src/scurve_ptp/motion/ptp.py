@@ -23,21 +23,16 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _validate as val
-from ..check.collision import (
-    MonotoneTravel,
-    SweptResult,
-    check_swept,
-    collision_error,
-)
+from ..collision import state as collision_state
+from ..collision.swept import MonotoneTravel, SweptResult, check_swept, collision_error
+from ..collision.world import Scene
 from ..core.joints import JointTrajectory, plan_joints
 from ..core.profile import Samples, stretch
 from ..errors import IKError, InvalidInputError
 from ..kinematics import peak_tcp_speed, tcp_speed_bound
-from ..robot import collision as robot_collision
 from ..robot.ik import MAX_ITERATIONS, IKResult, beyond_reach, solve_attempts, solve_ik
 from ..robot.model import Limits, Robot, check_robot, require_snap
 from ..robot.poses import as_se3
-from ..scene import Scene
 from .detour import (
     DEFAULT_PLANNER,
     DEFAULT_PLANNING_TIME,
@@ -210,7 +205,7 @@ def plan_ptp(
     order: int = 4,
     position_only: bool = False,
     ik_tol: float = 1e-6,
-    ik_max_time: float = 0.05,
+    ik_max_time: float | None = None,
     check_dt: float = 1e-3,
     seed: int | None = 0,
     scene: Scene | None = None,
@@ -255,7 +250,8 @@ def plan_ptp(
         acceleration_scaling: Factor ``g`` on acceleration (jerk g^1.5, snap g²), 0 < g ≤ 1.
         tcp_speed_limit: Cap on the peak TCP linear speed [m/s], > 0, or ``None``.
         candidates: IK solves for a goal pose (≥ 1): the first seeded from the start (with
-            restarts until ``ik_max_time``), the others one attempt each from a random
+            restarts up to :func:`~scurve_ptp.solve_ik`'s budget), the others one attempt
+            each from a random
             in-limit seed. Each solution's revolute joints with a range over 2π are moved by
             multiples of 2π towards the start (same pose, shorter move); the distinct
             solutions are compared and the one with the shortest duration (after its TCP
@@ -265,7 +261,10 @@ def plan_ptp(
         order: 4 (15-segment, snap-limited; default) or 3 (7-segment baseline, no snap).
         position_only: Solve a goal (and start) pose for its position only.
         ik_tol: IK tolerance [m] and [rad].
-        ik_max_time: Time budget of each IK solve [s].
+        ik_max_time: A wall-clock budget of each IK solve [s], or ``None`` (default): the
+            solves then stop after a count of restarts (``solve_ik``'s ``MAX_RESTARTS``),
+            so the plan depends only on the inputs and ``seed``, not on the machine's load.
+            With a time budget a loaded machine may fail a solve an idle one completes.
         check_dt: Sample period of the check report [s] (refined to at most
             duration / 1000, coarsened to at least duration / 200 000 for long moves,
             see :func:`scurve_ptp.check.check_plan`).
@@ -276,7 +275,7 @@ def plan_ptp(
         clearance: Smallest distance allowed between the robot's links and the scene (and
             between links) [m], >= 0.
         collisions: ``"avoid"`` (default): each candidate's motion, fastest first, goes
-            through the swept check (:func:`scurve_ptp.check.collision.check_swept`:
+            through the swept check (:func:`scurve_ptp.collision.check_swept`:
             continuous, it cannot miss a contact between two instants) and the first one
             proven free is planned; ``"report"``: the fastest is planned and the check
             reports its collisions; ``"ignore"``: no collision check. A robot without
@@ -327,7 +326,8 @@ def plan_ptp(
 
     q_start, start_pose = start_configuration(robot, start, position_only=position_only,
                                               tol=ik_tol, max_time=ik_max_time, seed=seed)
-    if world:
+    avoid = world and collisions == "avoid"  # "report" plans from and to a contact
+    if avoid:
         free_configuration(robot, "start", q_start, scene, clearance)
     planner = _Planner(robot, q_start, limits, order, sync, tcp_speed_limit)
     goal_pose: pin.SE3 | None = None
@@ -337,12 +337,12 @@ def plan_ptp(
                                  ik_max_time, seed)
     else:
         q = configuration(robot, "goal", goal)
-        if world:
+        if avoid:
             free_configuration(robot, "goal", q, scene, clearance)
         cands = [planner.candidate(q, None)]
     cands.sort(key=lambda c: c.duration)
     results: tuple[SweptResult, ...] = ()
-    if world and collisions == "avoid":
+    if avoid:
         free_goals = cands if goal_pose is None else \
             _free_goal_candidates(robot, cands, scene, clearance)
         best, limits, traj, results, way = _first_free(planner, free_goals, scene,
@@ -371,7 +371,7 @@ def _free_goal_candidates(robot: Robot, cands: list[Candidate], scene: Scene | N
     """
     free, first = [], None
     for cand in cands:
-        d, pair = robot_collision.distance(robot, cand.q, scene)
+        d, pair = collision_state.distance(robot, cand.q, scene)
         if pair is None or d > clearance:
             free.append(cand)
         elif first is None:
@@ -470,7 +470,8 @@ class _Planner:
 
 
 def _pose_candidates(planner: _Planner, goal_pose: pin.SE3, n: int, position_only: bool,
-                     tol: float, max_time: float, seed: int | None) -> list[Candidate]:
+                     tol: float, max_time: float | None, seed: int | None
+                     ) -> list[Candidate]:
     """Distinct IK solutions of the goal pose, as candidates.
 
     The first solve is seeded from the start, with restarts until its budget; the others
