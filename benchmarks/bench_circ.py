@@ -1,5 +1,6 @@
 """CIRC benchmark: plan_circ on a 90° arc of r = 0.1 m on the UR5; plan_lin on the chord and
-the arc approximated by 8 LIN segments as the peers, in the same run.
+the arc approximated by 8 LIN segments as the peers, in the same run; the same arc on the
+Panda.
 
 All rows move the UR5 from the same start configuration: ``plan_circ`` (the TCP on the arc,
 centre mode, orientation fixed; the joint limits by a time stretch), ``plan_lin`` to the same
@@ -93,6 +94,14 @@ def main() -> None:
                             args.n)
     t_poly, poly = _median_ms(lambda: _polyline(robot, q0, oM0, pts), max(3, args.n // 3))
     dev = circ.check.max_path_deviation
+    panda = load_robot("panda")
+    qp = panda.home
+    oMp = panda.fk(qp)
+    cp = oMp.translation - R * e1
+    goal_p = pin.SE3(oMp.rotation, cp + R * (math.cos(PHI) * e1 + math.sin(PHI) * e2))
+    t_panda, circ_p = _median_ms(lambda: plan_circ(panda, goal_p, qp, center=cp,
+                                                   orientation="fixed", **LIMITS,
+                                                   collisions="ignore"), max(3, args.n // 3))
     rnd = sorted(_random_arcs(robot, args.random, seed=19))
 
     print(f"UR5, 90° arc of r = 0.1 m (0.157 m); {platform.processor() or platform.machine()},"
@@ -107,6 +116,9 @@ def main() -> None:
           f"{circ_c.collision_results[0].queries} queries |")
     print(f"| CircPlan.sample(1e-3) | {t_eval:.2f} | {_CPU[id(samples)]:.2f} | | | "
           f"{len(samples.t)} samples ({t_eval * 1e3 / len(samples.t):.1f} µs each) |")
+    print(f"| plan_circ, Panda (7 joints), the same arc from home | {t_panda:.2f} | "
+          f"{_CPU[id(circ_p)]:.2f} | {circ_p.duration:.4f} | | 256 walk intervals, 2 RK4 "
+          "steps each (a redundant arm) |")
     print(f"| plan_lin on the chord (peer) | {t_lin:.2f} | {_CPU[id(lin)]:.2f} | "
           f"{lin.duration:.4f} | {R * (1 - math.cos(PHI / 2)) * 1e3:.1f} | the chord's middle |")
     print(f"| {SEGMENTS} × plan_lin along the arc (peer) | {t_poly:.2f} | {_CPU[id(poly)]:.2f} | "
