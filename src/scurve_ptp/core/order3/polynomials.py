@@ -1,5 +1,6 @@
-"""The polynomial coefficients of the 3rd-order profile families (derived with sympy:
-``tools/derive3.py``).
+"""The polynomial coefficients of the 3rd-order profile families, derived with sympy by
+``tools/derive3.py`` (which documents each family's factor K; ``tests/test_derive3.py`` derives
+them again and compares them with these, as expressions).
 """
 
 from __future__ import annotations
@@ -138,7 +139,8 @@ def poly_acc0acc1(pd, v0, a0, vf, af, J, aM, am):
 def poly_udud_T(pd, v0, a0, vf, af, J, T):
     """Cubic (highest first) in x = t0 of the fixed-duration UDUD profile without plateaus
     (jerks +J, -J, +J, -J; durations x, y, S1 - x, S2 - y); derived with sympy,
-    derive/derive_udud.py (resultant of the velocity and position equations in y)."""
+    ``tools/derive3.py`` (the position equation at the y of the velocity equation, times
+    A^2)."""
     c0 = (
         (1 / 2)
         * J
