@@ -371,3 +371,25 @@ def test_cli_exit_code_for_a_bad_scene(tmp_path):
                           "--scene", str(path)], capture_output=True, text=True, timeout=120)
     assert out.returncode == 2, (out.returncode, out.stderr[-500:])
     assert "type" in out.stderr
+
+
+# ------------------------------------------------------------------------------------------
+# The report holds its sections as objects
+# ------------------------------------------------------------------------------------------
+def test_report_sections_are_objects_with_flat_properties():
+    from scurve_ptp.check import report as rp
+
+    r = robot("ur5")
+    plan = plan_ptp(r, np.array(r.home) + 0.2, start=r.home)
+    rep = plan.check
+    for name, module in rp.SECTIONS.items():
+        sec = rep.section(name)
+        assert isinstance(sec, module.Section)
+        for f in sec._fields:
+            if f != "problems":
+                assert getattr(rep, f) is getattr(sec, f)
+                assert rep.as_dict()[f] is getattr(sec, f)
+    assert rep.section("collision").collision_free is rep.collision_free is True
+    assert set(rep.as_dict()) >= {"robot", "tcp_peak_speed", "collision_note", "problems", "ok"}
+    with pytest.raises(AttributeError):
+        rep.tcp_peak_speed = 0.0  # read-only

@@ -97,7 +97,7 @@ def check_summary(plan: MotionPlan) -> dict[str, Any]:
     """The plan's check report as plain JSON values (arrays as lists, inf as null)."""
     rep = plan.check
     out: dict[str, Any] = {}
-    for name, value in vars(rep).items():
+    for name, value in rep.as_dict().items():
         if isinstance(value, np.ndarray) or isinstance(value, float):
             out[name] = _json_floats(value)
         elif isinstance(value, tuple):

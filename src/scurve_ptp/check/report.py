@@ -1,8 +1,12 @@
 """The check report of a plan: :func:`check_plan` assembles :class:`CheckReport` from sections.
 
 Each section is a module of this package with a ``Section`` NamedTuple and a
-``measure(plan, samples) -> Section`` function; its fields (less ``problems``) become fields
-of the report, its ``problems`` are added to the report's. The sections, in order:
+``measure(plan, samples) -> Section`` function. The report holds each section's result as
+an object (:attr:`CheckReport.parts`, :meth:`CheckReport.section`); every field of a section
+(less ``problems``) is also a read-only property of the report of the same name
+(``report.tcp_peak_speed`` is ``report.section("tcp").tcp_peak_speed``), and each section's
+``problems`` are added to the report's. A new field of a section is a new property with no
+other change here. The sections, in order:
 :mod:`.goal` (final pose error), :mod:`.limits` (joint peaks and position margins),
 :mod:`.tcp` (TCP path and speeds by FK), :mod:`.continuity` (jerk at the knots). Every
 section takes any :class:`~scurve_ptp.motion.base.MotionPlan` and the samples the report
@@ -12,7 +16,9 @@ made once (``plan.sample(dt)``).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -36,6 +42,8 @@ SECTIONS = {"goal": goal, "limits": limits, "tcp": tcp, "continuity": continuity
 @dataclass(frozen=True)
 class CheckReport:
     """What the plan does, measured by FK at the sample rate.
+
+    The section fields below are properties read from :attr:`parts` (module docstring).
 
     Attributes:
         robot: Robot name.
@@ -79,6 +87,7 @@ class CheckReport:
         collision_queries: Geometry (pair distance) queries the collision check made.
         collision_note: What the collision check concluded, in words.
         problems: Human-readable reasons why ``ok`` is False (empty when ok).
+        parts: Each section's ``Section`` by name (:data:`SECTIONS`), read-only.
         ok: Goal reached (1e-6 m, 1e-6 rad), every peak within its limit (1e-9 relative),
             every joint within its position limits (1e-9), TCP speed within its limit,
             no collision found and, where checked, the motion proven free,
@@ -92,45 +101,35 @@ class CheckReport:
     order: int
     goal_is_pose: bool
     position_only: bool
-    final_position_error: float
-    final_rotation_error: float
-    final_joint_error: float
     joint_names: tuple[str, ...]
-    peaks: np.ndarray
-    limits: np.ndarray
-    peak_fraction: np.ndarray
-    robot_peak_fraction: np.ndarray
-    position_margin: np.ndarray
-    tcp_path_length: float
-    tcp_peak_speed: float
-    tcp_peak_angular_speed: float
     tcp_speed_limit: float | None
-    max_line_deviation: float
-    max_jerk_jump: float
-    knots_checked: int
-    jerk_continuous: bool
-    collision_free: bool | None
-    min_distance: float
-    min_distance_pair: tuple[str, str] | None
-    min_distance_time: float
-    first_contact: tuple[float, tuple[str, str], np.ndarray] | None
-    collision_queries: int
-    collision_note: str
     problems: tuple[str, ...]
     ok: bool
+    parts: Mapping[str, Any]
+
+    if TYPE_CHECKING:  # the section fields are properties set below the class
+        def __getattr__(self, name: str) -> Any: ...
 
     def section(self, name: str) -> Any:
-        """The ``Section`` NamedTuple of section ``name`` (see :data:`SECTIONS`), rebuilt from
-        the report's fields (its ``problems`` are the report's, all sections')."""
-        cls = SECTIONS[name].Section
-        return cls(**{f: getattr(self, f) for f in cls._fields if f != "problems"},
-                   problems=list(self.problems))
+        """The ``Section`` NamedTuple section ``name`` measured (see :data:`SECTIONS`), with
+        its own ``problems``."""
+        return self.parts[name]
+
+    def as_dict(self) -> dict[str, Any]:
+        """Every field, flat (the report's own, then each section's, then ``problems`` and
+        ``ok``): what the report's fields were before the sections became objects."""
+        own = {f: getattr(self, f) for f in self.__dataclass_fields__
+               if f not in ("parts", "problems", "ok")}
+        for sec in self.parts.values():
+            own.update((f, getattr(sec, f)) for f in sec._fields if f != "problems")
+        own.update(problems=self.problems, ok=self.ok)
+        return own
 
     @property
     def sections(self) -> dict[str, Any]:
-        """The report's fields grouped by the section that measured them."""
-        return {name: {f: getattr(self, f) for f in mod.Section._fields if f != "problems"}
-                for name, mod in SECTIONS.items()}
+        """The report's section fields grouped by the section that measured them."""
+        return {name: {f: getattr(sec, f) for f in sec._fields if f != "problems"}
+                for name, sec in self.parts.items()}
 
     def __str__(self) -> str:
         status = "OK" if self.ok else "NOT OK"
@@ -188,18 +187,32 @@ def check_plan(plan: MotionPlan, dt: float = 1e-3) -> CheckReport:
     plan = as_motion_plan(plan)
     dt = check_period(plan.duration, positive_float("dt", dt))
     samples = plan.sample(dt)
-    fields: dict[str, Any] = {}
+    parts: dict[str, Any] = {}
     problems: list[str] = []
     if not all(np.all(np.isfinite(x)) for x in samples[1:]):
         problems.append("NaN or inf in the samples")
-    for module in SECTIONS.values():
-        section = module.measure(plan, samples)
-        fields.update(section._asdict())
-        problems.extend(fields.pop("problems"))
+    for name, module in SECTIONS.items():
+        parts[name] = module.measure(plan, samples)
+        problems.extend(parts[name].problems)
     return CheckReport(
         robot=plan.robot.name, duration=float(plan.duration), dt=float(dt),
         samples=len(samples.t), order=plan.order, goal_is_pose=plan.goal_pose is not None,
         position_only=plan.position_only, joint_names=tuple(plan.robot.joint_names),
         tcp_speed_limit=plan.tcp_speed_limit, problems=tuple(problems), ok=not problems,
-        **fields,
+        parts=MappingProxyType(parts),
     )
+
+
+def _flat(section: str, name: str) -> property:
+    """The report property ``name``: the field of section ``section``'s result."""
+    def get(self: CheckReport) -> Any:
+        return getattr(self.parts[section], name)
+
+    return property(get, doc=f"``section({section!r}).{name}`` (class docstring).")
+
+
+for _section, _module in SECTIONS.items():
+    for _name in _module.Section._fields:
+        if _name != "problems":
+            assert _name not in CheckReport.__dataclass_fields__ and not hasattr(CheckReport, _name)
+            setattr(CheckReport, _name, _flat(_section, _name))

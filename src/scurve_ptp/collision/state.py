@@ -20,7 +20,9 @@ nothing.
 **Tiers** (:meth:`CollisionWorld.distances`), cheapest first: the convex hull (GJK; a lower
 bound of the mesh distance, because the hull contains the mesh); where it is within the
 threshold the caller needs — always where the hulls are within the clearance, so contact
-and clearance verdicts are the meshes' — the exact mesh (the coal BVH of the same file).
+and clearance verdicts are the meshes' — the exact mesh (the coal BVH of the same file):
+first coal's collide with the threshold as security margin (is the mesh distance above it?),
+and only where it is not, the mesh distance itself.
 Two mesh surfaces apart can still be nested (a small obstacle inside a link): where the hulls
 overlap and the surfaces do not touch, a point of each is tested inside the other
 (:func:`point_in_mesh`, ray parity on a watertight mesh; an open mesh counts as its hull) and
@@ -235,6 +237,23 @@ class CollisionWorld:
             return 0.0
         return d
 
+    def exact_bound(self, gdata: pin.GeometryData, k: int, below: float, hull: float
+                    ) -> float:
+        """The exact distance of pair ``k`` where it is ≤ ``below`` [m]; else ``below``
+        itself, a lower bound of it (coal's collide with ``below`` as its security margin
+        tells which, ~5x cheaper than a mesh distance). ``hull``: its hull distance."""
+        a, b = self.pair_list[k]
+        ga = self.exact[a] if self.exact[a] is not None else self.hulls[a]
+        gb = self.exact[b] if self.exact[b] is not None else self.hulls[b]
+        Ma, Mb = self.placement(a, gdata), self.placement(b, gdata)
+        req = coal.CollisionRequest()
+        req.security_margin = max(float(below), 0.0)
+        if coal.collide(ga, Ma, gb, Mb, req, coal.CollisionResult()):
+            return self.exact_distance(gdata, k, hull)
+        if hull <= 0.0 and self._nested(a, b, Ma, Mb):
+            return 0.0
+        return max(float(below), 0.0)
+
     def _nested(self, a: int, b: int, Ma: pin.SE3, Mb: pin.SE3) -> bool:
         """Whether one of two objects whose surfaces are apart lies inside the other: a point
         of each (a vertex of a mesh, the centre of a primitive) tested inside the other mesh;
@@ -255,7 +274,9 @@ class CollisionWorld:
                   ) -> tuple[np.ndarray, int, np.ndarray]:
         """Tiered distances of the pairs ``which``: the hull distance, replaced by the exact
         one where it is ≤ ``below`` [m] (a scalar or one threshold per pair) and the pair has
-        an exact tier — at most ``limit`` of them, closest hulls first (``None``: no limit).
+        an exact tier (:meth:`exact_bound`: the exact distance where it is ≤ the threshold,
+        else the threshold, a lower bound) — at most ``limit`` of them, closest hulls first
+        (``None``: no limit).
         Returns the distances, the number of exact queries made and a mask of the pairs
         that needed one and were left at their hull distance by ``limit``."""
         d = self.pair_distances(gdata, which)
@@ -267,7 +288,8 @@ class CollisionWorld:
             hull_only[idx[max(limit, 0):]] = True
             idx = idx[:max(limit, 0)]
         for n in idx.tolist():
-            d[n] = max(d[n], self.exact_distance(gdata, int(which[n]), float(d[n])))
+            d[n] = max(d[n], self.exact_bound(gdata, int(which[n]), float(thr[n]),
+                                              float(d[n])))
         return d, len(idx), hull_only
 
     def nearest_points(self, gdata: pin.GeometryData, k: int, exact: bool = True
@@ -311,8 +333,8 @@ def _build_world(geo: RobotGeometry, scene: Obstacles | None) -> CollisionWorld:
     name_set = set(names)
     n_robot = len(robot_objs)
     hulls = [go.geometry for go in robot_objs]
-    exact = list(geo.exact) if geo.exact else [None] * n_robot
-    meshes = list(geo.meshes) if geo.meshes else [None] * n_robot
+    exact: list[Any] = list(geo.exact) if geo.exact else [None] * n_robot
+    meshes: list[MeshData | None] = list(geo.meshes) if geo.meshes else [None] * n_robot
     self_pairs = np.array([(int(p.first), int(p.second))
                            for p in geo.geom_model.collisionPairs], dtype=int).reshape(-1, 2)
     support = tuple(geometry_support(g) for g in hulls)
