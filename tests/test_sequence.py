@@ -31,6 +31,11 @@ from scurve_ptp.robot.model import Limits
 
 from robots_fixtures import bundled, fk_direct
 
+try:  # CIRC steps where plan_circ exists
+    from scurve_ptp.motion.circ import plan_circ
+except ImportError:  # pragma: no cover - before the CIRC issue
+    plan_circ = None
+
 SLOW = os.environ.get("SCURVE_PTP_SLOW") == "1"
 slow = pytest.mark.skipif(not SLOW, reason="set SCURVE_PTP_SLOW=1 for the random-program sweep")
 
@@ -60,9 +65,23 @@ def _random_program(robot, rng, n_steps, max_radius=0.1, order=3):
     q = robot.home.copy()
     steps, prog = [], []
     while len(steps) < n_steps:
-        kind = "lin" if rng.random() < 0.5 else "ptp"
+        x = rng.random()
+        kind = "lin" if x < 0.4 else ("circ" if x < 0.6 and plan_circ is not None else "ptp")
         r = float(rng.uniform(0.0, max_radius)) if rng.random() < 0.8 else 0.0
         try:
+            if kind == "circ":
+                goal = _offset(robot, q, rng.uniform(-0.2, 0.2, 3))
+                a_pt, b_pt = _pos(robot, q), goal.translation
+                mid = 0.5 * (a_pt + b_pt)
+                side = np.cross(b_pt - a_pt, rng.normal(size=3))
+                via = mid + side / np.linalg.norm(side) * rng.uniform(0.02, 0.06)
+                p = plan_circ(robot, goal, q, via=via, collisions="ignore", order=order,
+                              **LIN_LIMITS)
+                step = circ(goal, via=via, blend=r, **LIN_LIMITS)
+                prog.append((kind, p, a_pt, b_pt, via))
+                steps.append(step)
+                q = p.q_goal
+                continue
             if kind == "lin":
                 goal = _offset(robot, q, rng.uniform(-0.2, 0.2, 3))
                 p = sp.plan_lin(robot, goal, q, collisions="ignore", order=order,
@@ -74,7 +93,7 @@ def _random_program(robot, rng, n_steps, max_radius=0.1, order=3):
                 step = ptp(goal, blend=r)
         except PathError:
             continue
-        prog.append((kind, p, _pos(robot, q), _pos(robot, p.q_goal)))
+        prog.append((kind, p, _pos(robot, q), _pos(robot, p.q_goal), None))
         steps.append(step)
         q = p.q_goal
     return steps, prog
@@ -92,6 +111,18 @@ def _on_ptp(plan_ref, q, t_guess):
     return float(res.fun)
 
 
+def _circle_distance(p, a, via, b):
+    """Distance of p from the circle through a, via, b (the test's own circumcircle)."""
+    u, w = via - a, b - a
+    n = np.cross(u, w)
+    c = a + (np.cross(n, u) * (w @ w) + np.cross(w, n) * (u @ u)) / (2.0 * (n @ n))
+    n = n / np.linalg.norm(n)
+    R = np.linalg.norm(a - c)
+    h = (p - c) @ n
+    rho = np.linalg.norm((p - c) - h * n)
+    return float(math.hypot(h, rho - R))
+
+
 def _line_distance(p, a, b):
     ab = b - a
     lam = np.clip((p - a) @ ab / (ab @ ab), 0.0, 1.0) if ab @ ab > 0 else 0.0
@@ -102,7 +133,7 @@ def _check_program(robot, plan, prog, n_samples=1500):
     """Every property of the issue on one planned program."""
     assert isinstance(plan, SequencePlan)
     # stop and go: the steps planned one by one by the test
-    sg = math.fsum(p.duration for _, p, _, _ in prog)
+    sg = math.fsum(entry[1].duration for entry in prog)
     assert plan.stop_and_go_duration == pytest.approx(sg, rel=1e-12)
     assert plan.duration <= plan.stop_and_go_duration * (1 + 1e-12)
     info = plan.steps
@@ -126,9 +157,11 @@ def _check_program(robot, plan, prog, n_samples=1500):
             assert np.linalg.norm(pk - via) <= r * (1 + SPHERE_RTOL) + 1e-12
             continue
         i = next(i for i, st in enumerate(info) if st.start - 1e-12 <= tk <= st.end + 1e-12)
-        kind, p_ref, a_pt, b_pt = prog[i]
+        kind, p_ref, a_pt, b_pt, via = prog[i]
         if kind == "lin":
             assert _line_distance(pk, a_pt, b_pt) <= PATH_TOL, (k, i)
+        elif kind == "circ":
+            assert _circle_distance(pk, a_pt, via, b_pt) <= PATH_TOL, (k, i)
         elif k % 5 == 0:  # (the PTP distance is a search: every 5th sample)
             assert _on_ptp(p_ref, q[k], tk - info[i].start) <= PATH_TOL, (k, i)
     # continuity at every junction (piece boundaries)
@@ -205,9 +238,9 @@ def test_program_4th_order_is_c3_on_its_paths():
     q3 = robot.clip(p2.q_goal + np.array([-0.3, 0.2, -0.2, 0.1, 0.2, -0.3]))
     p3 = sp.plan_ptp(robot, q3, p2.q_goal, collisions="ignore")
     steps = [lin(g1, blend=0.05, **LIN_LIMITS), lin(g2, blend=0.05, **LIN_LIMITS), ptp(q3)]
-    prog = [("lin", p1, _pos(robot, q0), _pos(robot, p1.q_goal)),
-            ("lin", p2, _pos(robot, p1.q_goal), _pos(robot, p2.q_goal)),
-            ("ptp", p3, _pos(robot, p2.q_goal), _pos(robot, q3))]
+    prog = [("lin", p1, _pos(robot, q0), _pos(robot, p1.q_goal), None),
+            ("lin", p2, _pos(robot, p1.q_goal), _pos(robot, p2.q_goal), None),
+            ("ptp", p3, _pos(robot, p2.q_goal), _pos(robot, q3), None)]
     plan = plan_sequence(robot, steps, q0, collisions="ignore")
     assert plan.order == 4
     _check_program(robot, plan, prog)
