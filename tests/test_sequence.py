@@ -444,3 +444,20 @@ def test_moving_start_4th_order_is_c3_at_the_start():
         np.testing.assert_allclose(x, y, atol=1e-12)
     assert again.check.ok, again.check.problems
     assert again.duration <= again.stop_and_go_duration * (1 + 1e-12)
+
+
+def test_check_measures_the_distance_from_the_programmed_path():
+    robot = bundled("ur5")
+    q0 = robot.home
+    g1 = _offset(robot, q0, (0.12, 0.0, 0.0))
+    g2 = _offset(robot, q0, (0.12, 0.12, 0.0))
+    plan = plan_sequence(robot, [lin(g1, blend=0.03, **LIN_LIMITS), lin(g2, **LIN_LIMITS)],
+                         q0, order=3, collisions="ignore")
+    pts = np.array([_pos(robot, q) for q in plan.evaluate(np.linspace(0, plan.duration, 500))[0]])
+    d = plan.path.distance(pts)
+    assert np.max(d) <= 0.03 * (1 + 1e-9)  # off the lines only inside the sphere
+    assert np.max(d) > 1e-3  # the corner is cut
+    dev = getattr(plan.check, "max_path_deviation", None)  # (the check's path option)
+    if dev is not None:
+        assert dev == pytest.approx(float(np.max(plan.path.distance(
+            np.array([_pos(robot, q) for q in plan.sample(plan.check.dt).q])))), rel=1e-9)

@@ -741,6 +741,25 @@ class SequencePlan(PlanBase):
         order = "4th order" if self.order == 4 else "3rd order"
         return f"Program of {len(self.steps)} steps ({kinds}), {order}, {nb} blends"
 
+    @cached_property
+    def path(self) -> _ProgramPath | None:
+        """The programmed TCP path (a MotionPlan option: the check's ``max_path_deviation``
+        is the distance from it): the union of the steps' paths — a LIN's line, a CIRC's
+        arc, a PTP's straight TCP segment from its start to its goal. ``None`` for
+        joint-space radii."""
+        if self.blend_metric != "tcp":
+            return None
+        parts = []
+        for st in self.steps:
+            path = getattr(st.plan, "path", None)
+            if callable(getattr(path, "distance", None)):
+                parts.append(path)
+            else:
+                a, b = (self.robot.fk(np.asarray(q)).translation.copy()
+                        for q in (st.plan.q_start, st.plan.q_goal))
+                parts.append(_Segment(a, b))
+        return _ProgramPath(tuple(parts))
+
     @property
     def blend_spheres(self) -> tuple[tuple[np.ndarray, float], ...]:
         """Per blend used its sphere: (the via point's TCP position (3,) [m], the radius
@@ -768,6 +787,31 @@ class SequencePlan(PlanBase):
         """
         return self.trajectory.evaluate(t)
 
+
+
+class _Segment(NamedTuple):
+    """A straight TCP segment (a PTP step's programmed path, as the check reads a PTP)."""
+
+    a: np.ndarray
+    b: np.ndarray
+
+    def distance(self, points: np.ndarray) -> np.ndarray:
+        ab = self.b - self.a
+        n2 = float(ab @ ab)
+        lam = np.clip((points - self.a) @ ab / n2, 0.0, 1.0) if n2 > 0.0 else \
+            np.zeros(len(points))
+        return np.linalg.norm(points - (self.a + lam[:, None] * ab), axis=1)
+
+
+class _ProgramPath(NamedTuple):
+    """The union of a program's step paths: ``distance(points)`` (N, 3) -> (N,) [m]."""
+
+    parts: tuple[Any, ...]
+
+    def distance(self, points: np.ndarray) -> np.ndarray:
+        pts = np.asarray(points, dtype=float)
+        return np.min(np.stack([np.asarray(p.distance(pts), dtype=float)
+                                for p in self.parts]), axis=0)
 
 
 def _steps_arg(steps: Any) -> list[Step]:
