@@ -9,7 +9,6 @@ time-synchronised duration between the blend's end states).
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import pytest
@@ -18,6 +17,7 @@ from scipy.optimize import minimize_scalar
 import scurve_ptp as sp
 from scurve_ptp import InvalidInputError
 from scurve_ptp.errors import PathError
+from scurve_ptp.motion.circ import plan_circ
 from scurve_ptp.motion.sequence import (
     BlendedMotion,
     SequencePlan,
@@ -30,14 +30,6 @@ from scurve_ptp.motion.sequence import (
 from scurve_ptp.robot.model import Limits
 
 from robots_fixtures import bundled, fk_direct
-
-try:  # CIRC steps where plan_circ exists
-    from scurve_ptp.motion.circ import plan_circ
-except ImportError:  # pragma: no cover - before the CIRC issue
-    plan_circ = None
-
-SLOW = os.environ.get("SCURVE_PTP_SLOW") == "1"
-slow = pytest.mark.skipif(not SLOW, reason="set SCURVE_PTP_SLOW=1 for the random-program sweep")
 
 LIN_LIMITS = dict(tcp_velocity=1.0, tcp_acceleration=5.0, tcp_jerk=50.0)
 PATH_TOL = 1e-6  # m (LIN line) and rad (PTP joint motion)
@@ -66,7 +58,7 @@ def _random_program(robot, rng, n_steps, max_radius=0.1, order=3):
     steps, prog = [], []
     while len(steps) < n_steps:
         x = rng.random()
-        kind = "lin" if x < 0.4 else ("circ" if x < 0.6 and plan_circ is not None else "ptp")
+        kind = "lin" if x < 0.4 else ("circ" if x < 0.6 else "ptp")
         r = float(rng.uniform(0.0, max_radius)) if rng.random() < 0.8 else 0.0
         try:
             if kind == "circ":
@@ -215,7 +207,7 @@ def test_random_programs_3rd_order(name, seed, n):
     assert plan.duration < plan.stop_and_go_duration  # a blend saves time
 
 
-@slow
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(10, 30))
 def test_random_programs_sweep(seed):
     robot = bundled("ur5" if seed % 2 else "panda")

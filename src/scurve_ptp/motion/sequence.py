@@ -49,11 +49,11 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _validate as val
+from ..collision.world import Scene
 from ..core.joints import plan_joints
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, ScurvePtpError
 from ..robot.model import Limits, Robot, check_robot
-from ..scene import Scene
 from .endpoints import collision_options, configuration
 from .plan import PlanBase
 
@@ -315,7 +315,7 @@ class _Space:
              v_bound: np.ndarray) -> bool:
         if not self.world or duration <= 0.0:
             return True
-        from ..check.collision import PeakVelocityTravel, check_swept
+        from ..collision.swept import PeakVelocityTravel, check_swept
         assert self.robot is not None
         res = check_swept(self.robot, evaluate_q, duration,
                           PeakVelocityTravel(v_bound * (1.0 + 1e-9)), self.scene,
