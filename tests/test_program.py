@@ -79,3 +79,43 @@ def test_missing_and_malformed_files(tmp_path):
     bad.write_text("[[step]\nkind = 'ptp'\n")
     with pytest.raises(InvalidInputError, match="a valid TOML file"):
         load_program(bad)
+
+
+# ------------------------------------------------------------------------------------------
+# scurve-ptp run
+# ------------------------------------------------------------------------------------------
+def test_cli_run_plans_the_program_file(tmp_path, capsys):
+    from scurve_ptp.cli import main
+
+    csv = tmp_path / "out" / "cycle.csv"
+    code = main(["run", str(EXAMPLE), "--order", "3", "--collisions", "ignore", "--csv",
+                 str(csv)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    prog = load_program(EXAMPLE)
+    robot = bundled("panda")
+    plan = plan_sequence(robot, prog.steps, prog.start,
+                         **{**prog.options, "order": 3, "collisions": "ignore"})
+    rows = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert rows[-1, 0] == pytest.approx(plan.duration, rel=1e-12)
+    assert f"cycle     {plan.duration:.6f} s" in out
+    assert "saving" in out and "stop" in out
+
+
+def test_cli_run_start_and_robot_options(tmp_path, capsys):
+    from scurve_ptp.cli import main
+
+    prog = tmp_path / "p.toml"
+    prog.write_text('order = 3\ncollisions = "ignore"\n[[step]]\nkind = "ptp"\n'
+                    "joints = [0.3, -1.2, 1.4, -1.6, -1.2, 0.5]\n")
+    assert main(["run", str(prog)]) == 2
+    assert "--robot" in capsys.readouterr().err
+    q0 = [0.2, -1.1, 1.3, -1.5, -1.1, 0.4]
+    assert main(["run", str(prog), "--robot", "ur5", "--start-joints", *map(str, q0)]) == 0
+    out = capsys.readouterr().out
+    robot = bundled("ur5")
+    plan = plan_sequence(robot, [ptp([0.3, -1.2, 1.4, -1.6, -1.2, 0.5])], np.array(q0),
+                         order=3, collisions="ignore")
+    assert f"cycle     {plan.duration:.6f} s" in out
+    assert main(["run", str(tmp_path / "missing.toml"), "--robot", "ur5"]) == 2
+    assert "an existing TOML file" in capsys.readouterr().err

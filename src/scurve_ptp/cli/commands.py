@@ -9,6 +9,8 @@ adding its arguments to its parser and a function running it (returning the exit
   writes samples, a plot and a page on request.
 * ``axis`` — one joint's S-curve: duration, phase times, profile type, peaks (core only).
 * ``robots`` — the bundled robots with their DoF, end-effector frame and limits.
+* ``run`` — plan a program file (:mod:`scurve_ptp.motion.program`) as one blended motion
+  (:func:`~scurve_ptp.motion.sequence.plan_sequence`); the outputs of ``plan``.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ from .common import (
 )
 from .motions import MOTIONS, Context, Motion, option_flags
 from .numbers import integer, number
+from .program import add_run_arguments, cmd_run
 from .outputs import (
     Outputs,
     add_output_options,
@@ -395,5 +398,7 @@ COMMANDS: dict[str, Command] = {
                     _add_axis_arguments, _cmd_axis),
     "robots": Command("list the bundled robots (DoF, frame, limits)", _add_no_arguments,
                       _cmd_robots),
+    "run": Command("plan a program file (TOML steps, blended through their via points)",
+                   add_run_arguments, cmd_run),
 }
 """The sub-commands by name, in the order ``--help`` lists them."""
