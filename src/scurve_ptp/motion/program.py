@@ -146,7 +146,7 @@ def program_from_dict(doc: Any, base: str | pathlib.Path = ".") -> Program:
         if key in doc:
             opts[key] = doc[key]
     if "scene" in doc:
-        from ..scene import Scene, load_scene
+        from ..collision.world import Scene, load_scene
         sc = doc["scene"]
         if isinstance(sc, dict):
             opts["scene"] = Scene.from_dict(sc, base=base)

@@ -884,7 +884,7 @@ class _MovingPTP:
                    getattr(rest, "goal_pose", None), bool(getattr(rest, "position_only",
                                                                   False)))
         if check and T > 0.0:
-            from ..check.collision import PeakVelocityTravel, check_swept, collision_error
+            from ..collision.swept import PeakVelocityTravel, check_swept, collision_error
             res = check_swept(robot, lambda t: ev(np.asarray(t, dtype=float))[0], T,
                               PeakVelocityTravel(np.maximum(pk[:, 0], np.abs(v)) * (1 + 1e-9)),
                               scene, clearance)
