@@ -1065,7 +1065,8 @@ def blend_joint_waypoints(robot_or_limits: Robot | Limits, waypoints: Any, blend
             segments, the path a sampling planner validated) or ``"time"``.
         scene, clearance, collisions: With a robot: as :func:`plan_sequence` (default
             ``"ignore"``: the waypoints' path is taken as already validated; ``"avoid"``
-            checks every segment and blend, and shrinks a blend not proven free).
+            checks every segment — one not proven free is a ``CollisionError``, never a
+            detour — and every blend, and shrinks a blend not proven free).
         strict: Raise on a radius above half of a neighbouring segment instead of shrinking.
         check_dt: Sample period of the plan's check [s] and the blends' FK samples.
 
@@ -1091,7 +1092,8 @@ def blend_joint_waypoints(robot_or_limits: Robot | Limits, waypoints: Any, blend
         world = collision_options(robot, scene, clearance, collisions)
         from .ptp import plan_ptp
         plans = [plan_ptp(robot, s.goal, a, scene=scene, clearance=clearance,
-                          collisions=collisions, order=order, check_dt=check_dt, sync=sync)
+                          collisions=collisions, order=order, check_dt=check_dt, sync=sync,
+                          detour=False)
                  for s, a in zip(steps, wps[:-1], strict=True)]
         space = _Space(robot, robot.nq, "joint", world=world and collisions == "avoid",
                        scene=scene, clearance=float(clearance))
