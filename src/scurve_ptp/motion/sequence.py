@@ -16,9 +16,10 @@ replaces the stop at each via point whose radius is > 0 by a blend:
   them meeting in a middle state ``M = (q_m, v_m, a_m, 0)`` — forward from the entry state,
   and backward in time from the exit state (a transition of the time-reversed motion) —
   which is C3 at the entry, at ``M`` and at the exit. Two middle states are tried and the
-  faster blend kept: the state at the middle of the 3rd-order blend planned under half the
-  jerk limits (its jerk set to 0; a middle state with an acceleration at its limit is slow
-  to reach in 4th order), and the via configuration at rest;
+  faster blend kept: the position and velocity at the middle of the 3rd-order blend planned
+  under half the jerk limits, with zero acceleration and jerk (with that blend's
+  acceleration the core's 4th-order solves took ten times as long on a UR5 program, for a
+  1.4 % shorter cycle), and the via configuration at rest;
 * a blend is kept only where it is proven: not slower than the stop it replaces (the rest of
   step i after ``t_in`` plus step i+1 up to ``t_out``), the TCP within r of the via point on
   dense FK samples, the joints within their position limits, and — with a collision check —
@@ -495,7 +496,8 @@ def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndar
         try:  # the middle of the 3rd-order blend under half the jerk (away from the limits)
             soft = _transition(zero, (va, aa, ja), d_out, (vb, ab, jb),
                                lim._replace(j=np.asarray(lim.j) * MIDDLE_JERK), 3)
-            mids.insert(0, tuple(soft.state(0.5 * soft.duration))[:3])
+            dm, vm = tuple(soft.state(0.5 * soft.duration))[:2]
+            mids.insert(0, (dm, vm, zero))  # (with its acceleration: 10x the core's time)
         except _CORE_FAILURES:
             pass
         for dm, vm, am in mids:
