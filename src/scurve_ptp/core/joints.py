@@ -135,13 +135,15 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
         phase_times.append((ts, tj, ta, tv))
         peaks.append((vm, am, jm, sk))
         cases.append(CASE_OF[fj, fa, fv])
-        durations.append(phase_duration(ts, tj, ta, tv))
+        tk = phase_duration(ts, tj, ta, tv)
+        durations.append(tk)
+        x = vm * tk  # (consistent(d, vm, tk), its bounds written out for speed)
+        if not (d * (1.0 - 1e-6) <= x <= 2.0 * d * (1.0 + 1e-6)) and math.isfinite(tk) \
+                and not consistent(d, vm, tk):
+            raise val.precision_error(d, (vk, ak, jk, sk), len(durations) - 1)
     if not all(map(math.isfinite, durations)):
         k = next(k for k in range(n) if not math.isfinite(durations[k]))
         raise val.overflow_error(dist[k], (vs[k], as_[k], js[k], ss[k]), k)
-    for k, (d, pk, tk) in enumerate(zip(dist, peaks, durations, strict=True)):
-        if d > 0.0 and not consistent(d, pk[0], tk):
-            raise val.precision_error(d, (vs[k], as_[k], js[k], ss[k]), k)
     t_sync = stretch_to_slowest(durations, phase_times, peaks) if mode == "time" else max(durations)
     return JointTrajectory(tuple(p0), tuple(p1), order, mode, t_sync, phase_times, peaks,
                            tuple(cases))

@@ -18,11 +18,29 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
+from dataclasses import FrozenInstanceError
 from typing import Any, NamedTuple, TypeVar
 
 import numpy as np
 
 from ..errors import InvalidInputError
+
+
+class Frozen:
+    """Read-only instances: attributes are set once, by the constructor (``set_fields``)."""
+
+    __slots__ = ()
+
+    def set_fields(self, **fields: Any) -> None:
+        """Set the instance's fields (from its constructor only)."""
+        for name, x in fields.items():
+            object.__setattr__(self, name, x)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise FrozenInstanceError(f"cannot delete field {name!r}")
 
 # Snap signs of the 15 segments (4th order) and jerk signs of the 7 segments (3rd order).
 SNAP_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1, 0, -1, 0, 1, 0, 1, 0, -1], dtype=float)

@@ -7,7 +7,7 @@ import math
 import struct
 import sys
 from collections.abc import Callable
-from dataclasses import FrozenInstanceError, dataclass, field
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -16,6 +16,7 @@ import numpy as np
 from .. import _validate as val
 from ..errors import InvalidInputError
 from .profile import (
+    Frozen,
     Peaks,
     Phases,
     evaluate_table,
@@ -31,7 +32,7 @@ __all__ = ["AxisProfile", "StateProfile", "knot_peaks"]
 _PACKERS: dict[int, Callable[..., bytes]] = {}  # knots -> packer of a from_rows table
 
 
-class StateProfile:
+class StateProfile(Frozen):
     """The profile of one joint, stored as knots with their full state (frozen): what
     :func:`scurve_ptp.plan_axis` always returns. A rest-to-rest plan is its subclass
     :class:`AxisProfile`, which adds the paper's closed form (``phases``, ``peaks``, ``case``);
@@ -69,18 +70,10 @@ class StateProfile:
     def __init__(self, t: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray,
                  j: np.ndarray, u: np.ndarray, order: int = 3, n_brake: int = 0,
                  limits: tuple[float, ...] = (), kind: str = "", direction: int = 0) -> None:
-        for name, x in (("t", t), ("q", q), ("v", v), ("a", a), ("j", j), ("u", u)):
+        for x in (t, q, v, a, j, u):
             x.flags.writeable = False
-            object.__setattr__(self, name, x)
-        for name, x in (("order", order), ("n_brake", n_brake), ("limits", limits),
-                        ("kind", kind), ("direction", direction)):
-            object.__setattr__(self, name, x)
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        raise FrozenInstanceError(f"cannot assign to field {name!r}")
-
-    def __delattr__(self, name: str) -> None:
-        raise FrozenInstanceError(f"cannot delete field {name!r}")
+        self.set_fields(t=t, q=q, v=v, a=a, j=j, u=u, order=order, n_brake=n_brake,
+                        limits=limits, kind=kind, direction=direction)
 
     def __repr__(self) -> str:
         return (f"{type(self).__name__}(duration={self.duration!r}, order={self.order}, "

@@ -4,7 +4,7 @@ evaluated for all joints in one vectorised pass)."""
 
 from __future__ import annotations
 
-from dataclasses import FrozenInstanceError, dataclass, field
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import _validate as val
 from .profile import (
+    Frozen,
     Peaks,
     Phases,
     Samples,
@@ -25,7 +26,7 @@ from .state_profile import AxisProfile, StateProfile, knot_peaks
 __all__ = ["JointTrajectory", "StateTrajectory"]
 
 
-class StateTrajectory:
+class StateTrajectory(Frozen):
     r"""A trajectory of n joints (frozen): one :class:`StateProfile` each — what
     :func:`scurve_ptp.plan_joints` and ``plan_joints_batch(...)[i]`` always return. A
     rest-to-rest plan is its subclass :class:`JointTrajectory`, which adds the paper's closed
@@ -51,15 +52,7 @@ class StateTrajectory:
 
     def __init__(self, axes: tuple[StateProfile, ...], order: int, sync: str,
                  duration: float) -> None:
-        for name, x in (("axes", axes), ("order", order), ("sync", sync),
-                        ("duration", duration)):
-            object.__setattr__(self, name, x)
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        raise FrozenInstanceError(f"cannot assign to field {name!r}")
-
-    def __delattr__(self, name: str) -> None:
-        raise FrozenInstanceError(f"cannot delete field {name!r}")
+        self.set_fields(axes=axes, order=order, sync=sync, duration=duration)
 
     def __repr__(self) -> str:
         return (f"{type(self).__name__}(n={self.n}, order={self.order}, sync={self.sync!r}, "
