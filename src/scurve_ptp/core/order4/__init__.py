@@ -25,7 +25,9 @@ profile is integrated from its knots and checked), in this order:
 A start jerk may first be ramped (full snap) towards a smaller one. A start state that no
 construction holds within the limits gets a brake: the brake part of a full-jerk moving-average
 brake plan (the 3rd-order brake of x3, the average one window later), then a plan from the
-state where it ends (``n_brake`` marks the brake segments).
+state where it ends (``n_brake`` marks the brake segments). The minimum after a brake is the
+fastest of that plan and the lifted brakes (a 3rd-order brake of (v, a, j) to a cruise velocity,
+then a plan from there), so that no duration the planner accepts is below it.
 
 Given durations and time synchronisation: the bang-bang plan stretched by a fifth arc
 (continuation in steps of 25 %), the cruise at a lower velocity, the moving averages with the

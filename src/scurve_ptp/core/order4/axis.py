@@ -40,6 +40,7 @@ class Axis4(BrakeSteps, FastestSteps, DurationSteps, BlockSteps):
         self._ax3_bound = None  # the same, made by lower_bound (for _t_ref)
         self._allow_brake = allow_brake
         self._lb = None  # lower_bound, once the time sync asked for it
+        self._min_alt = None  # the lifted brake and plan of the minimum, where that is one
         self.t_min = self.profile = None
         self._prefixes = self._make_prefixes(force_brake)
         if solve:
@@ -66,6 +67,11 @@ class Axis4(BrakeSteps, FastestSteps, DurationSteps, BlockSteps):
                     self._sub = None
             if best is None:
                 best = self._lifted_brake()
+            else:  # a lifted brake may be faster: the minimum is no longer than what at()
+                lifted = self._fastest_lifted()  # reaches through the lifted brakes
+                if lifted is not None and lifted[0] < best[0]:
+                    best = lifted[:2]
+                    self._min_alt = lifted[2]  # (other durations: its brake first)
         if best is None:
             raise unsolved("q1", self.target[0])
         self.t_min, self.profile = best

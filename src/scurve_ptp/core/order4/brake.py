@@ -11,7 +11,7 @@ import numpy as np
 from ...errors import InvalidInputError
 from ..order3 import Axis3
 from ..state_profile import StateProfile
-from .profile_check import integ4
+from .profile_check import integ4, post_brake_ok
 
 
 def prepend(st, d, sn, p, brake):
@@ -92,6 +92,16 @@ class BrakeSteps:
             return None
         self._brake_piece, self._sub = alts[0]
         return alt_t_min(alts[0]), join(alts[0][0], alts[0][1].profile)
+
+    def _fastest_lifted(self):
+        """The shortest of :meth:`_lifted_alts` that holds the limits after its brake, as
+        (t_min, profile), or None: a minimum no longer than the durations :meth:`at` reaches
+        through the lifted brakes."""
+        for alt in self._lifted_alts():
+            p = join(alt[0], alt[1].profile)
+            if post_brake_ok(p):
+                return alt_t_min(alt), p, alt
+        return None
 
     def _lifted_parts(self, vc):
         """(v, a, j) with snap control is a 3rd-order system, so its solver (with its own brake

@@ -190,6 +190,13 @@ class DurationSteps:
             return _with_duration(self.profile, T)
         if T < self.t_min:
             return None
+        if self._min_alt is not None:  # the minimum's lifted brake first, where it reaches T
+            piece, sub = self._min_alt
+            q = sub.at(T - piece.duration)
+            if q is not None:
+                p = _with_duration(join(piece, q), T)
+                if post_brake_ok(p):
+                    return p
         if self._sub is not None:
             p = self._sub.at(T - self._brake_piece.duration)
             return None if p is None else _with_duration(join(self._brake_piece, p), T)
