@@ -239,9 +239,9 @@ class CollisionWorld:
 
     def exact_bound(self, gdata: pin.GeometryData, k: int, below: float, hull: float
                     ) -> float:
-        """The exact distance of pair ``k`` where it is ≤ ``below`` [m]; else ``below``
-        itself, a lower bound of it (coal's collide with ``below`` as its security margin
-        tells which, ~5x cheaper than a mesh distance). ``hull``: its hull distance."""
+        """The exact distance of pair ``k`` where it is ≤ ``below`` [m]; else the float just
+        above ``below``, a lower bound of it (coal's collide with ``below`` as its security
+        margin tells which, ~5x cheaper than a mesh distance). ``hull``: its hull distance."""
         a, b = self.pair_list[k]
         ga = self.exact[a] if self.exact[a] is not None else self.hulls[a]
         gb = self.exact[b] if self.exact[b] is not None else self.hulls[b]
@@ -252,7 +252,7 @@ class CollisionWorld:
             return self.exact_distance(gdata, k, hull)
         if hull <= 0.0 and self._nested(a, b, Ma, Mb):
             return 0.0
-        return max(float(below), 0.0)
+        return math.nextafter(max(float(below), 0.0), math.inf)  # apart: more than below
 
     def _nested(self, a: int, b: int, Ma: pin.SE3, Mb: pin.SE3) -> bool:
         """Whether one of two objects whose surfaces are apart lies inside the other: a point

@@ -69,7 +69,7 @@ if TYPE_CHECKING:
 __all__ = [
     "COLLISION_MODES", "DEFAULT_BUDGET", "EXACT_MARGIN", "Contact", "MonotoneTravel",
     "PeakVelocityTravel", "SweptResult", "check_plan_collisions", "check_segment",
-    "check_swept", "collision_error", "monotone_travel", "travel_bound",
+    "check_swept", "collision_error", "monotone_travel", "result_lines", "travel_bound",
 ]
 
 DEFAULT_BUDGET = 100_000
@@ -494,10 +494,9 @@ def check_segment(robot: Robot, q0: Any, q1: Any, scene: Obstacles | None = None
                        budget)
 
 
-def collision_error(results: Sequence[SweptResult], what: str = "candidate"
-                    ) -> CollisionError:
-    """The :class:`~scurve_ptp.errors.CollisionError` for moves none of which is proven free
-    (``results``: one per candidate, in the order tried)."""
+def result_lines(results: Sequence[SweptResult], what: str = "candidate") -> list[str]:
+    """One line per result: ``"<what> k: contact a / b at t = … s"`` or ``"<what> k: not
+    proven free (reason)"``."""
     lines = []
     for k, r in enumerate(results):
         if r.contact is not None:
@@ -505,6 +504,14 @@ def collision_error(results: Sequence[SweptResult], what: str = "candidate"
                          f"t = {r.contact.time:.4g} s")
         else:
             lines.append(f"{what} {k}: not proven free ({r.reason})")
+    return lines
+
+
+def collision_error(results: Sequence[SweptResult], what: str = "candidate"
+                    ) -> CollisionError:
+    """The :class:`~scurve_ptp.errors.CollisionError` for moves none of which is proven free
+    (``results``: one per candidate, in the order tried)."""
+    lines = result_lines(results, what)
     n = len(results)
     msg = (f"no collision-free motion among {n} {what}{'s' if n != 1 else ''}"
            + (f" (clearance {results[0].clearance:g} m)" if n and results[0].clearance else "")
