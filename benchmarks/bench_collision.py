@@ -5,17 +5,19 @@ Run:  .venv/bin/python benchmarks/bench_collision.py                 (100 plans 
       .venv/bin/python benchmarks/bench_collision.py --plans 200     (the README's numbers)
       .venv/bin/python benchmarks/bench_collision.py --static-only   (query costs only)
       .venv/bin/python benchmarks/bench_collision.py --many          (world build, many boxes)
+      .venv/bin/python benchmarks/bench_collision.py --verdicts 2000 (hull vs exact verdicts)
 
 UR5 and Panda, random ``plan_ptp`` moves (10 per scene) among 5 random boxes of 4-25 cm and a
 table plane; start and goal-pose configurations collision-free, IK picks the fastest of 4
 candidates (which may collide). Per plan: the swept check (exact monotone travel, clearance
 0; hulls first, exact meshes where the hulls are close) — wall time and geometry queries
-(hull and exact-mesh queries, each counted once; the exact ones also shown alone). Peer: for the plans the swept check proves free, the
-fixed-step sampling that gives the same certificate (all pairs at every sample, the fewest
-uniform intervals for which the largest pair travel between samples is below the smallest
-sampled distance, found by doubling and bisection; only the final run is counted, as if the
-right step were known in advance — flattering to sampling). Also the static query costs per
-configuration (best of 5 blocks). The machine is shared: the load average is printed.
+(hull and exact-mesh queries, each counted once; the exact ones also shown alone). Peer: for
+the plans the swept check proves free, the fixed-step sampling that gives the same
+certificate (all pairs at every sample on the hulls, the fewest uniform intervals for which
+the largest pair travel between samples is below the smallest sampled distance, found by
+doubling and bisection; only the final run is counted, as if the right step were known in
+advance — flattering to sampling). Also the static query costs per configuration (best of 5
+blocks). The machine is shared: the load average is printed.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ import pinocchio as pin
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
 
 from collision_harness import (  # noqa: E402
+    exact_distance,
     fixed_step_needed,
     random_plan,
     random_scene,
@@ -181,6 +184,36 @@ def many_table(counts: list[int]) -> None:
     print()
 
 
+def verdict_table(robots: list[str], n: int) -> None:
+    """Random configurations (self-collision and 5 boxes + table): how many the hulls and the
+    exact tier call colliding, against the ground truth's exact-mesh distance (harness)."""
+    print(f"state verdicts on {n} random configurations per robot (5 boxes + table) against "
+          "the exact-mesh ground truth\n")
+    print("| robot | hulls: colliding | of which > 1 mm apart | exact: colliding | of which > 1 mm "
+          "apart | exact: free but in contact | exact in_collision µs median |")
+    print("|---|---|---|---|---|---|---|")
+    for name in robots:
+        r = robot(name)
+        rng = np.random.default_rng(5)
+        scene = random_scene(rng, r)
+        hh = hf = eh = ef = miss = 0
+        ts = []
+        for _ in range(n):
+            q = r.random_configuration(rng)
+            truth = exact_distance(r, scene, q)
+            hull = in_collision(r, q, scene, exact=False)
+            t0 = time.perf_counter()
+            hit = in_collision(r, q, scene)
+            ts.append((time.perf_counter() - t0) * 1e6)
+            hh += hull
+            hf += hull and truth > 1e-3
+            eh += hit
+            ef += hit and truth > 1e-3
+            miss += (not hit) and truth <= 0.0
+        print(f"| {name} | {hh} | {hf} | {eh} | {ef} | {miss} | {_med(ts):.0f} |")
+    print()
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--plans", type=int, default=100, help="plans per robot (default 100)")
@@ -190,11 +223,16 @@ def main() -> None:
     ap.add_argument("--reps", type=int, default=2000, help="static queries per block")
     ap.add_argument("--static-only", action="store_true")
     ap.add_argument("--many", action="store_true", help="only the many-boxes table")
+    ap.add_argument("--verdicts", type=int, default=0, metavar="N",
+                    help="only the state-verdict table on N random configurations")
     args = ap.parse_args()
     robots = args.robots.split(",")
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores\n")
     if args.many:
         many_table([1000, 2000, 4000, 10000])
+        return
+    if args.verdicts:
+        verdict_table(robots, args.verdicts)
         return
     if not args.static_only:
         swept_table(robots, args.plans, args.per_scene, args.seed)

@@ -393,3 +393,26 @@ def test_report_sections_are_objects_with_flat_properties():
     assert set(rep.as_dict()) >= {"robot", "tcp_peak_speed", "collision_note", "problems", "ok"}
     with pytest.raises(AttributeError):
         rep.tcp_peak_speed = 0.0  # read-only
+
+
+def test_a_start_micrometres_above_the_table_is_proven_free():
+    """A link 3 µm above the table plane at the start: the half-space distance is closed-form,
+    so its tolerance is 1e-9 m, not GJK's 1e-5 m (with which the move was "not proven")."""
+    r = robot("ur5")
+    q0 = np.array(r.home, dtype=float)
+    q0[1] += 1.2  # the arm bent down towards the table
+    probe = Scene()
+    probe.add_plane("table", (0.0, 0.0, 1.0), -5.0)
+    w = state.collision_world(r, probe)
+    data, gdata = w.new_data()
+    w.place(q0, data, gdata)
+    which = np.array([k for k, n in enumerate(w.pair_names) if "table" in n])
+    lowest = float(np.min(w.pair_distances(gdata, which))) - 5.0  # z of the lowest point
+    sc = Scene()
+    sc.add_plane("table", (0.0, 0.0, 1.0), lowest - 3e-6)
+    d, pair = r.distance(q0, sc)
+    assert abs(d - 3e-6) < 1e-9 and "table" in pair
+    q1 = q0.copy()
+    q1[1] -= 0.5  # lift away
+    plan = plan_ptp(r, q1, start=q0, scene=sc)
+    assert plan.collision_results[-1].free is True

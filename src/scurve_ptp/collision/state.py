@@ -54,6 +54,7 @@ import pinocchio as pin
 from .._validate import as_float
 from ..errors import InvalidInputError
 from .geometry import (
+    DIST_TOL_ABS,
     MeshData,
     Obstacles,
     RobotGeometry,
@@ -71,6 +72,9 @@ __all__ = ["WORLD_CACHE_SIZE", "CollisionWorld", "collision_world", "distance",
 
 WORLD_CACHE_SIZE = 8
 """Worlds (scene versions) kept per robot."""
+
+HALFSPACE_TOL_ABS = 1e-9
+"""[m] Tolerance of a distance to a half-space (closed form in coal, no GJK iteration)."""
 
 _REQ = coal.DistanceRequest()
 _DISTANCE_GROW = (0.05, 1.0, math.inf)  # [m] broad-phase margins tried by distance()
@@ -128,6 +132,9 @@ class CollisionWorld:
         self_pair: (P,) True for robot-robot pairs.
         pair_lever: (P, nv) lever arms of the pairs' relative motion [m/rad or m/m].
         refine: (P,) whether the pair has an exact tier above its hulls.
+        pair_tol: (P,) [m] the absolute tolerance of the pair's distance: GJK's
+            (:data:`~.geometry.DIST_TOL_ABS`), or 1e-9 for a pair with a half-space (closed
+            form).
         skipped: ``(robot geometry, obstacle, reason)`` of the robot × obstacle pairs not
             checked: ``"static"`` (robot geometry fixed to the world, apart from the
             obstacle), ``"static_contact"`` (fixed to the world and touching it, e.g. the
@@ -148,6 +155,7 @@ class CollisionWorld:
     pair_lever: np.ndarray
     refine: np.ndarray
     skipped: tuple[tuple[str, str, str], ...]
+    pair_tol: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
     robot_support: tuple[tuple[np.ndarray, float], ...] = field(repr=False, default=())
     obstacle_box: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 2, 3)))
     robot_lever: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 0)))
@@ -388,16 +396,17 @@ def _build_world(geo: RobotGeometry, scene: Obstacles | None) -> CollisionWorld:
                            np.asarray(geo.lever)[pairs[n_self:, 0]]])
     is_half = np.array([isinstance(h, coal.Halfspace | coal.Plane) for h in hulls])
     has_exact = np.array([e is not None for e in exact])
-    refine = (has_exact[pairs[:, 0]] | has_exact[pairs[:, 1]]) & \
-        ~(is_half[pairs[:, 0]] | is_half[pairs[:, 1]])
+    half_pair = is_half[pairs[:, 0]] | is_half[pairs[:, 1]]
+    refine = (has_exact[pairs[:, 0]] | has_exact[pairs[:, 1]]) & ~half_pair
+    pair_tol = np.where(half_pair, HALFSPACE_TOL_ABS, DIST_TOL_ABS)
     pair_names = tuple((names[a], names[b]) for a, b in pairs.tolist())
     obstacle_box = np.asarray(boxes, dtype=float).reshape(-1, 2, 3)
-    for x in (pairs, plev, self_flags, refine, obstacle_box):
+    for x in (pairs, plev, self_flags, refine, obstacle_box, pair_tol):
         x.setflags(write=False)
     return CollisionWorld(model, geo.geom_model, n_robot, tuple(names), tuple(hulls),
                           tuple(exact), tuple(meshes), tuple(placements), pairs, pair_names,
-                          self_flags, plev, refine, tuple(skipped), support, obstacle_box,
-                          np.asarray(geo.lever))
+                          self_flags, plev, refine, tuple(skipped), pair_tol, support,
+                          obstacle_box, np.asarray(geo.lever))
 
 
 _WORLDS: weakref.WeakKeyDictionary[Any, OrderedDict[tuple[int, int], tuple[Any, Any]]] = \

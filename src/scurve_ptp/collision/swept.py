@@ -11,7 +11,9 @@ travel spent before ``t``). The interval is free with clearance ``c`` when
     D < d(t0) + d(t1) − 2c
 
 (implied by the one-sided ``D < d(t0) − c``, and it uses both samples). Distances are first
-reduced by ``1e-5 m + 1e-5 |d|`` (GJK's stopping tolerance). ``d`` is the tightest sound
+reduced by ``1e-5 m + 1e-5 |d|`` (GJK's stopping tolerance; ``1e-9 m + 1e-5 |d|`` for a pair
+with a half-space, whose distance coal computes in closed form, so that a link resting a few
+micrometres above a table can still be proven free). ``d`` is the tightest sound
 distance at hand (:meth:`~.state.CollisionWorld.distances`): the hulls' (a lower bound), or
 the exact meshes' where the hulls are within ``c + min(D/2, EXACT_MARGIN)`` of each other —
 in particular wherever the hulls violate the clearance, so every contact reported is one of
@@ -59,7 +61,7 @@ import pinocchio as pin
 from .._validate import as_float
 from ..core.profile import Samples
 from ..errors import CollisionError, InvalidInputError
-from .geometry import DIST_TOL_ABS, DIST_TOL_REL, Obstacles
+from .geometry import DIST_TOL_REL, Obstacles
 from .state import CollisionWorld, collision_world
 
 if TYPE_CHECKING:
@@ -285,8 +287,8 @@ def _travel_batch(travel: Any, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray,
     return out
 
 
-def _safe(d: np.ndarray) -> np.ndarray:
-    return d - (DIST_TOL_ABS + DIST_TOL_REL * np.abs(d))
+def _safe(d: np.ndarray, tol: np.ndarray) -> np.ndarray:
+    return d - (tol + DIST_TOL_REL * np.abs(d))
 
 
 def _count(name: str, value: Any) -> int:
@@ -400,7 +402,9 @@ def check_swept(robot: Robot, evaluate_q: Callable[..., Any], duration: float, t
     d0 = sample(0.0, qe[0], all_pairs, below)
     d1 = sample(T, qe[1], all_pairs, below)
     # One node: (t0, t1, q0, q1, pair indices, safe d0, safe d1).
-    level = [(0.0, T, qe[0], qe[1], all_pairs, _safe(d0), _safe(d1))]
+    tol = w.pair_tol
+    level = [(0.0, T, qe[0], qe[1], all_pairs, _safe(d0, tol[all_pairs]),
+              _safe(d1, tol[all_pairs]))]
     while level:
         if contact is not None:
             level = [n for n in level if n[0] < contact.time]
@@ -438,7 +442,7 @@ def check_swept(robot: Robot, evaluate_q: Callable[..., Any], duration: float, t
                 unresolved += 1
                 unresolved_t0 = min(unresolved_t0, t0)
                 continue
-            dm = _safe(sample(float(tm), q, sub, thr))
+            dm = _safe(sample(float(tm), q, sub, thr), tol[sub])
             nxt.append((t0, float(tm), q0, q, sub, s0[need], dm))
             nxt.append((float(tm), t1, q, q1, sub, dm, s1[need]))
         level = nxt
