@@ -17,6 +17,7 @@ from scipy.optimize import minimize_scalar
 import scurve_ptp as sp
 from scurve_ptp import InvalidInputError
 from scurve_ptp.errors import PathError
+from scurve_ptp.motion.circ import plan_circ
 from scurve_ptp.motion.sequence import (
     BlendedMotion,
     SequencePlan,
@@ -29,7 +30,6 @@ from scurve_ptp.motion.sequence import (
 from scurve_ptp.robot.model import Limits
 
 from robots_fixtures import bundled, fk_direct
-
 
 LIN_LIMITS = dict(tcp_velocity=1.0, tcp_acceleration=5.0, tcp_jerk=50.0)
 PATH_TOL = 1e-6  # m (LIN line) and rad (PTP joint motion)
@@ -50,27 +50,42 @@ def _offset(robot, q, d):
 # ------------------------------------------------------------------------------------------
 # Random programs
 # ------------------------------------------------------------------------------------------
-def _random_program(robot, rng, n_steps, max_radius=0.1):
+def _random_program(robot, rng, n_steps, max_radius=0.1, order=3):
     """Steps with their programmed data: (kind, goal q, goal point, line start point). The
     goals are reached by planning each step alone (the test's own plans), so a program that
     cannot be planned is redrawn step by step."""
     q = robot.home.copy()
     steps, prog = [], []
     while len(steps) < n_steps:
-        kind = "lin" if rng.random() < 0.5 else "ptp"
+        x = rng.random()
+        kind = "lin" if x < 0.4 else ("circ" if x < 0.6 else "ptp")
         r = float(rng.uniform(0.0, max_radius)) if rng.random() < 0.8 else 0.0
         try:
+            if kind == "circ":
+                goal = _offset(robot, q, rng.uniform(-0.2, 0.2, 3))
+                a_pt, b_pt = _pos(robot, q), goal.translation
+                mid = 0.5 * (a_pt + b_pt)
+                side = np.cross(b_pt - a_pt, rng.normal(size=3))
+                via = mid + side / np.linalg.norm(side) * rng.uniform(0.02, 0.06)
+                p = plan_circ(robot, goal, q, via=via, collisions="ignore", order=order,
+                              **LIN_LIMITS)
+                step = circ(goal, via=via, blend=r, **LIN_LIMITS)
+                prog.append((kind, p, a_pt, b_pt, via))
+                steps.append(step)
+                q = p.q_goal
+                continue
             if kind == "lin":
                 goal = _offset(robot, q, rng.uniform(-0.2, 0.2, 3))
-                p = sp.plan_lin(robot, goal, q, collisions="ignore", order=3, **LIN_LIMITS)
+                p = sp.plan_lin(robot, goal, q, collisions="ignore", order=order,
+                                **LIN_LIMITS)
                 step = lin(goal, blend=r, **LIN_LIMITS)
             else:
                 goal = robot.clip(q + rng.uniform(-0.6, 0.6, robot.nv))
-                p = sp.plan_ptp(robot, goal, q, collisions="ignore", order=3)
+                p = sp.plan_ptp(robot, goal, q, collisions="ignore", order=order)
                 step = ptp(goal, blend=r)
         except PathError:
             continue
-        prog.append((kind, p, _pos(robot, q), _pos(robot, p.q_goal)))
+        prog.append((kind, p, _pos(robot, q), _pos(robot, p.q_goal), None))
         steps.append(step)
         q = p.q_goal
     return steps, prog
@@ -88,6 +103,18 @@ def _on_ptp(plan_ref, q, t_guess):
     return float(res.fun)
 
 
+def _circle_distance(p, a, via, b):
+    """Distance of p from the circle through a, via, b (the test's own circumcircle)."""
+    u, w = via - a, b - a
+    n = np.cross(u, w)
+    c = a + (np.cross(n, u) * (w @ w) + np.cross(w, n) * (u @ u)) / (2.0 * (n @ n))
+    n = n / np.linalg.norm(n)
+    R = np.linalg.norm(a - c)
+    h = (p - c) @ n
+    rho = np.linalg.norm((p - c) - h * n)
+    return float(math.hypot(h, rho - R))
+
+
 def _line_distance(p, a, b):
     ab = b - a
     lam = np.clip((p - a) @ ab / (ab @ ab), 0.0, 1.0) if ab @ ab > 0 else 0.0
@@ -98,7 +125,7 @@ def _check_program(robot, plan, prog, n_samples=1500):
     """Every property of the issue on one planned program."""
     assert isinstance(plan, SequencePlan)
     # stop and go: the steps planned one by one by the test
-    sg = math.fsum(p.duration for _, p, _, _ in prog)
+    sg = math.fsum(entry[1].duration for entry in prog)
     assert plan.stop_and_go_duration == pytest.approx(sg, rel=1e-12)
     assert plan.duration <= plan.stop_and_go_duration * (1 + 1e-12)
     info = plan.steps
@@ -122,9 +149,11 @@ def _check_program(robot, plan, prog, n_samples=1500):
             assert np.linalg.norm(pk - via) <= r * (1 + SPHERE_RTOL) + 1e-12
             continue
         i = next(i for i, st in enumerate(info) if st.start - 1e-12 <= tk <= st.end + 1e-12)
-        kind, p_ref, a_pt, b_pt = prog[i]
+        kind, p_ref, a_pt, b_pt, via = prog[i]
         if kind == "lin":
             assert _line_distance(pk, a_pt, b_pt) <= PATH_TOL, (k, i)
+        elif kind == "circ":
+            assert _circle_distance(pk, a_pt, via, b_pt) <= PATH_TOL, (k, i)
         elif k % 5 == 0:  # (the PTP distance is a search: every 5th sample)
             assert _on_ptp(p_ref, q[k], tk - info[i].start) <= PATH_TOL, (k, i)
     # continuity at every junction (piece boundaries)
@@ -151,8 +180,8 @@ def _ruckig_blend(robot, plan):
     for st in plan.steps:
         if st.blend_start is None:
             continue
-        q0, v0, a0, _ = (x[0] for x in plan.state([st.blend_start]))
-        q1, v1, a1, _ = (x[0] for x in plan.state([st.blend_end]))
+        q0, v0, a0, _ = plan.state(st.blend_start)
+        q1, v1, a1, _ = plan.state(st.blend_end)
         otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
         inp.current_position, inp.current_velocity = list(q0), list(v0)
         inp.current_acceleration = list(a0)
@@ -183,8 +212,8 @@ def test_random_programs_3rd_order(name, seed, n):
 def test_random_programs_sweep(seed):
     robot = bundled("ur5" if seed % 2 else "panda")
     rng = np.random.default_rng(seed)
-    steps, prog = _random_program(robot, rng, int(rng.integers(3, 11)))
     order = 3 if seed % 3 else 4
+    steps, prog = _random_program(robot, rng, int(rng.integers(3, 11)), order=order)
     plan = plan_sequence(robot, steps, robot.home, order=order, collisions="ignore")
     _check_program(robot, plan, prog)
     if order == 3:
@@ -201,9 +230,9 @@ def test_program_4th_order_is_c3_on_its_paths():
     q3 = robot.clip(p2.q_goal + np.array([-0.3, 0.2, -0.2, 0.1, 0.2, -0.3]))
     p3 = sp.plan_ptp(robot, q3, p2.q_goal, collisions="ignore")
     steps = [lin(g1, blend=0.05, **LIN_LIMITS), lin(g2, blend=0.05, **LIN_LIMITS), ptp(q3)]
-    prog = [("lin", p1, _pos(robot, q0), _pos(robot, p1.q_goal)),
-            ("lin", p2, _pos(robot, p1.q_goal), _pos(robot, p2.q_goal)),
-            ("ptp", p3, _pos(robot, p2.q_goal), _pos(robot, q3))]
+    prog = [("lin", p1, _pos(robot, q0), _pos(robot, p1.q_goal), None),
+            ("lin", p2, _pos(robot, p1.q_goal), _pos(robot, p2.q_goal), None),
+            ("ptp", p3, _pos(robot, p2.q_goal), _pos(robot, q3), None)]
     plan = plan_sequence(robot, steps, q0, collisions="ignore")
     assert plan.order == 4
     _check_program(robot, plan, prog)
@@ -255,7 +284,7 @@ def test_last_step_ends_at_rest():
     plan = plan_sequence(robot, [lin(g1, blend=0.05, **LIN_LIMITS)], q0, order=3,
                          collisions="ignore")
     assert plan.steps[-1].blend_used == 0.0 and "ends at rest" in plan.steps[-1].note
-    q, v, a, j = plan.state([plan.duration])
+    q, v, a, j = plan.state(plan.duration)
     assert np.all(v == 0.0) and np.all(a == 0.0)
     with pytest.raises(InvalidInputError, match="last step"):
         plan_sequence(robot, [lin(g1, blend=0.05, **LIN_LIMITS)], q0, order=3,
@@ -290,6 +319,10 @@ def test_steps_and_arguments_are_validated():
         ptp([0.0] * 6, scene=None)
     with pytest.raises(InvalidInputError, match="via"):
         circ(np.eye(4))
+    with pytest.raises(InvalidInputError, match="an option of plan_ptp"):
+        ptp([0.0] * 6, speed=2.0)
+    with pytest.raises(InvalidInputError, match="tcp_velocity"):
+        lin(np.eye(4), tcp_acceleration=1.0, tcp_jerk=10.0)
     robot = bundled("ur5")
     with pytest.raises(InvalidInputError, match="steps"):
         plan_sequence(robot, [], robot.home)
@@ -354,3 +387,69 @@ def test_joint_waypoints_with_a_robot_is_a_plan():
         blend_joint_waypoints(robot, wps, [0.1, 0.1, 0.1])
     with pytest.raises(InvalidInputError, match="robot_or_limits"):
         blend_joint_waypoints("panda", wps, 0.1)
+
+
+# ------------------------------------------------------------------------------------------
+# Re-planning from a moving state
+# ------------------------------------------------------------------------------------------
+def test_program_replanned_from_a_moving_state():
+    ruckig = pytest.importorskip("ruckig")
+    robot = bundled("ur5")
+    q0 = robot.home
+    q1 = robot.clip(q0 + np.array([0.5, -0.3, 0.4, 0.2, -0.3, 0.5]))
+    g2 = _offset(robot, q1, (0.1, 0.05, -0.05))
+    first = plan_sequence(robot, [ptp(q1), lin(g2, **LIN_LIMITS)], q0, order=3,
+                          collisions="ignore")
+    t_cut = 0.4 * first.steps[0].end
+    state = first.state(t_cut)
+    assert np.any(np.abs(state[1]) > 0.1)  # moving
+    q2 = robot.clip(q1 - 0.3)
+    again = plan_sequence(robot, [ptp(q2), lin(g2, **LIN_LIMITS)], state, order=3,
+                          collisions="ignore")
+    for x, y in zip(again.state(0.0)[:3], state[:3], strict=True):  # (3rd order: C2)
+        np.testing.assert_allclose(x, y, atol=1e-12)
+    # the first step is Ruckig's minimum from the state to q2 at rest
+    lim, n = robot.limits, robot.nv
+    otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
+    inp.current_position, inp.current_velocity = list(state[0]), list(state[1])
+    inp.current_acceleration = list(state[2])
+    inp.target_position = list(q2)
+    inp.target_velocity, inp.target_acceleration = [0.0] * n, [0.0] * n
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(lim.v), list(lim.a), list(lim.j)
+    assert otg.calculate(inp, traj) == ruckig.Result.Working
+    assert again.steps[0].end == pytest.approx(traj.duration, rel=1e-9)
+    assert again.check.ok, again.check.problems
+    np.testing.assert_allclose(again.q_goal, first.q_goal, atol=1e-9)
+    with pytest.raises(InvalidInputError, match="PTP first step"):
+        plan_sequence(robot, [lin(g2, **LIN_LIMITS)], state, order=3, collisions="ignore")
+
+
+def test_moving_start_4th_order_is_c3_at_the_start():
+    robot = bundled("panda")
+    q0 = robot.home
+    q1 = robot.clip(q0 + 0.3)
+    first = plan_sequence(robot, [ptp(q1)], q0, collisions="ignore")
+    state = first.state(0.3 * first.duration)
+    q2 = robot.clip(q1 + 0.2)
+    again = plan_sequence(robot, [ptp(q2, blend=0.05), ptp(q0)], state, collisions="ignore")
+    for x, y in zip(again.state(0.0), state, strict=True):
+        np.testing.assert_allclose(x, y, atol=1e-12)
+    assert again.check.ok, again.check.problems
+    assert again.duration <= again.stop_and_go_duration * (1 + 1e-12)
+
+
+def test_check_measures_the_distance_from_the_programmed_path():
+    robot = bundled("ur5")
+    q0 = robot.home
+    g1 = _offset(robot, q0, (0.12, 0.0, 0.0))
+    g2 = _offset(robot, q0, (0.12, 0.12, 0.0))
+    plan = plan_sequence(robot, [lin(g1, blend=0.03, **LIN_LIMITS), lin(g2, **LIN_LIMITS)],
+                         q0, order=3, collisions="ignore")
+    pts = np.array([_pos(robot, q) for q in plan.evaluate(np.linspace(0, plan.duration, 500))[0]])
+    d = plan.path.distance(pts)
+    assert np.max(d) <= 0.03 * (1 + 1e-9)  # off the lines only inside the sphere
+    assert np.max(d) > 1e-3  # the corner is cut
+    dev = getattr(plan.check, "max_path_deviation", None)  # (the check's path option)
+    if dev is not None:
+        assert dev == pytest.approx(float(np.max(plan.path.distance(
+            np.array([_pos(robot, q) for q in plan.sample(plan.check.dt).q])))), rel=1e-9)

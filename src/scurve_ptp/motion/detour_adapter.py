@@ -9,8 +9,9 @@
 * :func:`time_segments` — the rest-to-rest S-curve of each straight segment of a joint path
   (phase synchronised: each stays on its straight line, as the swept check proved it).
 
-Today they sit on :mod:`scurve_ptp.robot.collision` and :mod:`scurve_ptp.check.collision`
-(convex hulls; the exact-mesh collision layer replaces them) and on the core's
+They sit on :mod:`scurve_ptp.collision` (exact meshes where the hulls are too close:
+:func:`scurve_ptp.collision.state.distance` and :func:`scurve_ptp.collision.check_swept`)
+and on the core's
 :func:`~scurve_ptp.core.joints.plan_joints` driven stop-and-go (the sequence machinery's
 blends replace it). Switching either is a change of this file only.
 """
@@ -21,11 +22,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..check.collision import MonotoneTravel, SweptResult, check_swept
+from ..collision import state as collision_state
+from ..collision.swept import MonotoneTravel, SweptResult, check_swept
+from ..collision.world import Scene
 from ..core.joints import JointTrajectory, plan_joints
-from ..robot import collision as robot_collision
 from ..robot.model import Limits, Robot
-from ..scene import Scene
 
 __all__ = ["SEGMENT_BUDGET", "segment_check", "state_distance", "time_segments"]
 
@@ -37,7 +38,7 @@ the segment counts as blocked, never as free)."""
 def state_distance(robot: Robot, q: np.ndarray, scene: Scene | None
                    ) -> tuple[float, tuple[str, str] | None]:
     """Smallest pair distance [m] at ``q`` (nq) and its pair (``(inf, None)``: no pairs)."""
-    return robot_collision.distance(robot, q, scene)
+    return collision_state.distance(robot, q, scene)
 
 
 def segment_check(robot: Robot, configurations: Callable[[np.ndarray], np.ndarray],

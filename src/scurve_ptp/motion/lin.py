@@ -25,8 +25,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from ..collision.world import Scene
 from ..robot.model import Robot
-from ..scene import Scene
 from .path.line import LinePath
 from .path.plan import ROT_PER_METRE, PathPlan, plan_path
 
@@ -111,7 +111,7 @@ def plan_lin(
         The :class:`LinPlan`.
 
     Collisions: with ``collisions="avoid"`` (default) the line's motion goes through the swept
-    check (:func:`scurve_ptp.check.collision.check_swept`, with the robot's self-collisions
+    check (:func:`scurve_ptp.collision.check_swept`, with the robot's self-collisions
     and ``scene`` at ``clearance``); a line that is not proven free raises
     :class:`~scurve_ptp.CollisionError` (there is no other candidate: the line is the line).
     ``"report"`` returns it and the check reports; ``"ignore"`` skips the check. A start or

@@ -29,13 +29,13 @@ import numpy as np
 import pinocchio as pin
 
 from ... import _validate as val
-from ...check.collision import SweptResult, check_plan_collisions, collision_error
+from ...collision.swept import SweptResult, check_plan_collisions, collision_error
+from ...collision.world import Scene
 from ...core.axis import AxisProfile, plan_axis
 from ...errors import InvalidInputError
 from ...robot.ik import beyond_reach
 from ...robot.model import Limits, Robot, check_robot, require_snap
 from ...robot.poses import as_se3
-from ...scene import Scene
 from ..endpoints import (
     collision_options,
     configuration,
@@ -46,8 +46,8 @@ from ..endpoints import (
 )
 from ..plan import PlanBase
 from .base import Path
-from .follower import Kinematics, path_error, walk
-from .series import Series
+from .follower import MIN_NODES, Kinematics, path_error, walk
+from .series import FIT_RTOL, Series
 from .stretch import stretch
 
 __all__ = ["ROT_PER_METRE", "PathPlan", "cartesian_limits", "plan_path"]
@@ -228,6 +228,9 @@ def plan_path(
     clearance: Any,
     collisions: Any,
     speed_cap: Callable[[Path, tuple[float, ...]], float] | None = None,
+    fit_rtol: float = FIT_RTOL,
+    min_nodes_redundant: int = MIN_NODES,
+    substeps_redundant: int = 1,
     **fields: Any,
 ) -> Any:
     """The plan of class ``cls`` of a motion along ``build(start placement, goal placement)``.
@@ -235,8 +238,10 @@ def plan_path(
     Validates the common arguments (named as the planners name them), resolves the start
     and the goal (:mod:`..endpoints`), builds the path, plans ``u(t)`` under the path's
     limits (``speed_cap(path, tcp)``, if given, a further cap on ``u̇`` [1/s]), walks and
-    fits the joint path, stretches for the joint limits and checks collisions. ``fields``
-    are passed to ``cls``.
+    fits the joint path (to ``fit_rtol`` of max |q'| at the validation nodes, from the
+    degree ``min_nodes_redundant`` and with ``substeps_redundant`` RK4 steps per interval for
+    more than 6 joints: :func:`.follower.walk`),
+    stretches for the joint limits and checks collisions. ``fields`` are passed to ``cls``.
     """
     check_robot(robot)
     if robot.nv < 6:
@@ -262,7 +267,7 @@ def plan_path(
 
     q_start, start_pose = start_configuration(robot, start, position_only=False, tol=ik_tol,
                                               max_time=ik_max_time, seed=seed)
-    if world:
+    if world and collisions == "avoid":  # "report" plans from and to a contact
         free_configuration(robot, "start", q_start, scene, clearance)
     oM0 = start_pose if start_pose is not None else robot.fk(q_start)
     goal_pose: pin.SE3 | None = None
@@ -290,7 +295,8 @@ def plan_path(
         q_end = q_start.copy()
     else:
         coef, q_start, q_end = walk(robot, path, q_start, ik_tol, prof.peaks.v,
-                                    np.asarray(limits.v, dtype=float))
+                                    np.asarray(limits.v, dtype=float), fit_rtol,
+                                    min_nodes_redundant, substeps_redundant)
     if q_goal_req is not None and path.moves:
         if robot.nv == 6 and not same_configuration(robot, q_end, q_goal_req):
             raise path_error(robot, path, 1.0, f"the {path.noun} from the start's IK branch "
@@ -300,7 +306,7 @@ def plan_path(
     series = Series(coef)
     lam, peaks = stretch(robot, series, prof, limits, order, max_stretch, path)
     prof_s = prof.time_scaled(lam) if lam != 1.0 else prof
-    if world:
+    if world and collisions == "avoid":
         free_configuration(robot, "goal", q_end, scene, clearance)
     plan = cls(
         robot=robot, q_start=q_start, q_goal=q_end, duration=prof_s.duration, profile=prof_s,
