@@ -25,6 +25,7 @@ from collision_harness import (
     robot,
     swept,
 )
+from conftest import SLOW
 from robots_fixtures import kinova
 
 from scurve_ptp import CollisionError, InvalidInputError, Scene, plan_ptp
@@ -32,8 +33,6 @@ from scurve_ptp import collision as api
 from scurve_ptp.check import collision as cc
 from scurve_ptp.collision import state
 from scurve_ptp.collision.world import load_scene
-
-SLOW = os.environ.get("SCURVE_PTP_SLOW") == "1"
 
 
 def _robot(name):

@@ -105,7 +105,7 @@ def plan_circ(
     velocity_scaling: float = 1.0,
     max_stretch: float = 100.0,
     ik_tol: float = 1e-9,
-    ik_max_time: float = 0.05,
+    ik_max_time: float | None = None,
     check_dt: float = 1e-3,
     seed: int = 0,
     scene: Scene | None = None,
