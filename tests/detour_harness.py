@@ -133,10 +133,10 @@ def random_pair(r: Robot, name: str, sc: Scene, rng: np.random.Generator,
 # ------------------------------------------------------------------------------------------
 @functools.cache
 def _mesh_models(name: str) -> tuple[pin.Model, pin.GeometryModel]:
-    r = robot(name)
-    model, geom = pin.buildModelsFromUrdf(str(r.urdf_path), [str(d) for d in r.package_dirs],
-                                          geometry_types=pin.GeometryType.COLLISION)[:2]
-    return model, geom
+    r = robot(name)  # its (possibly reduced: Panda's fingers locked) kinematic model
+    geom = pin.buildGeomFromUrdf(r.model, str(r.urdf_path), pin.GeometryType.COLLISION,
+                                 package_dirs=[str(d) for d in r.package_dirs])
+    return r.model, geom
 
 
 def exact_world(name: str, sc: Scene) -> tuple[pin.Model, pin.GeometryModel]:
@@ -159,7 +159,7 @@ def exact_world(name: str, sc: Scene) -> tuple[pin.Model, pin.GeometryModel]:
     return model, gm
 
 
-def exact_first_contact(name: str, sc: Scene, plan, step: float = 5e-4) -> float | None:
+def exact_first_contact(name: str, sc: Scene, plan, step: float = 1.5e-3) -> float | None:
     """Ground truth: the first time [s] the exact meshes touch on a grid where no joint
     moves by more than ``step`` [rad] between samples (checked), or None."""
     model, gm = exact_world(name, sc)

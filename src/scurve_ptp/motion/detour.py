@@ -43,8 +43,9 @@ from ..robot.model import Limits, Robot
 from ..scene import Scene
 from .detour_adapter import segment_check, state_distance, time_segments
 
-__all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "PLANNERS", "Detour", "Search", "check_planner", "check_planning_time", "timed_path",
-           "WaypointTrajectory", "detour_not_found", "plan_detour", "search_path"]
+__all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "PLANNERS", "Detour", "Search",
+           "WaypointTrajectory", "check_planner", "check_planning_time", "detour_not_found",
+           "plan_detour", "search_path", "timed_path"]
 
 DEFAULT_PLANNER = "RRTConnect"
 DEFAULT_PLANNING_TIME = 1.0  # [s] per goal candidate

@@ -1,0 +1,170 @@
+"""Detours (motion/detour.py, plan_ptp's detour=): found where the direct motion is blocked,
+free by an independent exact-mesh dense ground truth, within the limits, continuous,
+reproducible for a seed, and a typed failure within the budget when no path exists.
+
+A few seeds only (2 cores shared); the 50-pair sweep is benchmarks/bench_detour.py.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import time
+
+import detour_harness as H
+import numpy as np
+import pytest
+
+from scurve_ptp import CollisionError, InvalidInputError, plan_ptp, pose
+from scurve_ptp.motion.detour import PLANNERS, WaypointTrajectory
+from scurve_ptp.motion.detour_adapter import segment_check
+from scurve_ptp.robot.ik import solve_ik
+
+WALL_A = (0.55, -0.2, 0.12)  # [m] TCP beside the wall, start side
+WALL_B = (0.55, 0.2, 0.12)  # the other side
+
+
+def _wall_pair(name: str = "ur5") -> tuple[np.ndarray, np.ndarray]:
+    """Start and goal on either side of the wall, on the same IK branch (the goal solved from
+    the start): the direct joint motion sweeps through the wall."""
+    r = H.robot(name)
+    qs = r.clip(solve_ik(r, pose(WALL_A, rpy=H.DOWN), r.home).q)
+    qg = r.clip(solve_ik(r, pose(WALL_B, rpy=H.DOWN), qs).q)
+    return qs, qg
+
+
+def _direct_blocked(r, qs, qg, sc) -> bool:
+    d = qg - qs
+    return segment_check(r, lambda s: qs[None] + s[:, None] * d[None], sc, 0.0).free is not True
+
+
+def _assert_valid_detour(name: str, sc, plan, qs, qg) -> None:
+    r = H.robot(name)
+    det = plan.detour
+    assert det is not None and isinstance(plan.trajectory, WaypointTrajectory)
+    assert det.planner in PLANNERS and det.planning_time > 0.0
+    assert det.validity_queries == det.state_queries + det.motion_queries > 0
+    assert len(det.waypoints) >= 3  # at least one waypoint between start and goal
+    np.testing.assert_array_equal(det.waypoints[0], qs)
+    np.testing.assert_array_equal(det.waypoints[-1], qg)
+    # the ends, exactly, and through every waypoint
+    q_end = plan.evaluate([plan.duration])[0][0]
+    assert np.max(np.abs(q_end - qg)) <= 1e-12
+    qw = plan.evaluate(plan.trajectory.starts)[0]
+    assert np.max(np.abs(qw - det.waypoints)) <= 1e-9
+    # independent ground truth: exact meshes on a dense grid
+    assert H.exact_first_contact(name, sc, plan) is None
+    # limits on dense samples (1e-9 relative), positions within the joint limits
+    s = plan.sample(1e-3)
+    for k, lim in enumerate((plan.limits.v, plan.limits.a, plan.limits.j)):
+        arr = (s.v, s.a, s.j)[k]
+        assert np.all(np.abs(arr) <= lim * (1 + 1e-9))
+    assert np.all(s.q >= r.lower - 1e-9) and np.all(s.q <= r.upper + 1e-9)
+    # continuity: q and v agree with the integral of v and a (trapezoid, fine grid)
+    f = plan.sample(1e-4)
+    dt = np.diff(f.t)[:, None]
+    assert np.max(np.abs(np.diff(f.q, axis=0) - 0.5 * (f.v[1:] + f.v[:-1]) * dt)) < 1e-6
+    assert np.max(np.abs(np.diff(f.v, axis=0) - 0.5 * (f.a[1:] + f.a[:-1]) * dt)) < 1e-5
+    # the report proves the whole motion free, as for any plan
+    rep = plan.check
+    assert rep.ok, rep.problems
+    assert rep.collision_free is True and rep.jerk_continuous
+
+
+def test_wall_detour_ur5():
+    r, sc = H.robot("ur5"), H.wall_scene()
+    qs, qg = _wall_pair()
+    assert _direct_blocked(r, qs, qg, sc)
+    with pytest.raises(CollisionError):
+        plan_ptp(r, qg, start=qs, scene=sc, detour=False)
+    plan = plan_ptp(r, qg, start=qs, scene=sc)
+    _assert_valid_detour("ur5", sc, plan, qs, qg)
+    assert plan.detour.stop_and_go_duration == pytest.approx(plan.duration, rel=1e-12)
+    assert not plan.joints_monotone and "detour" in str(plan.detour)
+
+
+@pytest.mark.parametrize(("name", "scene_name", "seed"),
+                         [("ur5", "shelf", 3), ("panda", "wall", 1), ("panda", "shelf", 2)])
+def test_random_detours(name, scene_name, seed):
+    r, sc = H.robot(name), H.scene(scene_name)
+    rng = np.random.default_rng(seed)
+    for _ in range(50):
+        qs, qg = H.random_pair(r, scene_name, sc, rng)
+        if _direct_blocked(r, qs, qg, sc):
+            break
+    plan = plan_ptp(r, qg, start=qs, scene=sc, planning_time=3.0, seed=seed)
+    _assert_valid_detour(name, sc, plan, qs, qg)
+
+
+def test_same_seed_same_path():
+    r, sc = H.robot("ur5"), H.wall_scene()
+    qs, qg = _wall_pair()
+    a = plan_ptp(r, qg, start=qs, scene=sc, seed=5)
+    b = plan_ptp(r, qg, start=qs, scene=sc, seed=5)
+    np.testing.assert_array_equal(a.detour.waypoints, b.detour.waypoints)
+    assert a.duration == b.duration
+
+
+def test_goal_pose_inside_a_closed_box_is_refused_typed():
+    r, sc = H.robot("ur5"), H.wall_scene()
+    centre = np.array([0.45, 0.35, 0.3])
+    for k, (size, off) in enumerate(
+            [((0.3, 0.3, 0.02), (0, 0, 0.15)), ((0.3, 0.3, 0.02), (0, 0, -0.15)),
+             ((0.02, 0.3, 0.3), (0.15, 0, 0)), ((0.02, 0.3, 0.3), (-0.15, 0, 0)),
+             ((0.3, 0.02, 0.3), (0, 0.15, 0)), ((0.3, 0.02, 0.3), (0, -0.15, 0))]):
+        sc.add_box(f"lid{k}", size, (tuple(centre + off), (0.0, 0.0, 0.0)))
+    t0 = time.perf_counter()
+    with pytest.raises(InvalidInputError, match="goal"):
+        plan_ptp(r, pose(tuple(centre), rpy=H.DOWN), scene=sc, planning_time=0.5)
+    assert time.perf_counter() - t0 < 5.0
+
+
+def _trap(r, q, sc) -> None:
+    """A small box 5 µm from the tool at ``q``: the configuration is free, but no motion
+    out of it can be certified (the gap is below the distance tolerance, 1e-5 m)."""
+    tcp = r.fk(q).translation
+    lo, hi = 0.0, 0.2  # box centre below the TCP by s; its top face at s - 0.01
+
+    def gap(s: float) -> float:
+        if "trap" in sc:
+            sc.remove("trap")
+        sc.add_box("trap", (0.02, 0.02, 0.02), ((tcp[0], tcp[1], tcp[2] - s), (0, 0, 0)))
+        return r.distance(q, sc)[0]
+
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if gap(mid) > 5e-6:
+            hi = mid
+        else:
+            lo = mid
+    gap(hi)
+
+
+def test_blocked_goal_fails_typed_within_the_budget():
+    r, sc = H.robot("ur5"), H.wall_scene()
+    qs, qg = _wall_pair()
+    _trap(r, qg, sc)
+    d = r.distance(qg, sc)[0]
+    assert 0.0 < d <= 1e-5  # free, but closer than the certificate can resolve
+    budget = 0.3
+    t0 = time.perf_counter()
+    with pytest.raises(CollisionError) as err:
+        plan_ptp(r, qg, start=qs, scene=sc, planning_time=budget)
+    elapsed = time.perf_counter() - t0
+    msg = str(err.value)
+    assert "no detour" in msg and "1 goal candidate" in msg and "0.3 s each" in msg
+    assert "candidate 0" in msg  # the direct motion's verdict
+    spent = float(re.search(r"\(([0-9.]+) s spent\)", msg).group(1))
+    assert budget <= spent <= budget + 0.3 and elapsed <= budget + 2.0
+    assert len(err.value.contacts) == 1
+
+
+def test_bad_options_are_typed():
+    r = H.robot("ur5")
+    with pytest.raises(InvalidInputError, match="planner"):
+        plan_ptp(r, r.home, planner="AStar")
+    for bad in (0.0, -1.0, math.nan, "1"):
+        with pytest.raises(InvalidInputError, match="planning_time"):
+            plan_ptp(r, r.home, planning_time=bad)
+    with pytest.raises(InvalidInputError, match="detour"):
+        plan_ptp(r, r.home, detour="yes")
