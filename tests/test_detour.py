@@ -7,6 +7,7 @@ A few seeds only (2 cores shared); the 50-pair sweep is benchmarks/bench_detour.
 
 from __future__ import annotations
 
+import inspect
 import math
 import re
 import time
@@ -19,6 +20,11 @@ from scurve_ptp import CollisionError, InvalidInputError, plan_ptp, pose
 from scurve_ptp.motion.detour import PLANNERS, WaypointTrajectory
 from scurve_ptp.motion.detour_adapter import segment_check
 from scurve_ptp.robot.ik import solve_ik
+
+# plan_ptp's detour= hook lands after the collision layer (motion/ptp.py is being rewritten
+# on another branch); until then this module tests nothing and says so.
+if "detour" not in inspect.signature(plan_ptp).parameters:
+    pytest.skip("plan_ptp has no detour= hook yet", allow_module_level=True)
 
 WALL_A = (0.55, -0.2, 0.12)  # [m] TCP beside the wall, start side
 WALL_B = (0.55, 0.2, 0.12)  # the other side
