@@ -381,11 +381,14 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
         raise failure[0]
     if deltas is not None:
         deltas = _final_path(deltas, d_goal, segment_free)
+    if deltas is not None and len(deltas) > 2:
+        deltas = _pull(deltas, lambda a, b: segment_free(a, b).free is True,
+                       t0 + planning_time)
     return Search(deltas, raw, time.perf_counter() - t0, counts[0], counts[1], text)
 
 
 def _simplify(simplifier: Any, path: Any, deadline: float) -> None:
-    """Vertex reduction and shortcuts until no change or the deadline (each OMPL step
+    """OMPL's vertex reduction and shortcuts until no change or the deadline (each OMPL step
     checks its new segments with the motion validator)."""
     for _ in range(8):
         if time.perf_counter() >= deadline:
@@ -397,6 +400,32 @@ def _simplify(simplifier: Any, path: Any, deadline: float) -> None:
         changed = simplifier.partialShortcutPath(path) or changed
         if not changed and path.getStateCount() == n:
             return
+
+
+_PULL = (1.0, 0.5, 0.25, 0.125)  # fractions of the way to the neighbours' midpoint tried
+
+
+def _pull(deltas: np.ndarray, free: Callable[[np.ndarray, np.ndarray], bool],
+          deadline: float, passes: int = 4) -> np.ndarray:
+    """Shorten the path: move each inner waypoint towards the midpoint of its neighbours,
+    by the largest of :data:`_PULL` whose two segments are proven free (deterministic; the
+    path stays certified, segment by segment)."""
+    out = deltas.copy()
+    for _ in range(passes):
+        moved = False
+        for k in range(1, len(out) - 1):
+            mid = 0.5 * (out[k - 1] + out[k + 1])
+            for frac in _PULL:
+                if time.perf_counter() >= deadline:
+                    return out
+                cand = out[k] + frac * (mid - out[k])
+                if free(out[k - 1], cand) and free(cand, out[k + 1]):
+                    moved = moved or bool(np.max(np.abs(cand - out[k])) > 1e-6)
+                    out[k] = cand
+                    break
+        if not moved:
+            break
+    return out
 
 
 def _final_path(deltas: np.ndarray, d_goal: np.ndarray,

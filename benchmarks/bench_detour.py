@@ -1,0 +1,118 @@
+"""Benchmark of the detours (plan_ptp with a scene, collisions="avoid", detour on): success
+rate, planning time and the detour's duration against its waypoints driven stop-and-go.
+
+Run:  .venv/bin/python benchmarks/bench_detour.py                 (50 pairs per robot and scene)
+      .venv/bin/python benchmarks/bench_detour.py --pairs 10      (a quick look)
+
+UR5 and Panda (bundled limits), two scenes (tests/detour_harness.py): a wall 30 cm high
+between start and goal (TCP low on either side, pointing down), and a shelf with four
+compartments 30 x 35 cm, 30 cm deep (goal: the TCP 3-10 cm inside a compartment, pointing
+in; start above or beside the shelf). Start and goal are free configurations solved by IK
+near the robot's home branch; a pair is kept when its direct straight joint motion is not
+proven free and a long OMPL run (RRTConnect, ``--long`` seconds, another seed) finds a free
+path — so every pair counted has a known free path. Each kept pair is then planned by
+``plan_ptp(robot, q_goal, start=q_start, scene=...)`` with the defaults (RRTConnect, 1 s per
+candidate). Reported: success rate, median and p95 planning time (the search, OMPL's
+simplification and the final segment checks, ``plan.detour.planning_time``), the median
+number of waypoints, and the duration of the detour against the same waypoints driven
+stop-and-go (``plan.detour.stop_and_go_duration``) — the peer measured in the same run.
+The machine is shared: the load average is printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import pathlib
+import statistics
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
+
+import detour_harness as H  # noqa: E402
+
+from scurve_ptp import CollisionError, plan_ptp  # noqa: E402
+from scurve_ptp.motion.detour import search_path  # noqa: E402
+from scurve_ptp.motion.detour_adapter import segment_check  # noqa: E402
+
+
+def known_pairs(name: str, scene_name: str, n: int, rng: np.random.Generator, long: float
+                ) -> tuple[list[tuple[np.ndarray, np.ndarray]], int]:
+    """n pairs whose direct motion is blocked and for which a long run finds a path; and
+    how many blocked pairs the long run could not solve (dropped)."""
+    r, sc = H.robot(name), H.scene(scene_name)
+    pairs, dropped = [], 0
+    while len(pairs) < n:
+        qs, qg = H.random_pair(r, scene_name, sc, rng)
+        d = qg - qs
+        if segment_check(r, lambda s, qs=qs, d=d: qs[None] + s[:, None] * d[None],
+                         sc, 0.0).free is True:
+            continue
+        found = search_path(r, qs, qg, sc, 0.0, planning_time=long,
+                            seed=int(rng.integers(1000, 2**30)))
+        if found.deltas is None:
+            dropped += 1
+            continue
+        pairs.append((qs, qg))
+    return pairs, dropped
+
+
+def run(name: str, scene_name: str, n: int, seed: int, long: float) -> list[str]:
+    rng = np.random.default_rng(seed)
+    r, sc = H.robot(name), H.scene(scene_name)
+    t0 = time.perf_counter()
+    pairs, dropped = known_pairs(name, scene_name, n, rng, long)
+    prep = time.perf_counter() - t0
+    ok, times, ratios, wps, fails = 0, [], [], [], []
+    for k, (qs, qg) in enumerate(pairs):
+        try:
+            plan = plan_ptp(r, qg, start=qs, scene=sc, seed=k)
+        except CollisionError as exc:
+            fails.append(str(exc)[:80])
+            continue
+        if plan.detour is None:  # cannot happen: the direct motion is blocked
+            raise AssertionError("a blocked pair planned without a detour")
+        ok += 1
+        times.append(plan.detour.planning_time)
+        ratios.append(plan.duration / plan.detour.stop_and_go_duration)
+        wps.append(len(plan.detour.waypoints) - 2)
+    times_ms = sorted(1e3 * t for t in times)
+    p95 = times_ms[min(len(times_ms) - 1, int(0.95 * len(times_ms)))] if times_ms else float("nan")
+    med = statistics.median(times_ms) if times_ms else float("nan")
+    return [name, scene_name, f"{len(pairs)} ({dropped} dropped)",
+            f"{100.0 * ok / len(pairs):.0f} %",
+            f"{med:.0f}", f"{p95:.0f}",
+            f"{statistics.median(wps) if wps else float('nan'):.0f}",
+            f"{statistics.median(ratios) if ratios else float('nan'):.3f}",
+            f"{max(ratios) if ratios else float('nan'):.3f}", f"{prep:.0f}"]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--pairs", type=int, default=50, help="pairs per robot and scene")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--long", type=float, default=10.0,
+                    help="budget of the long run that proves a pair solvable [s]")
+    ap.add_argument("--robots", default="ur5,panda")
+    ap.add_argument("--scenes", default="wall,shelf")
+    args = ap.parse_args()
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores\n")
+    print(f"detours: {args.pairs} blocked pairs with a known free path per robot and scene, "
+          "plan_ptp defaults (RRTConnect, 1 s per candidate)\n")
+    hdr = ["robot", "scene", "pairs", "success", "median planning [ms]", "p95 [ms]",
+           "waypoints (median)", "duration / stop-and-go (median)", "(max)",
+           "pair search [s]"]
+    print("| " + " | ".join(hdr) + " |")
+    print("|" + "---|" * len(hdr))
+    for k, name in enumerate(args.robots.split(",")):
+        for m, scene_name in enumerate(args.scenes.split(",")):
+            row = run(name, scene_name, args.pairs, args.seed + 100 * k + m, args.long)
+            print("| " + " | ".join(row) + " |", flush=True)
+    print()
+
+
+if __name__ == "__main__":
+    main()
