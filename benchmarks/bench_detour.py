@@ -8,14 +8,16 @@ UR5 and Panda (bundled limits), two scenes (tests/detour_harness.py): a wall 30 
 between start and goal (TCP low on either side, pointing down), and a shelf with four
 compartments 30 x 35 cm, 30 cm deep (goal: the TCP 3-10 cm inside a compartment, pointing
 in; start above or beside the shelf). Start and goal are free configurations solved by IK
-near the robot's home branch; a pair is kept when its direct straight joint motion is not
-proven free and a long OMPL run (RRTConnect, ``--long`` seconds, another seed) finds a free
-path — so every pair counted has a known free path. Each kept pair is then planned by
-``plan_ptp(robot, q_goal, start=q_start, scene=...)`` with the defaults (RRTConnect, 1 s per
-candidate). Reported: success rate, median and p95 planning time (the search, OMPL's
-simplification and the final segment checks, ``plan.detour.planning_time``), the median
-number of waypoints, and the duration of the detour against the same waypoints driven
-stop-and-go (``plan.detour.stop_and_go_duration``) — the peer measured in the same run.
+near the robot's home branch; a pair is kept when its direct motion (plan_ptp's S-curve,
+``detour=False``) is not proven free and a long OMPL run (RRTConnect, ``--long`` seconds,
+another seed) finds a free path, so every pair counted has a known free path. Each kept
+pair is then planned by ``plan_ptp(robot, q_goal, start=q_start, scene=...)`` with the
+defaults (RRTConnect, 1 s per candidate).
+
+Reported: success rate, median and p95 planning time (search, OMPL's simplification, the
+waypoint pull and the final segment checks: ``plan.detour.planning_time``), the median
+number of waypoints, and the detour's duration against the same waypoints driven
+stop-and-go (``plan.detour.stop_and_go_duration``), the peer measured in the same run.
 The machine is shared: the load average is printed.
 """
 
@@ -36,21 +38,22 @@ import detour_harness as H  # noqa: E402
 
 from scurve_ptp import CollisionError, plan_ptp  # noqa: E402
 from scurve_ptp.motion.detour import search_path  # noqa: E402
-from scurve_ptp.motion.detour_adapter import segment_check  # noqa: E402
 
 
 def known_pairs(name: str, scene_name: str, n: int, rng: np.random.Generator, long: float
                 ) -> tuple[list[tuple[np.ndarray, np.ndarray]], int]:
-    """n pairs whose direct motion is blocked and for which a long run finds a path; and
-    how many blocked pairs the long run could not solve (dropped)."""
+    """n pairs whose direct motion (``plan_ptp(..., detour=False)``) is refused and for
+    which a long run finds a path; and how many such pairs the long run could not solve
+    (dropped)."""
     r, sc = H.robot(name), H.scene(scene_name)
     pairs, dropped = [], 0
     while len(pairs) < n:
         qs, qg = H.random_pair(r, scene_name, sc, rng)
-        d = qg - qs
-        if segment_check(r, lambda s, qs=qs, d=d: qs[None] + s[:, None] * d[None],
-                         sc, 0.0).free is True:
+        try:  # the direct motion (the time-synchronised S-curve) proven free: no detour
+            plan_ptp(r, qg, start=qs, scene=sc, detour=False)
             continue
+        except CollisionError:
+            pass
         found = search_path(r, qs, qg, sc, 0.0, planning_time=long,
                             seed=int(rng.integers(1000, 2**30)))
         if found.deltas is None:

@@ -178,3 +178,10 @@ def exact_first_contact(name: str, sc: Scene, plan, step: float = 1.5e-3) -> flo
             if pin.computeCollisions(model, data, gm, gdata, qi, True):
                 return float(t)
     return None
+
+
+def fk_direct(r: Robot, q: np.ndarray) -> np.ndarray:
+    """The TCP position [m] by Pinocchio directly, on a fresh Data."""
+    data = r.model.createData()
+    pin.framesForwardKinematics(r.model, data, np.asarray(q, dtype=float))
+    return data.oMf[r.model.getFrameId(r.ee_frame)].translation.copy()

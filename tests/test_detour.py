@@ -174,3 +174,26 @@ def test_bad_options_are_typed():
             plan_ptp(r, r.home, planning_time=bad)
     with pytest.raises(InvalidInputError, match="detour"):
         plan_ptp(r, r.home, detour="yes")
+
+
+def test_page_marks_the_waypoints(tmp_path):
+    from test_viz import by_type, decode_page
+
+    from scurve_ptp import save_html
+    from scurve_ptp.viz import TCP_PATH_NODE, WAYPOINT_NODE
+
+    r, sc = H.robot("ur5"), H.wall_scene()
+    qs, qg = _wall_pair()
+    plan = plan_ptp(r, qg, start=qs, scene=sc)
+    assert plan.label.startswith("PTP detour") and plan.waypoints is plan.detour.waypoints
+    cmds = decode_page(save_html(plan, tmp_path / "detour.html").read_text("utf-8"))
+    objects, transforms = by_type(cmds, "set_object"), by_type(cmds, "set_transform")
+    assert f"/meshcat/{TCP_PATH_NODE}" in objects
+    inner = plan.detour.waypoints[1:-1]
+    for k, w in enumerate(inner):
+        node = f"/meshcat/{WAYPOINT_NODE}/{k}"
+        assert objects[node]["object"]["geometries"][0]["type"] == "SphereGeometry"
+        M = np.array(transforms[node]["matrix"]).reshape(4, 4).T
+        p = H.fk_direct(r, w)
+        np.testing.assert_allclose(M[:3, 3], p, atol=1e-9)
+    assert f"/meshcat/{WAYPOINT_NODE}/{len(inner)}" not in objects

@@ -58,8 +58,10 @@ class MotionPlan(Protocol):
     ``clearance`` [m] (default 0), ``collisions`` (``"avoid"``, ``"report"`` or
     ``"ignore"``: whether the check's collision section runs; default ``"ignore"``) and
     ``joints_monotone`` (True when no joint reverses, as in rest-to-rest PTP: the swept
-    collision check then bounds each joint's travel by ``|Δq|``; default False). Read them
-    with :func:`plan_option`.
+    collision check then bounds each joint's travel by ``|Δq|``; default False) and
+    ``waypoints`` ((m, nq) configurations the motion passes through, start and goal
+    included, e.g. a detour's; the page marks them; default ``None``). Read them with
+    :func:`plan_option`.
     """
 
     @property
@@ -107,7 +109,7 @@ class MotionPlan(Protocol):
 
 
 OPTIONAL: dict[str, Any] = {"scene": None, "clearance": 0.0, "collisions": "ignore",
-                            "joints_monotone": False}
+                            "joints_monotone": False, "waypoints": None}
 """The optional members of :class:`MotionPlan` and their defaults."""
 
 

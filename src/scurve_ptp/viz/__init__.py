@@ -19,9 +19,10 @@ from .scene import (
     START_NODE,
     TCP_NODE,
     TCP_PATH_NODE,
+    WAYPOINT_NODE,
 )
 from .server import LiveViewer, show
 
 __all__ = ["CLOSEST_NODE", "CONTACT_NODE", "GOAL_NODE", "HIGHLIGHT_NODE", "ROBOT_NODE",
-           "SCENE_NODE", "START_NODE", "TCP_NODE", "TCP_PATH_NODE", "LiveViewer", "html_string",
-           "save_html", "show"]
+           "SCENE_NODE", "START_NODE", "TCP_NODE", "TCP_PATH_NODE", "WAYPOINT_NODE", "LiveViewer",
+           "html_string", "save_html", "show"]

@@ -23,13 +23,13 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..motion.base import MotionPlan, as_motion_plan
+from ..motion.base import MotionPlan, as_motion_plan, plan_option
 from .collisions import CLOSEST_NODE, CONTACT_NODE, HIGHLIGHT_NODE, SCENE_NODE, draw_collisions
 
 __all__ = ["CAMERA_DIRECTION", "CAMERA_MARGIN", "CLOSEST_NODE", "CONTACT_NODE", "GOAL_NODE",
            "HIGHLIGHT_NODE", "MAX_FRAMES", "ROBOT_NODE", "SCENE_NODE", "START_NODE", "TCP_NODE",
-           "TCP_PATH_NODE", "Scene", "build_scene", "camera_distance", "check_fps", "check_plan",
-           "import_meshcat", "keyframe_rate", "title"]
+           "TCP_PATH_NODE", "WAYPOINT_NODE", "Scene", "build_scene", "camera_distance",
+           "check_fps", "check_plan", "import_meshcat", "keyframe_rate", "title"]
 
 #: Scene paths (meshcat's root is ``/meshcat``).
 ROBOT_NODE = "scurve_ptp/robot"
@@ -37,6 +37,7 @@ TCP_PATH_NODE = "scurve_ptp/tcp_path"
 START_NODE = "scurve_ptp/start"
 GOAL_NODE = "scurve_ptp/goal"
 TCP_NODE = "scurve_ptp/tcp"
+WAYPOINT_NODE = "scurve_ptp/waypoints"  # one sphere per inner waypoint, at the TCP
 
 MAX_FPS = 240.0
 #: Most keyframes of an animation (a longer move gets a lower keyframe rate).
@@ -255,6 +256,11 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
     for node, oM in ((START_NODE, oMstart), (GOAL_NODE, oMgoal)):
         vis[node].set_object(mg.triad(_TRIAD_SCALE))
         vis[node].set_transform(oM.homogeneous)
+    waypoints = plan_option(plan, "waypoints")  # e.g. a detour's (start and goal included)
+    for k, w in enumerate([] if waypoints is None else np.asarray(waypoints)[1:-1]):
+        node = vis[f"{WAYPOINT_NODE}/{k}"]
+        node.set_object(mg.Sphere(0.015), mg.MeshLambertMaterial(color=0x2080FF))
+        node.set_transform(robot.fk(np.asarray(w, dtype=float)).homogeneous)
 
     # Bounding box of the robot at a few of its poses and of the TCP path and goal.
     picks = np.unique(np.linspace(0, len(q) - 1, min(len(q), _BOX_POSES)).round().astype(int))
