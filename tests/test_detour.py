@@ -40,8 +40,15 @@ def _wall_pair(name: str = "ur5") -> tuple[np.ndarray, np.ndarray]:
 
 
 def _direct_blocked(r, qs, qg, sc) -> bool:
+    """plan_ptp refuses the direct motion (detour=False); the straight joint segment too."""
     d = qg - qs
-    return segment_check(r, lambda s: qs[None] + s[:, None] * d[None], sc, 0.0).free is not True
+    if segment_check(r, lambda s: qs[None] + s[:, None] * d[None], sc, 0.0).free is True:
+        return False
+    try:
+        plan_ptp(r, qg, start=qs, scene=sc, detour=False)
+    except CollisionError:
+        return True
+    return False
 
 
 def _assert_valid_detour(name: str, sc, plan, qs, qg) -> None:
@@ -98,6 +105,8 @@ def test_random_detours(name, scene_name, seed):
         qs, qg = H.random_pair(r, scene_name, sc, rng)
         if _direct_blocked(r, qs, qg, sc):
             break
+    else:
+        pytest.fail("no pair with a blocked direct motion in 50 draws")
     plan = plan_ptp(r, qg, start=qs, scene=sc, planning_time=3.0, seed=seed)
     _assert_valid_detour(name, sc, plan, qs, qg)
 
