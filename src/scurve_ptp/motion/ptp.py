@@ -38,6 +38,14 @@ from ..robot.ik import MAX_ITERATIONS, IKResult, beyond_reach, solve_attempts, s
 from ..robot.model import Limits, Robot, check_robot
 from ..robot.poses import as_se3
 from ..scene import Scene
+from .detour import (
+    DEFAULT_PLANNER,
+    DEFAULT_PLANNING_TIME,
+    Detour,
+    check_planner,
+    check_planning_time,
+    plan_detour,
+)
 from .endpoints import (
     collision_options,
     configuration,
@@ -102,6 +110,10 @@ class PTPPlan(PlanBase):
             check's collision section runs unless ``"ignore"``).
         collision_results: With ``"avoid"``, the swept check of every candidate tried,
             fastest first (the last one is the plan's, proven free).
+        detour: ``None`` for a direct motion; when no direct motion was proven free, how
+            the detour was found (:class:`~scurve_ptp.motion.detour.Detour`: waypoints,
+            planner, planning time, validity queries); :attr:`trajectory` is then a
+            :class:`~scurve_ptp.motion.detour.WaypointTrajectory` through the waypoints.
     """
 
     robot: Robot
@@ -121,10 +133,19 @@ class PTPPlan(PlanBase):
     clearance: float = 0.0
     collisions: str = "ignore"
     collision_results: tuple[SweptResult, ...] = ()
+    detour: Detour | None = None
 
-    #: The joints of a rest-to-rest S-curve never reverse: the swept collision check bounds
-    #: each joint's travel by |Δq| (a MotionPlan option).
-    joints_monotone = True
+    @property
+    def joints_monotone(self) -> bool:
+        """The joints of a rest-to-rest S-curve never reverse: the swept collision check
+        bounds each joint's travel by |Δq| (a MotionPlan option); a detour's do."""
+        return self.detour is None
+
+    @property
+    def waypoints(self) -> np.ndarray | None:
+        """A detour's waypoints (m, nq), start and goal included; ``None`` for a direct
+        motion (a MotionPlan option: the page marks them)."""
+        return None if self.detour is None else self.detour.waypoints
 
     @property
     def order(self) -> int:
@@ -144,10 +165,11 @@ class PTPPlan(PlanBase):
 
     @property
     def label(self) -> str:
-        """E.g. ``"PTP, 4th order, time sync"``."""
+        """E.g. ``"PTP, 4th order, time sync"`` (``"PTP detour, ..."`` for a detour)."""
         order = "4th order" if self.order == 4 else "3rd order"
         sync = {"time": "time sync", "phase": "phase sync", "none": "unsynchronised"}
-        return f"PTP, {order}, {sync.get(self.trajectory.sync, self.trajectory.sync)}"
+        kind = "PTP" if self.detour is None else "PTP detour"
+        return f"{kind}, {order}, {sync.get(self.trajectory.sync, self.trajectory.sync)}"
 
     @property
     def delta(self) -> np.ndarray:
@@ -201,6 +223,9 @@ def plan_ptp(
     scene: Scene | None = None,
     clearance: float = 0.0,
     collisions: str = "avoid",
+    detour: bool = True,
+    planner: str = DEFAULT_PLANNER,
+    planning_time: float = DEFAULT_PLANNING_TIME,
 ) -> PTPPlan:
     """Plan a synchronised S-curve point-to-point motion to a pose or configuration.
 
@@ -263,6 +288,13 @@ def plan_ptp(
             proven free is planned; ``"report"``: the fastest is planned and the check
             reports its collisions; ``"ignore"``: no collision check. A robot without
             collision geometry and no scene is not checked.
+        detour: With ``"avoid"``, when no candidate's direct motion is proven free, search
+            a joint path around the obstacles to each candidate in turn with OMPL
+            (:mod:`scurve_ptp.motion.detour`) and plan through its waypoints (default
+            True); False: raise the ``CollisionError`` at once.
+        planner: The OMPL planner of the detour search (``"RRTConnect"``; see
+            :data:`scurve_ptp.motion.detour.PLANNERS`).
+        planning_time: The detour search's budget per goal candidate [s], > 0 (default 1).
 
     Returns:
         The :class:`PTPPlan`; the one of ``candidates`` with the shortest duration.
@@ -276,7 +308,8 @@ def plan_ptp(
             overflows (each message gives the smallest value accepted).
         IKError: No IK solution for the start or goal pose; the message begins with
             ``"start pose: "`` or ``"goal pose: "``.
-        CollisionError: ``collisions="avoid"`` and no candidate's motion is proven free;
+        CollisionError: ``collisions="avoid"`` and no candidate's motion is proven free
+            (and, with ``detour``, no detour found within the budget);
             ``.contacts`` has each candidate's first contact ``(time, pair, q)``.
     """
     check_robot(robot)
@@ -291,6 +324,8 @@ def plan_ptp(
     check_dt = val.positive_float("check_dt", check_dt)
     sync = val.sync_mode(sync)
     world = collision_options(robot, scene, clearance, collisions)
+    detour = val.flag("detour", detour)
+    options = (check_planner(planner), check_planning_time(planning_time)) if detour else None
     clearance = val.as_float("clearance", clearance)
     _check_scaled(robot, f, g, order)
     limits = Limits(robot.velocity * f, robot.acceleration * (g * f**2),
@@ -316,10 +351,11 @@ def plan_ptp(
     if world and collisions == "avoid":
         free_goals = cands if goal_pose is None else \
             _free_goal_candidates(robot, cands, scene, clearance)
-        best, limits, traj, results = _first_free(planner, free_goals, scene, clearance)
+        best, limits, traj, results, way = _first_free(planner, free_goals, scene,
+                                                       clearance, options, seed)
         q_goal = robot.clip(best.q)
     else:
-        best = cands[0]
+        best, way = cands[0], None
         q_goal = robot.clip(best.q)
         limits, traj = planner.final(q_goal, best.time_scale)
     return PTPPlan(
@@ -327,7 +363,7 @@ def plan_ptp(
         limits=limits, candidates=tuple(cands), goal_pose=goal_pose,
         start_pose=start_pose, time_scale=best.time_scale, tcp_speed_limit=tcp_speed_limit,
         position_only=position_only, check_dt=check_dt, scene=scene, clearance=clearance,
-        collisions=collisions, collision_results=results,
+        collisions=collisions, collision_results=results, detour=way,
     )
 
 
@@ -359,9 +395,10 @@ def _free_goal_candidates(robot: Robot, cands: list[Candidate], scene: Scene | N
 
 
 def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
-                clearance: float
-                ) -> tuple[Candidate, Limits, JointTrajectory, tuple[SweptResult, ...]]:
-    """The fastest candidate whose motion the swept check proves free.
+                clearance: float, detour: tuple[str, float] | None, seed: int | None
+                ) -> tuple[Candidate, Limits, Any, tuple[SweptResult, ...], Detour | None]:
+    """The fastest candidate whose motion the swept check proves free; else, with
+    ``detour = (planner, planning_time)``, the first candidate OMPL finds a detour to.
 
     Raises:
         CollisionError: None is proven free (each candidate's first contact).
@@ -372,7 +409,7 @@ def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
     for cand in cands:
         limits, traj = planner.final(robot.clip(cand.q), cand.time_scale)
         if traj.duration <= 0.0:
-            return cand, limits, traj, tuple(results)  # no motion: the start is free
+            return cand, limits, traj, tuple(results), None  # no motion: the start is free
 
         def evaluate_q(t: np.ndarray, traj: JointTrajectory = traj) -> np.ndarray:
             return robot.integrate(q_start, traj.evaluate(t)[0])
@@ -380,8 +417,14 @@ def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
         res = check_swept(robot, evaluate_q, traj.duration, travel, scene, clearance)
         results.append(res)
         if res.free is True:
-            return cand, limits, traj, tuple(results)
-    raise collision_error(results)
+            return cand, limits, traj, tuple(results), None
+    if detour is None:
+        raise collision_error(results)
+    lims = [planner.final(robot.clip(c.q), c.time_scale)[0] for c in cands]
+    k, path, way = plan_detour(robot, q_start, [robot.clip(c.q) for c in cands], lims,
+                               planner.order, scene, clearance, planner=detour[0],
+                               planning_time=detour[1], seed=seed, direct=results)
+    return cands[k], lims[k], path, tuple(results), way
 
 
 class _Planner:
