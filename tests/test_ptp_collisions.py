@@ -54,7 +54,8 @@ def test_report_plans_the_fastest_and_reports_its_contact(ur5, cell):
 
 def test_no_free_candidate_raises_with_each_first_contact(ur5, cell):
     with pytest.raises(CollisionError) as exc:
-        plan_ptp(ur5, GOAL, START, scene=cell, clearance=0.01, candidates=1)
+        # detour=False: the direct motions' verdict (a detour is tests/test_detour.py's)
+        plan_ptp(ur5, GOAL, START, scene=cell, clearance=0.01, candidates=1, detour=False)
     assert len(exc.value.contacts) == 1
     t, pair, q = exc.value.contacts[0]
     assert t > 0 and len(pair) == 2 and np.asarray(q).shape == (ur5.nq,)
