@@ -16,6 +16,7 @@ defaults (RRTConnect, 1 s per candidate).
 
 Reported: success rate, median and p95 planning time (search, OMPL's simplification, the
 waypoint pull and the final segment checks: ``plan.detour.planning_time``), the median
+plan_ptp's CPU time (the process's, which the load of a shared machine inflates less), the
 number of waypoints, and the detour's duration against the same waypoints driven
 stop-and-go (``plan.detour.stop_and_go_duration``), the peer measured in the same run.
 The machine is shared: the load average is printed.
@@ -69,13 +70,15 @@ def run(name: str, scene_name: str, n: int, seed: int, long: float) -> list[str]
     t0 = time.perf_counter()
     pairs, dropped = known_pairs(name, scene_name, n, rng, long)
     prep = time.perf_counter() - t0
-    ok, times, ratios, wps, fails = 0, [], [], [], []
+    ok, times, cpus, ratios, wps, fails = 0, [], [], [], [], []
     for k, (qs, qg) in enumerate(pairs):
+        c0 = time.process_time()
         try:
             plan = plan_ptp(r, qg, start=qs, scene=sc, seed=k)
         except CollisionError as exc:
             fails.append(str(exc)[:80])
             continue
+        cpus.append(1e3 * (time.process_time() - c0))
         if plan.detour is None:  # cannot happen: the direct motion is blocked
             raise AssertionError("a blocked pair planned without a detour")
         ok += 1
@@ -87,7 +90,7 @@ def run(name: str, scene_name: str, n: int, seed: int, long: float) -> list[str]
     med = statistics.median(times_ms) if times_ms else float("nan")
     return [name, scene_name, f"{len(pairs)} ({dropped} dropped)",
             f"{100.0 * ok / len(pairs):.0f} %",
-            f"{med:.0f}", f"{p95:.0f}",
+            f"{med:.0f}", f"{p95:.0f}", f"{statistics.median(cpus) if cpus else float('nan'):.0f}",
             f"{statistics.median(wps) if wps else float('nan'):.0f}",
             f"{statistics.median(ratios) if ratios else float('nan'):.3f}",
             f"{max(ratios) if ratios else float('nan'):.3f}", f"{prep:.0f}"]
@@ -106,6 +109,7 @@ def main() -> None:
     print(f"detours: {args.pairs} blocked pairs with a known free path per robot and scene, "
           "plan_ptp defaults (RRTConnect, 1 s per candidate)\n")
     hdr = ["robot", "scene", "pairs", "success", "median planning [ms]", "p95 [ms]",
+           "median plan_ptp CPU [ms]",
            "waypoints (median)", "duration / stop-and-go (median)", "(max)",
            "pair search [s]"]
     print("| " + " | ".join(hdr) + " |")

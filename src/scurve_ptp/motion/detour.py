@@ -390,7 +390,7 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
 def _simplify(simplifier: Any, path: Any, deadline: float) -> None:
     """OMPL's vertex reduction and shortcuts until no change or the deadline (each OMPL step
     checks its new segments with the motion validator)."""
-    for _ in range(8):
+    for _ in range(3):
         if time.perf_counter() >= deadline:
             return
         n = path.getStateCount()
