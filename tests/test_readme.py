@@ -97,7 +97,7 @@ def test_readme_first_command_installs_and_runs_the_demo():
 
 
 @pytest.mark.parametrize("heading", ["Any state to any state", "Straight lines (LIN)",
-                                     "Collisions", "Export"])
+                                     "Collisions", "Detours", "Export"])
 def test_section_snippets_run(tmp_path, heading):
     """The python blocks of the state-to-state, LIN and collision sections run as they are."""
     blocks = [re.findall(r"^```python[^\n]*\n(.*?)^```", body, re.S | re.M)
