@@ -206,3 +206,16 @@ def test_page_marks_the_waypoints(tmp_path):
         p = H.fk_direct(r, w)
         np.testing.assert_allclose(M[:3, 3], p, atol=1e-9)
     assert f"/meshcat/{WAYPOINT_NODE}/{len(inner)}" not in objects
+
+
+def test_tcp_speed_limit_stretches_the_detour():
+    r, sc = H.robot("ur5"), H.wall_scene()
+    qs, qg = _wall_pair()
+    free = plan_ptp(r, qg, start=qs, scene=sc)
+    capped = plan_ptp(r, qg, start=qs, scene=sc, tcp_speed_limit=0.5)
+    np.testing.assert_array_equal(capped.detour.waypoints, free.detour.waypoints)
+    assert capped.time_scale > 1.0
+    assert capped.duration == pytest.approx(free.duration * capped.time_scale, rel=1e-9)
+    rep = capped.check
+    assert rep.ok, rep.problems
+    assert rep.tcp_peak_speed <= 0.5 * (1 + 1e-6)

@@ -37,8 +37,9 @@ import numpy as np
 
 from .. import _validate as val
 from ..check.collision import SweptResult
-from ..core.profile import Samples, check_sample_count, sample_times
+from ..core.profile import Samples, check_sample_count, sample_times, stretch
 from ..errors import CollisionError, InvalidInputError
+from ..kinematics import peak_tcp_speed
 from ..robot.model import Limits, Robot
 from ..scene import Scene
 from .detour_adapter import segment_check, state_distance, time_segments
@@ -450,26 +451,30 @@ def _final_path(deltas: np.ndarray, d_goal: np.ndarray,
 # Over the goal candidates
 # ------------------------------------------------------------------------------------------
 def plan_detour(robot: Robot, q_start: np.ndarray, goals: Sequence[np.ndarray],
-                limits: Sequence[Limits], order: int, scene: Scene | None, clearance: float,
+                limits: Limits, order: int, scene: Scene | None, clearance: float,
                 *, planner: str = DEFAULT_PLANNER,
                 planning_time: float = DEFAULT_PLANNING_TIME, seed: int | None = 0,
-                direct: Sequence[SweptResult] = ()) -> tuple[int, WaypointTrajectory, Detour]:
+                direct: Sequence[SweptResult] = (), tcp_speed_limit: float | None = None
+                ) -> tuple[int, WaypointTrajectory, Detour, Limits, float]:
     """A detour to the first goal candidate (in the order given) that OMPL connects.
 
     Args:
         robot: The robot.
         q_start: Start (nq), free.
         goals: Goal candidates (each nq, free), fastest first.
-        limits: Each candidate's joint limits (its TCP speed stretch applied).
+        limits: The joint limits (scaled; before any TCP speed stretch).
         order: 4 or 3.
         scene, clearance: As for :func:`~scurve_ptp.plan_ptp`.
         planner: One of :data:`PLANNERS`.
         planning_time: Budget per candidate [s].
         seed: OMPL's seed, or ``None``.
         direct: The swept check of each candidate's direct motion (for the error message).
+        tcp_speed_limit: Cap on the peak TCP linear speed [m/s], or ``None``: the detour is
+            stretched in time by its own λ = peak / limit when it exceeds it.
 
     Returns:
-        ``(index of the candidate reached, its timed path, the Detour record)``.
+        ``(index of the candidate reached, its timed path, the Detour record, the limits
+        it was timed with, its TCP speed stretch λ ≥ 1)``.
 
     Raises:
         CollisionError: No candidate connected within its budget (:func:`detour_not_found`).
@@ -477,7 +482,7 @@ def plan_detour(robot: Robot, q_start: np.ndarray, goals: Sequence[np.ndarray],
     planner = check_planner(planner)
     planning_time = check_planning_time(planning_time)
     spent, n_state, n_motion = 0.0, 0, 0
-    for k, (q_goal, lim) in enumerate(zip(goals, limits, strict=True)):
+    for k, q_goal in enumerate(goals):
         found = search_path(robot, q_start, q_goal, scene, clearance, planner=planner,
                             planning_time=planning_time,
                             seed=None if seed is None else _ompl_seed(seed, k))
@@ -486,7 +491,11 @@ def plan_detour(robot: Robot, q_start: np.ndarray, goals: Sequence[np.ndarray],
         n_motion += found.motion_queries
         if found.deltas is None:
             continue
-        traj = timed_path(found.deltas, lim, order)
+        traj = timed_path(found.deltas, limits, order)
+        lim, lam = limits, _tcp_stretch(robot, q_start, traj, tcp_speed_limit)
+        if lam > 1.0:
+            lim = Limits(*stretch(limits, lam))
+            traj = timed_path(found.deltas, lim, order)
         waypoints = robot.integrate(q_start, found.deltas)
         waypoints[-1] = q_goal
         waypoints.setflags(write=False)
@@ -494,8 +503,22 @@ def plan_detour(robot: Robot, q_start: np.ndarray, goals: Sequence[np.ndarray],
         blends.setflags(write=False)
         info = Detour(waypoints, planner, spent, n_state + n_motion, n_state, n_motion,
                       found.raw, k, k + 1, blends, traj.duration, seed)
-        return k, traj, info
+        return k, traj, info, lim, lam
     raise detour_not_found(len(goals), spent, planning_time, planner, direct)
+
+
+def _tcp_stretch(robot: Robot, q_start: np.ndarray, traj: WaypointTrajectory,
+                 tcp_speed_limit: float | None) -> float:
+    """λ ≥ 1 bringing the path's peak TCP speed to ``tcp_speed_limit`` (1: none needed)."""
+    if tcp_speed_limit is None or traj.duration <= 0.0:
+        return 1.0
+
+    def evaluate(t: np.ndarray) -> tuple[np.ndarray, ...]:
+        d, v = traj.evaluate(t)[:2]
+        return robot.integrate(q_start, d), v
+
+    peak = peak_tcp_speed(robot, evaluate, traj.duration, humps=len(traj.segments) + 2)
+    return peak / tcp_speed_limit if peak > tcp_speed_limit else 1.0
 
 
 def detour_not_found(n: int, spent: float, planning_time: float, planner: str,

@@ -12,6 +12,7 @@ the short way round.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
@@ -421,11 +422,12 @@ def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
             return cand, limits, traj, tuple(results), None
     if detour is None:
         raise collision_error(results)
-    lims = [planner.final(robot.clip(c.q), c.time_scale)[0] for c in cands]
-    k, path, way = plan_detour(robot, q_start, [robot.clip(c.q) for c in cands], lims,
-                               planner.order, scene, clearance, planner=detour[0],
-                               planning_time=detour[1], seed=seed, direct=results)
-    return cands[k], lims[k], path, tuple(results), way
+    k, path, way, limits, lam = plan_detour(
+        robot, q_start, [robot.clip(c.q) for c in cands], planner.limits, planner.order, scene,
+        clearance, planner=detour[0], planning_time=detour[1], seed=seed, direct=results,
+        tcp_speed_limit=planner.tcp_speed_limit)
+    chosen = dataclasses.replace(cands[k], duration=path.duration, time_scale=lam)
+    return chosen, limits, path, tuple(results), way
 
 
 class _Planner:
