@@ -42,7 +42,7 @@ from ..errors import CollisionError, InvalidInputError
 from ..kinematics import peak_tcp_speed
 from ..robot.model import Limits, Robot
 from ..scene import Scene
-from .detour_adapter import segment_check, state_distance, time_segments
+from .detour_adapter import segment_blocked, segment_check, state_free, time_segments
 
 __all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "PLANNERS", "Detour", "Search",
            "WaypointTrajectory", "check_planner", "check_planning_time", "detour_not_found",
@@ -326,8 +326,7 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
     def state_valid(state: Any) -> bool:
         counts[0] += 1
         try:
-            d, pair = state_distance(robot, configurations(read(state))[0], scene)
-            return pair is None or d > clearance
+            return state_free(robot, configurations(read(state))[0], scene, clearance)
         except BaseException as exc:  # noqa: BLE001 - re-raised after OMPL returns
             failure.append(exc)
             return False
@@ -338,10 +337,18 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
         return segment_check(robot, lambda s: configurations(a[None, :] + s[:, None] * step),
                              scene, clearance)
 
+    def motion_valid(a: np.ndarray, b: np.ndarray) -> bool:
+        step = b - a
+        if segment_blocked(robot, lambda s: configurations(a[None, :] + s[:, None] * step),
+                           scene, clearance):
+            counts[1] += 1
+            return False
+        return segment_free(a, b).free is True
+
     class _Motion(ob.MotionValidator):
         def checkMotion(self, s1: Any, s2: Any) -> bool:  # noqa: N802 - OMPL's name
             try:
-                return segment_free(read(s1), read(s2)).free is True
+                return motion_valid(read(s1), read(s2))
             except BaseException as exc:  # noqa: BLE001
                 failure.append(exc)
                 return False
@@ -383,8 +390,7 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
     if deltas is not None:
         deltas = _final_path(deltas, d_goal, segment_free)
     if deltas is not None and len(deltas) > 2:
-        deltas = _pull(deltas, lambda a, b: segment_free(a, b).free is True,
-                       t0 + planning_time)
+        deltas = _pull(deltas, motion_valid, t0 + planning_time)
     return Search(deltas, raw, time.perf_counter() - t0, counts[0], counts[1], text)
 
 

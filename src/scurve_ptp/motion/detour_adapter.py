@@ -27,11 +27,33 @@ from ..robot import collision as robot_collision
 from ..robot.model import Limits, Robot
 from ..scene import Scene
 
-__all__ = ["SEGMENT_BUDGET", "segment_check", "state_distance", "time_segments"]
+__all__ = ["PRECHECK_SAMPLES", "SEGMENT_BUDGET", "segment_blocked", "segment_check",
+           "state_distance", "state_free", "time_segments"]
 
 SEGMENT_BUDGET = 20_000
 """Geometry queries allowed per swept check of one segment during the search (exhausted:
 the segment counts as blocked, never as free)."""
+
+
+PRECHECK_SAMPLES = 8
+"""Interior configurations of a segment tested (early-exit collision query) before its swept
+check: a contact there rejects the segment at once, which is most of a search's segments."""
+
+
+def state_free(robot: Robot, q: np.ndarray, scene: Scene | None, clearance: float) -> bool:
+    """Whether every checked pair is farther apart than ``clearance`` [m] at ``q`` (nq)."""
+    return not robot_collision.in_collision(robot, q, scene, clearance)
+
+
+def segment_blocked(robot: Robot, configurations: Callable[[np.ndarray], np.ndarray],
+                    scene: Scene | None, clearance: float,
+                    samples: int = PRECHECK_SAMPLES) -> bool:
+    """True when one of ``samples`` evenly spaced interior configurations of the segment
+    ``s ↦ configurations(s)`` violates the clearance: a real contact, so the segment is
+    blocked (False proves nothing: the swept check decides)."""
+    s = (np.arange(samples) + 0.5) / samples
+    return any(robot_collision.in_collision(robot, q, scene, clearance)
+               for q in configurations(s))
 
 
 def state_distance(robot: Robot, q: np.ndarray, scene: Scene | None
