@@ -219,3 +219,11 @@ def test_tcp_speed_limit_stretches_the_detour():
     rep = capped.check
     assert rep.ok, rep.problems
     assert rep.tcp_peak_speed <= 0.5 * (1 + 1e-6)
+
+
+def test_another_planner_by_name():
+    r, sc = H.robot("ur5"), H.wall_scene()
+    qs, qg = _wall_pair()
+    plan = plan_ptp(r, qg, start=qs, scene=sc, planner="KPIECE1", planning_time=2.0)
+    assert plan.detour.planner == "KPIECE1"
+    _assert_valid_detour("ur5", sc, plan, qs, qg)

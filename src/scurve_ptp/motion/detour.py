@@ -44,7 +44,7 @@ from ..robot.model import Limits, Robot
 from ..scene import Scene
 from .detour_adapter import segment_blocked, segment_check, state_free, time_segments
 
-__all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "PLANNERS", "Detour", "Search",
+__all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "OPTIMIZING", "PLANNERS", "Detour", "Search",
            "WaypointTrajectory", "check_planner", "check_planning_time", "detour_not_found",
            "plan_detour", "search_path", "timed_path"]
 
@@ -53,7 +53,11 @@ DEFAULT_PLANNING_TIME = 1.0  # [s] per goal candidate
 PLANNERS = ("RRTConnect", "RRT", "KPIECE1", "BKPIECE1", "LBKPIECE1", "PRM", "RRTstar",
             "PRMstar", "InformedRRTstar", "BITstar")
 """The OMPL geometric planners ``planner=`` may name. The first six stop at the first
-path; the optimising ones (``*star``) use the whole ``planning_time``."""
+path; the optimising ones (:data:`OPTIMIZING`) search for 80 % of ``planning_time`` and
+leave the rest to the simplification."""
+
+OPTIMIZING = frozenset({"RRTstar", "PRMstar", "InformedRRTstar", "BITstar"})
+_SEARCH_SHARE = 0.8  # of the budget, for an optimising planner
 
 _CONTINUOUS_RANGE = 2.0 * math.pi  # [rad] a continuous joint's travel either way
 
@@ -375,7 +379,7 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
             goal[i] = float(d_goal[i])
         ss.setStartAndGoalStates(start, goal)
         ss.setPlanner(getattr(og, planner)(si))
-        status = ss.solve(planning_time)
+        status = ss.solve(planning_time * (_SEARCH_SHARE if planner in OPTIMIZING else 1.0))
         deltas, raw = None, 0
         if ss.haveExactSolutionPath() and not failure:
             path = ss.getSolutionPath()
@@ -401,10 +405,10 @@ def _simplify(simplifier: Any, path: Any, deadline: float) -> None:
         if time.perf_counter() >= deadline:
             return
         n = path.getStateCount()
-        changed = simplifier.reduceVertices(path)
+        changed = simplifier.partialShortcutPath(path)  # may add vertices: reduce them after
         if time.perf_counter() >= deadline:
             return
-        changed = simplifier.partialShortcutPath(path) or changed
+        changed = simplifier.reduceVertices(path) or changed
         if not changed and path.getStateCount() == n:
             return
 
