@@ -9,7 +9,6 @@ time-synchronised duration between the blend's end states).
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import pytest
@@ -31,8 +30,6 @@ from scurve_ptp.robot.model import Limits
 
 from robots_fixtures import bundled, fk_direct
 
-SLOW = os.environ.get("SCURVE_PTP_SLOW") == "1"
-slow = pytest.mark.skipif(not SLOW, reason="set SCURVE_PTP_SLOW=1 for the random-program sweep")
 
 LIN_LIMITS = dict(tcp_velocity=1.0, tcp_acceleration=5.0, tcp_jerk=50.0)
 PATH_TOL = 1e-6  # m (LIN line) and rad (PTP joint motion)
@@ -53,7 +50,7 @@ def _offset(robot, q, d):
 # ------------------------------------------------------------------------------------------
 # Random programs
 # ------------------------------------------------------------------------------------------
-def _random_program(robot, rng, n_steps, max_radius=0.1):
+def _random_program(robot, rng, n_steps, max_radius=0.1, order=3):
     """Steps with their programmed data: (kind, goal q, goal point, line start point). The
     goals are reached by planning each step alone (the test's own plans), so a program that
     cannot be planned is redrawn step by step."""
@@ -65,11 +62,12 @@ def _random_program(robot, rng, n_steps, max_radius=0.1):
         try:
             if kind == "lin":
                 goal = _offset(robot, q, rng.uniform(-0.2, 0.2, 3))
-                p = sp.plan_lin(robot, goal, q, collisions="ignore", order=3, **LIN_LIMITS)
+                p = sp.plan_lin(robot, goal, q, collisions="ignore", order=order,
+                                **LIN_LIMITS)
                 step = lin(goal, blend=r, **LIN_LIMITS)
             else:
                 goal = robot.clip(q + rng.uniform(-0.6, 0.6, robot.nv))
-                p = sp.plan_ptp(robot, goal, q, collisions="ignore", order=3)
+                p = sp.plan_ptp(robot, goal, q, collisions="ignore", order=order)
                 step = ptp(goal, blend=r)
         except PathError:
             continue
@@ -154,8 +152,8 @@ def _ruckig_blend(robot, plan):
     for st in plan.steps:
         if st.blend_start is None:
             continue
-        q0, v0, a0, _ = (x[0] for x in plan.state([st.blend_start]))
-        q1, v1, a1, _ = (x[0] for x in plan.state([st.blend_end]))
+        q0, v0, a0, _ = plan.state(st.blend_start)
+        q1, v1, a1, _ = plan.state(st.blend_end)
         otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
         inp.current_position, inp.current_velocity = list(q0), list(v0)
         inp.current_acceleration = list(a0)
@@ -181,13 +179,13 @@ def test_random_programs_3rd_order(name, seed, n):
     assert plan.duration < plan.stop_and_go_duration  # a blend saves time
 
 
-@slow
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(10, 30))
 def test_random_programs_sweep(seed):
     robot = bundled("ur5" if seed % 2 else "panda")
     rng = np.random.default_rng(seed)
-    steps, prog = _random_program(robot, rng, int(rng.integers(3, 11)))
     order = 3 if seed % 3 else 4
+    steps, prog = _random_program(robot, rng, int(rng.integers(3, 11)), order=order)
     plan = plan_sequence(robot, steps, robot.home, order=order, collisions="ignore")
     _check_program(robot, plan, prog)
     if order == 3:
@@ -258,7 +256,7 @@ def test_last_step_ends_at_rest():
     plan = plan_sequence(robot, [lin(g1, blend=0.05, **LIN_LIMITS)], q0, order=3,
                          collisions="ignore")
     assert plan.steps[-1].blend_used == 0.0 and "ends at rest" in plan.steps[-1].note
-    q, v, a, j = plan.state([plan.duration])
+    q, v, a, j = plan.state(plan.duration)
     assert np.all(v == 0.0) and np.all(a == 0.0)
     with pytest.raises(InvalidInputError, match="last step"):
         plan_sequence(robot, [lin(g1, blend=0.05, **LIN_LIMITS)], q0, order=3,
@@ -293,6 +291,10 @@ def test_steps_and_arguments_are_validated():
         ptp([0.0] * 6, scene=None)
     with pytest.raises(InvalidInputError, match="via"):
         circ(np.eye(4))
+    with pytest.raises(InvalidInputError, match="an option of plan_ptp"):
+        ptp([0.0] * 6, speed=2.0)
+    with pytest.raises(InvalidInputError, match="tcp_velocity"):
+        lin(np.eye(4), tcp_acceleration=1.0, tcp_jerk=10.0)
     robot = bundled("ur5")
     with pytest.raises(InvalidInputError, match="steps"):
         plan_sequence(robot, [], robot.home)
@@ -357,3 +359,52 @@ def test_joint_waypoints_with_a_robot_is_a_plan():
         blend_joint_waypoints(robot, wps, [0.1, 0.1, 0.1])
     with pytest.raises(InvalidInputError, match="robot_or_limits"):
         blend_joint_waypoints("panda", wps, 0.1)
+
+
+# ------------------------------------------------------------------------------------------
+# Re-planning from a moving state
+# ------------------------------------------------------------------------------------------
+def test_program_replanned_from_a_moving_state():
+    ruckig = pytest.importorskip("ruckig")
+    robot = bundled("ur5")
+    q0 = robot.home
+    q1 = robot.clip(q0 + np.array([0.5, -0.3, 0.4, 0.2, -0.3, 0.5]))
+    g2 = _offset(robot, q1, (0.1, 0.05, -0.05))
+    first = plan_sequence(robot, [ptp(q1), lin(g2, **LIN_LIMITS)], q0, order=3,
+                          collisions="ignore")
+    t_cut = 0.4 * first.steps[0].end
+    state = first.state(t_cut)
+    assert np.any(np.abs(state[1]) > 0.1)  # moving
+    q2 = robot.clip(q1 - 0.3)
+    again = plan_sequence(robot, [ptp(q2), lin(g2, **LIN_LIMITS)], state, order=3,
+                          collisions="ignore")
+    for x, y in zip(again.state(0.0)[:3], state[:3], strict=True):  # (3rd order: C2)
+        np.testing.assert_allclose(x, y, atol=1e-12)
+    # the first step is Ruckig's minimum from the state to q2 at rest
+    lim, n = robot.limits, robot.nv
+    otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
+    inp.current_position, inp.current_velocity = list(state[0]), list(state[1])
+    inp.current_acceleration = list(state[2])
+    inp.target_position = list(q2)
+    inp.target_velocity, inp.target_acceleration = [0.0] * n, [0.0] * n
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(lim.v), list(lim.a), list(lim.j)
+    assert otg.calculate(inp, traj) == ruckig.Result.Working
+    assert again.steps[0].end == pytest.approx(traj.duration, rel=1e-9)
+    assert again.check.ok, again.check.problems
+    np.testing.assert_allclose(again.q_goal, first.q_goal, atol=1e-9)
+    with pytest.raises(InvalidInputError, match="PTP first step"):
+        plan_sequence(robot, [lin(g2, **LIN_LIMITS)], state, order=3, collisions="ignore")
+
+
+def test_moving_start_4th_order_is_c3_at_the_start():
+    robot = bundled("panda")
+    q0 = robot.home
+    q1 = robot.clip(q0 + 0.3)
+    first = plan_sequence(robot, [ptp(q1)], q0, collisions="ignore")
+    state = first.state(0.3 * first.duration)
+    q2 = robot.clip(q1 + 0.2)
+    again = plan_sequence(robot, [ptp(q2, blend=0.05), ptp(q0)], state, collisions="ignore")
+    for x, y in zip(again.state(0.0), state, strict=True):
+        np.testing.assert_allclose(x, y, atol=1e-12)
+    assert again.check.ok, again.check.problems
+    assert again.duration <= again.stop_and_go_duration * (1 + 1e-12)

@@ -36,12 +36,12 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .. import _validate as val
-from ..check.collision import SweptResult
+from ..collision.swept import SweptResult
+from ..collision.world import Scene
 from ..core.profile import Samples, check_sample_count, sample_times, stretch
 from ..errors import CollisionError, InvalidInputError
 from ..kinematics import peak_tcp_speed
 from ..robot.model import Limits, Robot
-from ..scene import Scene
 from .detour_adapter import segment_blocked, segment_check, state_free, time_segments
 
 __all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "OPTIMIZING", "PLANNERS", "Detour", "Search",

@@ -1,18 +1,21 @@
 """What the detour search needs from the collision layer and the timing layer, in one place.
 
-:mod:`scurve_ptp.motion.detour` asks three things, and only through this module:
+:mod:`scurve_ptp.motion.detour` asks four things, and only through this module:
 
-* :func:`state_distance` — the smallest distance [m] of the robot to itself and the scene at
-  one configuration (a configuration is valid when it exceeds the clearance);
+* :func:`state_free` — whether the robot keeps the clearance to itself and the scene at one
+  configuration (the state-validity query, exact meshes);
+* :func:`segment_blocked` — a cheap early rejection of a straight joint segment: one of a
+  few interior configurations is in contact (it never says "free");
 * :func:`segment_check` — the certified swept check of the straight joint segment between
   two configurations (``True`` only when proven free);
 * :func:`time_segments` — the rest-to-rest S-curve of each straight segment of a joint path
   (phase synchronised: each stays on its straight line, as the swept check proved it).
 
-Today they sit on :mod:`scurve_ptp.robot.collision` and :mod:`scurve_ptp.check.collision`
-(convex hulls; the exact-mesh collision layer replaces them) and on the core's
-:func:`~scurve_ptp.core.joints.plan_joints` driven stop-and-go (the sequence machinery's
-blends replace it). Switching either is a change of this file only.
+They sit on :mod:`scurve_ptp.collision` (:func:`~scurve_ptp.collision.state.is_free`, exact
+meshes where the hulls are too close, and :func:`~scurve_ptp.collision.swept.check_swept`)
+and on the core's :func:`~scurve_ptp.core.joints.plan_joints` driven stop-and-go (the
+sequence machinery's blends replace it once they can be imported from below ``ptp.py``).
+Switching either is a change of this file only.
 """
 
 from __future__ import annotations
@@ -21,14 +24,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..check.collision import MonotoneTravel, SweptResult, check_swept
+from ..collision import state as collision_state
+from ..collision.swept import MonotoneTravel, SweptResult, check_swept
+from ..collision.world import Scene
 from ..core.joints import JointTrajectory, plan_joints
-from ..robot import collision as robot_collision
 from ..robot.model import Limits, Robot
-from ..scene import Scene
 
 __all__ = ["PRECHECK_SAMPLES", "SEGMENT_BUDGET", "segment_blocked", "segment_check",
-           "state_distance", "state_free", "time_segments"]
+           "state_free", "time_segments"]
 
 SEGMENT_BUDGET = 20_000
 """Geometry queries allowed per swept check of one segment during the search (exhausted:
@@ -36,13 +39,13 @@ the segment counts as blocked, never as free)."""
 
 
 PRECHECK_SAMPLES = 8
-"""Interior configurations of a segment tested (early-exit collision query) before its swept
-check: a contact there rejects the segment at once, which is most of a search's segments."""
+"""Interior configurations of a segment tested (the state query) before its swept check: a
+contact there rejects the segment at once, which is most of a search's segments."""
 
 
 def state_free(robot: Robot, q: np.ndarray, scene: Scene | None, clearance: float) -> bool:
     """Whether every checked pair is farther apart than ``clearance`` [m] at ``q`` (nq)."""
-    return not robot_collision.in_collision(robot, q, scene, clearance)
+    return collision_state.is_free(robot, q, scene, clearance)
 
 
 def segment_blocked(robot: Robot, configurations: Callable[[np.ndarray], np.ndarray],
@@ -52,14 +55,8 @@ def segment_blocked(robot: Robot, configurations: Callable[[np.ndarray], np.ndar
     ``s ↦ configurations(s)`` violates the clearance: a real contact, so the segment is
     blocked (False proves nothing: the swept check decides)."""
     s = (np.arange(samples) + 0.5) / samples
-    return any(robot_collision.in_collision(robot, q, scene, clearance)
+    return any(not collision_state.is_free(robot, q, scene, clearance)
                for q in configurations(s))
-
-
-def state_distance(robot: Robot, q: np.ndarray, scene: Scene | None
-                   ) -> tuple[float, tuple[str, str] | None]:
-    """Smallest pair distance [m] at ``q`` (nq) and its pair (``(inf, None)``: no pairs)."""
-    return robot_collision.distance(robot, q, scene)
 
 
 def segment_check(robot: Robot, configurations: Callable[[np.ndarray], np.ndarray],

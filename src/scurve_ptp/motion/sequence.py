@@ -38,6 +38,7 @@ joint space, [rad]), for paths found by a sampling planner.
 
 from __future__ import annotations
 
+import inspect
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -48,11 +49,11 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _validate as val
+from ..collision.world import Scene
 from ..core.joints import plan_joints
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, ScurvePtpError
 from ..robot.model import Limits, Robot, check_robot
-from ..scene import Scene
 from .endpoints import collision_options, configuration
 from .plan import PlanBase
 
@@ -65,7 +66,7 @@ it is an exact stop."""
 
 SPHERE_RTOL = 1e-9  # the TCP may exceed the radius by this fraction (rounding of FK)
 BLEND_SAMPLES = 200  # FK samples of a blend at least (and at most 1 ms apart)
-CROSSING_SAMPLES = 48  # samples of a step's motion that bracket the sphere crossing
+CROSSING_SAMPLES = 16  # samples of a step's motion that bracket the sphere crossing
 CROSSING_ITERATIONS = 60  # bisection steps of the crossing at most
 CROSSING_RTOL = 1e-10  # ... until the bracket is this fraction of the step's duration
 MIDDLE_JERK = 0.5  # 4th order: the middle state is the 3rd-order blend's under this x jerk
@@ -101,7 +102,22 @@ def _step(kind: str, goal: Any, blend: Any, options: dict[str, Any]) -> Step:
                 name, options[name], f"not an option of a {kind} step",
                 detail="the program's start, scene, clearance, collisions and order are "
                 "arguments of plan_sequence, the same for every step")
+    _check_options(kind, options)
     return Step(kind, goal, b, dict(options))
+
+
+def _check_options(kind: str, options: dict[str, Any]) -> None:
+    """The step's options are keywords of its planner, and its required ones are given."""
+    params = inspect.signature(_planner(kind)).parameters
+    known = {n for n, p in params.items() if p.kind is inspect.Parameter.KEYWORD_ONLY}
+    for name in options:
+        if name not in known:
+            raise InvalidInputError(
+                name, options[name], f"an option of plan_{kind}",
+                detail="one of " + ", ".join(sorted(known - set(_PROGRAM_OPTIONS))))
+    for name, par in params.items():  # (in the planner's order)
+        if name in known and par.default is inspect.Parameter.empty and name not in options:
+            raise InvalidInputError(name, None, f"required by a {kind} step (plan_{kind})")
 
 
 def ptp(goal: Any, blend: float = 0.0, **ptp_options: Any) -> Step:
@@ -291,13 +307,15 @@ class _Space:
     def within_positions(self, q: np.ndarray) -> bool:
         if self.robot is None:
             return True
-        return all(self.robot.within_limits(qi, 1e-9) for qi in q)
+        # per coordinate: every sample within [lower, upper] iff the least and the largest
+        return self.robot.within_limits(np.min(q, axis=0), 1e-9) and \
+            self.robot.within_limits(np.max(q, axis=0), 1e-9)
 
     def free(self, evaluate_q: Callable[[np.ndarray], np.ndarray], duration: float,
              v_bound: np.ndarray) -> bool:
         if not self.world or duration <= 0.0:
             return True
-        from ..check.collision import PeakVelocityTravel, check_swept
+        from ..collision.swept import PeakVelocityTravel, check_swept
         assert self.robot is not None
         res = check_swept(self.robot, evaluate_q, duration,
                           PeakVelocityTravel(v_bound * (1.0 + 1e-9)), self.scene,
@@ -317,31 +335,74 @@ class _Blend(NamedTuple):
                        np.ndarray], ...]  # (duration, local evaluate, local knots, peaks)
 
 
+def _distance_along(motion: Any, space: _Space, cq: np.ndarray, cp: np.ndarray
+                    ) -> Callable[[np.ndarray], np.ndarray]:
+    """Distance from the via point along a step's motion as a function of its time: for a
+    Cartesian-path step (LIN, CIRC: a ``path`` and a ``path_parameter``) the TCP's position
+    on its path at ``u(t)`` (the programmed path, which FK of its configurations follows to
+    ``ik_tol``), else FK of its configurations."""
+    path = getattr(motion, "path", None)
+    if space.metric == "tcp" and callable(getattr(path, "position", None)) and \
+            callable(getattr(motion, "path_parameter", None)):
+
+        def on_path(t: np.ndarray) -> np.ndarray:
+            u = np.asarray(motion.path_parameter(t)[0], dtype=float).reshape(-1)
+            pos = np.array([path.position(float(x)) for x in u]).reshape(len(u), 3)
+            return np.linalg.norm(pos - cp[None, :], axis=1)
+        return on_path
+
+    def by_fk(t: np.ndarray) -> np.ndarray:
+        return space.distance(motion.evaluate(t)[0], cq, cp)
+    return by_fk
+
+
 def _crossing(motion: Any, space: _Space, cq: np.ndarray, cp: np.ndarray, r: float,
               last: bool) -> float:
     """``last``: the time after which ``motion`` stays within ``r`` of the via point (the
     last entry into the sphere); else the first time it leaves it. Bracketed on
-    :data:`CROSSING_SAMPLES` samples, then bisected; returns a time inside the sphere."""
+    :data:`CROSSING_SAMPLES` samples, then refined by regula falsi (Illinois) with a
+    bisection whenever the bracket does not halve; returns a time inside the sphere."""
     T = float(motion.duration)
     t = np.linspace(0.0, T, CROSSING_SAMPLES + 1)
-    d = space.distance(motion.evaluate(t)[0], cq, cp)
-    out = np.flatnonzero(d >= r)
+    dist = _distance_along(motion, space, cq, cp)
+    d = dist(t) - r
+    out = np.flatnonzero(d >= 0.0)
     if last:
         k = int(out[-1]) if out.size else 0
-        lo, hi = float(t[k]), float(t[min(k + 1, len(t) - 1)])  # d(lo) >= r > d(hi)
+        k = min(k, len(t) - 2)
     else:
-        k = int(out[0]) if out.size else len(t) - 1
-        lo, hi = float(t[max(k - 1, 0)]), float(t[k])  # d(lo) < r <= d(hi)
+        k = int(out[0]) - 1 if out.size else len(t) - 2
+        k = max(k, 0)
+    a, b, fa, fb = float(t[k]), float(t[k + 1]), float(d[k]), float(d[k + 1])
+    side = 0
     for _ in range(CROSSING_ITERATIONS):
-        mid = 0.5 * (lo + hi)
-        if not lo < mid < hi or hi - lo <= CROSSING_RTOL * T:
+        width = b - a
+        if width <= CROSSING_RTOL * T or fa == fb:
             break
-        dm = float(space.distance(motion.evaluate(np.array([mid]))[0], cq, cp)[0])
-        if (dm >= r) == last:
-            lo = mid
+        x = b - fb * (b - a) / (fb - fa)
+        if not a < x < b:
+            x = 0.5 * (a + b)
+        fx = float(dist(np.array([x]))[0]) - r
+        if (fx >= 0.0) == (fa >= 0.0):
+            a, fa = x, fx
+            if side == -1:
+                fb *= 0.5
+            side = -1
         else:
-            hi = mid
-    return hi if last else lo
+            b, fb = x, fx
+            if side == 1:
+                fa *= 0.5
+            side = 1
+        if b - a > 0.5 * width:  # a slow side: bisect once
+            m = 0.5 * (a + b)
+            fm = float(dist(np.array([m]))[0]) - r
+            if (fm >= 0.0) == (fa >= 0.0):
+                a, fa = m, fm
+            else:
+                b, fb = m, fm
+            side = 0
+    # the end inside the sphere (distance < r): b for the last entry, a for the first exit
+    return b if last else a
 
 
 def _transition(d0: np.ndarray, s0: tuple[np.ndarray, ...], d1: np.ndarray,
@@ -397,6 +458,18 @@ def _peaks_of(res: tuple[np.ndarray, ...], traj: Any) -> np.ndarray:
     return pk
 
 
+# A transition the core cannot plan leaves an exact stop (reported), never a failed program:
+# its typed errors, and (a core defect, reported in the note as such) an arithmetic or index
+# error of its solvers.
+_CORE_FAILURES = (ScurvePtpError, ArithmeticError, IndexError)
+
+
+def _failure(exc: Exception) -> str:
+    if isinstance(exc, ScurvePtpError):
+        return str(exc)
+    return f"core defect, please report: {type(exc).__name__}: {exc}"
+
+
 def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndarray,
                 r: float, order: int, check_dt: float) -> tuple[_Blend | None, str]:
     """The blend of radius ``r`` between step motions ``mo_a`` and ``mo_b`` about the via
@@ -413,8 +486,8 @@ def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndar
     why = "the core found no transition"
     try:
         t3 = _transition(zero, (va, aa, ja), d_out, (vb, ab, jb), lim, 3)
-    except ScurvePtpError as exc:
-        return None, f"no transition between the blend's end states ({exc})"
+    except _CORE_FAILURES as exc:
+        return None, f"no transition between the blend's end states ({_failure(exc)})"
     if order == 3:
         candidates.append(((t3, "f"),))
     else:
@@ -423,14 +496,14 @@ def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndar
             soft = _transition(zero, (va, aa, ja), d_out, (vb, ab, jb),
                                lim._replace(j=np.asarray(lim.j) * MIDDLE_JERK), 3)
             mids.insert(0, tuple(soft.state(0.5 * soft.duration))[:3])
-        except ScurvePtpError:
+        except _CORE_FAILURES:
             pass
         for dm, vm, am in mids:
             try:
                 first = _transition(zero, (va, aa, ja), dm, (vm, am), lim, 4)
                 second = _transition(d_out, (-vb, ab, -jb), dm, (-vm, am), lim, 4)
-            except ScurvePtpError as exc:
-                why = f"no 4th-order transition through the middle state ({exc})"
+            except _CORE_FAILURES as exc:
+                why = f"no 4th-order transition through the middle state ({_failure(exc)})"
                 continue
             candidates.append(((first, "f"), (second, "b")))
         candidates.sort(key=lambda c: sum(float(tr.duration) for tr, _ in c))
@@ -595,6 +668,8 @@ class SequencePlan(PlanBase):
             steps' durations).
         check_dt: Requested sample period of :attr:`check` [s].
         scene, clearance, collisions: As given to :func:`plan_sequence`.
+        blend_metric: ``"tcp"`` (radii in metres about the TCP's via points) or
+            ``"joint"`` (:func:`blend_joint_waypoints`: radii in joint space).
     """
 
     robot: Robot
@@ -606,6 +681,7 @@ class SequencePlan(PlanBase):
     scene: Scene | None = None
     clearance: float = 0.0
     collisions: str = "ignore"
+    blend_metric: str = "tcp"
 
     @property
     def duration(self) -> float:
@@ -666,6 +742,19 @@ class SequencePlan(PlanBase):
         return f"Program of {len(self.steps)} steps ({kinds}), {order}, {nb} blends"
 
     @property
+    def blend_spheres(self) -> tuple[tuple[np.ndarray, float], ...]:
+        """Per blend used its sphere: (the via point's TCP position (3,) [m], the radius
+        used [m]) — drawn by the viewer and the offline page."""
+        out: list[tuple[np.ndarray, float]] = []
+        if self.blend_metric != "tcp":
+            return ()
+        for st in self.steps:
+            if st.blend_start is not None:
+                out.append((self.robot.fk(np.asarray(st.plan.q_goal)).translation.copy(),
+                            float(st.blend_used)))
+        return tuple(out)
+
+    @property
     def cycle_time_saving(self) -> float:
         """``1 - duration / stop_and_go_duration`` (0 for a program that does not move)."""
         sg = self.stop_and_go_duration
@@ -679,17 +768,6 @@ class SequencePlan(PlanBase):
         """
         return self.trajectory.evaluate(t)
 
-    def state(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``(q, v, a, j)`` at times ``t`` [s]: a state to re-plan from."""
-        return self.trajectory.state(t)
-
-    def sample(self, dt: float) -> Samples:
-        """Sample every ``dt`` [s]: ``t`` (N,), ``q`` (N, nq), ``v``, ``a``, ``j``, ``s``."""
-        return self.trajectory.sample(dt)
-
-    def tcp_poses(self, t: Any) -> list[pin.SE3]:
-        """End-effector placements at times ``t`` [s]."""
-        return [self.robot.fk(qi) for qi in self.evaluate(t)[0]]
 
 
 def _steps_arg(steps: Any) -> list[Step]:
@@ -709,6 +787,80 @@ def _steps_arg(steps: Any) -> list[Step]:
     return out
 
 
+def _moving_start(robot: Robot, start: Any
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    """``(q, v, a, j)`` of a start given as a moving state (a 4-tuple of vectors whose
+    velocity, acceleration or jerk is not zero), else ``None`` (a pose or configuration)."""
+    if not (isinstance(start, tuple | list) and len(start) == 4
+            and all(np.ndim(x) == 1 for x in start)):
+        return None
+    q = configuration(robot, "start", start[0])
+    v, a, j = (np.asarray(val.position_vector(f"start.{n}", x, robot.nv), dtype=float)
+               for n, x in zip("vaj", start[1:], strict=True))
+    if not (np.any(v) or np.any(a) or np.any(j)):
+        return None
+    return q, v, a, j
+
+
+@dataclass(frozen=True, eq=False)
+class _MovingPTP:
+    """A PTP step from a moving state: the core's time-synchronised transition from the
+    state to the step's goal at rest, with the plan members the program reads."""
+
+    robot: Robot
+    trajectory: Any
+    q_start: np.ndarray
+    q_goal: np.ndarray
+    limits: Limits
+    peaks: np.ndarray
+    goal_pose: Any = None
+    position_only: bool = False
+
+    @classmethod
+    def plan(cls, robot: Robot, rest: Any, state: tuple[np.ndarray, ...], order: int,
+             check: bool, scene: Scene | None, clearance: float) -> _MovingPTP:
+        """The moving version of ``rest`` (the step planned from the state's configuration
+        at rest: its goal and limits).
+
+        Raises:
+            CollisionError: ``check`` and the transition is not proven free.
+        """
+        q, v, a, j = state
+        lim = Limits(*rest.limits)
+        d = np.asarray(pin.difference(robot.model, q, np.asarray(rest.q_goal)), dtype=float)
+        traj = plan_joints(np.zeros_like(d), d, lim.v, lim.a, lim.j,
+                           lim.s if order == 4 else None, v0=v, a0=a,
+                           j0=j if order == 4 else 0.0)
+        T = float(traj.duration)
+        ts = np.linspace(0.0, T, max(BLEND_SAMPLES, 4 * len(traj.knots)) + 1)
+        space = _Space(robot, robot.nq, "joint")
+        ev = _forward(traj, space, q)
+        pk = _peaks_of(ev(ts), traj)
+        plan = cls(robot, traj, q, np.asarray(rest.q_goal), lim, pk,
+                   getattr(rest, "goal_pose", None), bool(getattr(rest, "position_only",
+                                                                  False)))
+        if check and T > 0.0:
+            from ..check.collision import PeakVelocityTravel, check_swept, collision_error
+            res = check_swept(robot, lambda t: ev(np.asarray(t, dtype=float))[0], T,
+                              PeakVelocityTravel(np.maximum(pk[:, 0], np.abs(v)) * (1 + 1e-9)),
+                              scene, clearance)
+            if res.free is not True:
+                raise collision_error([res], what="moving start")
+        return plan
+
+    @property
+    def duration(self) -> float:
+        return float(self.trajectory.duration)
+
+    @property
+    def knots(self) -> np.ndarray:
+        return np.asarray(self.trajectory.knots, dtype=float)
+
+    def evaluate(self, t: np.ndarray) -> tuple[np.ndarray, ...]:
+        d, v, a, j, s = self.trajectory.evaluate(np.asarray(t, dtype=float))
+        return self.robot.integrate(self.q_start, d), v, a, j, s
+
+
 def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
                   scene: Scene | None = None, clearance: float = 0.0,
                   collisions: str = "avoid", order: int = 4, strict: bool = False,
@@ -720,7 +872,12 @@ def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
         robot: The robot.
         steps: The steps (:func:`ptp`, :func:`lin`, :func:`circ`), at least one.
         start: The program's start (a pose or configuration, as :func:`~scurve_ptp.plan_ptp`;
-            default ``robot.home``).
+            default ``robot.home``), or a moving state ``(q, v, a, j)`` — e.g.
+            ``plan.state(t)`` of a running plan — to re-plan the program from wherever the
+            arm is: the first step (a PTP) is then the core's time-synchronised transition
+            from that state to its goal at rest (the step's own limits; its swept check
+            with ``collisions="avoid"``), and :attr:`SequencePlan.stop_and_go_duration`
+            counts it instead of the rest-to-rest first step.
         scene, clearance, collisions: As :func:`~scurve_ptp.plan_ptp`, for every step; with
             ``"avoid"`` each blend too is proven free by the swept check (else shrunk).
         order: 4 (C3, snap-limited; default) or 3 (C2).
@@ -743,14 +900,23 @@ def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
     world = collision_options(robot, scene, clearance, collisions)
     clearance = val.as_float("clearance", clearance)
     prog = _steps_arg(steps)
+    moving = _moving_start(robot, start)
     plans = []
-    prev: Any = start
+    prev: Any = start if moving is None else moving[0]
     for s in prog:
         plan = _planner(s.kind)(robot, s.goal, prev, scene=scene, clearance=clearance,
                                 collisions=collisions, order=order, check_dt=check_dt,
                                 **s.options)
         plans.append(plan)
         prev = plan.q_goal
+    if moving is not None:
+        if prog[0].kind != "ptp":
+            raise InvalidInputError("start", "a moving state", "a configuration or pose, or a "
+                                    "state (q, v, a, j) before a PTP first step",
+                                    detail=f"the first step is {prog[0].kind.upper()}: its "
+                                    "path starts at rest; begin the program with a ptp step")
+        plans[0] = _MovingPTP.plan(robot, plans[0], moving, order,
+                                   world and collisions == "avoid", scene, clearance)
     radii = [s.blend for s in prog[:-1]]
     last = prog[-1].blend
     if last > 0.0 and strict:
@@ -893,7 +1059,7 @@ def blend_joint_waypoints(robot_or_limits: Robot | Limits, waypoints: Any, blend
         return SequencePlan(robot=robot, trajectory=motion, steps=tuple(infos), limits=limits,
                             stop_and_go_duration=math.fsum(p.duration for p in plans),
                             check_dt=check_dt, scene=scene, clearance=float(clearance),
-                            collisions=collisions)
+                            collisions=collisions, blend_metric="joint")
     if not isinstance(robot_or_limits, Limits):
         raise InvalidInputError("robot_or_limits", type(robot_or_limits).__name__,
                                 "a Robot or a Limits(v, a, j, s) of joint limits")
