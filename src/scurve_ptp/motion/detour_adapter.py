@@ -38,7 +38,7 @@ SEGMENT_BUDGET = 20_000
 the segment counts as blocked, never as free)."""
 
 
-PRECHECK_SAMPLES = 8
+PRECHECK_SAMPLES = 2
 """Interior configurations of a segment tested (the state query) before its swept check: a
 contact there rejects the segment at once, which is most of a search's segments."""
 
