@@ -7,9 +7,10 @@ A few seeds only (2 cores shared); the 50-pair sweep is benchmarks/bench_detour.
 
 from __future__ import annotations
 
-import inspect
 import math
 import re
+import subprocess
+import sys
 import time
 
 import detour_harness as H
@@ -20,11 +21,6 @@ from scurve_ptp import CollisionError, InvalidInputError, plan_ptp, pose
 from scurve_ptp.motion.detour import PLANNERS, WaypointTrajectory
 from scurve_ptp.motion.detour_adapter import segment_check
 from scurve_ptp.robot.ik import solve_ik
-
-# plan_ptp's detour= hook lands after the collision layer (motion/ptp.py is being rewritten
-# on another branch); until then this module tests nothing and says so.
-if "detour" not in inspect.signature(plan_ptp).parameters:
-    pytest.skip("plan_ptp has no detour= hook yet", allow_module_level=True)
 
 WALL_A = (0.55, -0.2, 0.12)  # [m] TCP beside the wall, start side
 WALL_B = (0.55, 0.2, 0.12)  # the other side
@@ -227,3 +223,42 @@ def test_another_planner_by_name():
     plan = plan_ptp(r, qg, start=qs, scene=sc, planner="KPIECE1", planning_time=2.0)
     assert plan.detour.planner == "KPIECE1"
     _assert_valid_detour("ur5", sc, plan, qs, qg)
+
+
+WALL_TOML = """
+[[object]]
+name = "table"
+type = "plane"
+normal = [0.0, 0.0, 1.0]
+offset = 0.0
+
+[[object]]
+name = "wall"
+type = "box"
+size = [0.3, 0.04, 0.3]
+xyz = [0.55, 0.0, 0.15]
+"""
+
+
+def _cli(tmp_path, *extra):
+    scene = tmp_path / "wall.toml"
+    scene.write_text(WALL_TOML)
+    qs, qg = _wall_pair()
+    args = [sys.executable, "-m", "scurve_ptp", "plan", "--robot", "ur5", "--start-joints",
+            *(repr(float(x)) for x in qs), "--goal-joints", *(repr(float(x)) for x in qg),
+            "--scene", str(scene), *extra]
+    return subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+
+
+def test_cli_detour_and_its_flags(tmp_path):
+    res = _cli(tmp_path, "--planning-time", "2")
+    assert res.returncode == 0, res.stderr
+    assert res.stderr == ""  # OMPL's log and nanobind's leak report stay silent
+    assert "detour    via" in res.stdout and "waypoint 1:" in res.stdout
+    assert "collision proven free" in res.stdout
+    res = _cli(tmp_path, "--no-detour")
+    assert res.returncode == 2 and "no collision-free motion" in res.stderr
+    res = _cli(tmp_path, "--planning-time", "0")
+    assert res.returncode == 2 and "--planning-time" in res.stderr
+    res = _cli(tmp_path, "--planner", "AStar")
+    assert res.returncode == 2 and "--planner" in res.stderr and "RRTConnect" in res.stderr

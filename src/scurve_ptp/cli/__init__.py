@@ -66,7 +66,7 @@ _FLAGS = {
         ("tcp_speed_limit", "--tcp-speed-limit"), ("vmax", "--velocity"),
         ("amax", "--acceleration"), ("jmax", "--jerk"), ("smax", "--snap"),
         ("scene", "--scene"), ("clearance", "--clearance"), ("collisions", "--collisions"),
-        ("srdf", "--srdf"), ("joint_limits", "--joint-limits"))},
+        ("srdf", "--srdf"), ("joint_limits", "--joint-limits"), ("detour", "--no-detour"))},
     **{("plan", opt.keyword): flag for flag, (opt, _) in option_flags().items()},
 }
 

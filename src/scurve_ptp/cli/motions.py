@@ -99,6 +99,15 @@ PTP_OPTIONS = (
     Option("--position-only", "position_only", {"action": "store_true", "default": None,
            "help": "ptp, with --goal: reach the position in any orientation (the default for "
            "robots with fewer than 6 joints when no --rpy/--quat is given)"}),
+    Option("--no-detour", "no_detour", {"action": "store_true", "default": None,
+           "help": "ptp, with --collisions avoid: fail when no direct motion is proven free "
+           "(default: search a detour around the obstacles with OMPL)"}),
+    Option("--planning-time", "planning_time", {"type": number, "metavar": "S",
+           "help": "ptp: the detour search's budget per goal candidate [s] (default 1)"}),
+    Option("--planner", "planner", {"metavar": "NAME",
+           "help": "ptp: the OMPL planner of the detour search (default RRTConnect; also "
+           "RRT, KPIECE1, BKPIECE1, LBKPIECE1, PRM, RRTstar, PRMstar, InformedRRTstar, "
+           "BITstar)"}),
 )
 
 CIRC_OPTIONS = (
@@ -130,6 +139,8 @@ def _plan_ptp(ctx: Context) -> Any:
 
     kw = MOTIONS["ptp"].keywords(ctx.args)
     kw["position_only"] = ctx.position_only
+    if kw.pop("no_detour", False):
+        kw["detour"] = False
     return plan_ptp(ctx.robot, ctx.goal, ctx.start, **{"sync": "time", **kw},
                         **_common(ctx))
 
@@ -165,6 +176,14 @@ def _ptp_summary(plan: Any) -> list[str]:
         f", stretched x{plan.time_scale:.4f} for the TCP speed limit"
     lines.append(f"duration  {plan.duration:.6f} s  (order {traj.order}, sync {traj.sync}"
                  f"{stretch})")
+    det = plan.detour
+    if det is not None:  # no direct motion proven free: the joint path OMPL found
+        lines.append("detour    " + str(det).removeprefix("detour "))
+        lines.extend(f"          waypoint {k}: {vec(w)}" for k, w in
+                     enumerate(det.waypoints[1:-1], start=1))
+        lines.append(f"profile   {len(traj.segments)} straight joint segments, each a "
+                     "phase-synchronised S-curve from rest to rest")
+        return lines
     _, vn = coordinate_names(plan.robot)
     w = max(len(n) for n in vn) + 2
     what = {"time": "limits each joint's own optimal profile reaches, before the "
