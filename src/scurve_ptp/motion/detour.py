@@ -36,7 +36,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .. import _validate as val
-from ..collision.swept import SweptResult
+from ..collision.swept import SweptResult, collision_error
 from ..collision.world import Scene
 from ..core.profile import Samples, check_sample_count, sample_times, stretch
 from ..errors import CollisionError, InvalidInputError
@@ -534,15 +534,11 @@ def _tcp_stretch(robot: Robot, q_start: np.ndarray, traj: WaypointTrajectory,
 def detour_not_found(n: int, spent: float, planning_time: float, planner: str,
                      direct: Sequence[SweptResult]) -> CollisionError:
     """The error of a failed detour search: candidates tried, time spent, and the blocking
-    pair of each direct motion."""
-    lines = []
-    for k, r in enumerate(direct):
-        if r.contact is not None:
-            lines.append(f"candidate {k}: {r.contact.pair[0]} / {r.contact.pair[1]} at "
-                         f"t = {r.contact.time:.4g} s")
-        else:
-            lines.append(f"candidate {k}: not proven free ({r.reason})")
-    blocked = ("; direct motions blocked: " + "; ".join(lines)) if lines else ""
+    pair of each direct motion (as :func:`~scurve_ptp.collision.swept.collision_error`
+    words it)."""
+    blocked = ""
+    if direct:
+        blocked = "; direct motions: " + str(collision_error(direct)).split(": ", 1)[1]
     msg = (f"no collision-free motion: no direct motion is proven free and {planner} found "
            f"no detour to any of {n} goal candidate(s) within {planning_time:g} s each "
            f"({spent:.3g} s spent){blocked}; raise planning_time (CLI: --planning-time) or "
