@@ -19,6 +19,9 @@ waypoint pull and the final segment checks: ``plan.detour.planning_time``), the 
 plan_ptp's CPU time (the process's, which the load of a shared machine inflates less), the
 number of waypoints, and the detour's duration against the same waypoints driven
 stop-and-go (``plan.detour.stop_and_go_duration``), the peer measured in the same run.
+The probe column times the same waypoints with the sequence machinery's joint-space blends
+(``blend_joint_waypoints``, the largest radius the swept check proves free, by halving), which
+the detour cannot call yet (an import cycle, docs/architecture.md): what switching would give.
 The machine is shared: the load average is printed.
 """
 
@@ -38,7 +41,12 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
 import detour_harness as H  # noqa: E402
 
 from scurve_ptp import CollisionError, plan_ptp  # noqa: E402
+from scurve_ptp.collision.swept import PeakVelocityTravel, check_swept  # noqa: E402
 from scurve_ptp.motion.detour import search_path  # noqa: E402
+from scurve_ptp.motion.sequence import blend_joint_waypoints  # noqa: E402
+from scurve_ptp.robot.model import Limits  # noqa: E402
+
+BLEND_SHRINKS = 4  # halvings of the probe's blend radius before an exact stop
 
 
 def known_pairs(name: str, scene_name: str, n: int, rng: np.random.Generator, long: float
@@ -64,13 +72,32 @@ def known_pairs(name: str, scene_name: str, n: int, rng: np.random.Generator, lo
     return pairs, dropped
 
 
+def blended_probe(plan, sc) -> float:
+    """Duration of the detour's waypoints blended by the sequence machinery
+    (``blend_joint_waypoints``, joint-space radius half the shorter neighbouring segment,
+    halved while the swept check of the whole blended motion does not prove it free, then
+    an exact stop): what the blends would give once the detour can call them."""
+    w = np.asarray(plan.detour.waypoints)
+    seg = np.linalg.norm(np.diff(w, axis=0), axis=1)
+    radius = 0.5 * np.minimum(seg[:-1], seg[1:])
+    for _ in range(BLEND_SHRINKS + 1):
+        motion = blend_joint_waypoints(Limits(*plan.limits), w, radius, order=plan.order)
+        travel = PeakVelocityTravel(np.asarray(motion.peaks)[:, 0] * (1 + 1e-9))
+        res = check_swept(plan.robot, lambda t, m=motion: m.evaluate(t)[0], motion.duration,
+                          travel, sc, 0.0, 20_000)
+        if res.free is True:
+            return float(motion.duration)
+        radius = radius / 2
+    return float(plan.duration)  # every blend an exact stop: the stop-and-go motion
+
+
 def run(name: str, scene_name: str, n: int, seed: int, long: float) -> list[str]:
     rng = np.random.default_rng(seed)
     r, sc = H.robot(name), H.scene(scene_name)
     t0 = time.perf_counter()
     pairs, dropped = known_pairs(name, scene_name, n, rng, long)
     prep = time.perf_counter() - t0
-    ok, times, cpus, ratios, wps, fails = 0, [], [], [], [], []
+    ok, times, cpus, ratios, wps, fails, probes = 0, [], [], [], [], [], []
     for k, (qs, qg) in enumerate(pairs):
         c0 = time.process_time()
         try:
@@ -85,6 +112,7 @@ def run(name: str, scene_name: str, n: int, seed: int, long: float) -> list[str]
         times.append(plan.detour.planning_time)
         ratios.append(plan.duration / plan.detour.stop_and_go_duration)
         wps.append(len(plan.detour.waypoints) - 2)
+        probes.append(blended_probe(plan, sc) / plan.detour.stop_and_go_duration)
     times_ms = sorted(1e3 * t for t in times)
     p95 = times_ms[min(len(times_ms) - 1, int(0.95 * len(times_ms)))] if times_ms else float("nan")
     med = statistics.median(times_ms) if times_ms else float("nan")
@@ -93,7 +121,8 @@ def run(name: str, scene_name: str, n: int, seed: int, long: float) -> list[str]
             f"{med:.0f}", f"{p95:.0f}", f"{statistics.median(cpus) if cpus else float('nan'):.0f}",
             f"{statistics.median(wps) if wps else float('nan'):.0f}",
             f"{statistics.median(ratios) if ratios else float('nan'):.3f}",
-            f"{max(ratios) if ratios else float('nan'):.3f}", f"{prep:.0f}"]
+            f"{max(ratios) if ratios else float('nan'):.3f}",
+            f"{statistics.median(probes) if probes else float('nan'):.3f}", f"{prep:.0f}"]
 
 
 def main() -> None:
@@ -111,7 +140,7 @@ def main() -> None:
     hdr = ["robot", "scene", "pairs", "success", "median planning [ms]", "p95 [ms]",
            "median plan_ptp CPU [ms]",
            "waypoints (median)", "duration / stop-and-go (median)", "(max)",
-           "pair search [s]"]
+           "blended probe / stop-and-go (median)", "pair search [s]"]
     print("| " + " | ".join(hdr) + " |")
     print("|" + "---|" * len(hdr))
     for k, name in enumerate(args.robots.split(",")):
