@@ -262,3 +262,25 @@ def test_cli_detour_and_its_flags(tmp_path):
     assert res.returncode == 2 and "--planning-time" in res.stderr
     res = _cli(tmp_path, "--planner", "AStar")
     assert res.returncode == 2 and "--planner" in res.stderr and "RRTConnect" in res.stderr
+
+
+def test_pull_shortens_and_keeps_every_segment_free():
+    from scurve_ptp.motion.detour import pull
+
+    def free(a, b):  # 2-D: the segment stays out of the square |x| < 0.5, |y| < 0.5
+        s = np.linspace(0.0, 1.0, 201)[:, None]
+        p = a[None, :] + s * (b - a)[None, :]
+        return not np.any((np.abs(p[:, 0]) < 0.5) & (np.abs(p[:, 1]) < 0.5))
+
+    path = np.array([[-1.0, 0.0], [-1.0, 2.0], [1.0, 2.0], [1.0, 0.0]])
+    out = pull(path, free, time.perf_counter() + 10.0)
+    np.testing.assert_array_equal(out[[0, -1]], path[[0, -1]])
+    assert all(free(a, b) for a, b in zip(out[:-1], out[1:], strict=True))
+
+    def length(p):
+        return float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+
+    assert length(out) < 0.8 * length(path)
+    np.testing.assert_array_equal(pull(path, free, time.perf_counter() + 10.0), out)
+    straight = pull(path, lambda a, b: True, time.perf_counter() + 10.0, passes=50)
+    assert np.max(np.abs(straight[:, 1])) < 0.1  # nothing in the way: towards the line

@@ -7,21 +7,27 @@ default; :data:`PLANNERS`):
 * **space** — the tangent displacements δ from the start (``q = integrate(q_start, δ)``),
   one real coordinate per joint, bounded by the joint's position limits (a continuous joint
   by ±2π: the planner never wraps a bounded joint);
-* **state validity** — every checked pair (self and scene) farther apart than the clearance;
+* **state validity** — every checked pair (self and scene) farther apart than the clearance
+  by the exact meshes (:func:`~scurve_ptp.motion.detour_adapter.state_free`);
 * **motion validity** — the certified swept check of the straight joint segment
   (:func:`~scurve_ptp.motion.detour_adapter.segment_check`): a segment is valid only when
-  proven free, so every edge OMPL keeps is certified;
-* **simplification** — OMPL's path simplifier (vertex reduction and shortcuts), whose every
-  new segment is checked by the same motion validator, then each final segment once more;
+  proven free, so every edge OMPL keeps is certified (a segment with an interior
+  configuration in contact is rejected first, without the swept check:
+  :func:`~scurve_ptp.motion.detour_adapter.segment_blocked`);
+* **simplification** — OMPL's path simplifier (partial shortcuts and vertex reduction),
+  whose every new segment is checked by the same motion validator, then each final segment
+  once more, then each inner waypoint pulled towards its neighbours' midpoint while both its
+  segments stay proven (:func:`pull`, deterministic);
 * **timing** — the waypoints driven through by
   :func:`~scurve_ptp.motion.detour_adapter.time_segments` (today stop-and-go: one
   phase-synchronised rest-to-rest S-curve per straight segment, which stays on the proven
   segment).
 
 Each candidate gets ``planning_time`` seconds of search (the simplification included). The
-search is deterministic for a given ``seed``: OMPL's random generator is re-seeded before
-each search (its log is silenced meanwhile; OMPL's seed is process-wide, so concurrent
-searches in threads are not reproducible).
+search is deterministic for a given ``seed`` when it ends within its budget: OMPL's random
+generator is re-seeded before each search (its log is silenced meanwhile; OMPL's seed is
+process-wide, so concurrent searches in threads are not reproducible); a search or
+simplification cut short by the budget depends on the machine's speed.
 """
 
 from __future__ import annotations
@@ -46,7 +52,7 @@ from .detour_adapter import segment_blocked, segment_check, state_free, time_seg
 
 __all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "OPTIMIZING", "PLANNERS", "Detour", "Search",
            "WaypointTrajectory", "check_planner", "check_planning_time", "detour_not_found",
-           "plan_detour", "search_path", "timed_path"]
+           "plan_detour", "pull", "search_path", "timed_path"]
 
 DEFAULT_PLANNER = "RRTConnect"
 DEFAULT_PLANNING_TIME = 1.0  # [s] per goal candidate
@@ -394,7 +400,7 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
     if deltas is not None:
         deltas = _final_path(deltas, d_goal, segment_free)
     if deltas is not None and len(deltas) > 2:
-        deltas = _pull(deltas, motion_valid, t0 + planning_time)
+        deltas = pull(deltas, motion_valid, t0 + planning_time)
     return Search(deltas, raw, time.perf_counter() - t0, counts[0], counts[1], text)
 
 
@@ -416,7 +422,7 @@ def _simplify(simplifier: Any, path: Any, deadline: float) -> None:
 _PULL = (1.0, 0.5, 0.25, 0.125)  # fractions of the way to the neighbours' midpoint tried
 
 
-def _pull(deltas: np.ndarray, free: Callable[[np.ndarray, np.ndarray], bool],
+def pull(deltas: np.ndarray, free: Callable[[np.ndarray, np.ndarray], bool],
           deadline: float, passes: int = 4) -> np.ndarray:
     """Shorten the path: move each inner waypoint towards the midpoint of its neighbours,
     by the largest of :data:`_PULL` whose two segments are proven free (deterministic; the
