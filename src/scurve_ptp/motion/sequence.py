@@ -16,9 +16,10 @@ replaces the stop at each via point whose radius is > 0 by a blend:
   them meeting in a middle state ``M = (q_m, v_m, a_m, 0)`` — forward from the entry state,
   and backward in time from the exit state (a transition of the time-reversed motion) —
   which is C3 at the entry, at ``M`` and at the exit. Two middle states are tried and the
-  faster blend kept: the state at the middle of the 3rd-order blend planned under half the
-  jerk limits (its jerk set to 0; a middle state with an acceleration at its limit is slow
-  to reach in 4th order), and the via configuration at rest;
+  faster blend kept: the position and velocity at the middle of the 3rd-order blend planned
+  under half the jerk limits, with zero acceleration and jerk (with that blend's
+  acceleration the core's 4th-order solves took ten times as long on a UR5 program, for a
+  1.4 % shorter cycle), and the via configuration at rest;
 * a blend is kept only where it is proven: not slower than the stop it replaces (the rest of
   step i after ``t_in`` plus step i+1 up to ``t_out``), the TCP within r of the via point on
   dense FK samples, the joints within their position limits, and — with a collision check —
@@ -495,7 +496,8 @@ def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndar
         try:  # the middle of the 3rd-order blend under half the jerk (away from the limits)
             soft = _transition(zero, (va, aa, ja), d_out, (vb, ab, jb),
                                lim._replace(j=np.asarray(lim.j) * MIDDLE_JERK), 3)
-            mids.insert(0, tuple(soft.state(0.5 * soft.duration))[:3])
+            dm, vm = tuple(soft.state(0.5 * soft.duration))[:2]
+            mids.insert(0, (dm, vm, zero))  # (with its acceleration: 10x the core's time)
         except _CORE_FAILURES:
             pass
         for dm, vm, am in mids:
@@ -741,6 +743,25 @@ class SequencePlan(PlanBase):
         order = "4th order" if self.order == 4 else "3rd order"
         return f"Program of {len(self.steps)} steps ({kinds}), {order}, {nb} blends"
 
+    @cached_property
+    def path(self) -> _ProgramPath | None:
+        """The programmed TCP path (a MotionPlan option: the check's ``max_path_deviation``
+        is the distance from it): the union of the steps' paths — a LIN's line, a CIRC's
+        arc, a PTP's straight TCP segment from its start to its goal. ``None`` for
+        joint-space radii."""
+        if self.blend_metric != "tcp":
+            return None
+        parts = []
+        for st in self.steps:
+            path = getattr(st.plan, "path", None)
+            if callable(getattr(path, "distance", None)):
+                parts.append(path)
+            else:
+                a, b = (self.robot.fk(np.asarray(q)).translation.copy()
+                        for q in (st.plan.q_start, st.plan.q_goal))
+                parts.append(_Segment(a, b))
+        return _ProgramPath(tuple(parts))
+
     @property
     def blend_spheres(self) -> tuple[tuple[np.ndarray, float], ...]:
         """Per blend used its sphere: (the via point's TCP position (3,) [m], the radius
@@ -768,6 +789,31 @@ class SequencePlan(PlanBase):
         """
         return self.trajectory.evaluate(t)
 
+
+
+class _Segment(NamedTuple):
+    """A straight TCP segment (a PTP step's programmed path, as the check reads a PTP)."""
+
+    a: np.ndarray
+    b: np.ndarray
+
+    def distance(self, points: np.ndarray) -> np.ndarray:
+        ab = self.b - self.a
+        n2 = float(ab @ ab)
+        lam = np.clip((points - self.a) @ ab / n2, 0.0, 1.0) if n2 > 0.0 else \
+            np.zeros(len(points))
+        return np.linalg.norm(points - (self.a + lam[:, None] * ab), axis=1)
+
+
+class _ProgramPath(NamedTuple):
+    """The union of a program's step paths: ``distance(points)`` (N, 3) -> (N,) [m]."""
+
+    parts: tuple[Any, ...]
+
+    def distance(self, points: np.ndarray) -> np.ndarray:
+        pts = np.asarray(points, dtype=float)
+        return np.min(np.stack([np.asarray(p.distance(pts), dtype=float)
+                                for p in self.parts]), axis=0)
 
 
 def _steps_arg(steps: Any) -> list[Step]:
@@ -840,7 +886,7 @@ class _MovingPTP:
                    getattr(rest, "goal_pose", None), bool(getattr(rest, "position_only",
                                                                   False)))
         if check and T > 0.0:
-            from ..check.collision import PeakVelocityTravel, check_swept, collision_error
+            from ..collision.swept import PeakVelocityTravel, check_swept, collision_error
             res = check_swept(robot, lambda t: ev(np.asarray(t, dtype=float))[0], T,
                               PeakVelocityTravel(np.maximum(pk[:, 0], np.abs(v)) * (1 + 1e-9)),
                               scene, clearance)
@@ -1021,7 +1067,8 @@ def blend_joint_waypoints(robot_or_limits: Robot | Limits, waypoints: Any, blend
             segments, the path a sampling planner validated) or ``"time"``.
         scene, clearance, collisions: With a robot: as :func:`plan_sequence` (default
             ``"ignore"``: the waypoints' path is taken as already validated; ``"avoid"``
-            checks every segment and blend, and shrinks a blend not proven free).
+            checks every segment — one not proven free is a ``CollisionError``, never a
+            detour — and every blend, and shrinks a blend not proven free).
         strict: Raise on a radius above half of a neighbouring segment instead of shrinking.
         check_dt: Sample period of the plan's check [s] and the blends' FK samples.
 
@@ -1047,7 +1094,8 @@ def blend_joint_waypoints(robot_or_limits: Robot | Limits, waypoints: Any, blend
         world = collision_options(robot, scene, clearance, collisions)
         from .ptp import plan_ptp
         plans = [plan_ptp(robot, s.goal, a, scene=scene, clearance=clearance,
-                          collisions=collisions, order=order, check_dt=check_dt, sync=sync)
+                          collisions=collisions, order=order, check_dt=check_dt, sync=sync,
+                          detour=False)
                  for s, a in zip(steps, wps[:-1], strict=True)]
         space = _Space(robot, robot.nq, "joint", world=world and collisions == "avoid",
                        scene=scene, clearance=float(clearance))
