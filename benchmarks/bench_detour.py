@@ -22,7 +22,9 @@ stop-and-go (``plan.detour.stop_and_go_duration``), the peer measured in the sam
 The probe column times the same waypoints with the sequence machinery's joint-space blends
 (``blend_joint_waypoints``, the largest radius the swept check proves free, by halving), which
 the detour cannot call yet (an import cycle, docs/architecture.md): what switching would give.
-The machine is shared: the load average is printed.
+With ``--truth`` every detour also goes through the tests' exact-mesh dense ground truth
+(tests/detour_harness.py: the URDF's own meshes, every joint step <= 1.5e-3 rad) and the
+detours found in contact are counted. The machine is shared: the load average is printed.
 """
 
 from __future__ import annotations
@@ -91,13 +93,14 @@ def blended_probe(plan, sc) -> float:
     return float(plan.duration)  # every blend an exact stop: the stop-and-go motion
 
 
-def run(name: str, scene_name: str, n: int, seed: int, long: float) -> list[str]:
+def run(name: str, scene_name: str, n: int, seed: int, long: float, truth: bool = False
+        ) -> list[str]:
     rng = np.random.default_rng(seed)
     r, sc = H.robot(name), H.scene(scene_name)
     t0 = time.perf_counter()
     pairs, dropped = known_pairs(name, scene_name, n, rng, long)
     prep = time.perf_counter() - t0
-    ok, times, cpus, ratios, wps, fails, probes = 0, [], [], [], [], [], []
+    ok, times, cpus, ratios, wps, fails, probes, misses = 0, [], [], [], [], [], [], 0
     for k, (qs, qg) in enumerate(pairs):
         c0 = time.process_time()
         try:
@@ -113,6 +116,8 @@ def run(name: str, scene_name: str, n: int, seed: int, long: float) -> list[str]
         ratios.append(plan.duration / plan.detour.stop_and_go_duration)
         wps.append(len(plan.detour.waypoints) - 2)
         probes.append(blended_probe(plan, sc) / plan.detour.stop_and_go_duration)
+        if truth and H.exact_first_contact(name, sc, plan) is not None:
+            misses += 1
     times_ms = sorted(1e3 * t for t in times)
     p95 = times_ms[min(len(times_ms) - 1, int(0.95 * len(times_ms)))] if times_ms else float("nan")
     med = statistics.median(times_ms) if times_ms else float("nan")
@@ -122,7 +127,8 @@ def run(name: str, scene_name: str, n: int, seed: int, long: float) -> list[str]
             f"{statistics.median(wps) if wps else float('nan'):.0f}",
             f"{statistics.median(ratios) if ratios else float('nan'):.3f}",
             f"{max(ratios) if ratios else float('nan'):.3f}",
-            f"{statistics.median(probes) if probes else float('nan'):.3f}", f"{prep:.0f}"]
+            f"{statistics.median(probes) if probes else float('nan'):.3f}", f"{prep:.0f}"] + (
+                [f"{misses} of {ok}"] if truth else [])
 
 
 def main() -> None:
@@ -133,6 +139,8 @@ def main() -> None:
                     help="budget of the long run that proves a pair solvable [s]")
     ap.add_argument("--robots", default="ur5,panda")
     ap.add_argument("--scenes", default="wall,shelf")
+    ap.add_argument("--truth", action="store_true",
+                    help="also run the exact-mesh dense ground truth on every detour (slow)")
     args = ap.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores\n")
     print(f"detours: {args.pairs} blocked pairs with a known free path per robot and scene, "
@@ -140,12 +148,14 @@ def main() -> None:
     hdr = ["robot", "scene", "pairs", "success", "median planning [ms]", "p95 [ms]",
            "median plan_ptp CPU [ms]",
            "waypoints (median)", "duration / stop-and-go (median)", "(max)",
-           "blended probe / stop-and-go (median)", "pair search [s]"]
+           "blended probe / stop-and-go (median)", "pair search [s]"] + (
+               ["ground truth: detours in contact"] if args.truth else [])
     print("| " + " | ".join(hdr) + " |")
     print("|" + "---|" * len(hdr))
     for k, name in enumerate(args.robots.split(",")):
         for m, scene_name in enumerate(args.scenes.split(",")):
-            row = run(name, scene_name, args.pairs, args.seed + 100 * k + m, args.long)
+            row = run(name, scene_name, args.pairs, args.seed + 100 * k + m, args.long,
+                      args.truth)
             print("| " + " | ".join(row) + " |", flush=True)
     print()
 
