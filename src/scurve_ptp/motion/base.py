@@ -64,9 +64,11 @@ class MotionPlan(Protocol):
     collision check then bounds each joint's travel by ``|Δq|``; default False), ``path``
     (the programmed Cartesian path, a :class:`~scurve_ptp.motion.path.Path` whose
     ``distance(points)`` the check's TCP section reports as ``max_path_deviation``; default
-    ``None``: the straight TCP segment from start to goal) and ``blend_spheres`` (a
+    ``None``: the straight TCP segment from start to goal), ``blend_spheres`` (a
     program's blend zones, ``(center (3,) [m], radius [m])`` pairs the viewer draws;
-    default none). Read them with :func:`plan_option`.
+    default none) and ``waypoints`` ((m, nq) configurations the motion passes through,
+    start and goal included, e.g. a detour's; the page marks them; default ``None``). Read
+    them with :func:`plan_option`.
     """
 
     @property
@@ -117,7 +119,7 @@ class MotionPlan(Protocol):
 
 OPTIONAL: dict[str, Any] = {"scene": None, "clearance": 0.0, "collisions": "ignore",
                             "joints_monotone": False, "path": None,
-                            "blend_spheres": ()}
+                            "blend_spheres": (), "waypoints": None}
 """The optional members of :class:`MotionPlan` and their defaults."""
 
 

@@ -12,6 +12,7 @@ the short way round.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
@@ -137,6 +138,12 @@ class PTPPlan(PlanBase):
         return self.detour is None
 
     @property
+    def waypoints(self) -> np.ndarray | None:
+        """A detour's waypoints (m, nq), start and goal included; ``None`` for a direct
+        motion (a MotionPlan option: the page marks them)."""
+        return None if self.detour is None else self.detour.waypoints
+
+    @property
     def order(self) -> int:
         """4 (15-segment, snap-limited) or 3 (7-segment)."""
         return self.trajectory.order
@@ -154,10 +161,11 @@ class PTPPlan(PlanBase):
 
     @property
     def label(self) -> str:
-        """E.g. ``"PTP, 4th order, time sync"``."""
+        """E.g. ``"PTP, 4th order, time sync"`` (``"PTP detour, ..."`` for a detour)."""
         order = "4th order" if self.order == 4 else "3rd order"
         sync = {"time": "time sync", "phase": "phase sync", "none": "unsynchronised"}
-        return f"PTP, {order}, {sync.get(self.trajectory.sync, self.trajectory.sync)}"
+        kind = "PTP" if self.detour is None else "PTP detour"
+        return f"{kind}, {order}, {sync.get(self.trajectory.sync, self.trajectory.sync)}"
 
     @property
     def delta(self) -> np.ndarray:
@@ -414,11 +422,12 @@ def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
             return cand, limits, traj, tuple(results), None
     if detour is None:
         raise collision_error(results)
-    lims = [planner.final(robot.clip(c.q), c.time_scale)[0] for c in cands]
-    k, path, way = plan_detour(robot, q_start, [robot.clip(c.q) for c in cands], lims,
-                               planner.order, scene, clearance, planner=detour[0],
-                               planning_time=detour[1], seed=seed, direct=results)
-    return cands[k], lims[k], path, tuple(results), way
+    k, path, way, limits, lam = plan_detour(
+        robot, q_start, [robot.clip(c.q) for c in cands], planner.limits, planner.order, scene,
+        clearance, planner=detour[0], planning_time=detour[1], seed=seed, direct=results,
+        tcp_speed_limit=planner.tcp_speed_limit)
+    chosen = dataclasses.replace(cands[k], duration=path.duration, time_scale=lam)
+    return chosen, limits, path, tuple(results), way
 
 
 class _Planner:

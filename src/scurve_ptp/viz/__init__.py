@@ -23,9 +23,11 @@ from .scene import (
     START_NODE,
     TCP_NODE,
     TCP_PATH_NODE,
+    WAYPOINT_NODE,
 )
 from .server import LiveViewer, show
 
 __all__ = ["CLOSEST_NODE", "CONTACT_NODE", "FLOOR_NODE", "GOAL_NODE", "HIGHLIGHT_NODE",
-           "ROBOT_NODE", "SCENE_NODE", "START_NODE", "TCP_NODE", "TCP_PATH_NODE", "LiveViewer",
+           "ROBOT_NODE", "SCENE_NODE", "START_NODE", "TCP_NODE", "TCP_PATH_NODE",
+           "WAYPOINT_NODE", "LiveViewer",
            "html_string", "save_html", "show"]

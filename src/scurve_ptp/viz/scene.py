@@ -41,9 +41,9 @@ from .collisions import (
 
 __all__ = ["CAMERA_DIRECTION", "CAMERA_MARGIN", "CLOSEST_NODE", "CONTACT_NODE", "FLOOR_NODE",
            "GOAL_NODE", "HIGHLIGHT_NODE", "MAX_FRAMES", "ROBOT_NODE", "SCENE_NODE", "START_NODE",
-           "TCP_NODE", "TCP_PATH_NODE", "Floor", "LegendEntry", "Scene", "build_scene",
-           "camera_distance", "check_fps", "check_plan", "floor_grid", "import_meshcat",
-           "keyframe_rate", "title", "view_extent"]
+           "TCP_NODE", "TCP_PATH_NODE", "WAYPOINT_NODE", "Floor", "LegendEntry", "Scene",
+           "build_scene", "camera_distance", "check_fps", "check_plan", "floor_grid",
+           "import_meshcat", "keyframe_rate", "title", "view_extent"]
 
 #: Scene paths (meshcat's root is ``/meshcat``).
 ROBOT_NODE = "scurve_ptp/robot"
@@ -57,6 +57,8 @@ MESHCAT_GRID = "/Grid"
 #: meshcat's world axes at the origin (kept; listed in the legend).
 MESHCAT_AXES = "/Axes"
 BLENDS_NODE = "scurve_ptp/blends"  # a program's blend spheres (SequencePlan.blend_spheres)
+WAYPOINT_NODE = "scurve_ptp/waypoints"  # one sphere per inner waypoint, at the TCP
+_WAYPOINT_COLOR = 0x2080FF
 
 MAX_FPS = 240.0
 #: Most keyframes of an animation (a longer move gets a lower keyframe rate).
@@ -319,6 +321,12 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
     for node, oM in ((START_NODE, oMstart), (GOAL_NODE, oMgoal)):
         vis[node].set_object(mg.triad(_TRIAD_SCALE))
         vis[node].set_transform(oM.homogeneous)
+    waypoints = plan_option(plan, "waypoints")  # e.g. a detour's (start and goal included)
+    inner = [] if waypoints is None else list(np.asarray(waypoints)[1:-1])
+    for k, w in enumerate(inner):
+        node = vis[f"{WAYPOINT_NODE}/{k}"]
+        node.set_object(mg.Sphere(0.015), mg.MeshLambertMaterial(color=_WAYPOINT_COLOR))
+        node.set_transform(robot.fk(np.asarray(w, dtype=float)).homogeneous)
 
     # Bounding box of the robot at a few of its poses, the TCP path, the start and goal
     # frames (their triads' tips too) and the obstacles.
@@ -338,18 +346,23 @@ def build_scene(vis: Any, plan: MotionPlan, fps: float, play: bool,
     frame_camera(vis, target, radius)
     vis.set_animation(anim, play=play, repetitions=1)
     return Scene(animated, rate, len(t), target, radius, CAMERA_DIRECTION.copy(),
-                 marks.note, tuple(marks.obstacles), _legend(marks, floor), floor, extent)
+                 marks.note, tuple(marks.obstacles), _legend(marks, floor, len(inner)), floor,
+                 extent)
 
 
 def _css(color: int) -> str:
     return f"#{color:06x}"
 
 
-def _legend(marks: CollisionMarks, floor: Floor) -> tuple[LegendEntry, ...]:
+def _legend(marks: CollisionMarks, floor: Floor, n_waypoints: int = 0
+            ) -> tuple[LegendEntry, ...]:
     """The legend's lines: what is drawn, in the colours it is drawn in."""
     out = [LegendEntry("TCP path", _css(_TCP_PATH_COLOR), (f"/meshcat/{TCP_PATH_NODE}",)),
            LegendEntry("start and goal frames (x red, y green, z blue)", "#e03030",
                        (f"/meshcat/{START_NODE}", f"/meshcat/{GOAL_NODE}"))]
+    if n_waypoints:
+        out.append(LegendEntry(f"waypoints ({n_waypoints}): the TCP at each",
+                               _css(_WAYPOINT_COLOR), (f"/meshcat/{WAYPOINT_NODE}",)))
     if marks.obstacles:
         out.append(LegendEntry("obstacles (translucent)", _css(OBSTACLE_COLOR),
                                (f"/meshcat/{SCENE_NODE}",)))
