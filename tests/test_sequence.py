@@ -171,27 +171,29 @@ def _check_program(robot, plan, prog, n_samples=1500):
             assert np.all(np.abs(hi[idx] - lo[idx]) <= tol * scale), idx
 
 
+def _ruckig_duration(robot, s0, s1):
+    """Ruckig's minimum time-synchronised duration from (q, v, a) s0 to s1 under the
+    robot's limits."""
+    ruckig = pytest.importorskip("ruckig")
+    lim, n = robot.limits, robot.nv
+    otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
+    inp.current_position, inp.current_velocity, inp.current_acceleration = map(list, s0)
+    inp.target_position, inp.target_velocity, inp.target_acceleration = map(list, s1)
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(lim.v), list(lim.a), list(lim.j)
+    res = otg.calculate(inp, traj)
+    assert res == ruckig.Result.Working, res
+    return float(traj.duration)
+
+
 def _ruckig_blend(robot, plan):
     """Each 3rd-order blend's duration against Ruckig's between its end states."""
-    ruckig = pytest.importorskip("ruckig")
-    lim = robot.limits
-    n = robot.nv
     checked = 0
     for st in plan.steps:
         if st.blend_start is None:
             continue
-        q0, v0, a0, _ = plan.state(st.blend_start)
-        q1, v1, a1, _ = plan.state(st.blend_end)
-        otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
-        inp.current_position, inp.current_velocity = list(q0), list(v0)
-        inp.current_acceleration = list(a0)
-        inp.target_position, inp.target_velocity = list(q1), list(v1)
-        inp.target_acceleration = list(a1)
-        inp.max_velocity, inp.max_acceleration = list(lim.v), list(lim.a)
-        inp.max_jerk = list(lim.j)
-        res = otg.calculate(inp, traj)
-        assert res == ruckig.Result.Working, res
-        assert st.blend_end - st.blend_start == pytest.approx(traj.duration, rel=1e-9)
+        expected = _ruckig_duration(robot, plan.state(st.blend_start)[:3],
+                                    plan.state(st.blend_end)[:3])
+        assert st.blend_end - st.blend_start == pytest.approx(expected, rel=1e-9)
         checked += 1
     return checked
 
@@ -393,7 +395,6 @@ def test_joint_waypoints_with_a_robot_is_a_plan():
 # Re-planning from a moving state
 # ------------------------------------------------------------------------------------------
 def test_program_replanned_from_a_moving_state():
-    ruckig = pytest.importorskip("ruckig")
     robot = bundled("ur5")
     q0 = robot.home
     q1 = robot.clip(q0 + np.array([0.5, -0.3, 0.4, 0.2, -0.3, 0.5]))
@@ -409,15 +410,7 @@ def test_program_replanned_from_a_moving_state():
     for x, y in zip(again.state(0.0)[:3], state[:3], strict=True):  # (3rd order: C2)
         np.testing.assert_allclose(x, y, atol=1e-12)
     # the first step is Ruckig's minimum from the state to q2 at rest
-    lim, n = robot.limits, robot.nv
-    otg, inp, traj = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
-    inp.current_position, inp.current_velocity = list(state[0]), list(state[1])
-    inp.current_acceleration = list(state[2])
-    inp.target_position = list(q2)
-    inp.target_velocity, inp.target_acceleration = [0.0] * n, [0.0] * n
-    inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(lim.v), list(lim.a), list(lim.j)
-    assert otg.calculate(inp, traj) == ruckig.Result.Working
-    assert again.steps[0].end == pytest.approx(traj.duration, rel=1e-9)
+    assert again.steps[0].end == pytest.approx(_ruckig_to_rest(robot, state, q2), rel=1e-9)
     assert again.check.ok, again.check.problems
     np.testing.assert_allclose(again.q_goal, first.q_goal, atol=1e-9)
     with pytest.raises(InvalidInputError, match="PTP first step"):
@@ -453,3 +446,33 @@ def test_check_measures_the_distance_from_the_programmed_path():
     if dev is not None:
         assert dev == pytest.approx(float(np.max(plan.path.distance(
             np.array([_pos(robot, q) for q in plan.sample(plan.check.dt).q])))), rel=1e-9)
+
+
+def _ruckig_to_rest(robot, state, q_goal):
+    zero = np.zeros(robot.nv)
+    return _ruckig_duration(robot, state[:3], (q_goal, zero, zero))
+
+
+@pytest.mark.parametrize("order", [3, 4])
+def test_plan_ptp_from_a_moving_state(order):
+    robot = bundled("ur5")
+    q0 = robot.home
+    q1 = robot.clip(q0 + np.array([0.5, -0.3, 0.4, 0.2, -0.3, 0.5]))
+    running = sp.plan_ptp(robot, q1, q0, order=order, collisions="ignore")
+    state = running.state(0.4 * running.duration)
+    q2 = robot.clip(q1 - 0.3)
+    plan = sp.plan_ptp(robot, q2, state, order=order)  # swept check from the moving state
+    n_cont = 3 if order == 3 else 4  # (3rd order: the jerk may step at the start)
+    for x, y in zip(plan.state(0.0)[:n_cont], state[:n_cont], strict=True):
+        np.testing.assert_allclose(x, y, atol=1e-12)
+    np.testing.assert_allclose(plan.q_goal, q2, atol=1e-12)
+    assert plan.moving_start and not plan.joints_monotone
+    assert plan.check.ok, plan.check.problems
+    if order == 3:
+        assert plan.duration == pytest.approx(_ruckig_to_rest(robot, state, q2), rel=1e-9)
+    pose_goal = sp.plan_ptp(robot, robot.fk(q2), state, order=order, collisions="ignore")
+    assert pose_goal.duration <= plan.duration * (1 + 1e-9)  # q2 is among its candidates
+    with pytest.raises(InvalidInputError, match="tcp_speed_limit"):
+        sp.plan_ptp(robot, q2, state, tcp_speed_limit=0.5)
+    with pytest.raises(InvalidInputError, match=r"start\.v"):
+        sp.plan_ptp(robot, q2, (state[0], state[1][:3], state[2], state[3]))

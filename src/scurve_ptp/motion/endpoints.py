@@ -27,6 +27,7 @@ from ..robot.model import Robot
 from ..robot.poses import as_se3
 
 __all__ = ["DISTINCT", "collision_options", "configuration", "free_configuration", "is_pose",
+           "moving_state",
            "same_configuration", "start_configuration", "which_pose"]
 
 DISTINCT = 1e-4  # two IK solutions are the same if no joint differs by more [rad or m]
@@ -113,6 +114,27 @@ def is_pose(x: Any) -> bool:
     except (TypeError, ValueError):
         return False
     return arr.shape == (4, 4)
+
+
+def moving_state(robot: Robot, start: Any
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    """``(q, v, a, j)`` of a start given as a moving state — a 4-tuple of vectors, e.g. a
+    plan's ``state(t)``, whose velocity, acceleration or jerk is not zero — else ``None`` (a
+    pose, a configuration, or a state at rest: planned as its configuration).
+
+    Raises:
+        InvalidInputError: A bad configuration, or v, a, j not ``robot.nv`` finite values
+            (named ``start.v`` …).
+    """
+    if not (isinstance(start, tuple | list) and len(start) == 4
+            and all(np.ndim(x) == 1 for x in start)):
+        return None
+    q = configuration(robot, "start", start[0])
+    v, a, j = (np.asarray(val.position_vector(f"start.{n}", x, robot.nv), dtype=float)
+               for n, x in zip("vaj", start[1:], strict=True))
+    if not (np.any(v) or np.any(a) or np.any(j)):
+        return None
+    return q, v, a, j
 
 
 def start_configuration(robot: Robot, start: Any, *, position_only: bool, tol: float,

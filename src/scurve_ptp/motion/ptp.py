@@ -25,7 +25,13 @@ import pinocchio as pin
 
 from .. import _validate as val
 from ..collision import state as collision_state
-from ..collision.swept import MonotoneTravel, SweptResult, check_swept, collision_error
+from ..collision.swept import (
+    MonotoneTravel,
+    PeakVelocityTravel,
+    SweptResult,
+    check_swept,
+    collision_error,
+)
 from ..collision.world import Scene
 from ..core.joints import JointTrajectory, plan_joints
 from ..core.profile import Samples, stretch
@@ -47,6 +53,7 @@ from .endpoints import (
     configuration,
     free_configuration,
     is_pose,
+    moving_state,
     same_configuration,
     start_configuration,
     which_pose,
@@ -110,6 +117,8 @@ class PTPPlan(PlanBase):
             the detour was found (:class:`~scurve_ptp.motion.detour.Detour`: waypoints,
             planner, planning time, validity queries); :attr:`trajectory` is then a
             :class:`~scurve_ptp.motion.detour.WaypointTrajectory` through the waypoints.
+        moving_start: Whether it starts from a moving state (``start=(q, v, a, j)``):
+            :attr:`trajectory` is then the core's state-to-state trajectory from it.
     """
 
     robot: Robot
@@ -130,12 +139,14 @@ class PTPPlan(PlanBase):
     collisions: str = "ignore"
     collision_results: tuple[SweptResult, ...] = ()
     detour: Detour | None = None
+    moving_start: bool = False
 
     @property
     def joints_monotone(self) -> bool:
         """The joints of a rest-to-rest S-curve never reverse: the swept collision check
-        bounds each joint's travel by |Δq| (a MotionPlan option); a detour's do."""
-        return self.detour is None
+        bounds each joint's travel by |Δq| (a MotionPlan option); a detour's and a moving
+        start's may."""
+        return self.detour is None and not self.moving_start
 
     @property
     def waypoints(self) -> np.ndarray | None:
@@ -252,7 +263,12 @@ def plan_ptp(
             ``nq == nv`` the two last forms are the same. Bounded joints must be within
             their position limits (1e-9 tolerance).
         start: Start, in the same forms as ``goal``; default ``robot.home``. A start pose is
-            solved by IK seeded from ``robot.home``.
+            solved by IK seeded from ``robot.home``. Or a moving state ``(q, v, a, j)``
+            (configuration, then nv velocities, accelerations, jerks; e.g. a running plan's
+            ``state(t)``): the joints are planned by the core's state-to-state S-curves from
+            it (time-synchronised, the start outside the limits braked first), the goal
+            candidates compared by those durations; no ``tcp_speed_limit`` (its stretch
+            would change the start state) and no detour (a detour starts at rest).
         sync: ``"time"`` (default), ``"phase"`` (straight line in joint space) or ``"none"``.
         velocity_scaling: Speed override ``f``, 0 < f ≤ 1: exact time scaling by 1/f.
         acceleration_scaling: Factor ``g`` on acceleration (jerk g^1.5, snap g²), 0 < g ≤ 1.
@@ -332,12 +348,20 @@ def plan_ptp(
     limits = Limits(robot.velocity * f, robot.acceleration * (g * f**2),
                     robot.jerk * (g**1.5 * f**3), robot.snap * (g**2 * f**4))
 
+    state = moving_state(robot, start)
+    if state is not None:  # a moving start: the core's state-to-state S-curves from it
+        if tcp_speed_limit is not None:
+            raise InvalidInputError("tcp_speed_limit", tcp_speed_limit, "None with a moving "
+                                    "start", detail="its time stretch would change the start "
+                                    "state; scale the limits (velocity_scaling) instead")
+        start, options = state[0], None  # (a detour starts at rest)
     q_start, start_pose = start_configuration(robot, start, position_only=position_only,
                                               tol=ik_tol, max_time=ik_max_time, seed=seed)
     avoid = world and collisions == "avoid"  # "report" plans from and to a contact
     if avoid:
         free_configuration(robot, "start", q_start, scene, clearance)
-    planner = _Planner(robot, q_start, limits, order, sync, tcp_speed_limit)
+    planner = _Planner(robot, q_start, limits, order, sync, tcp_speed_limit,
+                       None if state is None else state[1:])
     goal_pose: pin.SE3 | None = None
     if is_pose(goal):
         goal_pose = as_se3("goal", goal)
@@ -366,6 +390,7 @@ def plan_ptp(
         start_pose=start_pose, time_scale=best.time_scale, tcp_speed_limit=tcp_speed_limit,
         position_only=position_only, check_dt=check_dt, scene=scene, clearance=clearance,
         collisions=collisions, collision_results=results, detour=way,
+        moving_start=state is not None,
     )
 
 
@@ -407,7 +432,7 @@ def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
     """
     robot, q_start = planner.robot, planner.q_start
     results: list[SweptResult] = []
-    travel = MonotoneTravel(robot.model)
+    travel: Any = MonotoneTravel(robot.model)
     for cand in cands:
         limits, traj = planner.final(robot.clip(cand.q), cand.time_scale)
         if traj.duration <= 0.0:
@@ -416,6 +441,9 @@ def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
         def evaluate_q(t: np.ndarray, traj: JointTrajectory = traj) -> np.ndarray:
             return robot.integrate(q_start, traj.evaluate(t)[0])
 
+        if planner.moving is not None:  # joints may reverse: bound by the peak speeds
+            travel = PeakVelocityTravel(np.maximum(np.asarray(traj.peaks)[:, 0],
+                                                   np.abs(planner.moving[0])) * (1 + 1e-9))
         res = check_swept(robot, evaluate_q, traj.duration, travel, scene, clearance)
         results.append(res)
         if res.free is True:
@@ -434,12 +462,18 @@ class _Planner:
     """The S-curve of a move from ``q_start`` to a goal configuration, under the limits."""
 
     def __init__(self, robot: Robot, q_start: np.ndarray, limits: Limits, order: int,
-                 sync: str, tcp_speed_limit: float | None) -> None:
+                 sync: str, tcp_speed_limit: float | None,
+                 moving: tuple[np.ndarray, ...] | None = None) -> None:
         self.robot, self.q_start, self.limits = robot, q_start, limits
         self.order, self.sync, self.tcp_speed_limit = order, sync, tcp_speed_limit
+        self.moving = moving  # (v, a, j) of a moving start, else None (at rest)
 
     def plan(self, d: np.ndarray, limits: Limits) -> JointTrajectory:
         v, a, j, s = limits
+        if self.moving is not None:
+            v0, a0, j0 = self.moving
+            return plan_joints(np.zeros(len(d)), d, v, a, j, s if self.order == 4 else None,
+                               sync=self.sync, v0=v0, a0=a0, j0=j0)
         return plan_joints(np.zeros(len(d)), d, v, a, j, s if self.order == 4 else None,
                            sync=self.sync)
 

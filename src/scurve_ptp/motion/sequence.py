@@ -54,7 +54,7 @@ from ..core.joints import plan_joints
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, ScurvePtpError
 from ..robot.model import Limits, Robot, check_robot
-from .endpoints import collision_options, configuration
+from .endpoints import collision_options, configuration, moving_state
 from .plan import PlanBase
 
 __all__ = ["MAX_SHRINKS", "BlendedMotion", "SequencePlan", "Step", "StepInfo",
@@ -847,80 +847,6 @@ def _steps_arg(steps: Any) -> list[Step]:
     return out
 
 
-def _moving_start(robot: Robot, start: Any
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
-    """``(q, v, a, j)`` of a start given as a moving state (a 4-tuple of vectors whose
-    velocity, acceleration or jerk is not zero), else ``None`` (a pose or configuration)."""
-    if not (isinstance(start, tuple | list) and len(start) == 4
-            and all(np.ndim(x) == 1 for x in start)):
-        return None
-    q = configuration(robot, "start", start[0])
-    v, a, j = (np.asarray(val.position_vector(f"start.{n}", x, robot.nv), dtype=float)
-               for n, x in zip("vaj", start[1:], strict=True))
-    if not (np.any(v) or np.any(a) or np.any(j)):
-        return None
-    return q, v, a, j
-
-
-@dataclass(frozen=True, eq=False)
-class _MovingPTP:
-    """A PTP step from a moving state: the core's time-synchronised transition from the
-    state to the step's goal at rest, with the plan members the program reads."""
-
-    robot: Robot
-    trajectory: Any
-    q_start: np.ndarray
-    q_goal: np.ndarray
-    limits: Limits
-    peaks: np.ndarray
-    goal_pose: Any = None
-    position_only: bool = False
-
-    @classmethod
-    def plan(cls, robot: Robot, rest: Any, state: tuple[np.ndarray, ...], order: int,
-             check: bool, scene: Scene | None, clearance: float) -> _MovingPTP:
-        """The moving version of ``rest`` (the step planned from the state's configuration
-        at rest: its goal and limits).
-
-        Raises:
-            CollisionError: ``check`` and the transition is not proven free.
-        """
-        q, v, a, j = state
-        lim = Limits(*rest.limits)
-        d = np.asarray(pin.difference(robot.model, q, np.asarray(rest.q_goal)), dtype=float)
-        traj = plan_joints(np.zeros_like(d), d, lim.v, lim.a, lim.j,
-                           lim.s if order == 4 else None, v0=v, a0=a,
-                           j0=j if order == 4 else 0.0)
-        T = float(traj.duration)
-        ts = np.linspace(0.0, T, max(BLEND_SAMPLES, 4 * len(traj.knots)) + 1)
-        space = _Space(robot, robot.nq, "joint")
-        ev = _forward(traj, space, q)
-        pk = _peaks_of(ev(ts), traj)
-        plan = cls(robot, traj, q, np.asarray(rest.q_goal), lim, pk,
-                   getattr(rest, "goal_pose", None), bool(getattr(rest, "position_only",
-                                                                  False)))
-        if check and T > 0.0:
-            from ..collision.swept import PeakVelocityTravel, check_swept, collision_error
-            res = check_swept(robot, lambda t: ev(np.asarray(t, dtype=float))[0], T,
-                              PeakVelocityTravel(np.maximum(pk[:, 0], np.abs(v)) * (1 + 1e-9)),
-                              scene, clearance)
-            if res.free is not True:
-                raise collision_error([res], what="moving start")
-        return plan
-
-    @property
-    def duration(self) -> float:
-        return float(self.trajectory.duration)
-
-    @property
-    def knots(self) -> np.ndarray:
-        return np.asarray(self.trajectory.knots, dtype=float)
-
-    def evaluate(self, t: np.ndarray) -> tuple[np.ndarray, ...]:
-        d, v, a, j, s = self.trajectory.evaluate(np.asarray(t, dtype=float))
-        return self.robot.integrate(self.q_start, d), v, a, j, s
-
-
 def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
                   scene: Scene | None = None, clearance: float = 0.0,
                   collisions: str = "avoid", order: int = 4, strict: bool = False,
@@ -934,10 +860,9 @@ def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
         start: The program's start (a pose or configuration, as :func:`~scurve_ptp.plan_ptp`;
             default ``robot.home``), or a moving state ``(q, v, a, j)`` — e.g.
             ``plan.state(t)`` of a running plan — to re-plan the program from wherever the
-            arm is: the first step (a PTP) is then the core's time-synchronised transition
-            from that state to its goal at rest (the step's own limits; its swept check
-            with ``collisions="avoid"``), and :attr:`SequencePlan.stop_and_go_duration`
-            counts it instead of the rest-to-rest first step.
+            arm is: the first step (a PTP) is then planned from that state
+            (:func:`~scurve_ptp.plan_ptp`'s moving start: the core's state-to-state
+            S-curves), and :attr:`SequencePlan.stop_and_go_duration` counts it so.
         scene, clearance, collisions: As :func:`~scurve_ptp.plan_ptp`, for every step; with
             ``"avoid"`` each blend too is proven free by the swept check (else shrunk).
         order: 4 (C3, snap-limited; default) or 3 (C2).
@@ -960,23 +885,19 @@ def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
     world = collision_options(robot, scene, clearance, collisions)
     clearance = val.as_float("clearance", clearance)
     prog = _steps_arg(steps)
-    moving = _moving_start(robot, start)
+    if moving_state(robot, start) is not None and prog[0].kind != "ptp":
+        raise InvalidInputError("start", "a moving state", "a configuration or pose, or a "
+                                "state (q, v, a, j) before a PTP first step",
+                                detail=f"the first step is {prog[0].kind.upper()}: its path "
+                                "starts at rest; begin the program with a ptp step")
     plans = []
-    prev: Any = start if moving is None else moving[0]
+    prev: Any = start  # (a moving state: plan_ptp plans the first step from it)
     for s in prog:
         plan = _planner(s.kind)(robot, s.goal, prev, scene=scene, clearance=clearance,
                                 collisions=collisions, order=order, check_dt=check_dt,
                                 **s.options)
         plans.append(plan)
         prev = plan.q_goal
-    if moving is not None:
-        if prog[0].kind != "ptp":
-            raise InvalidInputError("start", "a moving state", "a configuration or pose, or a "
-                                    "state (q, v, a, j) before a PTP first step",
-                                    detail=f"the first step is {prog[0].kind.upper()}: its "
-                                    "path starts at rest; begin the program with a ptp step")
-        plans[0] = _MovingPTP.plan(robot, plans[0], moving, order,
-                                   world and collisions == "avoid", scene, clearance)
     radii = [s.blend for s in prog[:-1]]
     last = prog[-1].blend
     if last > 0.0 and strict:
