@@ -7,9 +7,10 @@
 * :mod:`.circ` — the TCP on an arc: :func:`plan_circ`, :class:`CircPlan`.
 * :mod:`.path` — the Cartesian path family LIN and CIRC share (paths, follower, series,
   stretch, :class:`~.path.plan.PathPlan`).
-* :mod:`.sequence` — programs of steps blended through via points: :func:`ptp`,
-  :func:`lin`, :func:`circ`, :func:`plan_sequence`, :class:`SequencePlan`;
-  :func:`blend_joint_waypoints` (joint-space waypoints).
+* :mod:`.sequence` — programs of steps blended through via points: :func:`plan_sequence`,
+  :class:`SequencePlan`, :func:`blend_joint_waypoints` (joint-space waypoints); its step
+  makers ``ptp``, ``lin``, ``circ`` are exported from :mod:`scurve_ptp` and
+  :mod:`.sequence`, not here, where those names are the motion modules.
 
 The motion types are loaded on first use: ``check/`` and the other consumers import
 :mod:`.base` alone, so that importing them never imports a motion type (no cycle).
@@ -20,9 +21,9 @@ import importlib
 from .base import MotionPlan, Samples
 
 _LAZY = {"Candidate": "ptp", "PTPPlan": "ptp", "plan_ptp": "ptp", "LinPlan": "lin",
-         "plan_lin": "lin", "CircPlan": "circ", "plan_circ": "circ", "ptp": "sequence",
-         "lin": "sequence", "circ": "sequence", "plan_sequence": "sequence",
-         "SequencePlan": "sequence", "blend_joint_waypoints": "sequence"}
+         "plan_lin": "lin", "CircPlan": "circ", "plan_circ": "circ",
+         "plan_sequence": "sequence", "SequencePlan": "sequence",
+         "blend_joint_waypoints": "sequence"}
 
 
 def __getattr__(name: str) -> object:
@@ -32,5 +33,5 @@ def __getattr__(name: str) -> object:
 
 
 __all__ = ["Candidate", "CircPlan", "LinPlan", "MotionPlan", "PTPPlan", "Samples",
-           "SequencePlan", "blend_joint_waypoints", "circ", "lin", "plan_circ", "plan_lin",
-           "plan_ptp", "plan_sequence", "ptp"]
+           "SequencePlan", "blend_joint_waypoints", "plan_circ", "plan_lin", "plan_ptp",
+           "plan_sequence"]
