@@ -193,3 +193,21 @@ def test_write_is_importable_from_the_package():
     import scurve_ptp
 
     assert scurve_ptp.write is write and "write" in scurve_ptp.__all__
+
+
+def test_json_of_a_plan_without_a_snap_limit(tmp_path):
+    """A URDF robot loaded without a snap limit has ``snap = inf``: a 3rd-order plan's JSON
+    writes that limit and the (nv, 4) peak fractions' snap column as null, at every depth
+    (was: an internal error from ``allow_nan=False`` on the nested arrays)."""
+    from robots_fixtures import UR5_URDF
+
+    from scurve_ptp import load_robot
+
+    robot = load_robot(UR5_URDF, ee_frame="tool0", acceleration=5.0, jerk=50.0)
+    assert np.all(np.isinf(robot.snap))
+    plan = plan_ptp(robot, robot.home + 0.3, robot.home, order=3)
+    doc = json.loads(write(plan, tmp_path / "t.json", dt=0.01).read_text())
+    assert doc["limits"]["s"] == [None] * robot.nv
+    frac = doc["check"]["peak_fraction"]
+    assert len(frac) == robot.nv and all(row[3] is None for row in frac)
+    assert frac[0][0] == pytest.approx(plan.check.peak_fraction[0][0])

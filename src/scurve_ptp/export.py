@@ -85,12 +85,13 @@ def write_json(plan: MotionPlan, samples: Samples, fh: IO[bytes]) -> None:
 
 
 def _json_floats(x: Any) -> Any:
-    """Numbers and arrays for JSON: inf (a 3rd-order plan's snap) as null, never NaN text."""
+    """Numbers and arrays of any shape for JSON: inf and NaN (a 3rd-order plan's snap limit,
+    its peak-snap fraction) as null at every depth, never NaN text."""
     arr = np.asarray(x, dtype=float)
-    out = np.where(np.isfinite(arr), arr, np.nan).tolist()
-    if isinstance(out, list):
-        return [None if (isinstance(y, float) and math.isnan(y)) else y for y in out]
-    return None if math.isnan(out) else out
+    if arr.ndim == 0:
+        v = float(arr)
+        return v if math.isfinite(v) else None
+    return [_json_floats(row) for row in arr]
 
 
 def check_summary(plan: MotionPlan) -> dict[str, Any]:
