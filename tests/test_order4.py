@@ -95,3 +95,22 @@ def test_brake_starts_at_the_lp_bound_after_their_brake():
         t_lp = _lp_min_duration(x0, x1, (vmax, amax, jmax, smax), rest, steps=100)
         assert t_lp is not None
         assert rest <= 1.10 * t_lp, (args, kw, rest, t_lp)
+
+
+@pytest.mark.parametrize("T", [1000.0, 5000.0, 1e4])
+def test_long_profiles_are_refused_not_jumping(T):
+    """The issue's long profiles: knots at absolute times up to T with 1e-6 s segments
+    (jmax / smax) end with a jerk jump (3.8e-5 at 1000 s) or exceed jmax (5000 s) or fail
+    ("please report", 1e4 s): a typed error naming the duration and the longest allowed
+    (1e-9 jmax / (smax eps) = 4.5 s); the minimum (1.7 s) is still planned and its jerk ends
+    at 0 to 1e-9 of jmax."""
+    args = (0, 1, 1, 1, 1, 1e6)
+    with pytest.raises(sp.InvalidInputError, match="too long for double precision") as info:
+        sp.plan_axis(*args, v0=0.5, v1=0.5, duration=T)
+    assert info.value.argument == "duration" and "4.5036 s" in str(info.value)
+    p = sp.plan_axis(*args, v0=0.5, v1=0.5)
+    k = len(p.u)
+    end = p.j[k - 1] + (p.t[k] - p.t[k - 1]) * p.u[k - 1]
+    assert abs(end) <= 1e-9
+    with pytest.raises(sp.InvalidInputError, match="joint 1: too long"):
+        sp.plan_joints([0, 0], [1, 1], 1, 1, 1, [10.0, 1e6], v0=[0.1, 0.5], duration=T)

@@ -790,12 +790,18 @@ def test_order4_smax_to_infinity():
     st, tg, lim = (0.0, 0.2, 0.3), (2.0, -0.3, 0.1), (1.0, 1.0, 1.0)
     t3 = sts.plan3(*st, *tg, *lim).duration
     prev = math.inf
-    for smax in (1e2, 1e4, 1e6, 1e9):
+    for smax in (1e2, 1e4, 1e6):
         t4 = sp.plan_axis(st[0], tg[0], *lim, smax, v0=st[1], a0=st[2], v1=tg[1],
                           a1=tg[2]).duration
         assert t3 - 1e-12 <= t4 <= t3 + 3 * lim[2] / smax + 1e-9
         assert t4 <= prev + 1e-12
         prev = t4
+    # smax 1e9 x jmax over 4 s: the knots' absolute times (rounded by 4 s x 2.2e-16) would
+    # make jerk jumps of 1e9 x 9e-16 = 9e-7 jmax at segment ends, beyond the 1e-9 the limits
+    # are held to: a typed error naming smax and the largest it allows
+    with pytest.raises(sp.InvalidInputError, match="too long for double precision") as info:
+        sp.plan_axis(st[0], tg[0], *lim, 1e9, v0=st[1], a0=st[2], v1=tg[1], a1=tg[2])
+    assert info.value.argument == "smax"
 
 
 def _check4_after_brake(p, start, target, lims, n=3000):

@@ -20,7 +20,7 @@ from .profile import (
     case_name,
 )
 from .rest_to_rest import cascade_scalar, consistent
-from .state_profile import AxisProfile, StateProfile
+from .state_profile import AxisProfile, StateProfile, knot_precision_error
 
 
 def zero_profile(q: float, order: int) -> AxisProfile:
@@ -184,8 +184,20 @@ def _plan_state(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any, v0
         j0f = 0.0
     if duration is None and v0f == a0f == j0f == v1f == a1f == 0.0:
         return plan_axis(q0, q1, vmax, amax, jmax, smax)
+    if duration is not None:  # (refused before a search that cannot succeed)
+        lims = [val.positive_float(n, x) for n, x in (("vmax", vmax), ("amax", amax),
+                                                       ("jmax", jmax))]
+        if not order3:
+            lims.append(val.positive_float("smax", smax))
+        err = knot_precision_error(3 if order3 else 4, lims, val.as_float("duration",
+                                                                          duration), True)
+        if err is not None:
+            raise err
     if order3:
-        return plan3(q0, v0f, a0f, q1, v1f, a1f, vmax, amax, jmax,
-                                    duration=duration)
-    return plan4(q0, v0f, a0f, j0f, q1, v1f, a1f, vmax, amax, jmax, smax,
-                                duration=duration)
+        p = plan3(q0, v0f, a0f, q1, v1f, a1f, vmax, amax, jmax, duration=duration)
+    else:
+        p = plan4(q0, v0f, a0f, j0f, q1, v1f, a1f, vmax, amax, jmax, smax, duration=duration)
+    err = knot_precision_error(p.order, p.limits, p.duration, duration is not None)
+    if err is not None:
+        raise err
+    return p

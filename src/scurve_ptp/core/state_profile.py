@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 import struct
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -27,7 +27,7 @@ from .profile import (
     stretch,
 )
 
-__all__ = ["AxisProfile", "StateProfile", "knot_peaks"]
+__all__ = ["AxisProfile", "StateProfile", "knot_peaks", "knot_precision_error", "knot_time_limit"]
 
 _PACKERS: dict[int, Callable[..., bytes]] = {}  # knots -> packer of a from_rows table
 
@@ -227,6 +227,46 @@ class StateProfile(Frozen):
         """Reached ``(|v|, |a|, |j|, |s|)``: at every knot and every interior extremum of v
         (and of a, order 4); the snap of order 3 is inf where the jerk steps, else 0."""
         return knot_peaks(self)
+
+
+KNOT_REL = 1e-9  # the limits' stated tolerance, relative
+_EPS = 2.220446049250313e-16
+
+
+def knot_time_limit(order: int, limits: Sequence[float]) -> float:
+    """The longest duration [s] whose knots' absolute times keep the profile within 1e-9 of
+    its limits (see :func:`knot_precision_error`); inf without the limits."""
+    if len(limits) < 3:
+        return math.inf
+    hi, lo = (limits[3], limits[2]) if order == 4 else (limits[2], limits[1])
+    return KNOT_REL * lo / (hi * _EPS)
+
+
+def knot_precision_error(order: int, limits: Sequence[float], T: float, given: bool,
+                         index: int | None = None) -> InvalidInputError | None:
+    """The typed error for a profile of duration ``T`` too long for its knots' absolute
+    times, or None.
+
+    A knot time t carries a rounding of up to t x 2.2e-16 s; the highest derivative (snap,
+    order 3: jerk) turns it into an error of the next one at the end of a segment (a jump of
+    the jerk, order 3: the acceleration). Where that can exceed 1e-9 of its limit (smax T eps
+    > 1e-9 jmax; order 3: jmax T eps > 1e-9 amax) the profile is refused rather than returned
+    with the jump: ``duration`` is named where it was given (the joint in the detail), else
+    the limit of joint ``index``."""
+    t_max = knot_time_limit(order, limits)
+    if not T > t_max:
+        return None
+    hi = limits[3] if order == 4 else limits[2]
+    name = "smax" if order == 4 else "jmax"
+    detail = (f"too long for double precision: knots at absolute times up to {T:.6g} s round "
+              f"by up to T x 2.2e-16 s, which {name} turns into a jump of the "
+              + ("jerk" if order == 4 else "acceleration") + " above 1e-9 of its limit")
+    if given:
+        joint = "" if index is None else f"joint {index}: "
+        return InvalidInputError("duration", T, f"a duration <= {t_max:.6g} s at these limits",
+                                 detail=joint + detail)
+    return InvalidInputError(name, hi, f"{name} <= {hi * t_max / T:.6g} for this {T:.6g} s "
+                             "profile", index, detail=detail)
 
 
 def knot_peaks(p: StateProfile) -> tuple[float, float, float, float]:

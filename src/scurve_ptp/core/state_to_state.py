@@ -38,7 +38,7 @@ from .order3 import (
     plan_duration3,
 )
 from .order4 import Axis4, plan4, validated4, zero_move4
-from .state_profile import StateProfile
+from .state_profile import StateProfile, knot_precision_error
 from .synchronize import indexed, minimum_of, time_sync
 from .trajectory import StateTrajectory
 
@@ -62,7 +62,32 @@ def plan_joints_state(
     boundary: tuple[Sequence[float], ...], duration: float | None,
 ) -> StateTrajectory:
     """n joints between general boundary states (validated vectors; see
-    :func:`scurve_ptp.plan_joints`). ``boundary`` = (v0, a0, j0, v1, a1) per joint."""
+    :func:`scurve_ptp.plan_joints`). ``boundary`` = (v0, a0, j0, v1, a1) per joint.
+
+    Raises:
+        InvalidInputError: As :func:`scurve_ptp.plan_joints`; also a trajectory too long for
+            its knots' absolute times (:func:`~.state_profile.knot_precision_error`).
+    """
+    order = 3 if smax is None else 4
+    given = duration is not None
+    if given:  # (refused before a search that cannot succeed)
+        T = val.as_float("duration", duration)
+        for k in range(len(q0)):
+            lims = (vmax[k], amax[k], jmax[k]) if smax is None else (vmax[k], amax[k],
+                                                                      jmax[k], smax[k])
+            err = knot_precision_error(order, lims, T, True, k)
+            if err is not None:
+                raise err
+    traj = _plan_joints_state(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration)
+    for k, p in enumerate(traj.axes):
+        err = knot_precision_error(p.order, p.limits, p.duration, given, k)
+        if err is not None:
+            raise err
+    return traj
+
+
+def _plan_joints_state(q0, q1, vmax, amax, jmax, smax, mode, boundary, duration):
+    """:func:`plan_joints_state` before its precision check."""
     n = len(q0)
     v0, a0, j0, v1, a1 = boundary
     if mode == "phase":
