@@ -61,8 +61,14 @@ class MotionPlan(Protocol):
     ``clearance`` [m] (default 0), ``collisions`` (``"avoid"``, ``"report"`` or
     ``"ignore"``: whether the check's collision section runs; default ``"ignore"``) and
     ``joints_monotone`` (True when no joint reverses, as in rest-to-rest PTP: the swept
-    collision check then bounds each joint's travel by ``|Δq|``; default False). Read them
-    with :func:`plan_option`.
+    collision check then bounds each joint's travel by ``|Δq|``; default False), ``path``
+    (the programmed Cartesian path, a :class:`~scurve_ptp.motion.path.Path` whose
+    ``distance(points)`` the check's TCP section reports as ``max_path_deviation``; default
+    ``None``: the straight TCP segment from start to goal), ``blend_spheres`` (a
+    program's blend zones, ``(center (3,) [m], radius [m])`` pairs the viewer draws;
+    default none) and ``waypoints`` ((m, nq) configurations the motion passes through,
+    start and goal included, e.g. a detour's; the page marks them; default ``None``). Read
+    them with :func:`plan_option`.
     """
 
     @property
@@ -112,7 +118,8 @@ class MotionPlan(Protocol):
 
 
 OPTIONAL: dict[str, Any] = {"scene": None, "clearance": 0.0, "collisions": "ignore",
-                            "joints_monotone": False}
+                            "joints_monotone": False, "path": None,
+                            "blend_spheres": (), "waypoints": None}
 """The optional members of :class:`MotionPlan` and their defaults."""
 
 
