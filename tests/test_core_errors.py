@@ -349,6 +349,8 @@ def test_extreme_limits_are_a_typed_precision_error(args):
         q0, q1, *lims = args
         with pytest.raises(InvalidInputError, match="double precision"):
             plan_joints([q0, 0.0], [q1, 1.0], *lims, sync=sync)
+        with pytest.raises(InvalidInputError, match="double precision|large enough"):
+            plan_joints_batch([[q0, 0.0]], [[q1, 1.0]], *lims, sync=sync)
 
 
 def test_precision_bound_holds_for_valid_moves():

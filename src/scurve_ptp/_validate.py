@@ -393,7 +393,8 @@ def overflow_error(dist: float, limits: Sequence[float], index: int | None = Non
 
 
 def precision_error(dist: float, limits: Sequence[float], index: int | None = None,
-                    names: Sequence[str] = LIMIT_NAMES) -> InvalidInputError:
+                    names: Sequence[str] = LIMIT_NAMES,
+                    move: int | None = None) -> InvalidInputError:
     """The error for a move whose limits lie so far apart that the closed form loses double
     precision (its phase times or peaks under- or overflow, or cancel): it names the limit
     whose time scale ``(dist / limit)^(1/p)`` is farthest from the others' (in logarithms)."""
@@ -405,7 +406,8 @@ def precision_error(dist: float, limits: Sequence[float], index: int | None = No
     return InvalidInputError(
         names[best], limits[best], "limits whose time scales (|q1 - q0| / limit)^(1/p) are "
         "close enough together for double precision", index,
-        detail=f"too long for double precision: with |q1 - q0| = {dist:g} the closed form "
+        detail=("" if move is None else f"move {move}: ")
+        + f"too long for double precision: with |q1 - q0| = {dist:g} the closed form "
         "loses its precision at these limits (its duration and peaks would not describe the "
         "move)")
 

@@ -218,7 +218,12 @@ def _plan_rest(p0: np.ndarray, p1: np.ndarray, v: np.ndarray, a: np.ndarray, j: 
     pk = np.empty((4, n, n_moves))
     reached = np.empty((3, n, n_moves), dtype=bool)
     duration = np.empty(n_moves)
-    consts = regime_table(v, a, j, s)
+    try:
+        consts = regime_table(v, a, j, s)
+    except ZeroDivisionError:  # limits too far apart for the closed form's constants
+        k = next(k for k in range(n) if _zero_division(v[k], a[k], j[k], s[k]))
+        d = float(abs(p1[0, k] - p0[0, k])) or 1.0  # (the first move's, for the message)
+        raise val.precision_error(d, [float(x[k]) for x in (v, a, j, s)], k) from None
     for c0 in range(0, n_moves, CHUNK):
         sl = slice(c0, c0 + CHUNK)
         with np.errstate(over="ignore"):  # an overflowing difference is reported just below
@@ -235,6 +240,7 @@ def _plan_rest(p0: np.ndarray, p1: np.ndarray, v: np.ndarray, a: np.ndarray, j: 
         cascade_rows_into(dist, consts, ph_c, pk_c, fl_c)
         dur_k = phase_duration(*ph_c)
         _check_finite(dur_k, dist, (v, a, j, s), c0, moves, phase=False)
+        _check_precise(pk_c[0] * dur_k, dist, (v, a, j, s), c0, moves)
         dur = dur_k.max(axis=0)
         duration[sl] = dur
         if mode == "time":
@@ -377,6 +383,14 @@ def _phase_block(dist: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
     ts, tj, ta, tv, jm, am, vm = (np.asarray(x) for x in res[:7])
     duration = np.where(any_moving, phase_duration(ts, tj, ta, tv), 0.0)
     _check_finite(duration[None, :], dist, (v, a, j, s), c0, moves, phase=True)
+    with np.errstate(invalid="ignore"):
+        bad = ~((vm * duration >= big_d * (1.0 - 1e-6))
+                & (vm * duration <= 2.0 * big_d * (1.0 + 1e-6))) & (big_d >= 1e-290)
+    if bad.any():  # the path's closed form lost double precision (see _check_precise)
+        i = int(np.argmax(bad))
+        raise val.precision_error(float(big_d[i]), [float(x[i]) for x in lims],
+                                  names=("vmax", "amax", "jmax", "smax"),
+                                  move=_move_id(moves, c0 + i))
     sm = lims[3] if order == 4 else np.full(big_d.shape, np.inf)
     frac = dist / safe_d  # joint k moves frac_k of the path
     ph[...] = np.where(moving, np.stack([ts, tj, ta, tv])[:, None, :], 0.0)
@@ -384,6 +398,29 @@ def _phase_block(dist: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
         pk[...] = np.where(moving, np.stack([vm, am, jm, sm])[:, None, :] * frac, 0.0)
     fl[...] = moving & np.stack(res[7:])[:, None, :]
     return duration
+
+
+def _zero_division(*lims: float) -> bool:
+    """Whether the closed form's constants of these limits divide by zero."""
+    try:
+        regime_table(*(np.array([x]) for x in lims))
+    except ZeroDivisionError:
+        return True
+    return False
+
+
+def _check_precise(vt: np.ndarray, dist: np.ndarray, lims: tuple[np.ndarray, ...], c0: int,
+                   moves: np.ndarray | None) -> None:
+    """Raise where a joint's closed form lost double precision at extreme limits: its peak
+    velocity times its duration ``vt`` outside [d, 2 d] (see
+    :func:`~.rest_to_rest.consistent`; moves shorter than 1e-290 not judged)."""
+    with np.errstate(invalid="ignore"):
+        bad = ~((vt >= dist * (1.0 - 1e-6)) & (vt <= 2.0 * dist * (1.0 + 1e-6))) \
+            & (dist >= 1e-290)
+    if bad.any():
+        k, i = (int(x) for x in np.argwhere(bad)[0])
+        raise val.precision_error(float(dist[k, i]), [float(x[k]) for x in lims], k,
+                                  move=_move_id(moves, c0 + i))
 
 
 def _check_finite(dur: np.ndarray, dist: np.ndarray, lims: tuple[np.ndarray, ...], c0: int,
