@@ -289,7 +289,7 @@ def test_one_sign_beyond():
 
 def test_duration_bound_holds_for_every_candidate():
     """No candidate of any family (the degenerate fall-backs too, all of them enumerated)
-    is longer than _Problem.duration_bound, and the bound is finite wherever the start
+    is longer than Problem.duration_bound, and the bound is finite wherever the start
     state is inside the limits."""
     rnd = random.Random(31)
     n = cands = 0
