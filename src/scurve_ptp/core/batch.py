@@ -384,8 +384,8 @@ def _phase_block(dist: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray,
     duration = np.where(any_moving, phase_duration(ts, tj, ta, tv), 0.0)
     _check_finite(duration[None, :], dist, (v, a, j, s), c0, moves, phase=True)
     with np.errstate(invalid="ignore"):
-        bad = ~((vm * duration >= big_d * (1.0 - 1e-6))
-                & (vm * duration <= 2.0 * big_d * (1.0 + 1e-6))) & (big_d >= 1e-290)
+        bad = ~((vm * duration >= 0.5 * big_d)
+                & (vm * duration <= 4.0 * big_d)) & (big_d >= 1e-290)
     if bad.any():  # the path's closed form lost double precision (see _check_precise)
         i = int(np.argmax(bad))
         raise val.precision_error(float(big_d[i]), [float(x[i]) for x in lims],
@@ -412,10 +412,10 @@ def _zero_division(*lims: float) -> bool:
 def _check_precise(vt: np.ndarray, dist: np.ndarray, lims: tuple[np.ndarray, ...], c0: int,
                    moves: np.ndarray | None) -> None:
     """Raise where a joint's closed form lost double precision at extreme limits: its peak
-    velocity times its duration ``vt`` outside [d, 2 d] (see
+    velocity times its duration ``vt`` far outside [d, 2 d], beyond [0.5, 4] d (see
     :func:`~.rest_to_rest.consistent`; moves shorter than 1e-290 not judged)."""
     with np.errstate(invalid="ignore"):
-        bad = ~((vt >= dist * (1.0 - 1e-6)) & (vt <= 2.0 * dist * (1.0 + 1e-6))) \
+        bad = ~((vt >= 0.5 * dist) & (vt <= 4.0 * dist)) \
             & (dist >= 1e-290)
     if bad.any():
         k, i = (int(x) for x in np.argwhere(bad)[0])

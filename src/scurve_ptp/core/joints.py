@@ -138,7 +138,7 @@ def plan_joints(q0: Any, q1: Any, vmax: Any, amax: Any, jmax: Any, smax: Any = N
         tk = phase_duration(ts, tj, ta, tv)
         durations.append(tk)
         x = vm * tk  # (consistent(d, vm, tk), its bounds written out for speed)
-        if not (d * (1.0 - 1e-6) <= x <= 2.0 * d * (1.0 + 1e-6)) and math.isfinite(tk) \
+        if not (0.5 * d <= x <= 4.0 * d) and math.isfinite(tk) \
                 and not consistent(d, vm, tk):
             raise val.precision_error(d, (vk, ak, jk, sk), len(durations) - 1)
     if not all(map(math.isfinite, durations)):
