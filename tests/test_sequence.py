@@ -476,3 +476,30 @@ def test_plan_ptp_from_a_moving_state(order):
         sp.plan_ptp(robot, q2, state, tcp_speed_limit=0.5)
     with pytest.raises(InvalidInputError, match=r"start\.v"):
         sp.plan_ptp(robot, q2, (state[0], state[1][:3], state[2], state[3]))
+
+
+def test_4th_order_blend_no_shorter_than_its_stop_is_the_exact_stop():
+    # review item 1: the via-at-rest middle state gave a "blend" exactly as long as the stop
+    # (v = 0 at the via, off the PTP motion for no gain) reported as used
+    robot = bundled("ur5")
+    down = (math.pi, 0.0, 0.0)
+    a = sp.pose((0.40, -0.10, 0.30), rpy=down)
+    b = sp.pose((0.40, 0.10, 0.30), rpy=down)
+    c = sp.pose((0.30, 0.10, 0.40), rpy=down)
+    plan = plan_sequence(robot, [ptp(b, blend=0.05), ptp(c)], a)
+    assert plan.order == 4
+    st = plan.steps[0]
+    assert st.blend_used == 0.0 and "not be shorter than the stop" in st.note
+    assert st.note.endswith("an exact stop")
+    p1 = sp.plan_ptp(robot, b, start=a)
+    p2 = sp.plan_ptp(robot, c, start=p1.q_goal)
+    t = np.linspace(0.0, p1.duration, 50)
+    assert np.allclose(plan.evaluate(t)[0], p1.evaluate(t)[0], atol=1e-12)
+    t2 = np.linspace(0.0, p2.duration, 50)
+    assert np.allclose(plan.evaluate(p1.duration + t2)[0], p2.evaluate(t2)[0], atol=1e-9)
+    h = robot.home
+    wps = [h, h + 0.3, h + np.array([0.6, 0, 0.3, 0, 0, 0]), h]
+    jp = blend_joint_waypoints(robot, wps, 0.1)
+    assert [s.blend_used for s in jp.steps] == [0.0, 0.0, 0.0]
+    assert all(s.blend_start is None for s in jp.steps)
+    assert jp.duration == pytest.approx(jp.stop_and_go_duration, rel=1e-12)

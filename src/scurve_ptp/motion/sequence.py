@@ -19,8 +19,9 @@ replaces the stop at each via point whose radius is > 0 by a blend:
   faster blend kept: the state of the 3rd-order blend planned under half the jerk limits
   where its acceleration is least in the middle of its time (:func:`_middle_state`), with
   zero jerk, and the via configuration at rest;
-* a blend is kept only where it is proven: not slower than the stop it replaces (the rest of
-  step i after ``t_in`` plus step i+1 up to ``t_out``), the TCP within r of the via point on
+* a blend is kept only where it is proven: strictly shorter than the stop it replaces (the
+  rest of step i after ``t_in`` plus step i+1 up to ``t_out``; a 4th-order blend through
+  the via configuration at rest that is no shorter is that stop, moved, so it is refused), the TCP within r of the via point on
   dense FK samples, the joints within their position limits, and — with a collision check —
   the swept check proves it free. Otherwise its radius is halved (up to
   :data:`MAX_SHRINKS` times) and then it is an exact stop; every shrink is reported in the
@@ -72,6 +73,7 @@ CROSSING_RTOL = 1e-10  # ... until the bracket is this fraction of the step's du
 MIDDLE_JERK = 0.5  # 4th order: the middle state is the 3rd-order blend's under this x jerk
 MIDDLE_SAMPLES = 21  # ... at its least acceleration among these samples
 LIMIT_RTOL = 1e-9  # a blend's sampled joint peaks may exceed its limits by this fraction
+SHORTER_RTOL = 1e-9  # a blend is kept only if shorter than its stop by this fraction at least
 
 _KINDS = ("ptp", "lin", "circ")
 _PROGRAM_OPTIONS = ("start", "scene", "clearance", "collisions", "order", "check_dt")
@@ -525,9 +527,9 @@ def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndar
         candidates.sort(key=lambda c: sum(float(tr.duration) for tr, _ in c))
     for cand in candidates:
         total = sum(float(tr.duration) for tr, _ in cand)
-        if not total <= stop * (1.0 + 1e-12):
-            why = f"the blend ({total:.6g} s) would be slower than the stop ({stop:.6g} s)"
-            continue
+        if not total < stop * (1.0 - SHORTER_RTOL):  # a blend no shorter is the stop, moved
+            why = f"the blend ({total:.6g} s) would not be shorter than the stop ({stop:.6g} s)"
+            break  # the candidates are sorted: the later ones are no shorter either
         parts, ok = [], True
         for tr, way in cand:
             T = float(tr.duration)
