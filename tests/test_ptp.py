@@ -477,3 +477,24 @@ def test_goal_as_joint_angles_for_continuous_joints():
         plan_ptp(r, np.zeros(7))
     msg = str(exc.value)
     assert "9 values" in msg and "6 joint angles" in msg and "--goal" in msg
+
+
+def test_a_state_at_rest_is_a_start():
+    # review item 2: plan.state(t) at rest (v = a = j = 0) was refused as a start
+    robot = bundled("ur5")
+    down = (math.pi, 0.0, 0.0)
+    a = pose((0.40, -0.10, 0.30), rpy=down)
+    b = pose((0.40, 0.10, 0.30), rpy=down)
+    p0 = plan_ptp(robot, b, start=a, order=3)
+    for t in (0.0, p0.duration):
+        q = p0.state(t)[0]
+        from_state = plan_ptp(robot, a, start=p0.state(t), order=3)
+        from_q = plan_ptp(robot, a, start=q, order=3)
+        assert np.array_equal(from_state.q_start, q)
+        assert from_state.duration == from_q.duration
+    # the rows of a pose matrix (4 vectors, like a state) are still a pose
+    rows = [list(r) for r in np.asarray(b.homogeneous)]
+    assert np.allclose(plan_ptp(robot, a, start=rows, order=3).q_start,
+                       plan_ptp(robot, a, start=b, order=3).q_start)
+    with pytest.raises(InvalidInputError, match="start.v"):
+        plan_ptp(robot, a, start=(p0.q_goal, [0.0] * 5, np.zeros(6), np.zeros(6)))

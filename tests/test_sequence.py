@@ -503,3 +503,18 @@ def test_4th_order_blend_no_shorter_than_its_stop_is_the_exact_stop():
     assert [s.blend_used for s in jp.steps] == [0.0, 0.0, 0.0]
     assert all(s.blend_start is None for s in jp.steps)
     assert jp.duration == pytest.approx(jp.stop_and_go_duration, rel=1e-12)
+
+
+def test_program_starts_from_a_state_at_rest():
+    # review item 2: a plan's state(t) at rest was passed on whole as a configuration
+    robot = bundled("ur5")
+    down = (math.pi, 0.0, 0.0)
+    a = sp.pose((0.40, -0.10, 0.30), rpy=down)
+    b = sp.pose((0.40, 0.10, 0.30), rpy=down)
+    p0 = sp.plan_ptp(robot, b, start=a, order=3)
+    end = p0.state(p0.duration)
+    for steps in ([ptp(a)], [lin(a, **LIN_LIMITS)]):
+        plan = plan_sequence(robot, steps, end, order=3)
+        one = plan_sequence(robot, steps, end[0], order=3)
+        assert np.array_equal(plan.q_start, end[0])
+        assert plan.duration == one.duration

@@ -27,8 +27,8 @@ from ..robot.model import Robot
 from ..robot.poses import as_se3
 
 __all__ = ["DISTINCT", "collision_options", "configuration", "free_configuration", "is_pose",
-           "moving_state",
-           "same_configuration", "start_configuration", "which_pose"]
+           "is_state", "moving_state", "rest_start", "same_configuration", "start_configuration",
+           "which_pose"]
 
 DISTINCT = 1e-4  # two IK solutions are the same if no joint differs by more [rad or m]
 
@@ -126,8 +126,7 @@ def moving_state(robot: Robot, start: Any
         InvalidInputError: A bad configuration, or v, a, j not ``robot.nv`` finite values
             (named ``start.v`` …).
     """
-    if not (isinstance(start, tuple | list) and len(start) == 4
-            and all(np.ndim(x) == 1 for x in start)):
+    if not is_state(start):
         return None
     q = configuration(robot, "start", start[0])
     v, a, j = (np.asarray(val.position_vector(f"start.{n}", x, robot.nv), dtype=float)
@@ -135,6 +134,26 @@ def moving_state(robot: Robot, start: Any
     if not (np.any(v) or np.any(a) or np.any(j)):
         return None
     return q, v, a, j
+
+
+def is_state(x: Any) -> bool:
+    """Whether ``x`` has the form of a state ``(q, v, a, j)``: 4 vectors (e.g. ``state(t)``),
+    not the rows of a homogeneous pose matrix."""
+    if not (isinstance(x, tuple | list) and len(x) == 4 and all(np.ndim(c) == 1 for c in x)):
+        return False
+    return not (is_pose(x) and np.array_equal(np.asarray(x, dtype=float)[3], [0, 0, 0, 1]))
+
+
+def rest_start(robot: Robot, start: Any) -> Any:
+    """A start given as a state at rest (``(q, 0, 0, 0)``, e.g. a plan's ``state(t)`` at its
+    end) as its configuration ``q``; any other start unchanged (a moving state included).
+
+    Raises:
+        InvalidInputError: A state with a bad configuration or bad v, a, j.
+    """
+    if is_state(start) and moving_state(robot, start) is None:
+        return configuration(robot, "start", start[0])
+    return start
 
 
 def start_configuration(robot: Robot, start: Any, *, position_only: bool, tol: float,
@@ -149,6 +168,7 @@ def start_configuration(robot: Robot, start: Any, *, position_only: bool, tol: f
     """
     if start is None:
         return robot.home.copy(), None
+    start = rest_start(robot, start)
     if not is_pose(start):
         return configuration(robot, "start", start), None
     start_pose = as_se3("start", start)

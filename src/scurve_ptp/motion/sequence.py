@@ -55,7 +55,7 @@ from ..core.joints import plan_joints
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, ScurvePtpError
 from ..robot.model import Limits, Robot, check_robot
-from .endpoints import collision_options, configuration, moving_state
+from .endpoints import collision_options, configuration, moving_state, rest_start
 from .plan import PlanBase
 
 __all__ = ["MAX_SHRINKS", "BlendedMotion", "SequencePlan", "Step", "StepInfo",
@@ -893,7 +893,7 @@ def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
                                 detail=f"the first step is {prog[0].kind.upper()}: its path "
                                 "starts at rest; begin the program with a ptp step")
     plans = []
-    prev: Any = start  # (a moving state: plan_ptp plans the first step from it)
+    prev: Any = rest_start(robot, start)  # (a moving state: plan_ptp plans from it)
     for s in prog:
         plan = _planner(s.kind)(robot, s.goal, prev, scene=scene, clearance=clearance,
                                 collisions=collisions, order=order, check_dt=check_dt,
