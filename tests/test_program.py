@@ -65,7 +65,24 @@ def test_file_program_plans_as_the_python_program():
     ({"defaults": {"move": {}}, "step": [{"kind": "ptp", "joints": [0.0] * 6}]}, "defaults"),
     ({"scene": 3, "step": [{"kind": "ptp", "joints": [0.0] * 6}]}, "scene"),
     ({"start": [0.0] * 6, "step": [{"kind": "ptp", "joints": [0.0] * 6}]}, "start"),
-])
+    # review item 3: crashes (ValueError, TypeError) and silent misreads of program entries
+    ({"start": {"joints": [0.0] * 6, "v": [0.0] * 6}, "step": [{"kind": "ptp",
+                                                              "joints": [0.0] * 6}]}, "start.v"),
+    ({"step": [{"kind": "ptp", "xyz": ["0.4", 0.1, 0.3], "rpy": DOWN}]}, "step[0] (ptp).xyz"),
+    ({"step": [{"kind": "ptp", "xyz": [0.4, 0.1, 0.3], "rpy": [True, 0, 0]}]},
+     "step[0] (ptp).rpy"),
+    ({"step": [{"kind": "ptp", "joints": [0.0] * 5 + ["0"]}]}, "step[0] (ptp).joints"),
+    ({"defaults": {"lin": {"bogus": 1}}, "step": [{"kind": "lin", "joints": [0.0] * 6,
+                                                    "tcp_velocity": 1, "tcp_acceleration": 1,
+                                                    "tcp_jerk": 1}]}, "defaults.lin.bogus"),
+    ({"defaults": {"circ": {"via": ["0.5", "0", "0.3"]}},
+      "step": [{"kind": "circ", "joints": [0.0] * 6}]}, "defaults.circ.via"),
+] + [({"step": [{"kind": "ptp", "joints": [0.0] * 6},
+                {"kind": "circ", "joints": [0.0] * 6, "tcp_velocity": 1, "tcp_acceleration": 1,
+                 "tcp_jerk": 1, key: value}]}, f"step[1] (circ).{key}")
+     for key, value in [("via", ["a", 0, 0.3]), ("via", [[0.5], [0, 0.3]]),
+                        ("center", [{"a": 1}, 0, 0.3]), ("via", ["0.5", "0", "0.3"]),
+                        ("via", [True, False, 0.3]), ("via", "x"), ("center", [0.4, 0.0])]])
 def test_bad_programs_name_the_entry(doc, argument):
     with pytest.raises(InvalidInputError) as exc:
         program_from_dict(doc)
@@ -79,6 +96,15 @@ def test_missing_and_malformed_files(tmp_path):
     bad.write_text("[[step]\nkind = 'ptp'\n")
     with pytest.raises(InvalidInputError, match="a valid TOML file"):
         load_program(bad)
+    latin = tmp_path / "latin.toml"
+    latin.write_bytes(b'robot = "\xe9"\n')
+    with pytest.raises(InvalidInputError, match="UTF-8") as exc:
+        load_program(latin)
+    assert exc.value.argument == "program"
+    for path in (b"ok.toml", 5, None):
+        with pytest.raises(InvalidInputError) as exc:
+            load_program(path)
+        assert exc.value.argument == "path"
 
 
 # ------------------------------------------------------------------------------------------

@@ -32,11 +32,15 @@ Format (lengths [m], angles [rad]; every key but ``step`` optional)::
     via = [0.45, 0.1, 0.3]       # or center = [x, y, z]
 
 A key the step's planner does not take, or a required one missing (a LIN's ``tcp_velocity``,
-…), is an error naming it (``step[k] (lin).key``).
+…), is an error naming it (``step[k] (lin).key``, or ``defaults.lin.key`` where it came from
+the defaults). Numbers are TOML integers or floats (a string or a boolean is refused), a
+``via`` or ``center`` exactly 3 of them; ``start`` takes only ``joints``, ``xyz``, ``rpy``,
+``quat``.
 """
 
 from __future__ import annotations
 
+import os
 import pathlib
 import tomllib
 from dataclasses import dataclass, field
@@ -44,6 +48,7 @@ from typing import Any
 
 import numpy as np
 
+from ..collision.world import _renamed
 from ..errors import InvalidInputError
 from ..robot.poses import pose
 from .sequence import Step, circ, lin, ptp
@@ -79,6 +84,16 @@ def _where(k: int, kind: str, key: str) -> str:
     return f"step[{k}] ({kind}).{key}"
 
 
+def _numbers(name: str, value: Any, valid: str, n: int | None = None) -> np.ndarray:
+    """A TOML array of numbers (integers or floats; not strings, booleans or arrays), of
+    ``n`` entries if given."""
+    if not (isinstance(value, list) and all(isinstance(x, int | float)
+                                            and not isinstance(x, bool) for x in value)
+            and (n is None or len(value) == n)):
+        raise InvalidInputError(name, value, valid)
+    return np.asarray(value, dtype=float)
+
+
 def _target(table: dict[str, Any], name: str) -> Any:
     """A pose (``xyz`` with ``rpy`` or ``quat``) or joint values (``joints``)."""
     keys = set(table) & _POSE
@@ -86,18 +101,18 @@ def _target(table: dict[str, Any], name: str) -> Any:
         if keys != {"joints"}:
             raise InvalidInputError(name, sorted(keys), "joints, or xyz with rpy or quat, "
                                     "not both")
-        vals = table["joints"]
-        if not isinstance(vals, list) or not all(isinstance(x, int | float) and
-                                                 not isinstance(x, bool) for x in vals):
-            raise InvalidInputError(f"{name}.joints", vals, "a list of joint values [rad or m]")
-        return np.asarray(vals, dtype=float)
+        return _numbers(f"{name}.joints", table["joints"], "a list of joint values [rad or m]")
     if "xyz" not in keys:
         raise InvalidInputError(name, sorted(table), "a pose (xyz with rpy or quat) or "
                                 "joints = [...]")
+    xyz, quat, rpy = (None if table.get(key) is None else
+                      _numbers(f"{name}.{key}", table[key], f"{n} numbers [{unit}]", n)
+                      for key, n, unit in (("xyz", 3, "m"), ("quat", 4, "x, y, z, w"),
+                                           ("rpy", 3, "rad")))
     try:
-        return pose(table["xyz"], quat=table.get("quat"), rpy=table.get("rpy"))
+        return pose(xyz, quat=quat, rpy=rpy)
     except InvalidInputError as exc:
-        raise InvalidInputError(f"{name}.{exc.argument}", exc.value, exc.valid) from None
+        raise _renamed(exc, f"{name}.{exc.argument}") from None
 
 
 def _step(k: int, table: Any, defaults: dict[str, dict[str, Any]]) -> Step:
@@ -109,13 +124,20 @@ def _step(k: int, table: Any, defaults: dict[str, dict[str, Any]]) -> Step:
     goal = _target(table, f"step[{k}] ({kind})")
     opts = dict(defaults.get(kind, {}))
     opts.update({key: v for key, v in table.items() if key not in _POSE | {"kind"}})
+
+    def where(key: str) -> str:  # a key from [defaults.<kind>] is named there
+        if key not in table and key in defaults.get(kind, {}):
+            return f"defaults.{kind}.{key}"
+        return _where(k, kind, key)
+
     for point in ("via", "center"):
-        if point in opts and isinstance(opts[point], list):
-            opts[point] = np.asarray(opts[point], dtype=float)
+        if point in opts:
+            opts[point] = _numbers(where(point), opts[point], "a point [x, y, z] of 3 numbers "
+                                   "[m]", 3)
     try:
         return _MAKERS[kind](goal, **opts)  # type: ignore[no-any-return]
     except InvalidInputError as exc:
-        raise InvalidInputError(_where(k, kind, exc.argument), exc.value, exc.valid) from None
+        raise _renamed(exc, where(exc.argument)) from None
 
 
 def program_from_dict(doc: Any, base: str | pathlib.Path = ".") -> Program:
@@ -160,6 +182,11 @@ def program_from_dict(doc: Any, base: str | pathlib.Path = ".") -> Program:
         if not isinstance(doc["start"], dict):
             raise InvalidInputError("start", doc["start"], "a table { joints = [...] } or "
                                     "{ xyz = [...], rpy = [...] }")
+        unknown = sorted(set(doc["start"]) - _POSE)
+        if unknown:
+            raise InvalidInputError(f"start.{unknown[0]}", doc["start"][unknown[0]],
+                                    "no such key: start = { joints = [...] } or "
+                                    "{ xyz = [...], rpy = [...] } (or quat = [...])")
         start = _target(doc["start"], "start")
     robot = doc.get("robot")
     if robot is not None and not isinstance(robot, str):
@@ -171,16 +198,25 @@ def load_program(path: str | pathlib.Path) -> Program:
     """Read a program file (TOML, format in the module docstring).
 
     Raises:
-        InvalidInputError: A missing file, invalid TOML, or a bad entry (named).
+        InvalidInputError: A path that is not a str or path, a missing or unreadable file,
+            invalid TOML or UTF-8, or a bad entry (named).
     """
+    if not isinstance(path, str | os.PathLike) or isinstance(os.fspath(path), bytes):
+        raise InvalidInputError("path", path, "the path of a TOML program file (str or "
+                                "pathlib.Path)")
     p = pathlib.Path(path)
     try:
         with p.open("rb") as fh:
             doc = tomllib.load(fh)
     except (FileNotFoundError, IsADirectoryError, NotADirectoryError):
         raise InvalidInputError("program", str(path), "an existing TOML file") from None
+    except PermissionError:
+        raise InvalidInputError("program", str(path), "a readable TOML file") from None
     except tomllib.TOMLDecodeError as exc:
         raise InvalidInputError("program", str(path), "a valid TOML file",
                                 detail=str(exc)) from None
+    except UnicodeDecodeError as exc:
+        raise InvalidInputError("program", str(path), "a TOML file in UTF-8",
+                                detail=f"byte {exc.start}: {exc.reason}") from None
     prog = program_from_dict(doc, base=p.parent)
     return Program(prog.steps, prog.robot, prog.start, prog.options, p)
