@@ -21,11 +21,11 @@ replaces the stop at each via point whose radius is > 0 by a blend:
   zero jerk, and the via configuration at rest;
 * a blend is kept only where it is proven: strictly shorter than the stop it replaces (the
   rest of step i after ``t_in`` plus step i+1 up to ``t_out``; a 4th-order blend through
-  the via configuration at rest that is no shorter is that stop, moved, so it is refused), the TCP within r of the via point on
-  dense FK samples, the joints within their position limits, and — with a collision check —
-  the swept check proves it free. Otherwise its radius is halved (up to
-  :data:`MAX_SHRINKS` times) and then it is an exact stop; every shrink is reported in the
-  step's ``note``.
+  the via configuration at rest that is no shorter is that stop, moved, so it is refused),
+  the TCP within r of the via point on dense FK samples, the joints within their position
+  limits, and — with a collision check — the swept check proves it free. Otherwise its
+  radius is halved (up to :data:`MAX_SHRINKS` times) and then it is an exact stop; every
+  shrink is reported in the step's ``note``.
 
 Outside the spheres the motion *is* the steps' programmed motions (their own plans,
 evaluated in their own time), so a LIN stays on its line, a CIRC on its arc and a PTP on its
