@@ -211,3 +211,15 @@ def test_json_of_a_plan_without_a_snap_limit(tmp_path):
     frac = doc["check"]["peak_fraction"]
     assert len(frac) == robot.nv and all(row[3] is None for row in frac)
     assert frac[0][0] == pytest.approx(plan.check.peak_fraction[0][0])
+
+
+@pytest.mark.skipif(not pathlib.Path("/dev/full").exists(), reason="needs /dev/full")
+def test_a_disk_error_keeps_its_message_errno_and_file(plan):
+    # review item 6: errno and filename set after the exception was built lost the message
+    # ("[Errno 28] None: '/dev/full'")
+    with pytest.raises(OSError) as exc:
+        write(plan, "/dev/full", dt=0.001, fmt=".csv")
+    err = exc.value
+    assert err.errno == 28 and err.filename == "/dev/full"
+    assert err.strerror == "cannot write /dev/full: No space left on device"
+    assert "None" not in str(err) and "cannot write /dev/full" in str(err)

@@ -63,10 +63,12 @@ def check_output_path(path: Any, argument: str = "path") -> pathlib.Path:
 def _disk_error(exc: OSError, path: pathlib.Path, doing: str) -> OSError:
     """An OSError of the same class and errno as ``exc`` whose message names ``path``."""
     reason = exc.strerror or str(exc) or type(exc).__name__
-    new = type(exc)(f"cannot {doing} {path}: {reason}")
-    new.errno = exc.errno
-    new.filename = str(path)
-    return new
+    msg = f"cannot {doing} {path}: {reason}"
+    if exc.errno is None:
+        return type(exc)(msg)
+    # (errno, strerror, filename): OSError's str() is "[Errno n] msg: 'path'" and the
+    # subclass follows the errno (ENOSPC stays OSError, EACCES PermissionError)
+    return type(exc)(exc.errno, msg, str(path))
 
 
 @contextlib.contextmanager
