@@ -518,3 +518,26 @@ def test_program_starts_from_a_state_at_rest():
         one = plan_sequence(robot, steps, end[0], order=3)
         assert np.array_equal(plan.q_start, end[0])
         assert plan.duration == one.duration
+
+
+@pytest.mark.parametrize("k,make,argument", [
+    (1, lambda b, a: ptp([0.4, 0.1, 0.3]), "step[1] (ptp).goal"),
+    (0, lambda b, a: ptp(b, sync=3), "step[0] (ptp).sync"),
+    (0, lambda b, a: ptp(b, velocity_scaling="fast"), "step[0] (ptp).velocity_scaling"),
+    (1, lambda b, a: circ(a, via="x", **LIN_LIMITS), "step[1] (circ).via"),
+    (1, lambda b, a: ptp([100.0, 0, 0, 0, 0, 0]), "step[1] (ptp).goal"),
+])
+def test_a_step_planner_refusal_names_the_step(k, make, argument):
+    # review item 6: a planner's InvalidInputError inside a program did not say which step
+    robot = bundled("ur5")
+    down = (math.pi, 0.0, 0.0)
+    a = sp.pose((0.40, -0.10, 0.30), rpy=down)
+    b = sp.pose((0.40, 0.10, 0.30), rpy=down)
+    steps = [ptp(b), make(b, a)] if k == 1 else [make(b, a)]
+    with pytest.raises(InvalidInputError) as exc:
+        plan_sequence(robot, steps, a, order=3, collisions="ignore")
+    assert exc.value.argument == argument
+    assert str(exc.value).startswith(argument)
+    with pytest.raises(InvalidInputError) as exc:  # the program's own arguments keep theirs
+        plan_sequence(robot, [ptp(b)], a, order=3, clearance=-1.0)
+    assert exc.value.argument == "clearance"

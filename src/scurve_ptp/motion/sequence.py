@@ -50,7 +50,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _validate as val
-from ..collision.world import Scene
+from ..collision.world import Scene, _renamed
 from ..core.joints import plan_joints
 from ..core.profile import Samples, check_sample_count, sample_times
 from ..errors import InvalidInputError, ScurvePtpError
@@ -877,7 +877,8 @@ def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
 
     Raises:
         InvalidInputError: A bad argument (named), a radius too large with ``strict=True``,
-            a step's own planner refusing its inputs (its argument named, e.g. ``goal``).
+            a step's own planner refusing its goal or an option (named with the step, e.g.
+            ``step[2] (lin).goal``, ``step[0] (ptp).sync``).
         IKError, PathError, CollisionError: A step cannot be planned (as planning it alone).
     """
     check_robot(robot)
@@ -894,10 +895,16 @@ def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
                                 "starts at rest; begin the program with a ptp step")
     plans = []
     prev: Any = rest_start(robot, start)  # (a moving state: plan_ptp plans from it)
-    for s in prog:
-        plan = _planner(s.kind)(robot, s.goal, prev, scene=scene, clearance=clearance,
-                                collisions=collisions, order=order, check_dt=check_dt,
-                                **s.options)
+    for k, s in enumerate(prog):
+        try:
+            plan = _planner(s.kind)(robot, s.goal, prev, scene=scene, clearance=clearance,
+                                    collisions=collisions, order=order, check_dt=check_dt,
+                                    **s.options)
+        except InvalidInputError as exc:  # the step's own goal or option: name the step
+            root = exc.argument.split(".", 1)[0].split("[", 1)[0]
+            if root == "goal" or root in s.options:
+                raise _renamed(exc, f"step[{k}] ({s.kind}).{exc.argument}") from None
+            raise
         plans.append(plan)
         prev = plan.q_goal
     radii = [s.blend for s in prog[:-1]]
