@@ -20,7 +20,7 @@ from robots_fixtures import (
     within_model_limits,
 )
 
-from scurve_ptp import IKError, InvalidInputError
+from scurve_ptp import IKError, InvalidInputError, load_robot
 from scurve_ptp.core.axis import plan_axis
 from scurve_ptp.core.joints import plan_joints
 from scurve_ptp.motion.ptp import PTPPlan, plan_ptp
@@ -498,3 +498,17 @@ def test_a_state_at_rest_is_a_start():
                        plan_ptp(robot, a, start=b, order=3).q_start)
     with pytest.raises(InvalidInputError, match="start.v"):
         plan_ptp(robot, a, start=(p0.q_goal, [0.0] * 5, np.zeros(6), np.zeros(6)))
+
+
+def test_4th_order_without_snap_shows_the_value():
+    # review item 6: the refusal showed "snap[0] = None" where the robot's value is inf
+    from robots_fixtures import UR5_URDF
+
+    r = load_robot(str(UR5_URDF), ee_frame="tool0", acceleration=5.0, jerk=50.0)
+    assert np.all(np.isinf(r.snap))
+    with pytest.raises(InvalidInputError) as exc:
+        plan_ptp(r, r.home + 0.1, start=r.home, order=4)
+    err = exc.value
+    assert err.argument == "snap" and err.index == 0 and err.value == math.inf
+    assert " = inf is invalid" in str(err) and "None" not in str(err)
+    assert "order=3" in str(err)

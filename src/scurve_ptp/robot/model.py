@@ -524,7 +524,8 @@ def require_snap(robot: Robot, order: int) -> None:
     if missing.size:
         k = int(missing[0])
         raise InvalidInputError(
-            "snap", None, "a snap limit per joint for a 4th-order plan", k,
+            "snap", float(robot.snap[k]), "a finite snap limit per joint for a 4th-order "
+            "plan", k,
             what=robot.joint_names[k] if k < len(robot.joint_names) else "joint",
             detail="the robot has none (URDFs and MoveIt joint_limits.yaml carry no snap): "
             "give it as load_robot(..., snap=...) (CLI --snap), or plan with order=3")
