@@ -541,3 +541,36 @@ def test_a_step_planner_refusal_names_the_step(k, make, argument):
     with pytest.raises(InvalidInputError) as exc:  # the program's own arguments keep theirs
         plan_sequence(robot, [ptp(b)], a, order=3, clearance=-1.0)
     assert exc.value.argument == "clearance"
+
+
+def test_blends_beside_a_full_circle_use_its_path_not_its_chord():
+    # review item 7: the half-step rule used the start-goal chord (0 for a full circle):
+    # the blends shrank to 9.4e-17 m, then 5 pointless halvings filled the note
+    robot = bundled("ur5")
+    down = (math.pi, 0.0, 0.0)
+    a = sp.pose((0.40, -0.10, 0.30), rpy=down)
+    d = sp.pose((0.40, -0.10, 0.45), rpy=down)
+    tcp = dict(tcp_velocity=0.25, tcp_acceleration=1.0, tcp_jerk=10.0)
+    centre = np.array([0.4, 0.0, 0.3])
+    steps = [lin(a, blend=0.05, **tcp),
+             circ(a, center=tuple(centre), normal=(0, 0, 1), turns=1, blend=0.05, **tcp),
+             lin(d, **tcp)]
+    plan = plan_sequence(robot, steps, d, order=3, collisions="ignore")
+    assert [s.blend_used for s in plan.steps] == [0.05, 0.05, 0.0]
+    assert [s.note for s in plan.steps] == ["", "", ""]
+    assert plan.duration < plan.stop_and_go_duration
+    assert plan.check.ok, plan.check.problems
+    # on the circle (our geometry: 0.1 m about the centre in z = 0.3) wherever the TCP is
+    # outside both spheres during the circle step
+    s = plan.steps[1]
+    t = np.linspace(s.start, s.end, 400)
+    p = np.array([fk_direct(robot, q).translation for q in plan.evaluate(t)[0]])
+    out = np.linalg.norm(p - a.translation, axis=1) > 0.05 * (1 + 1e-6)
+    assert out.sum() > 200
+    assert np.allclose(np.linalg.norm(p[out] - centre, axis=1), 0.1, atol=1e-6)
+    assert np.allclose(p[out, 2], 0.3, atol=1e-6)
+    # a radius below the tolerance is an exact stop at once, not halved five times
+    tiny = plan_sequence(robot, [lin(a, blend=1e-12, **tcp), lin(d, **tcp)], d, order=3,
+                         collisions="ignore")
+    assert tiny.steps[0].blend_used == 0.0
+    assert tiny.steps[0].note == "below 1e-09 m: an exact stop"

@@ -29,9 +29,11 @@ replaces the stop at each via point whose radius is > 0 by a blend:
 
 Outside the spheres the motion *is* the steps' programmed motions (their own plans,
 evaluated in their own time), so a LIN stays on its line, a CIRC on its arc and a PTP on its
-joint motion. A radius larger than half of either neighbouring step (the TCP distance from
-its start to its goal) is shrunk to it (``strict=True`` raises); that keeps the two spheres
-of a step disjoint, so each step still has a part of its own between them.
+joint motion. A radius larger than half of either neighbouring step (the larger of half the
+TCP distance from its start to its goal and the largest distance of its TCP path from the
+nearer of its two ends — the diameter of a full circle, whose chord is 0; :func:`_extent`)
+is shrunk to it (``strict=True`` raises); that leaves each step a part of its own outside
+the spheres about its two ends. A radius below :data:`MIN_RADIUS` is then an exact stop.
 
 The same machinery blends joint-space waypoints: :func:`blend_joint_waypoints` (radii in
 joint space, [rad]), for paths found by a sampling planner.
@@ -73,6 +75,8 @@ CROSSING_RTOL = 1e-10  # ... until the bracket is this fraction of the step's du
 MIDDLE_JERK = 0.5  # 4th order: the middle state is the 3rd-order blend's under this x jerk
 MIDDLE_SAMPLES = 21  # ... at its least acceleration among these samples
 LIMIT_RTOL = 1e-9  # a blend's sampled joint peaks may exceed its limits by this fraction
+MIN_RADIUS = 1e-9  # [m or rad] a radius below this (after the half-step rule) is a stop
+EXTENT_SAMPLES = 256  # samples of a step's TCP path for the half-step rule (_extent)
 SHORTER_RTOL = 1e-9  # a blend is kept only if shorter than its stop by this fraction at least
 
 _KINDS = ("ptp", "lin", "circ")
@@ -584,17 +588,22 @@ def _blend_all(motions: Sequence[Any], radii: Sequence[float], space: _Space, or
     chords = np.linalg.norm(np.diff(pts, axis=0), axis=1) if space.metric == "tcp" or \
         space.robot is None or space.robot.nq == space.robot.nv else np.array(
             [np.linalg.norm(space.difference(a, b)) for a, b in zip(starts, goals, strict=True)])
+    halves = 0.5 * chords
+    if space.metric == "tcp":  # a curved TCP path (a CIRC, a full circle: chord 0, a PTP)
+        halves = np.maximum(halves, [_extent(m, space) for m in motions])
     junctions: list[_Junction] = []
     for i in range(n - 1):
         asked = float(radii[i])
         r, note = asked, ""
-        r_max = 0.5 * float(min(chords[i], chords[i + 1]))
+        r_max = float(min(halves[i], halves[i + 1]))
         if r > r_max:
             if strict:
                 raise InvalidInputError(
                     f"steps[{i}].blend", asked, f"<= {r_max:.6g} {unit} (half of the shorter "
                     "neighbouring step)", detail="strict=True; strict=False shrinks it")
             r, note = r_max, f"shrunk to half of the shorter neighbouring step ({r_max:.6g} {unit})"
+        if 0.0 < r < MIN_RADIUS:
+            r, note = 0.0, _join(note, f"below {MIN_RADIUS:g} {unit}: an exact stop")
         blend = None
         shrinks = 0
         while r > 0.0:
@@ -633,6 +642,17 @@ def _blend_all(motions: Sequence[Any], radii: Sequence[float], space: _Space, or
         a = jn.blend.t_out
     motion = BlendedMotion(tuple(pieces), t, order, np.array(via_times))
     return motion, junctions
+
+
+def _extent(motion: Any, space: _Space) -> float:
+    """Half of a step for the radius rule, on its TCP path: the largest distance of a sample
+    from the nearer of the step's two ends (half the chord for a line; the diameter for a
+    full circle, whose chord is 0). Spheres about the two ends of a smaller radius leave a
+    part of the step outside both."""
+    t = np.linspace(0.0, float(motion.duration), EXTENT_SAMPLES + 1)
+    p = space.point(motion.evaluate(t)[0])
+    near = np.minimum(np.linalg.norm(p - p[0], axis=1), np.linalg.norm(p - p[-1], axis=1))
+    return float(np.max(near))
 
 
 def _join(a: str, b: str) -> str:
