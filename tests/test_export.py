@@ -221,5 +221,5 @@ def test_a_disk_error_keeps_its_message_errno_and_file(plan):
         write(plan, "/dev/full", dt=0.001, fmt=".csv")
     err = exc.value
     assert err.errno == 28 and err.filename == "/dev/full"
-    assert err.strerror == "cannot write /dev/full: No space left on device"
-    assert "None" not in str(err) and "cannot write /dev/full" in str(err)
+    assert err.strerror == "No space left on device"
+    assert str(err) == "[Errno 28] No space left on device: '/dev/full'"

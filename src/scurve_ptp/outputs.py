@@ -61,14 +61,14 @@ def check_output_path(path: Any, argument: str = "path") -> pathlib.Path:
 
 
 def _disk_error(exc: OSError, path: pathlib.Path, doing: str) -> OSError:
-    """An OSError of the same class and errno as ``exc`` whose message names ``path``."""
+    """An OSError of the same class and errno as ``exc`` naming ``path`` (the file asked
+    for, not a temporary one): ``str`` is ``"[Errno 28] No space left on device: 'path'"``,
+    ``strerror`` the reason alone (the CLI prints ``--csv: cannot write PATH: reason``)."""
     reason = exc.strerror or str(exc) or type(exc).__name__
-    msg = f"cannot {doing} {path}: {reason}"
     if exc.errno is None:
-        return type(exc)(msg)
-    # (errno, strerror, filename): OSError's str() is "[Errno n] msg: 'path'" and the
-    # subclass follows the errno (ENOSPC stays OSError, EACCES PermissionError)
-    return type(exc)(exc.errno, msg, str(path))
+        return type(exc)(f"cannot {doing} {path}: {reason}")
+    # built from (errno, strerror, filename), not set afterwards: str() keeps the reason
+    return type(exc)(exc.errno, reason, str(path))
 
 
 @contextlib.contextmanager
