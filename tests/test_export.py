@@ -34,6 +34,15 @@ def test_unknown_suffix_is_typed(plan, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_a_path_ending_in_a_separator_is_a_folder_not_a_file(plan, tmp_path):
+    # review item 8: write(plan, "out/newdir/", fmt=".csv") created a file called newdir
+    for bad in (f"{tmp_path}/out/newdir/", f"{tmp_path}/out/newdir/.", f"{tmp_path}/out/.."):
+        with pytest.raises(InvalidInputError, match="not a folder") as exc:
+            write(plan, bad, dt=0.01, fmt=".csv")
+        assert exc.value.argument == "path"
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_ros2_json_is_the_dense_plan(plan, tmp_path):
     path = write(plan, tmp_path / "t.ros2.json", dt=0.01)
     doc = json.loads(path.read_text())

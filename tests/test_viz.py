@@ -474,6 +474,19 @@ def test_bad_output_paths_are_invalid_input(plan: Any, tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
 
 
+def test_save_html_refuses_another_format_name(plan: Any, tmp_path: Path) -> None:
+    # review item 8: save_html(plan, "x.png") wrote HTML into x.png
+    for name in ("x.png", "X.PDF", "x.csv", "x.ros2.json", "sub/x.jpeg"):
+        with pytest.raises(InvalidInputError, match=r"^path = .*\.html or \.htm") as exc:
+            save_html(plan, tmp_path / name)
+        assert exc.value.argument == "path"
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(InvalidInputError, match="not a folder"):
+        save_html(plan, f"{tmp_path}/newdir/")
+    assert list(tmp_path.iterdir()) == []
+    assert save_html(plan, tmp_path / "page.htm").read_bytes().startswith(b"<!")
+
+
 def test_failed_write_leaves_nothing(plan: Any, tmp_path: Path,
                                      monkeypatch: pytest.MonkeyPatch) -> None:
     import errno

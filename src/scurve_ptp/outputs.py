@@ -35,7 +35,8 @@ def check_output_path(path: Any, argument: str = "path") -> pathlib.Path:
 
     Raises:
         InvalidInputError: (naming ``argument``) not a str or path (the type is named),
-            empty, an existing folder, or an ancestor that exists but is not a folder.
+            empty, ending in a separator (``"out/dir/"``), ``.`` or ``..``, an existing
+            folder, or an ancestor that exists but is not a folder.
     """
     if not isinstance(path, str | os.PathLike):
         raise InvalidInputError(argument, path, "a file path (str or pathlib.Path)",
@@ -46,6 +47,9 @@ def check_output_path(path: Any, argument: str = "path") -> pathlib.Path:
                                 detail="got bytes")
     if not raw.strip():
         raise InvalidInputError(argument, raw, "a file path (it is empty)")
+    if os.path.basename(raw.rstrip()) in ("", ".", ".."):  # "out/dir/": a folder, not a file
+        raise InvalidInputError(argument, raw, "a file path, not a folder",
+                                detail="it ends in a path separator, '.' or '..'")
     p = pathlib.Path(raw).expanduser()
     if p.is_symlink():
         p = p.resolve()

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ScurvePtpError
+from ..errors import InvalidInputError, ScurvePtpError
 from ..outputs import check_output_path, output_file
 from .scene import (
     CAMERA_MARGIN,
@@ -356,6 +356,24 @@ def keyframe_note(scene: Scene, fps: float) -> str:
             f"would exceed {MAX_FRAMES} frames for this long move)")
 
 
+# endings of the other files we write: plot_profiles' images (plot.FORMATS, named here so that
+# matplotlib is not imported for a check) and export.FORMATS (read in _check_html_name)
+_IMAGE_ENDINGS = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
+
+
+def _check_html_name(p: pathlib.Path, path: Any) -> None:
+    """Refuse a name of another output format (``x.png``, ``x.csv``): HTML would be written
+    into it. Other names (``.html``, ``.htm``, none, …) are the caller's choice."""
+    from ..export import FORMATS
+
+    name = p.name.lower()
+    for ending in (*_IMAGE_ENDINGS, *FORMATS):
+        if name.endswith(ending):
+            raise InvalidInputError("path", os.fspath(path), "a file name for an HTML page "
+                                    "(.html or .htm)", detail=f"{ending} names another "
+                                    "format (plot_profiles, write)")
+
+
 def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
               play: bool = False) -> pathlib.Path:
     """Write one standalone animated HTML page of ``plan``.
@@ -390,10 +408,11 @@ def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
 
     Raises:
         InvalidInputError: ``plan`` is not a plan, ``fps`` is out of range, or ``path`` is
-            not a place for a file (an existing folder, a parent that is a file, …).
+            not a place for a file (an existing folder, a parent that is a file, …) or is
+            named as another output format (``.png``, ``.csv``, …; checked first).
         OSError: The file cannot be written (disk full, read-only, …); the message names it.
     """
-    check_output_path(path)
+    _check_html_name(check_output_path(path), path)
     text = html_string(plan, fps=fps, play=play)
     with output_file(path) as fh:
         fh.write(text.encode("utf-8"))
