@@ -268,11 +268,12 @@ def bisect(f, lo, hi, flo, fhi):
     return lo if abs(flo) <= abs(fhi) else hi
 
 
-def illinois(f, lo, hi, flo, fhi, ftol):
+def illinois(f, lo, hi, flo, fhi, ftol, max_iter=BISECT_MAX_ITER):
     """Bracketed root (Illinois regula falsi with a bisection safeguard): at most
-    BISECT_MAX_ITER evaluations; stops when |f| <= ftol or the bracket is one ulp wide."""
+    ``max_iter`` (BISECT_MAX_ITER) evaluations; stops when |f| <= ftol or the bracket is one
+    ulp wide (then, or at the cap, the end with the smaller |f|)."""
     side = 0
-    for it in range(BISECT_MAX_ITER):
+    for it in range(max_iter):
         if flo == fhi:
             x = 0.5 * (lo + hi)
         else:

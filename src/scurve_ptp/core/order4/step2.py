@@ -15,30 +15,41 @@ from .cruise import cruise4_eval
 from .profile_check import post_brake_ok, profile4_from_segs
 
 
+# Illinois on a construction's duration curve: at most CURVE_ROOT_EVALS evaluations a bracket
+# (measured, tests/test_corpus.py and the core tests: every root found took at most 17; a
+# bracket around a jump of the curve instead bisects to one ulp, 45-95 evaluations, and then
+# misses anyway). The root found is checked against T either way: the cap only ends a search
+# that would have missed.
+CURVE_ROOT_EVALS = 32
+
+
 def _curve_at(f, grid, T, depth=2):
     """The parameter along a construction whose duration is ``T``: Illinois regula falsi
-    (:func:`~..order3.illinois`) between two grid points that bracket it (at most
-    BISECT_MAX_ITER steps each); where the construction fails inside the bracket, a finer grid
-    there (``depth`` levels of 8 points).
+    (:func:`~..order3.illinois`, at most CURVE_ROOT_EVALS evaluations) between two grid
+    points that bracket it; where the construction fails inside the bracket, a finer grid
+    there (``depth`` levels of 8 points). Where the search ends on a jump of the curve (its
+    durations on both sides of T, none at it) no finer grid: a jump stays one at any spacing.
     ``(T', how)`` with ``|T' - T| <= 1e-12 max(1, T)``, or None."""
     tol = 1e-12 * max(1.0, T)
     for (xa0, ta), (xb0, tb) in zip(grid, grid[1:], strict=False):
         if ta is None or tb is None or (ta - T) * (tb - T) > 0.0:
             continue
         seen = {}
+        failed = []
 
-        def g(x, seen=seen):
+        def g(x, seen=seen, failed=failed):
             r = f(x)
             if r is None:
+                failed.append(x)
                 return None
             seen[x] = r
             return r[0] - T
 
-        x = illinois(g, xa0, xb0, ta - T, tb - T, 0.1 * tol)
+        x = illinois(g, xa0, xb0, ta - T, tb - T, 0.1 * tol, CURVE_ROOT_EVALS)
         r = None if x is None else seen.get(x) or f(x)
         if r is not None and abs(r[0] - T) <= tol:
             return r
-        if depth > 0:
+        if depth > 0 and failed:
             fine = [(xa0, ta)]
             for x in np.linspace(xa0, xb0, 10)[1:-1].tolist():
                 r = f(x)

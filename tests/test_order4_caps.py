@@ -1,0 +1,124 @@
+"""Work caps of the 4th-order searches (issue 17, "Bounded time"): each cap is hit on a
+constructed input and the result is still right (a miss, never a wrong root), and the slow
+6-joint re-plan of a blend (UR5 limits, once 3.8-7 s) ends with a valid profile, checked
+here independently of the planner: dense samples inside the limits, the states at both ends,
+and q, v, a, j consistent with each other (trapezoid integration of the samples)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import scurve_ptp as sp
+from scurve_ptp.core.order3 import illinois
+from scurve_ptp.core.order4.step2 import CURVE_ROOT_EVALS, _curve_at
+
+
+def test_illinois_stops_at_its_cap():
+    calls = []
+
+    def jump(x):  # a step at x = 1/3: no root, the bracket shrinks to one ulp without a cap
+        calls.append(x)
+        return -1.0 if x < 1.0 / 3.0 else 1.0
+
+    x = illinois(jump, 0.0, 1.0, -1.0, 1.0, 1e-15, 10)
+    assert len(calls) == 10
+    assert 0.0 <= x <= 1.0
+    calls.clear()
+    illinois(jump, 0.0, 1.0, -1.0, 1.0, 1e-15)
+    assert len(calls) > 3 * CURVE_ROOT_EVALS // 2  # what the cap saves
+
+
+def test_curve_search_on_a_jump_is_capped_and_misses():
+    """A duration curve with a jump over T: at most CURVE_ROOT_EVALS evaluations (no finer
+    grid: none fails, the jump stays), and None rather than a point of another duration."""
+    calls = []
+
+    def f(x):
+        calls.append(x)
+        return (1.0 + x + (1.0 if x > 0.37 else 0.0), ("c", x))
+
+    grid = [(x, f(x)[0]) for x in np.linspace(0.0, 1.0, 5).tolist()]
+    calls.clear()
+    assert _curve_at(f, grid, 1.9) is None
+    assert CURVE_ROOT_EVALS <= len(calls) <= CURVE_ROOT_EVALS + 1  # the cap was hit
+
+
+def test_curve_search_finds_a_smooth_root_well_inside_the_cap():
+    calls = []
+
+    def f(x):
+        calls.append(x)
+        return (1.0 + x * x * x + 0.1 * math.sin(3 * x), ("c", x))
+
+    grid = [(x, f(x)[0]) for x in np.linspace(0.0, 2.0, 5).tolist()]
+    calls.clear()
+    r = _curve_at(f, grid, 3.0)
+    assert r is not None and abs(r[0] - 3.0) <= 1e-12 * 3.0
+    assert len(calls) < CURVE_ROOT_EVALS // 2
+
+
+def test_curve_search_refines_where_the_construction_fails():
+    """Where the construction fails inside the bracket (no jump known), the finer grid still
+    runs and finds the root beside the failing stretch."""
+    def f(x):
+        if 0.45 < x < 0.55:
+            return None
+        return (x, ("c", x))
+
+    grid = [(0.0, 0.0), (1.0, 1.0)]
+    r = _curve_at(f, grid, 0.6)
+    assert r is not None and abs(r[0] - 0.6) <= 1e-12
+
+
+PI = math.pi
+BLEND = dict(  # /work/core_slow_repro.txt: a blend inside a program, UR5 limits
+    q0=[0.0] * 6,
+    q1=[0.0029875580116893005, 0.021841052055362742, 0.03242484134504713,
+        -0.052020267219368324, 0.0030675771291358107, 0.00660531742242519],
+    vmax=[PI] * 6, amax=[3.0, 3.0, 3.0, 6.0, 6.0, 6.0], jmax=[30.0, 30.0, 30.0, 60.0, 60.0, 60.0],
+    smax=[600.0, 600.0, 600.0, 1200.0, 1200.0, 1200.0],
+    v0=[-9.272012648729358e-12, 0.22090618110120733, 0.37151145577502187, -0.592417636873695,
+        -2.9222899684196458e-12, -9.176518394303764e-12],
+    a0=[4.9966990828995476e-11, -0.8675726779348887, -2.2800529905126186, 3.1476256684338493,
+        1.574823830374858e-11, 4.945238009523964e-11],
+    j0=[2.7693657231365473e-10, -11.791653442623575, -6.639027297543019, 18.430680740090946,
+        8.728288596162204e-11, 2.740843984437074e-10],
+    v1=[0.10508298868212515, 0.06609292987913665, -0.03488870842518674, -0.09546911066796021,
+        0.019501658267028453, 0.07545073137781617],
+    a1=[1.8777363018296611, 0.09179138188437616, -1.938105844145827, 0.29147965066558346, 0.0,
+        1.422258220509902])
+
+
+@pytest.fixture(scope="module")
+def blend():
+    return sp.plan_joints(**BLEND)
+
+
+def test_slow_blend_replan_is_valid(blend):
+    tr, kw = blend, BLEND
+    T = tr.duration
+    assert math.isfinite(T) and T > 0.0
+    t = np.unique(np.concatenate([np.linspace(0.0, T, 20001), tr.knots]))
+    q, v, a, j, s = tr.evaluate(t)
+    for name, x in (("vmax", v), ("amax", a), ("jmax", j), ("smax", s)):
+        lim = np.array(kw[name])
+        assert np.all(np.abs(x) <= lim * (1 + 1e-9)), name
+    q0, v0, a0, j0 = tr.state(0.0)
+    np.testing.assert_allclose(q0, kw["q0"], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(v0, kw["v0"], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(a0, kw["a0"], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(j0, kw["j0"], rtol=0, atol=1e-12)
+    # the end: each joint's own last polynomial evaluated just before T, then at T
+    q1, v1, a1, j1 = tr.state(np.nextafter(T, 0.0))
+    np.testing.assert_allclose(q1, kw["q1"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(v1, kw["v1"], rtol=0, atol=1e-8)
+    np.testing.assert_allclose(a1, kw["a1"], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(j1, 0.0, rtol=0, atol=1e-4)
+    # consistency of the samples: each derivative integrates (trapezoid) to the next lower
+    dt = np.diff(t)[:, None]
+    for lo, hi, sc in ((q, v, 1e-9), (v, a, 1e-8), (a, j, 1e-6)):
+        trap = np.concatenate([lo[:1], lo[:1] + np.cumsum(0.5 * (hi[1:] + hi[:-1]) * dt, axis=0)])
+        assert np.max(np.abs(trap - lo)) <= sc
