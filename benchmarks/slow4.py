@@ -14,16 +14,16 @@ Run:  PYTHONPATH=src .venv/bin/python benchmarks/slow4.py [--runs 3]
 from __future__ import annotations
 
 import argparse
+import json
 import pathlib
 import statistics
-import sys
 import time
 
 import scurve_ptp as sp
 from scurve_ptp.errors import InvalidInputError
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
-from test_order4_caps import BLEND  # noqa: E402  (the repro's arguments, one place)
+BLEND = json.loads((pathlib.Path(__file__).resolve().parents[1] / "tests" / "data"
+                    / "slow4_blend.json").read_text())  # (tests/test_order4_caps.py)
 
 
 def blend(order):

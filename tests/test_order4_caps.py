@@ -6,14 +6,16 @@ and q, v, a, j consistent with each other (trapezoid integration of the samples)
 
 from __future__ import annotations
 
+import json
 import math
+import pathlib
 
 import numpy as np
 import pytest
 
 import scurve_ptp as sp
 from scurve_ptp.core.order3 import illinois
-from scurve_ptp.core.order4.step2 import CURVE_ROOT_EVALS, _curve_at
+from scurve_ptp.core.order4.step2 import CURVE_ROOT_EVALS, curve_at
 
 
 def test_illinois_stops_at_its_cap():
@@ -42,7 +44,7 @@ def test_curve_search_on_a_jump_is_capped_and_misses():
 
     grid = [(x, f(x)[0]) for x in np.linspace(0.0, 1.0, 5).tolist()]
     calls.clear()
-    assert _curve_at(f, grid, 1.9) is None
+    assert curve_at(f, grid, 1.9) is None
     assert CURVE_ROOT_EVALS <= len(calls) <= CURVE_ROOT_EVALS + 1  # the cap was hit
 
 
@@ -55,7 +57,7 @@ def test_curve_search_finds_a_smooth_root_well_inside_the_cap():
 
     grid = [(x, f(x)[0]) for x in np.linspace(0.0, 2.0, 5).tolist()]
     calls.clear()
-    r = _curve_at(f, grid, 3.0)
+    r = curve_at(f, grid, 3.0)
     assert r is not None and abs(r[0] - 3.0) <= 1e-12 * 3.0
     assert len(calls) < CURVE_ROOT_EVALS // 2
 
@@ -69,27 +71,12 @@ def test_curve_search_refines_where_the_construction_fails():
         return (x, ("c", x))
 
     grid = [(0.0, 0.0), (1.0, 1.0)]
-    r = _curve_at(f, grid, 0.6)
+    r = curve_at(f, grid, 0.6)
     assert r is not None and abs(r[0] - 0.6) <= 1e-12
 
 
-PI = math.pi
-BLEND = dict(  # /work/core_slow_repro.txt: a blend inside a program, UR5 limits
-    q0=[0.0] * 6,
-    q1=[0.0029875580116893005, 0.021841052055362742, 0.03242484134504713,
-        -0.052020267219368324, 0.0030675771291358107, 0.00660531742242519],
-    vmax=[PI] * 6, amax=[3.0, 3.0, 3.0, 6.0, 6.0, 6.0], jmax=[30.0, 30.0, 30.0, 60.0, 60.0, 60.0],
-    smax=[600.0, 600.0, 600.0, 1200.0, 1200.0, 1200.0],
-    v0=[-9.272012648729358e-12, 0.22090618110120733, 0.37151145577502187, -0.592417636873695,
-        -2.9222899684196458e-12, -9.176518394303764e-12],
-    a0=[4.9966990828995476e-11, -0.8675726779348887, -2.2800529905126186, 3.1476256684338493,
-        1.574823830374858e-11, 4.945238009523964e-11],
-    j0=[2.7693657231365473e-10, -11.791653442623575, -6.639027297543019, 18.430680740090946,
-        8.728288596162204e-11, 2.740843984437074e-10],
-    v1=[0.10508298868212515, 0.06609292987913665, -0.03488870842518674, -0.09546911066796021,
-        0.019501658267028453, 0.07545073137781617],
-    a1=[1.8777363018296611, 0.09179138188437616, -1.938105844145827, 0.29147965066558346, 0.0,
-        1.422258220509902])
+# /work/core_slow_repro.txt: a blend inside a program, UR5 limits (also benchmarks/slow4.py)
+BLEND = json.loads((pathlib.Path(__file__).parent / "data" / "slow4_blend.json").read_text())
 
 
 @pytest.fixture(scope="module")

@@ -23,7 +23,7 @@ from .profile_check import post_brake_ok, profile4_from_segs
 CURVE_ROOT_EVALS = 32
 
 
-def _curve_at(f, grid, T, depth=2):
+def curve_at(f, grid, T, depth=2):
     """The parameter along a construction whose duration is ``T``: Illinois regula falsi
     (:func:`~..order3.illinois`, at most CURVE_ROOT_EVALS evaluations) between two grid
     points that bracket it; where the construction fails inside the bracket, a finer grid
@@ -55,7 +55,7 @@ def _curve_at(f, grid, T, depth=2):
                 r = f(x)
                 fine.append((x, r[0] if r else None))
             fine.append((xb0, tb))
-            r = _curve_at(f, fine, T, depth - 1)
+            r = curve_at(f, fine, T, depth - 1)
             if r is not None:
                 return r
     return None
@@ -139,7 +139,7 @@ class DurationSteps:
             if r is None:
                 continue
             if r[0] >= T:
-                hit = _curve_at(f, sorted([prev, (x, r[0])]), T)
+                hit = curve_at(f, sorted([prev, (x, r[0])]), T)
                 if hit is None:
                     return None
                 p = self._build(hit[1], None)
@@ -219,7 +219,7 @@ class DurationSteps:
         if p is not None:
             return p
         for _, f, grid in self._curves:
-            r = _curve_at(f, grid, T)
+            r = curve_at(f, grid, T)
             if r is not None:
                 p = self._build(r[1], None)
                 if p is not None:
@@ -228,7 +228,7 @@ class DurationSteps:
             n = len(self._curves)
             self._complete()
             for _, f, grid in self._curves[n:]:
-                r = _curve_at(f, grid, T)
+                r = curve_at(f, grid, T)
                 if r is not None:
                     p = self._build(r[1], None)
                     if p is not None:
