@@ -109,3 +109,27 @@ def test_slow_blend_replan_is_valid(blend):
     for lo, hi, sc in ((q, v, 1e-9), (v, a, 1e-8), (a, j, 1e-6)):
         trap = np.concatenate([lo[:1], lo[:1] + np.cumsum(0.5 * (hi[1:] + hi[:-1]) * dt, axis=0)])
         assert np.max(np.abs(trap - lo)) <= sc
+
+
+def test_a_jump_found_once_is_not_searched_again():
+    """The candidate search asks one axis for many durations inside the same jump of a
+    curve: the jump recorded by the first search (``jumps``) ends the later ones at once; a
+    duration outside it is still found, and where no jump is recorded all is as before."""
+    calls = []
+
+    def f(x):
+        calls.append(x)
+        return (1.0 + x + (1.0 if x > 0.37 else 0.0), ("c", x))
+
+    grid = [(x, f(x)[0]) for x in np.linspace(0.0, 1.0, 5).tolist()]
+    jumps = {}
+    assert curve_at(f, grid, 1.9, jumps=jumps) is None
+    (lo, hi), = jumps.values()
+    assert lo < 1.37 + 1e-9 and hi > 2.37 - 1e-9 and lo <= 1.9 <= hi
+    calls.clear()
+    for T in (1.5, 1.9, 2.3):
+        assert curve_at(f, grid, T, jumps=jumps) is None
+    assert not calls
+    r = curve_at(f, grid, 2.6, jumps=jumps)  # beyond the jump: found as without the record
+    assert r is not None and abs(r[0] - 2.6) <= 1e-12 * 2.6
+    assert curve_at(f, grid, 1.2, jumps=jumps)[0] == pytest.approx(1.2, rel=1e-12)

@@ -28,6 +28,7 @@ class Axis4(BrakeSteps, FastestSteps, DurationSteps, BlockSteps):
         self.target = (q1, v1, a1)
         self.lims = (vmax, amax, jmax, smax)
         self._ma_cache = {}
+        self._jumps = {}  # the jumps found on each duration curve (step2.curve_at)
         self.brake = force_brake
         self._sub = None  # after a brake: the plan from the braked state
         self._bb = None  # the bang-bang optimum: (snap, arcs, {duration: arcs})

@@ -23,16 +23,33 @@ from .profile_check import post_brake_ok, profile4_from_segs
 CURVE_ROOT_EVALS = 32
 
 
-def curve_at(f, grid, T, depth=2):
+def jump_of(grid_pair, seen, T):
+    """The durations on both sides of the narrowest sign change of ``t - T`` among the
+    points a search of one bracket evaluated (``seen``: {x: (t, how)}): ``(t_lo, t_hi)``."""
+    pts = sorted([*grid_pair, *((x, r[0]) for x, r in seen.items())])
+    best = None
+    for (xa, ta), (xb, tb) in zip(pts, pts[1:], strict=False):
+        if (ta - T) * (tb - T) <= 0.0 and (best is None or xb - xa < best[0]):
+            best = (xb - xa, min(ta, tb), max(ta, tb))
+    return None if best is None else best[1:]
+
+
+def curve_at(f, grid, T, depth=2, jumps=None):
     """The parameter along a construction whose duration is ``T``: Illinois regula falsi
     (:func:`~..order3.illinois`, at most CURVE_ROOT_EVALS evaluations) between two grid
     points that bracket it; where the construction fails inside the bracket, a finer grid
     there (``depth`` levels of 8 points). Where the search ends on a jump of the curve (its
     durations on both sides of T, none at it) no finer grid: a jump stays one at any spacing.
+    ``jumps`` ({bracket: (t_lo, t_hi)}, kept by the caller per curve) records such a jump, and
+    a later T strictly inside one is not searched for again in that bracket (the candidate
+    search of a time sync asks one axis for dozens of durations inside the same jump).
     ``(T', how)`` with ``|T' - T| <= 1e-12 max(1, T)``, or None."""
     tol = 1e-12 * max(1.0, T)
     for (xa0, ta), (xb0, tb) in zip(grid, grid[1:], strict=False):
         if ta is None or tb is None or (ta - T) * (tb - T) > 0.0:
+            continue
+        known = None if jumps is None else jumps.get((xa0, xb0))
+        if known is not None and known[0] < T < known[1]:
             continue
         seen = {}
         failed = []
@@ -49,13 +66,17 @@ def curve_at(f, grid, T, depth=2):
         r = None if x is None else seen.get(x) or f(x)
         if r is not None and abs(r[0] - T) <= tol:
             return r
+        if jumps is not None and x is not None and not failed:
+            jump = jump_of(((xa0, ta), (xb0, tb)), seen, T)
+            if jump is not None:
+                jumps[(xa0, xb0)] = jump
         if depth > 0 and failed:
             fine = [(xa0, ta)]
             for x in np.linspace(xa0, xb0, 10)[1:-1].tolist():
                 r = f(x)
                 fine.append((x, r[0] if r else None))
             fine.append((xb0, tb))
-            r = curve_at(f, fine, T, depth - 1)
+            r = curve_at(f, fine, T, depth - 1, jumps)
             if r is not None:
                 return r
     return None
@@ -219,7 +240,7 @@ class DurationSteps:
         if p is not None:
             return p
         for _, f, grid in self._curves:
-            r = curve_at(f, grid, T)
+            r = curve_at(f, grid, T, jumps=self._jumps.setdefault(f, {}))
             if r is not None:
                 p = self._build(r[1], None)
                 if p is not None:
@@ -228,7 +249,7 @@ class DurationSteps:
             n = len(self._curves)
             self._complete()
             for _, f, grid in self._curves[n:]:
-                r = curve_at(f, grid, T)
+                r = curve_at(f, grid, T, jumps=self._jumps.setdefault(f, {}))
                 if r is not None:
                     p = self._build(r[1], None)
                     if p is not None:
