@@ -15,7 +15,7 @@ import pytest
 
 import scurve_ptp as sp
 from scurve_ptp.core.order3 import illinois
-from scurve_ptp.core.order4.step2 import CURVE_ROOT_EVALS, curve_at
+from scurve_ptp.core.order4.step2 import CURVE_CALL_EVALS, CURVE_ROOT_EVALS, curve_at
 
 
 def test_illinois_stops_at_its_cap():
@@ -133,3 +133,28 @@ def test_a_jump_found_once_is_not_searched_again():
     r = curve_at(f, grid, 2.6, jumps=jumps)  # beyond the jump: found as without the record
     assert r is not None and abs(r[0] - 2.6) <= 1e-12 * 2.6
     assert curve_at(f, grid, 1.2, jumps=jumps)[0] == pytest.approx(1.2, rel=1e-12)
+
+
+def test_one_curve_search_has_a_total_cap():
+    """A curve that fails in stretches around many jumps over T: the finer grids (two levels,
+    a search in every bracket) would take far more; one search stops at CURVE_CALL_EVALS
+    and misses (None), as it would have without the cap."""
+    def square(x):
+        if abs(math.sin(331.0 * x)) < 0.05:  # the construction fails around each jump
+            return None
+        return (1.0 + 0.5 * math.copysign(1.0, math.sin(331.0 * x)), ("c", x))
+
+    calls = []
+
+    def f(x):
+        calls.append(x)
+        return square(x)
+
+    grid = [(x, None if (r := square(x)) is None else r[0])
+            for x in np.linspace(0.001, 1.0, 21).tolist()]
+    assert curve_at(f, grid, 1.0, budget=[10**9]) is None
+    uncapped = len(calls)
+    assert uncapped > 2 * CURVE_CALL_EVALS
+    calls.clear()
+    assert curve_at(f, grid, 1.0) is None
+    assert CURVE_CALL_EVALS <= len(calls) <= CURVE_CALL_EVALS + 1

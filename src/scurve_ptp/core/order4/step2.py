@@ -19,8 +19,12 @@ from .profile_check import post_brake_ok, profile4_from_segs
 # (measured, tests/test_corpus.py and the core tests: every root found took at most 17; a
 # bracket around a jump of the curve instead bisects to one ulp, 45-95 evaluations, and then
 # misses anyway). The root found is checked against T either way: the cap only ends a search
-# that would have missed.
+# that would have missed. One search of a curve (its finer grids included) evaluates it at
+# most CURVE_CALL_EVALS times (measured: at most 32 on the corpus and the core tests; the
+# finer grids, 8 points and a search in each bracket, two levels deep, could take ~3,000 a
+# bracket on a curve that fails in stretches).
 CURVE_ROOT_EVALS = 32
+CURVE_CALL_EVALS = 256
 
 
 def jump_of(grid_pair, seen, T):
@@ -34,7 +38,7 @@ def jump_of(grid_pair, seen, T):
     return None if best is None else best[1:]
 
 
-def curve_at(f, grid, T, depth=2, jumps=None):
+def curve_at(f, grid, T, depth=2, jumps=None, budget=None):
     """The parameter along a construction whose duration is ``T``: Illinois regula falsi
     (:func:`~..order3.illinois`, at most CURVE_ROOT_EVALS evaluations) between two grid
     points that bracket it; where the construction fails inside the bracket, a finer grid
@@ -43,9 +47,19 @@ def curve_at(f, grid, T, depth=2, jumps=None):
     ``jumps`` ({bracket: (t_lo, t_hi)}, kept by the caller per curve) records such a jump, and
     a later T strictly inside one is not searched for again in that bracket (the candidate
     search of a time sync asks one axis for dozens of durations inside the same jump).
+    At most CURVE_CALL_EVALS evaluations of ``f`` in all (``budget``: [left], shared by the
+    finer grids); then None.
     ``(T', how)`` with ``|T' - T| <= 1e-12 max(1, T)``, or None."""
     tol = 1e-12 * max(1.0, T)
+    budget = [CURVE_CALL_EVALS] if budget is None else budget
+
+    def fb(x):
+        budget[0] -= 1
+        return f(x)
+
     for (xa0, ta), (xb0, tb) in zip(grid, grid[1:], strict=False):
+        if budget[0] <= 0:
+            return None
         if ta is None or tb is None or (ta - T) * (tb - T) > 0.0:
             continue
         known = None if jumps is None else jumps.get((xa0, xb0))
@@ -55,28 +69,29 @@ def curve_at(f, grid, T, depth=2, jumps=None):
         failed = []
 
         def g(x, seen=seen, failed=failed):
-            r = f(x)
+            r = fb(x)
             if r is None:
                 failed.append(x)
                 return None
             seen[x] = r
             return r[0] - T
 
-        x = illinois(g, xa0, xb0, ta - T, tb - T, 0.1 * tol, CURVE_ROOT_EVALS)
-        r = None if x is None else seen.get(x) or f(x)
+        cap = min(CURVE_ROOT_EVALS, budget[0])
+        x = illinois(g, xa0, xb0, ta - T, tb - T, 0.1 * tol, cap)
+        r = None if x is None else seen.get(x) or fb(x)
         if r is not None and abs(r[0] - T) <= tol:
             return r
-        if jumps is not None and x is not None and not failed:
+        if jumps is not None and x is not None and not failed and cap == CURVE_ROOT_EVALS:
             jump = jump_of(((xa0, ta), (xb0, tb)), seen, T)
             if jump is not None:
                 jumps[(xa0, xb0)] = jump
-        if depth > 0 and failed:
+        if depth > 0 and failed and budget[0] > 0:
             fine = [(xa0, ta)]
             for x in np.linspace(xa0, xb0, 10)[1:-1].tolist():
-                r = f(x)
+                r = fb(x) if budget[0] > 0 else None
                 fine.append((x, r[0] if r else None))
             fine.append((xb0, tb))
-            r = curve_at(f, fine, T, depth - 1, jumps)
+            r = curve_at(f, fine, T, depth - 1, jumps, budget)
             if r is not None:
                 return r
     return None
