@@ -14,7 +14,6 @@ from .brake import alt_t_min, join
 from .cruise import cruise4_eval
 from .profile_check import post_brake_ok, profile4_from_segs
 
-
 # Illinois on a construction's duration curve: at most CURVE_ROOT_EVALS evaluations a bracket
 # (measured, tests/test_corpus.py and the core tests: every root found took at most 17; a
 # bracket around a jump of the curve instead bisects to one ulp, 45-95 evaluations, and then
