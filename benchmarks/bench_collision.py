@@ -6,6 +6,7 @@ Run:  .venv/bin/python benchmarks/bench_collision.py                 (100 plans 
       .venv/bin/python benchmarks/bench_collision.py --static-only   (query costs only)
       .venv/bin/python benchmarks/bench_collision.py --many          (world build, many boxes)
       .venv/bin/python benchmarks/bench_collision.py --verdicts 2000 (hull vs exact verdicts)
+      .venv/bin/python benchmarks/bench_collision.py --goals 200     (reachable goals planned)
 
 UR5 and Panda, random ``plan_ptp`` moves (10 per scene) among 5 random boxes of 4-25 cm and a
 table plane; start and goal-pose configurations collision-free, IK picks the fastest of 4
@@ -214,6 +215,31 @@ def verdict_table(robots: list[str], n: int) -> None:
     print()
 
 
+def goals_line(n: int) -> None:
+    """``n`` random reachable UR5 goal poses (FK of random configurations free by the exact
+    meshes, self-collision only) planned from home with 8 IK candidates, no detour: how many
+    are planned, refused ("every IK solution collides") or have no candidate proven free."""
+    from scurve_ptp import CollisionError, InvalidInputError, plan_ptp
+
+    r = robot("ur5")
+    rng = np.random.default_rng(7)
+    planned = refused = blocked = k = 0
+    while k < n:
+        q = r.random_configuration(rng)
+        if in_collision(r, q):
+            continue
+        k += 1
+        try:
+            plan_ptp(r, r.fk(q), start=r.home, candidates=8, seed=k, detour=False)
+            planned += 1
+        except InvalidInputError as exc:
+            refused += exc.argument == "goal"
+        except CollisionError:
+            blocked += 1
+    print(f"{n} random reachable UR5 goals from home: planned {planned}, refused (every IK "
+          f"solution collides) {refused}, no candidate proven free {blocked}\n")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--plans", type=int, default=100, help="plans per robot (default 100)")
@@ -223,6 +249,8 @@ def main() -> None:
     ap.add_argument("--reps", type=int, default=2000, help="static queries per block")
     ap.add_argument("--static-only", action="store_true")
     ap.add_argument("--many", action="store_true", help="only the many-boxes table")
+    ap.add_argument("--goals", type=int, default=0, metavar="N",
+                    help="only: N random reachable UR5 goals planned from home")
     ap.add_argument("--verdicts", type=int, default=0, metavar="N",
                     help="only the state-verdict table on N random configurations")
     args = ap.parse_args()
@@ -233,6 +261,9 @@ def main() -> None:
         return
     if args.verdicts:
         verdict_table(robots, args.verdicts)
+        return
+    if args.goals:
+        goals_line(args.goals)
         return
     if not args.static_only:
         swept_table(robots, args.plans, args.per_scene, args.seed)

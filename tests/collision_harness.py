@@ -8,6 +8,7 @@ import functools
 import math
 import time
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -93,13 +94,51 @@ def exact_model(r: Robot, scene: Scene | None, hulls: bool = False) -> pin.Geome
     return gm
 
 
+def winding_number(triangles: np.ndarray, p: np.ndarray) -> float:
+    """Generalised winding number of a closed triangle mesh around ``p`` (sum of the signed
+    solid angles / 4π, Van Oosterom & Strackee 1983): ≈ 1 inside, ≈ 0 outside — an
+    inside test independent of the ray parity the code under test uses."""
+    a, b, c = (triangles[:, k] - p for k in range(3))
+    la, lb, lc = (np.linalg.norm(x, axis=1) for x in (a, b, c))
+    num = np.einsum("ij,ij->i", a, np.cross(b, c))
+    den = (la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la
+           + np.einsum("ij,ij->i", c, a) * lb)
+    return float(np.sum(2.0 * np.arctan2(num, den)) / (4.0 * math.pi))
+
+
+def _triangles(geom) -> np.ndarray | None:
+    if not isinstance(geom, coal.BVHModelBase):
+        return None
+    v = np.asarray(geom.vertices(), dtype=float).reshape(-1, 3)
+    tri = np.array([[t[0], t[1], t[2]] for t in (geom.tri_indices(i)
+                                                 for i in range(geom.num_tris))])
+    return v[tri]
+
+
 def exact_distance(r: Robot, scene: Scene | None, q: np.ndarray) -> float:
     """Ground truth: the smallest exact-mesh distance at ``q`` over the world's pairs
-    (Pinocchio's computeDistances on :func:`exact_model`)."""
+    (Pinocchio's computeDistances on :func:`exact_model`), with 0 for a pair whose surfaces
+    are apart but nested (a point of one — a mesh vertex, a primitive's centre — inside the
+    other mesh by :func:`winding_number`)."""
     gm = exact_model(r, scene)
     data, gdata = r.model.createData(), gm.createData()
-    k = pin.computeDistances(r.model, data, gm, gdata, np.asarray(q, dtype=float))
-    return float(gdata.distanceResults[k].min_distance)
+    pin.computeDistances(r.model, data, gm, gdata, np.asarray(q, dtype=float))
+    gos = gm.geometryObjects
+    best = math.inf
+    for k, pair in enumerate(gm.collisionPairs):
+        d = float(gdata.distanceResults[k].min_distance)
+        if 0.0 < d < best:
+            for i, j in ((pair.first, pair.second), (pair.second, pair.first)):
+                outer = _triangles(gos[j].geometry)
+                if outer is None:
+                    continue
+                inner = _triangles(gos[i].geometry)
+                p_loc = np.zeros(3) if inner is None else inner[0, 0]
+                p = gdata.oMg[j].actInv(gdata.oMg[i].act(p_loc))
+                if winding_number(outer, np.asarray(p)) > 0.5:
+                    d = 0.0
+        best = min(best, d)
+    return best
 
 
 def dense_collision(r: Robot, scene: Scene | None, plan: PTPPlan, step: float = DENSE_STEP
