@@ -7,21 +7,27 @@ default; :data:`PLANNERS`):
 * **space** — the tangent displacements δ from the start (``q = integrate(q_start, δ)``),
   one real coordinate per joint, bounded by the joint's position limits (a continuous joint
   by ±2π: the planner never wraps a bounded joint);
-* **state validity** — every checked pair (self and scene) farther apart than the clearance;
+* **state validity** — every checked pair (self and scene) farther apart than the clearance
+  by the exact meshes (:func:`~scurve_ptp.motion.detour_adapter.state_free`);
 * **motion validity** — the certified swept check of the straight joint segment
   (:func:`~scurve_ptp.motion.detour_adapter.segment_check`): a segment is valid only when
-  proven free, so every edge OMPL keeps is certified;
-* **simplification** — OMPL's path simplifier (vertex reduction and shortcuts), whose every
-  new segment is checked by the same motion validator, then each final segment once more;
+  proven free, so every edge OMPL keeps is certified (a segment with an interior
+  configuration in contact is rejected first, without the swept check:
+  :func:`~scurve_ptp.motion.detour_adapter.segment_blocked`);
+* **simplification** — OMPL's path simplifier (partial shortcuts and vertex reduction),
+  whose every new segment is checked by the same motion validator, then each final segment
+  once more, then each inner waypoint pulled towards its neighbours' midpoint while both its
+  segments stay proven (:func:`pull`, deterministic);
 * **timing** — the waypoints driven through by
   :func:`~scurve_ptp.motion.detour_adapter.time_segments` (today stop-and-go: one
   phase-synchronised rest-to-rest S-curve per straight segment, which stays on the proven
   segment).
 
 Each candidate gets ``planning_time`` seconds of search (the simplification included). The
-search is deterministic for a given ``seed``: OMPL's random generator is re-seeded before
-each search (its log is silenced meanwhile; OMPL's seed is process-wide, so concurrent
-searches in threads are not reproducible).
+search is deterministic for a given ``seed`` when it ends within its budget: OMPL's random
+generator is re-seeded before each search (its log is silenced meanwhile; OMPL's seed is
+process-wide, so concurrent searches in threads are not reproducible); a search or
+simplification cut short by the budget depends on the machine's speed.
 """
 
 from __future__ import annotations
@@ -36,22 +42,28 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .. import _validate as val
-from ..collision.swept import SweptResult
+from ..collision.swept import SweptResult, collision_error
 from ..collision.world import Scene
-from ..core.profile import Samples, check_sample_count, sample_times
+from ..core.profile import Samples, check_sample_count, sample_times, stretch
 from ..errors import CollisionError, InvalidInputError
+from ..kinematics import peak_tcp_speed
 from ..robot.model import Limits, Robot
-from .detour_adapter import segment_check, state_distance, time_segments
+from .detour_adapter import segment_blocked, segment_check, state_free, time_segments
 
-__all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "PLANNERS", "Detour", "Search", "check_planner", "check_planning_time", "timed_path",
-           "WaypointTrajectory", "detour_not_found", "plan_detour", "search_path"]
+__all__ = ["DEFAULT_PLANNER", "DEFAULT_PLANNING_TIME", "OPTIMIZING", "PLANNERS", "Detour", "Search",
+           "WaypointTrajectory", "check_planner", "check_planning_time", "detour_not_found",
+           "plan_detour", "pull", "search_path", "timed_path"]
 
 DEFAULT_PLANNER = "RRTConnect"
 DEFAULT_PLANNING_TIME = 1.0  # [s] per goal candidate
 PLANNERS = ("RRTConnect", "RRT", "KPIECE1", "BKPIECE1", "LBKPIECE1", "PRM", "RRTstar",
             "PRMstar", "InformedRRTstar", "BITstar")
 """The OMPL geometric planners ``planner=`` may name. The first six stop at the first
-path; the optimising ones (``*star``) use the whole ``planning_time``."""
+path; the optimising ones (:data:`OPTIMIZING`) search for 80 % of ``planning_time`` and
+leave the rest to the simplification."""
+
+OPTIMIZING = frozenset({"RRTstar", "PRMstar", "InformedRRTstar", "BITstar"})
+_SEARCH_SHARE = 0.8  # of the budget, for an optimising planner
 
 _CONTINUOUS_RANGE = 2.0 * math.pi  # [rad] a continuous joint's travel either way
 
@@ -324,8 +336,7 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
     def state_valid(state: Any) -> bool:
         counts[0] += 1
         try:
-            d, pair = state_distance(robot, configurations(read(state))[0], scene)
-            return pair is None or d > clearance
+            return state_free(robot, configurations(read(state))[0], scene, clearance)
         except BaseException as exc:  # noqa: BLE001 - re-raised after OMPL returns
             failure.append(exc)
             return False
@@ -336,10 +347,18 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
         return segment_check(robot, lambda s: configurations(a[None, :] + s[:, None] * step),
                              scene, clearance)
 
+    def motion_valid(a: np.ndarray, b: np.ndarray) -> bool:
+        step = b - a
+        if segment_blocked(robot, lambda s: configurations(a[None, :] + s[:, None] * step),
+                           scene, clearance):
+            counts[1] += 1
+            return False
+        return segment_free(a, b).free is True
+
     class _Motion(ob.MotionValidator):
         def checkMotion(self, s1: Any, s2: Any) -> bool:  # noqa: N802 - OMPL's name
             try:
-                return segment_free(read(s1), read(s2)).free is True
+                return motion_valid(read(s1), read(s2))
             except BaseException as exc:  # noqa: BLE001
                 failure.append(exc)
                 return False
@@ -366,7 +385,7 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
             goal[i] = float(d_goal[i])
         ss.setStartAndGoalStates(start, goal)
         ss.setPlanner(getattr(og, planner)(si))
-        status = ss.solve(planning_time)
+        status = ss.solve(planning_time * (_SEARCH_SHARE if planner in OPTIMIZING else 1.0))
         deltas, raw = None, 0
         if ss.haveExactSolutionPath() and not failure:
             path = ss.getSolutionPath()
@@ -380,22 +399,50 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
         raise failure[0]
     if deltas is not None:
         deltas = _final_path(deltas, d_goal, segment_free)
+    if deltas is not None and len(deltas) > 2:
+        deltas = pull(deltas, motion_valid, t0 + planning_time)
     return Search(deltas, raw, time.perf_counter() - t0, counts[0], counts[1], text)
 
 
 def _simplify(simplifier: Any, path: Any, deadline: float) -> None:
-    """Vertex reduction and shortcuts until no change or the deadline (each OMPL step
+    """OMPL's vertex reduction and shortcuts until no change or the deadline (each OMPL step
     checks its new segments with the motion validator)."""
-    for _ in range(8):
+    for _ in range(3):
         if time.perf_counter() >= deadline:
             return
         n = path.getStateCount()
-        changed = simplifier.reduceVertices(path)
+        changed = simplifier.partialShortcutPath(path)  # may add vertices: reduce them after
         if time.perf_counter() >= deadline:
             return
-        changed = simplifier.partialShortcutPath(path) or changed
+        changed = simplifier.reduceVertices(path) or changed
         if not changed and path.getStateCount() == n:
             return
+
+
+_PULL = (1.0, 0.5, 0.25, 0.125)  # fractions of the way to the neighbours' midpoint tried
+
+
+def pull(deltas: np.ndarray, free: Callable[[np.ndarray, np.ndarray], bool],
+          deadline: float, passes: int = 4) -> np.ndarray:
+    """Shorten the path: move each inner waypoint towards the midpoint of its neighbours,
+    by the largest of :data:`_PULL` whose two segments are proven free (deterministic; the
+    path stays certified, segment by segment)."""
+    out = deltas.copy()
+    for _ in range(passes):
+        moved = False
+        for k in range(1, len(out) - 1):
+            mid = 0.5 * (out[k - 1] + out[k + 1])
+            for frac in _PULL:
+                if time.perf_counter() >= deadline:
+                    return out
+                cand = out[k] + frac * (mid - out[k])
+                if free(out[k - 1], cand) and free(cand, out[k + 1]):
+                    moved = moved or bool(np.max(np.abs(cand - out[k])) > 1e-6)
+                    out[k] = cand
+                    break
+        if not moved:
+            break
+    return out
 
 
 def _final_path(deltas: np.ndarray, d_goal: np.ndarray,
@@ -420,26 +467,30 @@ def _final_path(deltas: np.ndarray, d_goal: np.ndarray,
 # Over the goal candidates
 # ------------------------------------------------------------------------------------------
 def plan_detour(robot: Robot, q_start: np.ndarray, goals: Sequence[np.ndarray],
-                limits: Sequence[Limits], order: int, scene: Scene | None, clearance: float,
+                limits: Limits, order: int, scene: Scene | None, clearance: float,
                 *, planner: str = DEFAULT_PLANNER,
                 planning_time: float = DEFAULT_PLANNING_TIME, seed: int | None = 0,
-                direct: Sequence[SweptResult] = ()) -> tuple[int, WaypointTrajectory, Detour]:
+                direct: Sequence[SweptResult] = (), tcp_speed_limit: float | None = None
+                ) -> tuple[int, WaypointTrajectory, Detour, Limits, float]:
     """A detour to the first goal candidate (in the order given) that OMPL connects.
 
     Args:
         robot: The robot.
         q_start: Start (nq), free.
         goals: Goal candidates (each nq, free), fastest first.
-        limits: Each candidate's joint limits (its TCP speed stretch applied).
+        limits: The joint limits (scaled; before any TCP speed stretch).
         order: 4 or 3.
         scene, clearance: As for :func:`~scurve_ptp.plan_ptp`.
         planner: One of :data:`PLANNERS`.
         planning_time: Budget per candidate [s].
         seed: OMPL's seed, or ``None``.
         direct: The swept check of each candidate's direct motion (for the error message).
+        tcp_speed_limit: Cap on the peak TCP linear speed [m/s], or ``None``: the detour is
+            stretched in time by its own λ = peak / limit when it exceeds it.
 
     Returns:
-        ``(index of the candidate reached, its timed path, the Detour record)``.
+        ``(index of the candidate reached, its timed path, the Detour record, the limits
+        it was timed with, its TCP speed stretch λ ≥ 1)``.
 
     Raises:
         CollisionError: No candidate connected within its budget (:func:`detour_not_found`).
@@ -447,7 +498,7 @@ def plan_detour(robot: Robot, q_start: np.ndarray, goals: Sequence[np.ndarray],
     planner = check_planner(planner)
     planning_time = check_planning_time(planning_time)
     spent, n_state, n_motion = 0.0, 0, 0
-    for k, (q_goal, lim) in enumerate(zip(goals, limits, strict=True)):
+    for k, q_goal in enumerate(goals):
         found = search_path(robot, q_start, q_goal, scene, clearance, planner=planner,
                             planning_time=planning_time,
                             seed=None if seed is None else _ompl_seed(seed, k))
@@ -456,7 +507,11 @@ def plan_detour(robot: Robot, q_start: np.ndarray, goals: Sequence[np.ndarray],
         n_motion += found.motion_queries
         if found.deltas is None:
             continue
-        traj = timed_path(found.deltas, lim, order)
+        traj = timed_path(found.deltas, limits, order)
+        lim, lam = limits, _tcp_stretch(robot, q_start, traj, tcp_speed_limit)
+        if lam > 1.0:
+            lim = Limits(*stretch(limits, lam))
+            traj = timed_path(found.deltas, lim, order)
         waypoints = robot.integrate(q_start, found.deltas)
         waypoints[-1] = q_goal
         waypoints.setflags(write=False)
@@ -464,22 +519,32 @@ def plan_detour(robot: Robot, q_start: np.ndarray, goals: Sequence[np.ndarray],
         blends.setflags(write=False)
         info = Detour(waypoints, planner, spent, n_state + n_motion, n_state, n_motion,
                       found.raw, k, k + 1, blends, traj.duration, seed)
-        return k, traj, info
+        return k, traj, info, lim, lam
     raise detour_not_found(len(goals), spent, planning_time, planner, direct)
+
+
+def _tcp_stretch(robot: Robot, q_start: np.ndarray, traj: WaypointTrajectory,
+                 tcp_speed_limit: float | None) -> float:
+    """λ ≥ 1 bringing the path's peak TCP speed to ``tcp_speed_limit`` (1: none needed)."""
+    if tcp_speed_limit is None or traj.duration <= 0.0:
+        return 1.0
+
+    def evaluate(t: np.ndarray) -> tuple[np.ndarray, ...]:
+        d, v = traj.evaluate(t)[:2]
+        return robot.integrate(q_start, d), v
+
+    peak = peak_tcp_speed(robot, evaluate, traj.duration, humps=len(traj.segments) + 2)
+    return peak / tcp_speed_limit if peak > tcp_speed_limit else 1.0
 
 
 def detour_not_found(n: int, spent: float, planning_time: float, planner: str,
                      direct: Sequence[SweptResult]) -> CollisionError:
     """The error of a failed detour search: candidates tried, time spent, and the blocking
-    pair of each direct motion."""
-    lines = []
-    for k, r in enumerate(direct):
-        if r.contact is not None:
-            lines.append(f"candidate {k}: {r.contact.pair[0]} / {r.contact.pair[1]} at "
-                         f"t = {r.contact.time:.4g} s")
-        else:
-            lines.append(f"candidate {k}: not proven free ({r.reason})")
-    blocked = ("; direct motions blocked: " + "; ".join(lines)) if lines else ""
+    pair of each direct motion (as :func:`~scurve_ptp.collision.swept.collision_error`
+    words it)."""
+    blocked = ""
+    if direct:
+        blocked = "; direct motions: " + str(collision_error(direct)).split(": ", 1)[1]
     msg = (f"no collision-free motion: no direct motion is proven free and {planner} found "
            f"no detour to any of {n} goal candidate(s) within {planning_time:g} s each "
            f"({spent:.3g} s spent){blocked}; raise planning_time (CLI: --planning-time) or "

@@ -12,6 +12,7 @@ the short way round.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
@@ -137,6 +138,12 @@ class PTPPlan(PlanBase):
         return self.detour is None
 
     @property
+    def waypoints(self) -> np.ndarray | None:
+        """A detour's waypoints (m, nq), start and goal included; ``None`` for a direct
+        motion (a MotionPlan option: the page marks them)."""
+        return None if self.detour is None else self.detour.waypoints
+
+    @property
     def order(self) -> int:
         """4 (15-segment, snap-limited) or 3 (7-segment)."""
         return self.trajectory.order
@@ -154,10 +161,11 @@ class PTPPlan(PlanBase):
 
     @property
     def label(self) -> str:
-        """E.g. ``"PTP, 4th order, time sync"``."""
+        """E.g. ``"PTP, 4th order, time sync"`` (``"PTP detour, ..."`` for a detour)."""
         order = "4th order" if self.order == 4 else "3rd order"
         sync = {"time": "time sync", "phase": "phase sync", "none": "unsynchronised"}
-        return f"PTP, {order}, {sync.get(self.trajectory.sync, self.trajectory.sync)}"
+        kind = "PTP" if self.detour is None else "PTP detour"
+        return f"{kind}, {order}, {sync.get(self.trajectory.sync, self.trajectory.sync)}"
 
     @property
     def delta(self) -> np.ndarray:
@@ -205,7 +213,7 @@ def plan_ptp(
     order: int = 4,
     position_only: bool = False,
     ik_tol: float = 1e-6,
-    ik_max_time: float = 0.05,
+    ik_max_time: float | None = None,
     check_dt: float = 1e-3,
     seed: int | None = 0,
     scene: Scene | None = None,
@@ -250,7 +258,8 @@ def plan_ptp(
         acceleration_scaling: Factor ``g`` on acceleration (jerk g^1.5, snap g²), 0 < g ≤ 1.
         tcp_speed_limit: Cap on the peak TCP linear speed [m/s], > 0, or ``None``.
         candidates: IK solves for a goal pose (≥ 1): the first seeded from the start (with
-            restarts until ``ik_max_time``), the others one attempt each from a random
+            restarts up to :func:`~scurve_ptp.solve_ik`'s budget), the others one attempt
+            each from a random
             in-limit seed. Each solution's revolute joints with a range over 2π are moved by
             multiples of 2π towards the start (same pose, shorter move); the distinct
             solutions are compared and the one with the shortest duration (after its TCP
@@ -260,7 +269,10 @@ def plan_ptp(
         order: 4 (15-segment, snap-limited; default) or 3 (7-segment baseline, no snap).
         position_only: Solve a goal (and start) pose for its position only.
         ik_tol: IK tolerance [m] and [rad].
-        ik_max_time: Time budget of each IK solve [s].
+        ik_max_time: A wall-clock budget of each IK solve [s], or ``None`` (default): the
+            solves then stop after a count of restarts (``solve_ik``'s ``MAX_RESTARTS``),
+            so the plan depends only on the inputs and ``seed``, not on the machine's load.
+            With a time budget a loaded machine may fail a solve an idle one completes.
         check_dt: Sample period of the check report [s] (refined to at most
             duration / 1000, coarsened to at least duration / 200 000 for long moves,
             see :func:`scurve_ptp.check.check_plan`).
@@ -410,11 +422,12 @@ def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
             return cand, limits, traj, tuple(results), None
     if detour is None:
         raise collision_error(results)
-    lims = [planner.final(robot.clip(c.q), c.time_scale)[0] for c in cands]
-    k, path, way = plan_detour(robot, q_start, [robot.clip(c.q) for c in cands], lims,
-                               planner.order, scene, clearance, planner=detour[0],
-                               planning_time=detour[1], seed=seed, direct=results)
-    return cands[k], lims[k], path, tuple(results), way
+    k, path, way, limits, lam = plan_detour(
+        robot, q_start, [robot.clip(c.q) for c in cands], planner.limits, planner.order, scene,
+        clearance, planner=detour[0], planning_time=detour[1], seed=seed, direct=results,
+        tcp_speed_limit=planner.tcp_speed_limit)
+    chosen = dataclasses.replace(cands[k], duration=path.duration, time_scale=lam)
+    return chosen, limits, path, tuple(results), way
 
 
 class _Planner:
@@ -466,7 +479,8 @@ class _Planner:
 
 
 def _pose_candidates(planner: _Planner, goal_pose: pin.SE3, n: int, position_only: bool,
-                     tol: float, max_time: float, seed: int | None) -> list[Candidate]:
+                     tol: float, max_time: float | None, seed: int | None
+                     ) -> list[Candidate]:
     """Distinct IK solutions of the goal pose, as candidates.
 
     The first solve is seeded from the start, with restarts until its budget; the others
