@@ -209,10 +209,14 @@ class CollisionWorld:
             w = pts @ R.T + t
             lo[i] = w.min(axis=0) - r - g[i]
             hi[i] = w.max(axis=0) + r + g[i]
+        box = self.obstacle_box  # (n_obs, 2, 3)
+        near = np.ones((self.n_robot, n_obs), dtype=bool)
+        for ax in range(3):  # robot box i overlaps obstacle box o on every axis
+            near &= (lo[:, ax, None] <= box[None, :, 1, ax]) & \
+                (box[None, :, 0, ax] <= hi[:, ax, None])
         ra = self.pairs[n_self:, 0]
         ob = self.pairs[n_self:, 1] - self.n_robot
-        box = self.obstacle_box[ob]
-        keep = np.all((lo[ra] <= box[:, 1]) & (box[:, 0] <= hi[ra]), axis=1)
+        keep = near[ra, ob]
         return np.concatenate([np.arange(n_self), n_self + np.flatnonzero(keep)])
 
     # -- distances -------------------------------------------------------------------------
