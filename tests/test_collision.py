@@ -681,7 +681,9 @@ def test_ground_truth_few_plans(name, seed):
 @pytest.mark.slow
 @pytest.mark.parametrize("name,seed", [("ur5", 7), ("panda", 8)])
 def test_ground_truth_many_plans(name, seed):
-    """100 plans per robot (~1 min each): no plan called free has a dense contact."""
+    """100 plans per robot (~7 min each on the exact-mesh ground truth; at 03:30 UTC on
+    2026-12-24: UR5 55 free / 45 contact, Panda 70 / 30, every contact also a dense one, none
+    not proven): no plan called free has a dense contact."""
     stats = _ground_truth(name, 10, 10, seed)
     print(name, dict(stats))
     assert stats["free"] > 0 and stats["contact"] > 0
