@@ -201,14 +201,11 @@ class PTPPlan(PlanBase):
         """Sample every ``dt`` [s]: ``t`` (N,), ``q`` (N, nq), ``v``, ``a``, ``j``, ``s`` (N, nv).
 
         ``t[0] = 0`` and ``t[-1] = duration`` exactly; ``q[-1]`` is ``q_goal`` to rounding.
+        Overrides :meth:`PlanBase.sample` to use the core trajectory's own sampler (its
+        vectorised evaluator over the knot table); ``tcp_poses`` and ``state`` are the base's.
         """
         t, d, v, a, j, s = self.trajectory.sample(dt)
         return Samples(t, self.configurations(d), v, a, j, s)
-
-    def tcp_poses(self, t: Any) -> list[pin.SE3]:
-        """End-effector placements at times ``t`` [s]."""
-        q = self.evaluate(t)[0]
-        return [self.robot.fk(qi) for qi in q]
 
 
 def plan_ptp(
