@@ -6,6 +6,9 @@ Run:  PYTHONPATH=src .venv/bin/python benchmarks/slow4.py [--runs 3]
 
 * ``blend``: the 6-joint re-plan of a blend inside a program (UR5 limits; the candidate
   search of the time sync, one joint missing ~75 candidate durations);
+* ``sync-decades``: a 6-joint time sync with limits spread over four decades
+  (``benchmarks/slow4_sync_decades.json``: seed 4, case 39 of a random sweep; the candidate
+  search, one joint missing ~15 candidates in the bang-bang stretch's active set);
 * ``axis-duration``: one axis with a given duration (start (7.9e-7, -0.0043, 31.3, -0.606),
   target (5.2e-7, 0, 0), limits (0.00624, 206.1, 0.2414, 0.00043), 1.01x its minimum; today a
   typed precision error, the profile would be ~5e11 s long).
@@ -32,6 +35,21 @@ def blend(order):
         kw.pop("smax")
         kw.pop("j0")  # (3rd order starts from (q, v, a))
     return sp.plan_joints(**kw)
+
+
+SYNC = json.loads((pathlib.Path(__file__).resolve().parent / "slow4_sync_decades.json")
+                  .read_text())
+
+
+def sync_decades(order):
+    kw = dict(SYNC)
+    if order == 3:
+        kw.pop("smax")
+        kw.pop("j0")
+    try:
+        return sp.plan_joints(**kw)
+    except InvalidInputError as e:  # (a 4th-order start beyond the 3rd-order limits)
+        return e
 
 
 AX = (7.9e-7, 5.2e-7, 0.00624, 206.1, 0.2414, 0.00043)
@@ -63,7 +81,8 @@ def main():
     ap.add_argument("--runs", type=int, default=3)
     n = ap.parse_args().runs
     print(f"{'call':16} {'4th order [s]':>14} {'3rd order [s]':>14} {'ratio':>8}  result (4th)")
-    for name, fn in (("blend", blend), ("axis-duration", axis_duration)):
+    for name, fn in (("blend", blend), ("sync-decades", sync_decades),
+                     ("axis-duration", axis_duration)):
         t4, r4 = timed(fn, 4, n)
         t3, _ = timed(fn, 3, n)
         res = (f"T = {r4.duration:.6g} s" if hasattr(r4, "duration")

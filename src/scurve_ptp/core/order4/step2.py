@@ -113,7 +113,8 @@ class DurationSteps:
     def _bb_at(self, T, direct):
         """The bang-bang optimum stretched to ``T`` by one more arc: in one step from the
         nearest duration solved below T (``direct``), or by continuation from there in steps
-        of at most 25 % (at most BB_STEPS)."""
+        of at most 25 % (at most BB_STEPS; called after the direct attempt missed, so not
+        where that is one step)."""
         if self._bb is None or self.profile.kind != "bang-bang":
             return None
         s, _, cache = self._bb
@@ -130,6 +131,8 @@ class DurationSteps:
             return _with_duration(profile4_from_segs(*self.start, *self.target, r[1],
                                                       self.lims, "bang-bang"), T)
         n = min(BB_STEPS, max(1, math.ceil(math.log(T / d) / math.log(1.25))))
+        if n == 1:  # one step: the direct attempt's call (same arcs, same T), which missed
+            return None
         for k in range(1, n + 1):
             t_k = T if k == n else d * (T / d) ** (k / n)
             r = bb_longer(self.start, self.target, self.lims, s, arcs, t_k)
