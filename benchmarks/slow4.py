@@ -80,13 +80,14 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=3)
     n = ap.parse_args().runs
-    print(f"{'call':16} {'4th order [s]':>14} {'3rd order [s]':>14} {'ratio':>8}  result (4th)")
+    print(f"{'call':16} {'4th order [s]':>14} {'3rd order [s]':>14} {'ratio':>8}  "
+          "result (4th; 3rd)")
     for name, fn in (("blend", blend), ("sync-decades", sync_decades),
                      ("axis-duration", axis_duration)):
         t4, r4 = timed(fn, 4, n)
-        t3, _ = timed(fn, 3, n)
-        res = (f"T = {r4.duration:.6g} s" if hasattr(r4, "duration")
-               else f"{type(r4).__name__}")
+        t3, r3 = timed(fn, 3, n)
+        res = "; ".join(f"T = {r.duration:.6g} s" if hasattr(r, "duration")
+                        else type(r).__name__ for r in (r4, r3))
         print(f"{name:16} {t4:14.4f} {t3:14.4f} {t4 / t3:8.1f}  {res}")
 
 
