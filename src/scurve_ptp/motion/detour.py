@@ -235,6 +235,8 @@ class Search(NamedTuple):
         state_queries: State validity queries.
         motion_queries: Motion validity (swept) queries.
         status: OMPL's planner status text.
+        solve_time: The part of ``elapsed`` spent in OMPL's search (the rest: the
+            simplification and the final checks) [s].
     """
 
     deltas: np.ndarray | None
@@ -243,6 +245,7 @@ class Search(NamedTuple):
     state_queries: int
     motion_queries: int
     status: str
+    solve_time: float = 0.0
 
 
 def check_planner(planner: Any) -> str:
@@ -386,11 +389,13 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
         ss.setStartAndGoalStates(start, goal)
         ss.setPlanner(getattr(og, planner)(si))
         status = ss.solve(planning_time * (_SEARCH_SHARE if planner in OPTIMIZING else 1.0))
+        solve_time = time.perf_counter() - t0
+        post = t0 + planning_time  # a safety net: the simplification's work is bounded
         deltas, raw = None, 0
         if ss.haveExactSolutionPath() and not failure:
             path = ss.getSolutionPath()
             raw = int(path.getStateCount())
-            _simplify(og.PathSimplifier(si), path, t0 + planning_time)
+            _simplify(og.PathSimplifier(si), path, post)
             deltas = np.array([read(path.getState(i)) for i in range(path.getStateCount())])
         text = str(status)
     finally:
@@ -400,14 +405,15 @@ def search_path(robot: Robot, q_start: np.ndarray, q_goal: np.ndarray,
     if deltas is not None:
         deltas = _final_path(deltas, d_goal, segment_free)
     if deltas is not None and len(deltas) > 2:
-        deltas = pull(deltas, motion_valid, t0 + planning_time)
-    return Search(deltas, raw, time.perf_counter() - t0, counts[0], counts[1], text)
+        deltas = pull(deltas, motion_valid, post, passes=2)
+    return Search(deltas, raw, time.perf_counter() - t0, counts[0], counts[1], text,
+                  solve_time)
 
 
 def _simplify(simplifier: Any, path: Any, deadline: float) -> None:
     """OMPL's vertex reduction and shortcuts until no change or the deadline (each OMPL step
     checks its new segments with the motion validator)."""
-    for _ in range(3):
+    for _ in range(2):
         if time.perf_counter() >= deadline:
             return
         n = path.getStateCount()
