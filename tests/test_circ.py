@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 
 import numpy as np
 import pinocchio as pin
@@ -280,7 +281,7 @@ def _errors_cases():
         ("via", {"goal": goal, "via": arc.point(0.5), "center": arc.c}, "both"),
         ("center", {"goal": pin.SE3(R, arc.c + np.array([0.0, 0.1002, 0.0])), "center": arc.c},
          "radius 0.1002"),
-        ("center", {"goal": goal, "center": p0}, "radius is 0"),
+        ("center", {"goal": goal, "center": p0}, "start radius 0 m"),
         ("normal", {"goal": pin.SE3(R, arc.point(math.pi)), "center": arc.c}, "half circle"),
         ("goal", {"goal": oM0, "center": arc.c, "normal": arc.n}, "turns=1"),
         ("turns", {"goal": oM0, "center": arc.c, "turns": 1}, "normal"),
@@ -317,3 +318,74 @@ def test_out_of_reach_arc_is_a_path_error_naming_u():
                   orientation="fixed", **LIMITS)
     assert time.perf_counter() - t0 < 0.5
     assert 0.0 <= exc.value.u <= 1.0 and "CIRC of ur5" in str(exc.value)
+
+
+def _four_turn_case():
+    """UR5 (review item 4): the half circle of r = 0.1 m about (0.4, 0, 0.3) plus 4 turns."""
+    robot = bundled("ur5")
+    R = pin.rpy.rpyToMatrix(math.pi, 0.0, 0.0)
+    start = pin.SE3(R, np.array([0.40, -0.10, 0.30]))
+    goal = pin.SE3(R, np.array([0.40, 0.10, 0.30]))
+    kw = {"center": (0.4, 0.0, 0.3), "normal": (0.0, 0.0, 1.0), "turns": 4,
+          "tcp_velocity": 0.25, "tcp_acceleration": 1.0, "tcp_jerk": 10.0}
+    return robot, start, goal, kw
+
+
+def test_four_turns_are_planned_not_a_singularity():
+    """4 turns needed more than the 257 nodes of one series: the node limit grows with the
+    turns. FK on the circle written here, and the angle turned 4.5 turns (unwrapped)."""
+    robot, start, goal, kw = _four_turn_case()
+    plan = plan_circ(robot, goal, start, **kw)
+    t = np.linspace(0.0, plan.duration, 3000)
+    pts = np.array([fk_direct(robot, qi).translation for qi in plan.evaluate(t)[0]])
+    rel = pts - np.array([0.4, 0.0, 0.3])
+    assert np.max(np.abs(np.linalg.norm(rel[:, :2], axis=1) - 0.1)) <= 1e-6
+    assert np.max(np.abs(rel[:, 2])) <= 1e-6
+    th = np.unwrap(np.arctan2(rel[:, 1], rel[:, 0]))
+    assert np.all(np.diff(th) >= -1e-9)
+    assert th[-1] - th[0] == pytest.approx(9.0 * math.pi, abs=1e-6)
+    assert plan.check.ok, plan.check.problems
+
+
+def test_an_arc_beyond_the_node_limit_names_it_and_says_split(monkeypatch):
+    """With the arcs' node limit held at 256 the 4 turns fail as before: the error names the
+    limit and what to do, not just 'a singularity'."""
+    import scurve_ptp.motion.path.arc as arc_mod
+
+    monkeypatch.setattr(arc_mod, "MAX_NODES_ARC", 256)
+    robot, start, goal, kw = _four_turn_case()
+    with pytest.raises(PathError) as exc:
+        plan_circ(robot, goal, start, **kw)
+    msg = str(exc.value)
+    assert "257 nodes, the node limit of this arc" in msg, msg
+    assert "split the arc of 4.5 turns into arcs of fewer turns" in msg, msg
+
+
+@pytest.mark.parametrize("center, radii", [
+    ((0.4, -0.1, 0.3), "start radius 0 m, goal radius 0.2 m"),
+    ((0.4, 0.05, 0.3), "start radius 0.15 m, goal radius 0.05 m"),
+])
+def test_a_refused_center_names_the_value_given_and_the_radii(center, radii):
+    robot, start, goal, kw = _four_turn_case()
+    kw = {k: kw[k] for k in ("tcp_velocity", "tcp_acceleration", "tcp_jerk")}
+    with pytest.raises(InvalidInputError) as exc:
+        plan_circ(robot, goal, start, center=center, **kw)
+    assert exc.value.argument == "center" and exc.value.value == list(center)
+    assert "None" not in str(exc.value) and radii in str(exc.value), str(exc.value)
+
+
+@pytest.mark.parametrize("arg, value", [("via", (1e300, 0.0, 0.3)),
+                                        ("center", (0.4, -1e200, 0.3)),
+                                        ("normal", (0.0, 0.0, 1e300))])
+def test_a_point_beyond_what_can_be_computed_is_refused_without_a_warning(arg, value):
+    robot, start, goal, kw = _four_turn_case()
+    kw = {k: kw[k] for k in ("tcp_velocity", "tcp_acceleration", "tcp_jerk")}
+    if arg == "normal":
+        kw["center"] = (0.4, 0.0, 0.3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the overflow's RuntimeWarning would be an error
+        with pytest.raises(InvalidInputError) as exc:
+            plan_circ(robot, goal, start, **{arg: value}, **kw)
+    i = int(np.argmax(np.abs(value)))
+    assert exc.value.argument == arg and exc.value.index == i, str(exc.value)
+    assert "overflow" in str(exc.value) and "collinear" not in str(exc.value)

@@ -36,7 +36,7 @@ import pinocchio as pin
 
 from ... import _validate as val
 from ...errors import InvalidInputError
-from .base import ZERO_MOVE, Path
+from .base import MAX_NODES, ZERO_MOVE, Path
 
 __all__ = ["ORIENTATIONS", "ORIENTATION_TOL", "ArcPath", "arc_about", "arc_through",
            "centripetal_cap"]
@@ -46,6 +46,8 @@ ORIENTATION_TOL = 1e-6  # [rad] a goal orientation of "tangent" / "fixed" must b
 MIN_RADIUS = 1e-6  # [m] a smaller radius is a zero radius
 COLLINEAR = 1e-6  # |(v - p0) x (p1 - p0)| below this x |v - p0| |p1 - p0|: collinear
 TWO_PI = 2.0 * math.pi
+MAX_COORD = 1e150  # [m] a larger coordinate of a point: its squared distances overflow a float
+MAX_NODES_ARC = 4096  # the finest series of any arc (the joints turn once per turn: ~200 a turn)
 
 
 def _xyz(p: np.ndarray) -> str:
@@ -103,6 +105,11 @@ class ArcPath(Path):
         if self.angle <= ZERO_MOVE:
             self.angle = 0.0
         self.moves = True
+        # the joint path repeats about once a turn: the series' node limit grows with the turns
+        per_turn = 2 ** max(0, math.ceil(math.log2(max(self.arc_angle / TWO_PI, 1.0))))
+        self.max_nodes = min(MAX_NODES * per_turn, MAX_NODES_ARC)
+        self.split_hint = (f"split the arc of {self.arc_angle / TWO_PI:.3g} turns into arcs of "
+                           "fewer turns (plan_circ with a smaller turns, one after another)")
 
     def _angle_radius_height(self, u: float) -> tuple[float, float, float]:
         return self.arc_angle * u, self.radius + self.dr * u, self.h0 + self.dh * u
@@ -159,8 +166,15 @@ def orientation_mode(value: Any) -> str:
 
 
 def point(name: str, value: Any) -> np.ndarray:
-    """A point or direction (3 finite numbers) [m]."""
-    return val.finite_vector(name, value, 3)
+    """A point or direction (3 finite numbers, each within ±:data:`MAX_COORD`) [m]."""
+    p = val.finite_vector(name, value, 3)
+    for i, x in enumerate(p.tolist()):
+        if abs(x) > MAX_COORD:
+            raise InvalidInputError(
+                name, x, f"a coordinate within ±{MAX_COORD:g} m", i, what="component",
+                detail="beyond it the arc's squared distances overflow a float: no arc can "
+                "be computed")
+    return p
 
 
 def _goal_orientation(oM0: pin.SE3, oM1: pin.SE3, path: ArcPath) -> None:
@@ -251,7 +265,7 @@ def arc_about(oM0: pin.SE3, oM1: pin.SE3, center: Any, normal: Any, turns: Any,
                                     "give normal")
         r0v, r1v = p0 - c, p1 - c
         r0, r1 = float(np.linalg.norm(r0v)), float(np.linalg.norm(r1v))
-        _radii(r0, r1, pts, radius_tolerance)
+        _radii(c, r0, r1, pts, radius_tolerance)
         w = np.cross(r0v, r1v)
         if float(np.linalg.norm(w)) <= COLLINEAR * r0 * r1:
             same = float(r0v @ r1v) > 0.0
@@ -279,7 +293,7 @@ def arc_about(oM0: pin.SE3, oM1: pin.SE3, center: Any, normal: Any, turns: Any,
         w0 = p0 - c - h0 * n
         w1 = p1 - c - h1 * n
         r0, r1 = float(np.linalg.norm(w0)), float(np.linalg.norm(w1))
-        _radii(r0, r1, pts, radius_tolerance)
+        _radii(c, r0, r1, pts, radius_tolerance)
         e1 = w0 / r0
         e2 = np.cross(n, e1)
         phi = float(np.mod(math.atan2(float(w1 @ e2), float(w1 @ e1)), TWO_PI))
@@ -295,15 +309,17 @@ def arc_about(oM0: pin.SE3, oM1: pin.SE3, center: Any, normal: Any, turns: Any,
     return path
 
 
-def _radii(r0: float, r1: float, pts: str, tol: float) -> None:
+def _radii(c: np.ndarray, r0: float, r1: float, pts: str, tol: float) -> None:
+    """Refuse ``center`` (the value given) for a zero radius or radii differing by more than
+    ``tol``; the message gives both radii."""
     if min(r0, r1) <= MIN_RADIUS:
         which = "start" if r0 <= MIN_RADIUS else "goal"
-        raise InvalidInputError("center", None, f"a centre apart from the {which} (radius > "
-                                f"{MIN_RADIUS:g} m)", detail=f"{pts}: the {which} radius is "
-                                f"{min(r0, r1):.3g} m")
+        raise InvalidInputError(
+            "center", c.tolist(), f"a centre apart from the {which} (radius > {MIN_RADIUS:g} m)",
+            detail=f"{pts}: start radius {r0:.3g} m, goal radius {r1:.3g} m")
     if abs(r0 - r1) > tol:
         raise InvalidInputError(
-            "center", None, f"a centre equidistant from start and goal (radii within "
+            "center", c.tolist(), f"a centre equidistant from start and goal (radii within "
             f"radius_tolerance = {tol:g} m)",
             detail=f"{pts}: start radius {r0:.6g} m, goal radius {r1:.6g} m (differ by "
             f"{abs(r0 - r1):.3g} m)")

@@ -15,9 +15,10 @@ import abc
 
 import numpy as np
 
-__all__ = ["ZERO_MOVE", "Path"]
+__all__ = ["MAX_NODES", "ZERO_MOVE", "Path"]
 
 ZERO_MOVE = 1e-12  # a path shorter [m] or a turn smaller [rad] is none (rounding of FK)
+MAX_NODES = 256  # finest degree of the joint path's series tried before a PathError
 
 
 class Path(abc.ABC):
@@ -29,6 +30,9 @@ class Path(abc.ABC):
         length: Length of the position path [m] (0: the position stays).
         angle: Rotation angle of the orientation path [rad] (0: the orientation stays).
         moves: Whether the placement changes at all.
+        max_nodes: The finest degree of the joint path's series the follower tries
+            (:data:`MAX_NODES`; a longer path may allow more).
+        split_hint: What to do when the fit needs more than ``max_nodes`` (in messages).
     """
 
     kind: str
@@ -36,6 +40,8 @@ class Path(abc.ABC):
     length: float
     angle: float
     moves: bool
+    max_nodes: int = MAX_NODES
+    split_hint: str = "split the path into shorter ones"
 
     @abc.abstractmethod
     def position(self, u: float) -> np.ndarray:

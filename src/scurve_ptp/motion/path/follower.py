@@ -10,7 +10,8 @@ axes, step ``J⁺ e``) to 1e-13 m / rad. ``J⁺`` is ``J⁻¹`` for 6 joints and
 pseudo-inverse ``Jᵀ (J Jᵀ)⁻¹`` for more (the self-motion then follows the minimum-norm flow,
 which RK4 integrates). A step whose joint change exceeds :data:`JUMP_FACTOR` × ``h max|q'|``
 is a branch flip. If the fit of :mod:`.series` is not accurate, the degree M is raised (to
-the power of two the coefficients' decay asks for, at most :data:`MAX_NODES`): a 6-joint arm
+the power of two the coefficients' decay asks for, at most the path's ``max_nodes``,
+:data:`MAX_NODES` unless the path allows more, as an arc of several turns): a 6-joint arm
 keeps its nodes (exact IK points) and solves only the new ones, by Newton from the Hermite
 interpolation of their neighbours; more joints walk the finer grid again. Newton not
 converging, a singular ``J``, a flip or a fit still inaccurate on the finest grid is a
@@ -28,8 +29,8 @@ from numpy.polynomial import chebyshev as cheb
 
 from ...errors import PathError
 from ...robot.model import Robot
-from .base import Path
-from .series import FIT_RTOL, chop, lobatto, next_degree, values_to_coefficients
+from .base import MAX_NODES, Path
+from .series import FIT_RTOL, chop, coefficients, lobatto, next_degree
 
 __all__ = ["JUMP_FACTOR", "MAX_NODES", "MIN_NODES", "NEWTON_TOL", "Kinematics", "WalkFailure",
            "path_error", "walk"]
@@ -37,7 +38,6 @@ __all__ = ["JUMP_FACTOR", "MAX_NODES", "MIN_NODES", "NEWTON_TOL", "Kinematics", 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 MIN_NODES = 16  # first Chebyshev degree M of the fit (walk: 2M steps)
-MAX_NODES = 256  # finest degree tried before a PathError
 VALIDATION_STRIDE = 4  # refined 6-joint grids: every 4th odd node validates the fit
 NEWTON_TOL = 1e-13  # walk: pose error [m and rad] a node is solved to
 JUMP_FACTOR = 3.0  # a step with |Δq| > JUMP_FACTOR h max|q'| (+ 1e-9) is a branch flip
@@ -172,7 +172,8 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
     m = MIN_NODES if kin.square else min_nodes_redundant
     failure: WalkFailure | None = None
     prev: tuple[np.ndarray, np.ndarray] | None = None
-    while m <= MAX_NODES:
+    max_nodes = int(path.max_nodes)
+    while m <= max_nodes:
         try:
             if prev is not None and kin.square:
                 qs, dqs = _refine_grid(kin, path, prev, 2 * m, tol)
@@ -187,7 +188,7 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
                 continue
             m *= 2
             continue
-        coef = values_to_coefficients(m) @ dqs[0::2]
+        coef = coefficients(dqs[0::2])
         u_odd = lobatto(2 * m)[1::2]
         fit = np.asarray(cheb.chebval(2.0 * u_odd - 1.0, coef)).T
         scale = max(float(np.nanmax(np.abs(dqs))), 1e-300)
@@ -195,13 +196,16 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
         if float(np.max(err)) <= fit_rtol:
             return chop(coef, scale, fit_rtol), qs[0], qs[-1]
         i_odd, j_odd = (int(x) for x in np.unravel_index(int(np.argmax(err)), err.shape))
+        limit = (f", the node limit of this {path.noun}" if m >= max_nodes else "")
         failure = WalkFailure(float(u_odd[i_odd]), f"the joint path is not smooth enough to "
                                f"follow (fit error {float(np.max(err)):.2g} of max |q'| with "
-                               f"{m + 1} nodes): a singularity near the {path.noun}", j_odd,
-                               dqs[0::2])
+                               f"{m + 1} nodes{limit}): a singularity near the {path.noun}"
+                               + (f", or a {path.noun} too long for one series of "
+                                  f"{max_nodes + 1} nodes: {path.split_hint}" if limit else ""),
+                               j_odd, dqs[0::2])
         # the nodes to keep: all of a walked grid, the fit nodes of a refined one
         prev = (qs, dqs) if np.all(np.isfinite(dqs)) else (qs[0::2], dqs[0::2])
-        m = next_degree(coef, scale, m, MAX_NODES, fit_rtol)
+        m = next_degree(coef, scale, m, max_nodes, fit_rtol)
     assert failure is not None
     lam = None
     reason = failure.reason

@@ -14,11 +14,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.fft
 from numpy.polynomial import chebyshev as cheb
 
-__all__ = ["FIT_RTOL", "Series", "chop", "lobatto", "next_degree", "values_to_coefficients"]
+__all__ = ["FIT_RTOL", "Series", "chop", "coefficients", "lobatto", "next_degree",
+           "values_to_coefficients"]
 
 FIT_RTOL = 1e-10  # q' fit error at the odd (validation) points, relative to max |q'|
+MATRIX_DEGREE = 256  # coefficients by the cached matrix up to this degree, above by the DCT
 _BLAS_CHUNK = 150_000  # rows x terms x columns of one matrix product (single-threaded BLAS)
 
 
@@ -83,6 +86,24 @@ def values_to_coefficients(m: int) -> np.ndarray:
         mat[-1] *= 0.5
         _BASIS[m] = mat
     return _BASIS[m]
+
+
+def coefficients(values: np.ndarray) -> np.ndarray:
+    """The Chebyshev coefficients in x of the values (m+1, k) at the Lobatto points
+    ``u_j = (1 − cos(πj/m))/2``: :func:`values_to_coefficients` ``(m) @ values``, the
+    matrix up to degree :data:`MATRIX_DEGREE` (the results of before to the last bit), above
+    it the DCT-I in O(m log m) (no cached (m+1)² matrix: arcs of several turns fit degrees
+    of thousands; the two agree to 2e-14 at degree 1024)."""
+    values = np.asarray(values, dtype=float)
+    m = values.shape[0] - 1
+    if m <= MATRIX_DEGREE:
+        return values_to_coefficients(m) @ values
+    y = scipy.fft.dct(values, type=1, axis=0)  # f_0 + (−1)ⁿ f_m + 2 Σ f_j cos(πnj/m)
+    sign = np.where(np.arange(m + 1) % 2 == 0, 1.0, -1.0)  # x_j = −cos(πj/m)
+    c = (sign / m)[:, None] * y
+    c[0] *= 0.5
+    c[-1] *= 0.5
+    return c
 
 
 def lobatto(n: int) -> np.ndarray:
