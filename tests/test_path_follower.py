@@ -131,3 +131,20 @@ def test_series_derivatives_and_chain_rule():
     np.testing.assert_allclose(
         sn, d4 * ud**4 + 6 * d3 * ud**2 * udd + d2 * (3 * udd**2 + 4 * ud * uddd)
         + d1 * udddd, atol=1e-10)
+
+
+def test_a_long_series_by_the_dct_and_evaluated_by_blocks():
+    """q'(u) = cos(80πu) (40 periods, as an arc of 40 turns): its coefficients at the 2049
+    Lobatto points (degree > 256: by the DCT) reproduce it at points between them, and the
+    derivative series evaluated over 3000 points (two Vandermonde blocks) is -80π sin(80πu)
+    there (the formula written here)."""
+    from scurve_ptp.motion.path.series import coefficients, lobatto
+
+    w = 80.0 * math.pi
+    m = 2048
+    coef = coefficients(np.cos(w * lobatto(m))[:, None])
+    assert coef.shape == (m + 1, 1)
+    u = np.linspace(0.0, 1.0, 3000)
+    d1, d2, _, _ = Series(coef).path_derivatives(u)
+    np.testing.assert_allclose(d1[:, 0], np.cos(w * u), atol=1e-12)
+    np.testing.assert_allclose(d2[:, 0], -w * np.sin(w * u), atol=1e-8 * w)

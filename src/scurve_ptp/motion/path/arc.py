@@ -109,7 +109,7 @@ class ArcPath(Path):
         per_turn = 2 ** max(0, math.ceil(math.log2(max(self.arc_angle / TWO_PI, 1.0))))
         self.max_nodes = min(MAX_NODES * per_turn, MAX_NODES_ARC)
         self.split_hint = (f"split the arc of {self.arc_angle / TWO_PI:.3g} turns into arcs of "
-                           "fewer turns (plan_circ with a smaller turns, one after another)")
+                           "fewer turns (plan_circ with fewer turns, one after another)")
 
     def _angle_radius_height(self, u: float) -> tuple[float, float, float]:
         return self.arc_angle * u, self.radius + self.dr * u, self.h0 + self.dh * u

@@ -200,8 +200,8 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
         failure = WalkFailure(float(u_odd[i_odd]), f"the joint path is not smooth enough to "
                                f"follow (fit error {float(np.max(err)):.2g} of max |q'| with "
                                f"{m + 1} nodes{limit}): a singularity near the {path.noun}"
-                               + (f", or a {path.noun} too long for one series of "
-                                  f"{max_nodes + 1} nodes: {path.split_hint}" if limit else ""),
+                               + (f", or the {path.noun} is too long for one series: "
+                                  f"{path.split_hint}" if limit else ""),
                                j_odd, dqs[0::2])
         # the nodes to keep: all of a walked grid, the fit nodes of a refined one
         prev = (qs, dqs) if np.all(np.isfinite(dqs)) else (qs[0::2], dqs[0::2])

@@ -23,6 +23,7 @@ __all__ = ["FIT_RTOL", "Series", "chop", "coefficients", "lobatto", "next_degree
 FIT_RTOL = 1e-10  # q' fit error at the odd (validation) points, relative to max |q'|
 MATRIX_DEGREE = 256  # coefficients by the cached matrix up to this degree, above by the DCT
 _BLAS_CHUNK = 150_000  # rows x terms x columns of one matrix product (single-threaded BLAS)
+_VANDER_BLOCK = 4_000_000  # entries of the Vandermonde matrix built at once (32 MB)
 
 
 class Series:
@@ -51,9 +52,14 @@ class Series:
         n = self.stack.shape[0]
         vals = np.empty((x.size, self.stack.shape[1]))
         rows = max(1, _BLAS_CHUNK // (n * self.stack.shape[1]))
-        vander = cheb.chebvander(x, n - 1)
-        for r0 in range(0, x.size, rows):  # small products: no BLAS threads (2-core boxes)
-            vals[r0:r0 + rows] = vander[r0:r0 + rows] @ self.stack
+        # the Vandermonde matrix by blocks of ~_VANDER_BLOCK entries (a series of thousands
+        # of terms, an arc of many turns, over 10⁵ samples would be gigabytes at once)
+        block = max(rows, _VANDER_BLOCK // n)
+        for b0 in range(0, x.size, block):
+            vander = cheb.chebvander(x[b0:b0 + block], n - 1)
+            for r0 in range(0, len(vander), rows):  # small products: no BLAS threads
+                part = vander[r0:r0 + rows]
+                vals[b0 + r0:b0 + r0 + len(part)] = part @ self.stack
         nv = self.nv
         return tuple(vals[:, k * nv:(k + 1) * nv] for k in range(4))
 
