@@ -389,3 +389,14 @@ def test_a_point_beyond_what_can_be_computed_is_refused_without_a_warning(arg, v
     i = int(np.argmax(np.abs(value)))
     assert exc.value.argument == arg and exc.value.index == i, str(exc.value)
     assert "overflow" in str(exc.value) and "collinear" not in str(exc.value)
+
+
+@pytest.mark.parametrize("turns", [10**400, 1304])
+def test_more_turns_than_one_series_can_follow_are_refused_typed(turns):
+    """A series of at most 4096 nodes needs more than π nodes a turn: above 1303 turns no
+    arc can be planned (10**400 overflowed a float)."""
+    robot, start, goal, kw = _four_turn_case()
+    with pytest.raises(InvalidInputError) as exc:
+        plan_circ(robot, goal, start, **{**kw, "turns": turns})
+    assert exc.value.argument == "turns" and "at most 1303" in str(exc.value), str(exc.value)
+    assert "split the arc" in str(exc.value)

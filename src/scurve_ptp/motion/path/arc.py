@@ -47,7 +47,8 @@ MIN_RADIUS = 1e-6  # [m] a smaller radius is a zero radius
 COLLINEAR = 1e-6  # |(v - p0) x (p1 - p0)| below this x |v - p0| |p1 - p0|: collinear
 TWO_PI = 2.0 * math.pi
 MAX_COORD = 1e150  # [m] a larger coordinate of a point: its squared distances overflow a float
-MAX_NODES_ARC = 4096  # the finest series of any arc (the joints turn once per turn: ~200 a turn)
+MAX_NODES_ARC = 4096  # the finest series of any arc (the joints turn once per turn: ~75 a turn)
+MAX_TURNS = int(MAX_NODES_ARC / math.pi)  # a series needs more than π nodes per period
 
 
 def _xyz(p: np.ndarray) -> str:
@@ -108,8 +109,9 @@ class ArcPath(Path):
         # the joint path repeats about once a turn: the series' node limit grows with the turns
         per_turn = 2 ** max(0, math.ceil(math.log2(max(self.arc_angle / TWO_PI, 1.0))))
         self.max_nodes = min(MAX_NODES * per_turn, MAX_NODES_ARC)
-        self.split_hint = (f"split the arc of {self.arc_angle / TWO_PI:.3g} turns into arcs of "
-                           "fewer turns (plan_circ with fewer turns, one after another)")
+        self.split_hint = (f"split the arc of {self.arc_angle / TWO_PI:.4g} turns into arcs of "
+                           "fewer turns (plan_circ with fewer turns, one after another)"
+                           if self.arc_angle > TWO_PI else "")
 
     def _angle_radius_height(self, u: float) -> tuple[float, float, float]:
         return self.arc_angle * u, self.radius + self.dr * u, self.h0 + self.dh * u
@@ -256,6 +258,11 @@ def arc_about(oM0: pin.SE3, oM1: pin.SE3, center: Any, normal: Any, turns: Any,
     p1 = np.asarray(oM1.translation, dtype=float)
     if not isinstance(turns, (int, np.integer)) or isinstance(turns, bool) or turns < 0:
         raise InvalidInputError("turns", turns, "a whole number of full turns >= 0")
+    if turns > MAX_TURNS:
+        raise InvalidInputError(
+            "turns", turns, f"at most {MAX_TURNS} full turns in one arc",
+            detail=f"its joint path is one series of at most {MAX_NODES_ARC} nodes, more "
+            "than π a turn: split the arc (plan_circ with fewer turns, one after another)")
     turns = int(turns)
     pts = f"start {_xyz(p0)}, goal {_xyz(p1)}, center {_xyz(c)} m"
     if normal is None:

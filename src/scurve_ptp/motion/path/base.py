@@ -32,7 +32,8 @@ class Path(abc.ABC):
         moves: Whether the placement changes at all.
         max_nodes: The finest degree of the joint path's series the follower tries
             (:data:`MAX_NODES`; a longer path may allow more).
-        split_hint: What to do when the fit needs more than ``max_nodes`` (in messages).
+        split_hint: What to do when the fit may need more than ``max_nodes`` (added to the
+            follower's error when every grid failed; ``""``: nothing to add).
     """
 
     kind: str
@@ -41,7 +42,7 @@ class Path(abc.ABC):
     angle: float
     moves: bool
     max_nodes: int = MAX_NODES
-    split_hint: str = "split the path into shorter ones"
+    split_hint: str = ""
 
     @abc.abstractmethod
     def position(self, u: float) -> np.ndarray:

@@ -199,9 +199,7 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
         limit = (f", the node limit of this {path.noun}" if m >= max_nodes else "")
         failure = WalkFailure(float(u_odd[i_odd]), f"the joint path is not smooth enough to "
                                f"follow (fit error {float(np.max(err)):.2g} of max |q'| with "
-                               f"{m + 1} nodes{limit}): a singularity near the {path.noun}"
-                               + (f", or the {path.noun} is too long for one series: "
-                                  f"{path.split_hint}" if limit else ""),
+                               f"{m + 1} nodes{limit}): a singularity near the {path.noun}",
                                j_odd, dqs[0::2])
         # the nodes to keep: all of a walked grid, the fit nodes of a refined one
         prev = (qs, dqs) if np.all(np.isfinite(dqs)) else (qs[0::2], dqs[0::2])
@@ -209,6 +207,9 @@ def walk(robot: Robot, path: Path, q_start: np.ndarray, tol: float, ud_max: floa
     assert failure is not None
     lam = None
     reason = failure.reason
+    if not failure.final and path.split_hint:  # every grid up to the node limit failed
+        reason += (f", or the {path.noun} is too long for one series of at most "
+                   f"{max_nodes + 1} nodes: {path.split_hint}")
     joint = failure.joint
     rates = failure.rates
     if rates is not None and rates.size and np.all(np.isfinite(rates)):
