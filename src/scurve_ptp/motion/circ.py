@@ -144,7 +144,8 @@ def plan_circ(
             (constant relative to the path's moving frame: the start's turned with the arc;
             the goal's must be that) or ``"fixed"`` (the start's; the goal's must equal it).
         turns: Full turns added to the arc (centre mode with ``normal``): ``turns=1`` with
-            the goal at the start is a full circle.
+            the goal at the start is a full circle; at most 1303 (one series of at most
+            4096 nodes follows the joints; a longer arc: several plan_circ).
         radius_tolerance: Largest difference of the start and goal radii (and, with
             ``normal``, of their heights off the plane) [m]; the arc blends them linearly.
         order, velocity_scaling, max_stretch, ik_tol, ik_max_time, check_dt, seed, scene,

@@ -65,6 +65,8 @@ class ArcPath(Path):
         arc_angle: The arc's angle ``φ`` [rad], in (0, 2π·(turns + 1)].
         radius: The start radius ``r0`` [m] (``radius_goal``: the goal's).
         orientation: ``"interpolate"``, ``"tangent"`` or ``"fixed"``.
+        max_nodes: The follower's node limit, :data:`~.base.MAX_NODES` a turn (at most
+            :data:`MAX_NODES_ARC`).
     """
 
     kind = "CIRC"
@@ -251,7 +253,8 @@ def arc_about(oM0: pin.SE3, oM1: pin.SE3, center: Any, normal: Any, turns: Any,
         InvalidInputError: A zero radius; start and goal radii (or heights off the plane,
             with ``normal``) differing by more than ``radius_tolerance``; without ``normal``,
             the goal at the start or opposite it about the centre (no plane); ``turns`` with
-            no ``normal``; a zero arc.
+            no ``normal`` or above :data:`MAX_TURNS`; a zero arc; a point beyond
+            ±:data:`MAX_COORD`.
     """
     c = point("center", center)
     p0 = np.asarray(oM0.translation, dtype=float)
