@@ -36,7 +36,7 @@ import pinocchio as pin
 
 from ... import _validate as val
 from ...errors import InvalidInputError
-from .base import ZERO_MOVE, Path
+from .base import MAX_NODES, ZERO_MOVE, Path
 
 __all__ = ["ORIENTATIONS", "ORIENTATION_TOL", "ArcPath", "arc_about", "arc_through",
            "centripetal_cap"]
@@ -46,6 +46,9 @@ ORIENTATION_TOL = 1e-6  # [rad] a goal orientation of "tangent" / "fixed" must b
 MIN_RADIUS = 1e-6  # [m] a smaller radius is a zero radius
 COLLINEAR = 1e-6  # |(v - p0) x (p1 - p0)| below this x |v - p0| |p1 - p0|: collinear
 TWO_PI = 2.0 * math.pi
+MAX_COORD = 1e150  # [m] a larger coordinate of a point: its squared distances overflow a float
+MAX_NODES_ARC = 4096  # the finest series of any arc (the joints turn once per turn: ~75 a turn)
+MAX_TURNS = int(MAX_NODES_ARC / math.pi)  # a series needs more than π nodes per period
 
 
 def _xyz(p: np.ndarray) -> str:
@@ -62,6 +65,8 @@ class ArcPath(Path):
         arc_angle: The arc's angle ``φ`` [rad], in (0, 2π·(turns + 1)].
         radius: The start radius ``r0`` [m] (``radius_goal``: the goal's).
         orientation: ``"interpolate"``, ``"tangent"`` or ``"fixed"``.
+        max_nodes: The follower's node limit, :data:`~.base.MAX_NODES` a turn (at most
+            :data:`MAX_NODES_ARC`).
     """
 
     kind = "CIRC"
@@ -103,6 +108,12 @@ class ArcPath(Path):
         if self.angle <= ZERO_MOVE:
             self.angle = 0.0
         self.moves = True
+        # the joint path repeats about once a turn: the series' node limit grows with the turns
+        per_turn = 2 ** max(0, math.ceil(math.log2(max(self.arc_angle / TWO_PI, 1.0))))
+        self.max_nodes = min(MAX_NODES * per_turn, MAX_NODES_ARC)
+        self.split_hint = (f"split the arc of {self.arc_angle / TWO_PI:.4g} turns into arcs of "
+                           "fewer turns (plan_circ with fewer turns, one after another)"
+                           if self.arc_angle > TWO_PI else "")
 
     def _angle_radius_height(self, u: float) -> tuple[float, float, float]:
         return self.arc_angle * u, self.radius + self.dr * u, self.h0 + self.dh * u
@@ -159,8 +170,15 @@ def orientation_mode(value: Any) -> str:
 
 
 def point(name: str, value: Any) -> np.ndarray:
-    """A point or direction (3 finite numbers) [m]."""
-    return val.finite_vector(name, value, 3)
+    """A point or direction (3 finite numbers, each within ±:data:`MAX_COORD`) [m]."""
+    p = val.finite_vector(name, value, 3)
+    for i, x in enumerate(p.tolist()):
+        if abs(x) > MAX_COORD:
+            raise InvalidInputError(
+                name, x, f"a coordinate within ±{MAX_COORD:g} m", i, what="component",
+                detail="beyond it the arc's squared distances overflow a float: no arc can "
+                "be computed")
+    return p
 
 
 def _goal_orientation(oM0: pin.SE3, oM1: pin.SE3, path: ArcPath) -> None:
@@ -235,13 +253,19 @@ def arc_about(oM0: pin.SE3, oM1: pin.SE3, center: Any, normal: Any, turns: Any,
         InvalidInputError: A zero radius; start and goal radii (or heights off the plane,
             with ``normal``) differing by more than ``radius_tolerance``; without ``normal``,
             the goal at the start or opposite it about the centre (no plane); ``turns`` with
-            no ``normal``; a zero arc.
+            no ``normal`` or above :data:`MAX_TURNS`; a zero arc; a point beyond
+            ±:data:`MAX_COORD`.
     """
     c = point("center", center)
     p0 = np.asarray(oM0.translation, dtype=float)
     p1 = np.asarray(oM1.translation, dtype=float)
     if not isinstance(turns, (int, np.integer)) or isinstance(turns, bool) or turns < 0:
         raise InvalidInputError("turns", turns, "a whole number of full turns >= 0")
+    if turns > MAX_TURNS:
+        raise InvalidInputError(
+            "turns", turns, f"at most {MAX_TURNS} full turns in one arc",
+            detail=f"its joint path is one series of at most {MAX_NODES_ARC} nodes, more "
+            "than π a turn: split the arc (plan_circ with fewer turns, one after another)")
     turns = int(turns)
     pts = f"start {_xyz(p0)}, goal {_xyz(p1)}, center {_xyz(c)} m"
     if normal is None:
@@ -251,7 +275,7 @@ def arc_about(oM0: pin.SE3, oM1: pin.SE3, center: Any, normal: Any, turns: Any,
                                     "give normal")
         r0v, r1v = p0 - c, p1 - c
         r0, r1 = float(np.linalg.norm(r0v)), float(np.linalg.norm(r1v))
-        _radii(r0, r1, pts, radius_tolerance)
+        _radii(c, r0, r1, pts, radius_tolerance)
         w = np.cross(r0v, r1v)
         if float(np.linalg.norm(w)) <= COLLINEAR * r0 * r1:
             same = float(r0v @ r1v) > 0.0
@@ -279,7 +303,7 @@ def arc_about(oM0: pin.SE3, oM1: pin.SE3, center: Any, normal: Any, turns: Any,
         w0 = p0 - c - h0 * n
         w1 = p1 - c - h1 * n
         r0, r1 = float(np.linalg.norm(w0)), float(np.linalg.norm(w1))
-        _radii(r0, r1, pts, radius_tolerance)
+        _radii(c, r0, r1, pts, radius_tolerance)
         e1 = w0 / r0
         e2 = np.cross(n, e1)
         phi = float(np.mod(math.atan2(float(w1 @ e2), float(w1 @ e1)), TWO_PI))
@@ -295,15 +319,17 @@ def arc_about(oM0: pin.SE3, oM1: pin.SE3, center: Any, normal: Any, turns: Any,
     return path
 
 
-def _radii(r0: float, r1: float, pts: str, tol: float) -> None:
+def _radii(c: np.ndarray, r0: float, r1: float, pts: str, tol: float) -> None:
+    """Refuse ``center`` (the value given) for a zero radius or radii differing by more than
+    ``tol``; the message gives both radii."""
     if min(r0, r1) <= MIN_RADIUS:
         which = "start" if r0 <= MIN_RADIUS else "goal"
-        raise InvalidInputError("center", None, f"a centre apart from the {which} (radius > "
-                                f"{MIN_RADIUS:g} m)", detail=f"{pts}: the {which} radius is "
-                                f"{min(r0, r1):.3g} m")
+        raise InvalidInputError(
+            "center", c.tolist(), f"a centre apart from the {which} (radius > {MIN_RADIUS:g} m)",
+            detail=f"{pts}: start radius {r0:.3g} m, goal radius {r1:.3g} m")
     if abs(r0 - r1) > tol:
         raise InvalidInputError(
-            "center", None, f"a centre equidistant from start and goal (radii within "
+            "center", c.tolist(), f"a centre equidistant from start and goal (radii within "
             f"radius_tolerance = {tol:g} m)",
             detail=f"{pts}: start radius {r0:.6g} m, goal radius {r1:.6g} m (differ by "
             f"{abs(r0 - r1):.3g} m)")
