@@ -14,37 +14,83 @@ from .brake import alt_t_min, join
 from .cruise import cruise4_eval
 from .profile_check import post_brake_ok, profile4_from_segs
 
+# Illinois on a construction's duration curve: at most CURVE_ROOT_EVALS evaluations a bracket
+# (measured, tests/test_corpus.py and the core tests: every root found took at most 17; a
+# bracket around a jump of the curve instead bisects to one ulp, 45-95 evaluations, and then
+# misses anyway). The root found is checked against T either way: the cap only ends a search
+# that would have missed. One search of a curve (its finer grids included) evaluates it at
+# most CURVE_CALL_EVALS times (measured: at most 32 on the corpus and the core tests; the
+# finer grids, 8 points and a search in each bracket, two levels deep, could take ~3,000 a
+# bracket on a curve that fails in stretches).
+CURVE_ROOT_EVALS = 32
+CURVE_CALL_EVALS = 256
 
-def _curve_at(f, grid, T, depth=2):
+
+def jump_of(grid_pair, seen, T):
+    """The durations on both sides of the narrowest sign change of ``t - T`` among the
+    points a search of one bracket evaluated (``seen``: {x: (t, how)}): ``(t_lo, t_hi)``."""
+    pts = sorted([*grid_pair, *((x, r[0]) for x, r in seen.items())])
+    best = None
+    for (xa, ta), (xb, tb) in zip(pts, pts[1:], strict=False):
+        if (ta - T) * (tb - T) <= 0.0 and (best is None or xb - xa < best[0]):
+            best = (xb - xa, min(ta, tb), max(ta, tb))
+    return None if best is None else best[1:]
+
+
+def curve_at(f, grid, T, depth=2, jumps=None, budget=None):
     """The parameter along a construction whose duration is ``T``: Illinois regula falsi
-    (:func:`~..order3.illinois`) between two grid points that bracket it (at most
-    BISECT_MAX_ITER steps each); where the construction fails inside the bracket, a finer grid
-    there (``depth`` levels of 8 points).
+    (:func:`~..order3.illinois`, at most CURVE_ROOT_EVALS evaluations) between two grid
+    points that bracket it; where the construction fails inside the bracket, a finer grid
+    there (``depth`` levels of 8 points). Where the search ends on a jump of the curve (its
+    durations on both sides of T, none at it) no finer grid: a jump stays one at any spacing.
+    ``jumps`` ({bracket: (t_lo, t_hi)}, kept by the caller per curve) records such a jump, and
+    a later T strictly inside one is not searched for again in that bracket (the candidate
+    search of a time sync asks one axis for dozens of durations inside the same jump).
+    At most CURVE_CALL_EVALS evaluations of ``f`` in all (``budget``: [left], shared by the
+    finer grids); then None.
     ``(T', how)`` with ``|T' - T| <= 1e-12 max(1, T)``, or None."""
     tol = 1e-12 * max(1.0, T)
+    budget = [CURVE_CALL_EVALS] if budget is None else budget
+
+    def fb(x):
+        budget[0] -= 1
+        return f(x)
+
     for (xa0, ta), (xb0, tb) in zip(grid, grid[1:], strict=False):
+        if budget[0] <= 0:
+            return None
         if ta is None or tb is None or (ta - T) * (tb - T) > 0.0:
             continue
+        known = None if jumps is None else jumps.get((xa0, xb0))
+        if known is not None and known[0] < T < known[1]:
+            continue
         seen = {}
+        failed = []
 
-        def g(x, seen=seen):
-            r = f(x)
+        def g(x, seen=seen, failed=failed):
+            r = fb(x)
             if r is None:
+                failed.append(x)
                 return None
             seen[x] = r
             return r[0] - T
 
-        x = illinois(g, xa0, xb0, ta - T, tb - T, 0.1 * tol)
-        r = None if x is None else seen.get(x) or f(x)
+        cap = min(CURVE_ROOT_EVALS, budget[0])
+        x = illinois(g, xa0, xb0, ta - T, tb - T, 0.1 * tol, cap)
+        r = None if x is None else seen.get(x) or fb(x)
         if r is not None and abs(r[0] - T) <= tol:
             return r
-        if depth > 0:
+        if jumps is not None and x is not None and not failed and cap == CURVE_ROOT_EVALS:
+            jump = jump_of(((xa0, ta), (xb0, tb)), seen, T)
+            if jump is not None:
+                jumps[(xa0, xb0)] = jump
+        if depth > 0 and failed and budget[0] > 0:
             fine = [(xa0, ta)]
             for x in np.linspace(xa0, xb0, 10)[1:-1].tolist():
-                r = f(x)
+                r = fb(x) if budget[0] > 0 else None
                 fine.append((x, r[0] if r else None))
             fine.append((xb0, tb))
-            r = _curve_at(f, fine, T, depth - 1)
+            r = curve_at(f, fine, T, depth - 1, jumps, budget)
             if r is not None:
                 return r
     return None
@@ -67,7 +113,8 @@ class DurationSteps:
     def _bb_at(self, T, direct):
         """The bang-bang optimum stretched to ``T`` by one more arc: in one step from the
         nearest duration solved below T (``direct``), or by continuation from there in steps
-        of at most 25 % (at most BB_STEPS)."""
+        of at most 25 % (at most BB_STEPS; called after the direct attempt missed, so not
+        where that is one step)."""
         if self._bb is None or self.profile.kind != "bang-bang":
             return None
         s, _, cache = self._bb
@@ -84,6 +131,8 @@ class DurationSteps:
             return _with_duration(profile4_from_segs(*self.start, *self.target, r[1],
                                                       self.lims, "bang-bang"), T)
         n = min(BB_STEPS, max(1, math.ceil(math.log(T / d) / math.log(1.25))))
+        if n == 1:  # one step: the direct attempt's call (same arcs, same T), which missed
+            return None
         for k in range(1, n + 1):
             t_k = T if k == n else d * (T / d) ** (k / n)
             r = bb_longer(self.start, self.target, self.lims, s, arcs, t_k)
@@ -128,7 +177,7 @@ class DurationSteps:
             if r is None:
                 continue
             if r[0] >= T:
-                hit = _curve_at(f, sorted([prev, (x, r[0])]), T)
+                hit = curve_at(f, sorted([prev, (x, r[0])]), T)
                 if hit is None:
                     return None
                 p = self._build(hit[1], None)
@@ -208,7 +257,7 @@ class DurationSteps:
         if p is not None:
             return p
         for _, f, grid in self._curves:
-            r = _curve_at(f, grid, T)
+            r = curve_at(f, grid, T, jumps=self._jumps.setdefault(f, {}))
             if r is not None:
                 p = self._build(r[1], None)
                 if p is not None:
@@ -217,7 +266,7 @@ class DurationSteps:
             n = len(self._curves)
             self._complete()
             for _, f, grid in self._curves[n:]:
-                r = _curve_at(f, grid, T)
+                r = curve_at(f, grid, T, jumps=self._jumps.setdefault(f, {}))
                 if r is not None:
                     p = self._build(r[1], None)
                     if p is not None:

@@ -14,12 +14,16 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.fft
 from numpy.polynomial import chebyshev as cheb
 
-__all__ = ["FIT_RTOL", "Series", "chop", "lobatto", "next_degree", "values_to_coefficients"]
+__all__ = ["FIT_RTOL", "Series", "chop", "coefficients", "lobatto", "next_degree",
+           "values_to_coefficients"]
 
 FIT_RTOL = 1e-10  # q' fit error at the odd (validation) points, relative to max |q'|
+MATRIX_DEGREE = 256  # coefficients by the cached matrix up to this degree, above by the DCT
 _BLAS_CHUNK = 150_000  # rows x terms x columns of one matrix product (single-threaded BLAS)
+_VANDER_BLOCK = 4_000_000  # entries of the Vandermonde matrix built at once (32 MB)
 
 
 class Series:
@@ -48,9 +52,14 @@ class Series:
         n = self.stack.shape[0]
         vals = np.empty((x.size, self.stack.shape[1]))
         rows = max(1, _BLAS_CHUNK // (n * self.stack.shape[1]))
-        vander = cheb.chebvander(x, n - 1)
-        for r0 in range(0, x.size, rows):  # small products: no BLAS threads (2-core boxes)
-            vals[r0:r0 + rows] = vander[r0:r0 + rows] @ self.stack
+        # the Vandermonde matrix by blocks of ~_VANDER_BLOCK entries (a series of thousands
+        # of terms, an arc of many turns, over 10⁵ samples would be gigabytes at once)
+        block = max(rows, _VANDER_BLOCK // n)
+        for b0 in range(0, x.size, block):
+            vander = cheb.chebvander(x[b0:b0 + block], n - 1)
+            for r0 in range(0, len(vander), rows):  # small products: no BLAS threads
+                part = vander[r0:r0 + rows]
+                vals[b0 + r0:b0 + r0 + len(part)] = part @ self.stack
         nv = self.nv
         return tuple(vals[:, k * nv:(k + 1) * nv] for k in range(4))
 
@@ -83,6 +92,24 @@ def values_to_coefficients(m: int) -> np.ndarray:
         mat[-1] *= 0.5
         _BASIS[m] = mat
     return _BASIS[m]
+
+
+def coefficients(values: np.ndarray) -> np.ndarray:
+    """The Chebyshev coefficients in x of the values (m+1, k) at the Lobatto points
+    ``u_j = (1 − cos(πj/m))/2``: :func:`values_to_coefficients` ``(m) @ values``, the
+    matrix up to degree :data:`MATRIX_DEGREE` (the results of before to the last bit), above
+    it the DCT-I in O(m log m) (no cached (m+1)² matrix: arcs of several turns fit degrees
+    of thousands; the two agree to 2e-14 at degree 1024)."""
+    values = np.asarray(values, dtype=float)
+    m = values.shape[0] - 1
+    if m <= MATRIX_DEGREE:
+        return values_to_coefficients(m) @ values
+    y = scipy.fft.dct(values, type=1, axis=0)  # f_0 + (−1)ⁿ f_m + 2 Σ f_j cos(πnj/m)
+    sign = np.where(np.arange(m + 1) % 2 == 0, 1.0, -1.0)  # x_j = −cos(πj/m)
+    c = (sign / m)[:, None] * y
+    c[0] *= 0.5
+    c[-1] *= 0.5
+    return c
 
 
 def lobatto(n: int) -> np.ndarray:
