@@ -240,6 +240,11 @@ def test_program_4th_order_is_c3_on_its_paths():
     _check_program(robot, plan, prog)
     assert plan.steps[0].blend_used == 0.05
     assert plan.duration < plan.stop_and_go_duration
+    # a kept blend through the via point at rest says so (review item 1)
+    for st, vt in zip(plan.steps, plan.via_times, strict=False):
+        if st.blend_used > 0:
+            at_rest = float(np.max(np.abs(plan.state(vt)[1]))) == 0.0
+            assert at_rest == ("via point at rest" in st.note), (st.note, vt)
     report = plan.check
     assert report.ok, report.problems
     assert report.jerk_continuous

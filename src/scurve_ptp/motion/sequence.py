@@ -77,6 +77,8 @@ MIDDLE_SAMPLES = 21  # ... at its least acceleration among these samples
 LIMIT_RTOL = 1e-9  # a blend's sampled joint peaks may exceed its limits by this fraction
 MIN_RADIUS = 1e-9  # [m or rad] a radius below this (after the half-step rule) is a stop
 EXTENT_SAMPLES = 256  # samples of a step's TCP path for the half-step rule (_extent)
+AT_REST = ("through the via point at rest (4th order: no faster blend through a moving "
+           "middle state)")  # the note of a kept blend through the via-at-rest middle state
 SHORTER_RTOL = 1e-9  # a blend is kept only if shorter than its stop by this fraction at least
 
 _KINDS = ("ptp", "lin", "circ")
@@ -495,7 +497,9 @@ def _failure(exc: Exception) -> str:
 def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndarray,
                 r: float, order: int, check_dt: float) -> tuple[_Blend | None, str]:
     """The blend of radius ``r`` between step motions ``mo_a`` and ``mo_b`` about the via
-    point (configuration ``cq``, point ``cp``), or ``(None, why not)``."""
+    point (configuration ``cq``, point ``cp``) and a remark for the note (``""``, or
+    :data:`AT_REST` for a 4th-order blend through the via configuration at rest), or
+    ``(None, why not)``."""
     t_in = _crossing(mo_a, space, cq, cp, r, last=True)
     t_out = _crossing(mo_b, space, cq, cp, r, last=False)
     stop = (float(mo_a.duration) - t_in) + t_out  # what the blend replaces
@@ -504,32 +508,32 @@ def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndar
     lim = _blend_limits(mo_a.limits, mo_b.limits, ((va, aa, ja), (vb, ab, jb)), order)
     d_out = space.difference(qa, qb)
     zero = np.zeros_like(d_out)
-    candidates: list[tuple[tuple[Any, ...], ...]] = []
+    candidates: list[tuple[tuple[tuple[Any, ...], ...], str]] = []  # (parts, note if kept)
     why = "the core found no transition"
     try:
         t3 = _transition(zero, (va, aa, ja), d_out, (vb, ab, jb), lim, 3)
     except _CORE_FAILURES as exc:
         return None, f"no transition between the blend's end states ({_failure(exc)})"
     if order == 3:
-        candidates.append(((t3, "f"),))
+        candidates.append((((t3, "f"),), ""))
     else:
-        mids = [(space.difference(qa, cq), zero, zero)]  # the via configuration at rest
+        mids = [(space.difference(qa, cq), zero, zero, AT_REST)]  # the via configuration at rest
         try:  # the middle of the 3rd-order blend under half the jerk (away from the limits)
             soft = _transition(zero, (va, aa, ja), d_out, (vb, ab, jb),
                                lim._replace(j=np.asarray(lim.j) * MIDDLE_JERK), 3)
-            mids.insert(0, _middle_state(soft, lim))
+            mids.insert(0, (*_middle_state(soft, lim), ""))
         except _CORE_FAILURES:
             pass
-        for dm, vm, am in mids:
+        for dm, vm, am, label in mids:
             try:
                 first = _transition(zero, (va, aa, ja), dm, (vm, am), lim, 4)
                 second = _transition(d_out, (-vb, ab, -jb), dm, (-vm, am), lim, 4)
             except _CORE_FAILURES as exc:
                 why = f"no 4th-order transition through the middle state ({_failure(exc)})"
                 continue
-            candidates.append(((first, "f"), (second, "b")))
-        candidates.sort(key=lambda c: sum(float(tr.duration) for tr, _ in c))
-    for cand in candidates:
+            candidates.append((((first, "f"), (second, "b")), label))
+        candidates.sort(key=lambda c: sum(float(tr.duration) for tr, _ in c[0]))
+    for cand, label in candidates:
         total = sum(float(tr.duration) for tr, _ in cand)
         if not total < stop * (1.0 - SHORTER_RTOL):  # a blend no shorter is the stop, moved
             why = f"the blend ({total:.6g} s) would not be shorter than the stop ({stop:.6g} s)"
@@ -562,7 +566,7 @@ def _plan_blend(mo_a: Any, mo_b: Any, space: _Space, cq: np.ndarray, cp: np.ndar
             parts.append((T, ev, kn[(kn > 0.0) & (kn < T)], pk))
         if ok:
             middle = float(cand[0][0].duration) if order == 4 else 0.5 * total
-            return _Blend(t_in, t_out, total, middle, tuple(parts)), ""
+            return _Blend(t_in, t_out, total, middle, tuple(parts)), label
     return None, why
 
 
@@ -610,6 +614,7 @@ def _blend_all(motions: Sequence[Any], radii: Sequence[float], space: _Space, or
             blend, why = _plan_blend(motions[i], motions[i + 1], space, goals[i], pts[i + 1],
                                      r, order, check_dt)
             if blend is not None:
+                note = _join(note, why)  # (a kept blend's remark, e.g. AT_REST)
                 break
             if shrinks == MAX_SHRINKS:
                 r = 0.0
@@ -676,7 +681,8 @@ class StepInfo:
             stop).
         blend_start, blend_end: Times [s] the blend at the step's goal begins and ends, or
             ``None`` for an exact stop.
-        note: Why the radius used differs from the one asked ("" if it does not).
+        note: Why the radius used differs from the one asked ("" if it does not), and
+            whether a 4th-order blend passes the via point at rest (:data:`AT_REST`).
         plan: The step's own rest-to-rest plan (as planned one by one).
     """
 
