@@ -353,3 +353,12 @@ def test_motion_circ_via_and_center(tmp_path, capsys):
     code, _, err = run(capsys, "plan", *UR5_POSE, "--motion", "lin", "--via", 0.5, 0, 0.3)
     line = one_error_line(err)
     assert code == 2 and "--via does not apply to --motion lin" in line and "circ" in line
+
+
+def test_html_named_as_another_format_is_refused_before_planning(capsys, tmp_path):
+    """``--html x.png`` would write a page into a .png: refused up front (exit 2, naming
+    --html), not after planning with the name of the temporary file the CLI writes through."""
+    out = tmp_path / "x.png"
+    code, stdout, err = run(capsys, "plan", *UR5_POSE, "--html", out)
+    assert code == 2 and "--html" in one_error_line(err) and ".png" in err
+    assert ".tmp" not in err and stdout == "" and list(tmp_path.iterdir()) == []

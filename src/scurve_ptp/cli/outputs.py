@@ -12,6 +12,7 @@ import pathlib
 import tempfile
 from typing import Any
 
+from ..errors import InvalidInputError
 from .common import CliError
 
 __all__ = ["OUTPUT_FLAGS", "SAMPLE_FLAGS", "Outputs", "add_output_options", "check_outputs",
@@ -232,6 +233,13 @@ def check_outputs(args: argparse.Namespace) -> dict[str, pathlib.Path]:
     _distinct_outputs({flag: getattr(args, _dest(flag)) for flag in OUTPUT_FLAGS})
     outputs = {flag: output_path(flag, getattr(args, _dest(flag)))
                for flag in (*SAMPLE_FLAGS, "--html") if getattr(args, _dest(flag))}
+    if "--html" in outputs:  # before planning: the page is written through a temporary name
+        from ..viz.page import check_html_name
+
+        try:
+            check_html_name(outputs["--html"], args.html)
+        except InvalidInputError as exc:
+            raise CliError(f"--html: {exc}") from None
     if args.plot:
         outputs["--plot"] = plot_path("--plot", args.plot)
     return outputs

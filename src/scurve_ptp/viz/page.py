@@ -357,13 +357,15 @@ def keyframe_note(scene: Scene, fps: float) -> str:
 
 
 # endings of the other files we write: plot_profiles' images (plot.FORMATS, named here so that
-# matplotlib is not imported for a check) and export.FORMATS (read in _check_html_name)
+# matplotlib is not imported for a check) and export.FORMATS (read in check_html_name)
 _IMAGE_ENDINGS = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
 
-def _check_html_name(p: pathlib.Path, path: Any) -> None:
+def check_html_name(p: pathlib.Path, path: Any) -> None:
     """Refuse a name of another output format (``x.png``, ``x.csv``): HTML would be written
-    into it. Other names (``.html``, ``.htm``, none, …) are the caller's choice."""
+    into it. Other names (``.html``, ``.htm``, none, …) are the caller's choice. The CLI
+    calls it on ``--html`` before planning (it writes through a temporary file whose name
+    keeps the suffix)."""
     from ..export import FORMATS
 
     name = p.name.lower()
@@ -412,7 +414,7 @@ def save_html(plan: Any, path: str | os.PathLike[str], *, fps: float = 30,
             named as another output format (``.png``, ``.csv``, …; checked first).
         OSError: The file cannot be written (disk full, read-only, …); the message names it.
     """
-    _check_html_name(check_output_path(path), path)
+    check_html_name(check_output_path(path), path)
     text = html_string(plan, fps=fps, play=play)
     with output_file(path) as fh:
         fh.write(text.encode("utf-8"))
