@@ -67,3 +67,18 @@ def test_sample_ends_exactly(plans):
         s = plan.sample(0.01)
         assert s.t[0] == 0.0 and s.t[-1] == plan.duration
         np.testing.assert_allclose(s.q[-1], plan.q_goal, atol=1e-9)
+
+
+def test_state_of_none_names_none_not_nan():
+    """``state(None)`` is refused naming the value given (numpy reads None as NaN, and the
+    message used to say ``t = nan``)."""
+    import pytest
+
+    from scurve_ptp import InvalidInputError, load_robot, plan_ptp
+
+    robot = load_robot("ur5")
+    plan = plan_ptp(robot, robot.home + 0.2, robot.home, order=3)
+    with pytest.raises(InvalidInputError, match=r"t = None"):
+        plan.state(None)
+    with pytest.raises(InvalidInputError, match=r"t = None"):
+        plan.evaluate(None)

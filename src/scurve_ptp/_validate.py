@@ -420,8 +420,11 @@ def limit_array(name: str, value: Any, n: int) -> np.ndarray:
 def times(name: str, value: Any) -> np.ndarray:
     """Validate evaluation times [s]: real, not NaN (±inf allowed: start / goal state).
 
-    Bools and strings (``True``, ``"1"`` read as 1) are rejected.
+    Bools, strings (``True``, ``"1"`` read as 1) and ``None`` (which numpy reads as NaN)
+    are rejected.
     """
+    if value is None:
+        raise InvalidInputError(name, None, "real times [s] (scalar or array)")
     arr = _as_array(name, value, "real times [s]", "real times [s] (scalar or array)")
     if np.isnan(arr).any():
         i = int(np.flatnonzero(np.isnan(arr.reshape(-1)))[0])
