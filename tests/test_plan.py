@@ -72,9 +72,7 @@ def test_sample_ends_exactly(plans):
 def test_state_of_none_names_none_not_nan():
     """``state(None)`` is refused naming the value given (numpy reads None as NaN, and the
     message used to say ``t = nan``)."""
-    import pytest
-
-    from scurve_ptp import InvalidInputError, load_robot, plan_ptp
+    from scurve_ptp import load_robot
 
     robot = load_robot("ur5")
     plan = plan_ptp(robot, robot.home + 0.2, robot.home, order=3)
