@@ -99,8 +99,10 @@ def main() -> None:
     for name, robot, stp, start, opts in cases:
         for order in args.orders:
             o = {**opts, "order": order}
-            w1, c1, sg = _median_ms(lambda: one_by_one(robot, stp, start, o), args.n)
-            w2, c2, plan = _median_ms(lambda: plan_sequence(robot, stp, start, **o), args.n)
+            w1, c1, sg = _median_ms(
+                lambda r=robot, st=stp, s0=start, o=o: one_by_one(r, st, s0, o), args.n)
+            w2, c2, plan = _median_ms(
+                lambda r=robot, st=stp, s0=start, o=o: plan_sequence(r, st, s0, **o), args.n)
             assert abs(plan.stop_and_go_duration - sg) <= 1e-12 * sg
             used = sum(1 for s in plan.steps if s.blend_start is not None)
             asked = sum(1 for s in plan.steps[:-1] if s.blend_asked > 0)

@@ -7,11 +7,10 @@ import pathlib
 
 import numpy as np
 import pytest
+from robots_fixtures import bundled
 
 from scurve_ptp import InvalidInputError, Scene, lin, plan_sequence, pose, ptp
 from scurve_ptp.motion.program import load_program, program_from_dict
-
-from robots_fixtures import bundled
 
 EXAMPLE = pathlib.Path(__file__).resolve().parent.parent / "examples" / "pick_and_place.toml"
 DOWN = [math.pi, 0.0, 0.0]

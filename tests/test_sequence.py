@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from robots_fixtures import bundled, fk_direct
 from scipy.optimize import minimize_scalar
 
 import scurve_ptp as sp
@@ -28,8 +29,6 @@ from scurve_ptp.motion.sequence import (
     ptp,
 )
 from scurve_ptp.robot.model import Limits
-
-from robots_fixtures import bundled, fk_direct
 
 LIN_LIMITS = dict(tcp_velocity=1.0, tcp_acceleration=5.0, tcp_jerk=50.0)
 PATH_TOL = 1e-6  # m (LIN line) and rad (PTP joint motion)

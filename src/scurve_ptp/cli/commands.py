@@ -38,7 +38,6 @@ from .common import (
 )
 from .motions import MOTIONS, Context, Motion, option_flags
 from .numbers import integer, number
-from .program import add_run_arguments, cmd_run
 from .outputs import (
     Outputs,
     add_output_options,
@@ -47,6 +46,7 @@ from .outputs import (
     plot_path,
     write_outputs,
 )
+from .program import add_run_arguments, cmd_run
 
 __all__ = ["COMMANDS", "DEFAULT_DT", "Command", "demo_plan"]
 
