@@ -49,6 +49,7 @@ def test_notebook_runs(path, tmp_path, monkeypatch):
     out = tmp_path / "out"
     monkeypatch.setenv("SCURVE_PTP_OUT", str(out))
     monkeypatch.setenv("MPLBACKEND", "Agg")
+    monkeypatch.setenv("SCURVE_PTP_EXAMPLES", str(EXAMPLES))  # files beside the notebooks
     before = _repo_listing()
     nb = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(nb, timeout=CELL_TIMEOUT, kernel_name="python3",

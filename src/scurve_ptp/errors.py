@@ -170,3 +170,12 @@ class BlockedDurationError(InvalidInputError):
             detail = (f"inside the blocked interval ({self.interval[0]!r}, "
                       f"{self.interval[1]!r}) s; the minimum duration is {t_min!r} s")
         super().__init__("duration", duration, free, index, detail)
+
+
+def renamed(exc: InvalidInputError, argument: str) -> InvalidInputError:
+    """``exc`` with another argument name (same value, valid range, index and detail): how a
+    caller names the input its user gave (``step[2] (circ).via``, ``box.size``)."""
+    tail = str(exc).split(f"valid: {exc.valid}", 1)[-1].strip()
+    detail = tail[1:-1] if tail.startswith("(") and tail.endswith(")") else None
+    return InvalidInputError(argument, exc.value, exc.valid, exc.index, detail,
+                             what=exc.what)

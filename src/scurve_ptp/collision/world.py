@@ -68,7 +68,7 @@ import numpy as np
 import pinocchio as pin
 
 from .._validate import as_float, finite_vector
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, renamed
 from ..robot.poses import as_se3, pose
 from .geometry import check_mesh
 
@@ -119,18 +119,10 @@ def as_placement(name: str, value: Any) -> pin.SE3:
         try:
             return pose(value[0], rpy=value[1])
         except InvalidInputError as exc:
-            raise _renamed(exc, f"{name}.{exc.argument}") from None
+            raise renamed(exc, f"{name}.{exc.argument}") from None
     if isinstance(value, pin.SE3) or np.ndim(value) == 2:
         return as_se3(name, value)
     raise InvalidInputError(name, value, "a pin.SE3, a 4x4 matrix or (xyz [m], rpy [rad])")
-
-
-def _renamed(exc: InvalidInputError, argument: str) -> InvalidInputError:
-    """``exc`` with another argument name (same value, valid range, index and detail)."""
-    tail = str(exc).split(f"valid: {exc.valid}", 1)[-1].strip()
-    detail = tail[1:-1] if tail.startswith("(") and tail.endswith(")") else None
-    return InvalidInputError(argument, exc.value, exc.valid, exc.index, detail,
-                             what=exc.what)
 
 
 def _vector(name: str, value: Any, n: int) -> np.ndarray:
@@ -396,7 +388,7 @@ class Scene:
             try:
                 scene.allow(pair[0], pair[1])
             except InvalidInputError as exc:
-                raise _renamed(exc, f"allowed[{k}].{exc.argument}") from None
+                raise renamed(exc, f"allowed[{k}].{exc.argument}") from None
         return scene
 
 
@@ -478,7 +470,7 @@ def _add_entry(scene: Scene, k: int, o: Any, base: pathlib.Path) -> None:
                      {"box": ("size",), "sphere": ("radius",)}.get(kind, ("radius", "length"))]
             adders[kind](name, *sizes, placement)
     except InvalidInputError as exc:
-        raise _renamed(exc, f"{where}.{exc.argument}") from None
+        raise renamed(exc, f"{where}.{exc.argument}") from None
 
 
 READERS: dict[str, Callable[[pathlib.Path], Scene]] = {".toml": Scene.from_toml}

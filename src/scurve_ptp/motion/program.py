@@ -48,8 +48,7 @@ from typing import Any
 
 import numpy as np
 
-from ..collision.world import _renamed
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, renamed
 from ..robot.poses import pose
 from .sequence import Step, circ, lin, ptp
 
@@ -112,7 +111,7 @@ def _target(table: dict[str, Any], name: str) -> Any:
     try:
         return pose(xyz, quat=quat, rpy=rpy)
     except InvalidInputError as exc:
-        raise _renamed(exc, f"{name}.{exc.argument}") from None
+        raise renamed(exc, f"{name}.{exc.argument}") from None
 
 
 def _step(k: int, table: Any, defaults: dict[str, dict[str, Any]]) -> Step:
@@ -137,7 +136,7 @@ def _step(k: int, table: Any, defaults: dict[str, dict[str, Any]]) -> Step:
     try:
         return _MAKERS[kind](goal, **opts)  # type: ignore[no-any-return]
     except InvalidInputError as exc:
-        raise _renamed(exc, where(exc.argument)) from None
+        raise renamed(exc, where(exc.argument)) from None
 
 
 def program_from_dict(doc: Any, base: str | pathlib.Path = ".") -> Program:

@@ -52,10 +52,10 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _validate as val
-from ..collision.world import Scene, _renamed
+from ..collision.world import Scene
 from ..core.joints import plan_joints
 from ..core.profile import Samples, check_sample_count, sample_times
-from ..errors import InvalidInputError, ScurvePtpError
+from ..errors import InvalidInputError, ScurvePtpError, renamed
 from ..robot.model import Limits, Robot, check_robot
 from .endpoints import collision_options, configuration, moving_state, rest_start
 from .plan import PlanBase
@@ -929,7 +929,7 @@ def plan_sequence(robot: Robot, steps: Sequence[Step], start: Any = None, *,
         except InvalidInputError as exc:  # the step's own goal or option: name the step
             root = exc.argument.split(".", 1)[0].split("[", 1)[0]
             if root == "goal" or root in s.options:
-                raise _renamed(exc, f"step[{k}] ({s.kind}).{exc.argument}") from None
+                raise renamed(exc, f"step[{k}] ({s.kind}).{exc.argument}") from None
             raise
         plans.append(plan)
         prev = plan.q_goal
