@@ -33,8 +33,9 @@ from ..collision.swept import (
     collision_error,
 )
 from ..collision.world import Scene
-from ..core.joints import JointTrajectory, plan_joints
+from ..core.joints import plan_joints
 from ..core.profile import Samples, stretch
+from ..core.trajectory import StateTrajectory
 from ..errors import IKError, InvalidInputError
 from ..kinematics import peak_tcp_speed, tcp_speed_bound
 from ..robot.ik import MAX_ITERATIONS, IKResult, beyond_reach, solve_attempts, solve_ik
@@ -93,7 +94,8 @@ class PTPPlan(PlanBase):
         q_start: Start configuration, nq values.
         q_goal: Goal configuration, nq values.
         duration: Duration [s].
-        trajectory: The core's :class:`~scurve_ptp.JointTrajectory` in the tangent
+        trajectory: The core's :class:`~scurve_ptp.core.StateTrajectory` (rest to rest its
+            subclass :class:`~scurve_ptp.JointTrajectory`) in the tangent
             space: from 0 to ``pin.difference(model, q_start, q_goal)`` (nv joints).
         limits: :class:`~scurve_ptp.robot.Limits` ``(v, a, j, s)`` the trajectory was
             planned with (after scaling and any TCP-speed stretch), each (nv,).
@@ -125,7 +127,7 @@ class PTPPlan(PlanBase):
     q_start: np.ndarray
     q_goal: np.ndarray
     duration: float
-    trajectory: JointTrajectory
+    trajectory: StateTrajectory
     limits: Limits
     candidates: tuple[Candidate, ...]
     goal_pose: pin.SE3 | None = None
@@ -357,30 +359,30 @@ def plan_ptp(
     avoid = world and collisions == "avoid"  # "report" plans from and to a contact
     if avoid:
         free_configuration(robot, "start", q_start, scene, clearance)
-    planner = _Planner(robot, q_start, limits, order, sync, tcp_speed_limit,
-                       None if state is None else state[1:])
+    solver = _Planner(robot, q_start, limits, order, sync, tcp_speed_limit,
+                      None if state is None else state[1:])
     goal_pose: pin.SE3 | None = None
     if is_pose(goal):
         goal_pose = as_se3("goal", goal)
-        cands = _pose_candidates(planner, goal_pose, int(candidates), position_only, ik_tol,
+        cands = _pose_candidates(solver, goal_pose, int(candidates), position_only, ik_tol,
                                  ik_max_time, seed)
     else:
         q = configuration(robot, "goal", goal)
         if avoid:
             free_configuration(robot, "goal", q, scene, clearance)
-        cands = [planner.candidate(q, None)]
+        cands = [solver.candidate(q, None)]
     cands.sort(key=lambda c: c.duration)
     results: tuple[SweptResult, ...] = ()
     if avoid:
         free_goals = cands if goal_pose is None else \
             _free_goal_candidates(robot, cands, scene, clearance)
-        best, limits, traj, results, way = _first_free(planner, free_goals, scene,
+        best, limits, traj, results, way = _first_free(solver, free_goals, scene,
                                                        clearance, options, seed)
         q_goal = robot.clip(best.q)
     else:
         best, way = cands[0], None
         q_goal = robot.clip(best.q)
-        limits, traj = planner.final(q_goal, best.time_scale)
+        limits, traj = solver.final(q_goal, best.time_scale)
     return PTPPlan(
         robot=robot, q_start=q_start, q_goal=q_goal, duration=traj.duration, trajectory=traj,
         limits=limits, candidates=tuple(cands), goal_pose=goal_pose,
@@ -435,7 +437,7 @@ def _first_free(planner: _Planner, cands: list[Candidate], scene: Scene | None,
         if traj.duration <= 0.0:
             return cand, limits, traj, tuple(results), None  # no motion: the start is free
 
-        def evaluate_q(t: np.ndarray, traj: JointTrajectory = traj) -> np.ndarray:
+        def evaluate_q(t: np.ndarray, traj: StateTrajectory = traj) -> np.ndarray:
             return robot.integrate(q_start, traj.evaluate(t)[0])
 
         if planner.moving is not None:  # joints may reverse: bound by the peak speeds
@@ -465,7 +467,7 @@ class _Planner:
         self.order, self.sync, self.tcp_speed_limit = order, sync, tcp_speed_limit
         self.moving = moving  # (v, a, j) of a moving start, else None (at rest)
 
-    def plan(self, d: np.ndarray, limits: Limits) -> JointTrajectory:
+    def plan(self, d: np.ndarray, limits: Limits) -> StateTrajectory:
         v, a, j, s = limits
         if self.moving is not None:
             v0, a0, j0 = self.moving
@@ -474,7 +476,7 @@ class _Planner:
         return plan_joints(np.zeros(len(d)), d, v, a, j, s if self.order == 4 else None,
                            sync=self.sync)
 
-    def trajectory(self, q: np.ndarray) -> JointTrajectory:
+    def trajectory(self, q: np.ndarray) -> StateTrajectory:
         return self.plan(pin.difference(self.robot.model, self.q_start, q), self.limits)
 
     def candidate(self, q: np.ndarray, res: IKResult | None) -> Candidate:
@@ -486,7 +488,7 @@ class _Planner:
             _check_stretch(lam, traj.duration, self.limits, self.order, self.tcp_speed_limit)
         return Candidate(q, traj.duration * lam, res, lam)
 
-    def tcp_stretch(self, traj: JointTrajectory) -> float:
+    def tcp_stretch(self, traj: StateTrajectory) -> float:
         """The time scale λ ≥ 1 that brings the peak TCP speed of ``traj`` to the limit."""
         if self.tcp_speed_limit is None or traj.duration <= 0.0:
             return 1.0
@@ -500,7 +502,7 @@ class _Planner:
         peak = peak_tcp_speed(self.robot, evaluate, traj.duration)
         return peak / self.tcp_speed_limit if peak > self.tcp_speed_limit else 1.0
 
-    def final(self, q_goal: np.ndarray, lam: float) -> tuple[Limits, JointTrajectory]:
+    def final(self, q_goal: np.ndarray, lam: float) -> tuple[Limits, StateTrajectory]:
         """The limits and trajectory of the chosen goal, stretched by ``lam``."""
         traj = self.trajectory(q_goal)
         if lam == 1.0:
