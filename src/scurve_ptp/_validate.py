@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import math
+import os
+import pathlib
 import sys
+import tomllib
 from collections.abc import Sequence
 from typing import Any
 
@@ -498,3 +501,31 @@ def count(name: str, value: Any, minimum: int = 1) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
         raise InvalidInputError(name, value, f"an integer >= {minimum}")
     return int(value)
+
+
+def toml_file(name: str, path: Any) -> tuple[dict[str, Any], pathlib.Path]:
+    """Read a TOML file given as argument ``name`` (a scene or a program file): the parsed
+    document and the path (relative files in it are taken from its folder).
+
+    Raises:
+        InvalidInputError: ``path`` not a str or path; the file missing, a folder or
+            unreadable; not TOML, not UTF-8, or nested too deeply to read.
+    """
+    if not isinstance(path, str | os.PathLike) or isinstance(os.fspath(path), bytes):
+        raise InvalidInputError(name, path, "the path of a TOML file (str or pathlib.Path)")
+    p = pathlib.Path(path)
+    try:
+        with p.open("rb") as fh:
+            return tomllib.load(fh), p
+    except (FileNotFoundError, IsADirectoryError, NotADirectoryError):
+        raise InvalidInputError(name, str(path), "an existing TOML file") from None
+    except PermissionError:
+        raise InvalidInputError(name, str(path), "a readable TOML file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InvalidInputError(name, str(path), "a valid TOML file", detail=str(exc)) from None
+    except UnicodeDecodeError as exc:
+        raise InvalidInputError(name, str(path), "a TOML file in UTF-8",
+                                detail=f"byte {exc.start}: {exc.reason}") from None
+    except RecursionError:
+        raise InvalidInputError(name, str(path), "a TOML file of plain values",
+                                detail="arrays nested too deeply to read") from None

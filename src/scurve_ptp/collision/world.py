@@ -58,7 +58,6 @@ from __future__ import annotations
 
 import math
 import pathlib
-import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -67,7 +66,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .._validate import as_float, finite_vector
+from .._validate import as_float, finite_vector, toml_file
 from ..errors import InvalidInputError, renamed
 from ..robot.poses import as_se3, pose
 from .geometry import check_mesh
@@ -341,24 +340,10 @@ class Scene:
         """Read a scene from a TOML file (format in the module docstring).
 
         Raises:
-            InvalidInputError: Missing file, invalid TOML, or a bad entry (named
-                ``object[k] ('name').key``).
+            InvalidInputError: Missing or unreadable file, invalid TOML or UTF-8, or a bad
+                entry (named ``object[k] ('name').key``).
         """
-        p = pathlib.Path(path)
-        try:
-            with p.open("rb") as fh:
-                doc = tomllib.load(fh)
-        except (FileNotFoundError, IsADirectoryError):
-            raise InvalidInputError("path", str(path), "an existing TOML file") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise InvalidInputError("path", str(path), "a valid TOML file",
-                                    detail=str(exc)) from None
-        except UnicodeDecodeError as exc:
-            raise InvalidInputError("path", str(path), "a TOML file in UTF-8",
-                                    detail=f"byte {exc.start}: {exc.reason}") from None
-        except RecursionError:
-            raise InvalidInputError("path", str(path), "a TOML file of plain values",
-                                    detail="arrays nested too deeply to read") from None
+        doc, p = toml_file("path", path)
         return cls.from_dict(doc, base=p.parent)
 
     @classmethod

@@ -42,12 +42,12 @@ from __future__ import annotations
 
 import os
 import pathlib
-import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from .._validate import toml_file
 from ..errors import InvalidInputError, renamed
 from ..robot.poses import pose
 from .sequence import Step, circ, lin, ptp
@@ -203,19 +203,6 @@ def load_program(path: str | pathlib.Path) -> Program:
     if not isinstance(path, str | os.PathLike) or isinstance(os.fspath(path), bytes):
         raise InvalidInputError("path", path, "the path of a TOML program file (str or "
                                 "pathlib.Path)")
-    p = pathlib.Path(path)
-    try:
-        with p.open("rb") as fh:
-            doc = tomllib.load(fh)
-    except (FileNotFoundError, IsADirectoryError, NotADirectoryError):
-        raise InvalidInputError("program", str(path), "an existing TOML file") from None
-    except PermissionError:
-        raise InvalidInputError("program", str(path), "a readable TOML file") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InvalidInputError("program", str(path), "a valid TOML file",
-                                detail=str(exc)) from None
-    except UnicodeDecodeError as exc:
-        raise InvalidInputError("program", str(path), "a TOML file in UTF-8",
-                                detail=f"byte {exc.start}: {exc.reason}") from None
+    doc, p = toml_file("program", path)
     prog = program_from_dict(doc, base=p.parent)
     return Program(prog.steps, prog.robot, prog.start, prog.options, p)
